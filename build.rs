@@ -1,0 +1,13 @@
+//! Adds MuJoCo's library folder as an rpath, so binaries and tests run without LD_LIBRARY_PATH.
+
+fn main() {
+    println!("cargo::rerun-if-env-changed=MUJOCO_DYNAMIC_LINK_DIR");
+    if let Ok(dir) = std::env::var("MUJOCO_DYNAMIC_LINK_DIR") {
+        if !std::path::Path::new(&dir).join("libmujoco.so").exists() {
+            println!(
+                "cargo::warning=MuJoCo is not provisioned in {dir}: run `cargo xtask provision`"
+            );
+        }
+        println!("cargo::rustc-link-arg=-Wl,-rpath,{dir}");
+    }
+}

@@ -1,0 +1,7 @@
+//! stationarm: a headless MuJoCo harness for a walking space-station robotic arm.
+//!
+//! See `ARCHITECTURE.md` for the module map and invariants. The pure core
+//! ([`kinematics`], [`trajectory`], [`plan`]) never touches MuJoCo; [`sim`] owns `MjData`;
+//! [`render`] owns the GL context; [`walk`] runs a whole walk and writes its outputs.
+
+pub mod kinematics;
