@@ -5,3 +5,5 @@
 //! [`render`] owns the GL context; [`walk`] runs a whole walk and writes its outputs.
 
 pub mod kinematics;
+pub mod sim;
+pub mod trajectory;

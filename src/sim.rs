@@ -1,0 +1,525 @@
+//! The MuJoCo side: loads the model, owns `MjData`, steps it, switches the latches (welds) and
+//! measures poses. Nothing else in the crate touches `MjData` (the renderer borrows it for
+//! drawing only).
+//!
+//! Architecture invariant: only this module writes `eq_active` / `eq_data`, and it releases a
+//! foot only while the other foot is latched ([`Sim::release`]).
+
+use std::path::{Path, PathBuf};
+
+use mujoco_rs::prelude::*;
+use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use crate::kinematics::JOINT_NAMES;
+
+/// One end of the arm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Foot {
+    /// The foot at the root of the model's tree (`foot_a`).
+    A,
+    /// The other foot (`foot_b`).
+    B,
+}
+
+impl Foot {
+    /// The other foot.
+    pub fn other(self) -> Foot {
+        match self {
+            Foot::A => Foot::B,
+            Foot::B => Foot::A,
+        }
+    }
+
+    /// Lower-case letter used in model names (`foot_a`, `weld_a_s0`).
+    pub fn letter(self) -> &'static str {
+        match self {
+            Foot::A => "a",
+            Foot::B => "b",
+        }
+    }
+
+    fn index(self) -> usize {
+        match self {
+            Foot::A => 0,
+            Foot::B => 1,
+        }
+    }
+}
+
+impl std::fmt::Display for Foot {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.letter())
+    }
+}
+
+/// Errors of the simulation layer.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// The model file does not exist.
+    #[error("model file {path} does not exist")]
+    ModelMissing {
+        /// Path given.
+        path: PathBuf,
+    },
+    /// MuJoCo rejected the model.
+    #[error("could not load model {path}: {message}")]
+    ModelLoad {
+        /// Path given (or `<string>`).
+        path: PathBuf,
+        /// MuJoCo's message.
+        message: String,
+    },
+    /// The model lacks an element the harness relies on.
+    #[error("model has no {kind} named `{name}` (see the conventions in models/stationarm.xml)")]
+    MissingElement {
+        /// Element kind: site, joint, actuator, weld, keyframe, body.
+        kind: &'static str,
+        /// Name looked for.
+        name: String,
+    },
+    /// The model defines no sockets.
+    #[error("model has no sockets (bodies named `socket_<name>`)")]
+    NoSockets,
+    /// A socket name the model does not define.
+    #[error("unknown socket `{name}`; the model has: {known}")]
+    UnknownSocket {
+        /// Name asked for.
+        name: String,
+        /// Comma-separated known names.
+        known: String,
+    },
+    /// Releasing this foot would leave the arm unheld.
+    #[error("refusing to release foot {foot}: foot {} is not latched", foot.other())]
+    UnsafeRelease {
+        /// Foot asked to release.
+        foot: Foot,
+    },
+    /// The simulation state became non-finite.
+    #[error("simulation diverged at t = {time:.3} s: {what}")]
+    Diverged {
+        /// Simulated time, s.
+        time: f64,
+        /// What was found.
+        what: String,
+    },
+}
+
+/// A base socket of the station.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Socket {
+    /// Name (the body is `socket_<name>`).
+    pub name: String,
+    body: usize,
+    site: usize,
+    welds: [usize; 2],
+}
+
+#[derive(Debug, Clone)]
+struct FootIds {
+    body: usize,
+    site: usize,
+}
+
+/// The simulation: model, data, and the indices the harness needs.
+pub struct Sim {
+    data: MjData<Box<MjModel>>,
+    /// qpos addresses of the seven arm joints, foot A to foot B.
+    qpos_adr: [usize; 7],
+    /// dof addresses of the seven arm joints.
+    dof_adr: [usize; 7],
+    /// actuator ids, same order.
+    actuators: [usize; 7],
+    /// qpos address of the root free joint.
+    root_qpos: usize,
+    feet: [FootIds; 2],
+    sockets: Vec<Socket>,
+    /// Socket index each foot is latched to.
+    latched: [Option<usize>; 2],
+    home_key: usize,
+    /// Geoms of the station (for contact counting): those on bodies outside the arm.
+    arm_body: Vec<bool>,
+}
+
+fn iso_from(pos: &[f64; 3], mat: &[f64; 9]) -> Isometry3<f64> {
+    let m = Matrix3::from_row_slice(mat);
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
+    Isometry3::from_parts(Translation3::new(pos[0], pos[1], pos[2]), rot)
+}
+
+fn quat_wxyz(q: &UnitQuaternion<f64>) -> [f64; 4] {
+    [q.w, q.i, q.j, q.k]
+}
+
+impl Sim {
+    /// Loads an MJCF file.
+    pub fn load(path: &Path) -> Result<Sim, SimError> {
+        if !path.is_file() {
+            return Err(SimError::ModelMissing {
+                path: path.to_path_buf(),
+            });
+        }
+        let model = MjModel::from_xml(path).map_err(|e| SimError::ModelLoad {
+            path: path.to_path_buf(),
+            message: e
+                .to_string()
+                .lines()
+                .next()
+                .unwrap_or_default()
+                .trim()
+                .to_string(),
+        })?;
+        Sim::from_model(model)
+    }
+
+    /// Loads MJCF text (for tests and fixtures).
+    pub fn from_xml_str(xml: &str) -> Result<Sim, SimError> {
+        let model = MjModel::from_xml_string(xml).map_err(|e| SimError::ModelLoad {
+            path: PathBuf::from("<string>"),
+            message: e
+                .to_string()
+                .lines()
+                .next()
+                .unwrap_or_default()
+                .trim()
+                .to_string(),
+        })?;
+        Sim::from_model(model)
+    }
+
+    fn from_model(model: MjModel) -> Result<Sim, SimError> {
+        let id = |kind: &'static str, obj: MjtObjBase, name: &str| {
+            model
+                .name_to_id(obj, name)
+                .ok_or_else(|| SimError::MissingElement {
+                    kind,
+                    name: name.to_string(),
+                })
+        };
+        let mut qpos_adr = [0; 7];
+        let mut dof_adr = [0; 7];
+        let mut actuators = [0; 7];
+        for (i, name) in JOINT_NAMES.iter().enumerate() {
+            let j = id("joint", MjtObjBase::mjOBJ_JOINT, name)?;
+            qpos_adr[i] = model.jnt_qposadr()[j] as usize;
+            dof_adr[i] = model.jnt_dofadr()[j] as usize;
+            actuators[i] = id("actuator", MjtObjBase::mjOBJ_ACTUATOR, name)?;
+        }
+        let root_joint = id("joint", MjtObjBase::mjOBJ_JOINT, "root")?;
+        let root_qpos = model.jnt_qposadr()[root_joint] as usize;
+        let foot = |f: Foot| -> Result<FootIds, SimError> {
+            Ok(FootIds {
+                body: id("body", MjtObjBase::mjOBJ_BODY, &format!("foot_{f}"))?,
+                site: id("site", MjtObjBase::mjOBJ_SITE, &format!("foot_{f}_latch"))?,
+            })
+        };
+        let feet = [foot(Foot::A)?, foot(Foot::B)?];
+
+        let mut sockets = Vec::new();
+        for b in 0..model.ffi().nbody as usize {
+            let Some(body_name) = model.id_to_name(MjtObjBase::mjOBJ_BODY, b) else {
+                continue;
+            };
+            let Some(name) = body_name.strip_prefix("socket_") else {
+                continue;
+            };
+            let site = id(
+                "site",
+                MjtObjBase::mjOBJ_SITE,
+                &format!("socket_{name}_latch"),
+            )?;
+            let weld = |f: Foot| {
+                id(
+                    "weld",
+                    MjtObjBase::mjOBJ_EQUALITY,
+                    &format!("weld_{f}_{name}"),
+                )
+            };
+            sockets.push(Socket {
+                name: name.to_string(),
+                body: b,
+                site,
+                welds: [weld(Foot::A)?, weld(Foot::B)?],
+            });
+        }
+        if sockets.is_empty() {
+            return Err(SimError::NoSockets);
+        }
+        let home_key = id("keyframe", MjtObjBase::mjOBJ_KEY, "home")?;
+
+        // The arm's bodies: foot_a's subtree.
+        let nbody = model.ffi().nbody as usize;
+        let parents = model.body_parentid();
+        let mut arm_body = vec![false; nbody];
+        arm_body[feet[0].body] = true;
+        for b in 0..nbody {
+            let mut p = b;
+            while p != 0 {
+                if p == feet[0].body {
+                    arm_body[b] = true;
+                    break;
+                }
+                p = parents[p] as usize;
+            }
+        }
+
+        let data = MjData::new(Box::new(model));
+        let mut sim = Sim {
+            data,
+            qpos_adr,
+            dof_adr,
+            actuators,
+            root_qpos,
+            feet,
+            sockets,
+            latched: [None, None],
+            home_key,
+            arm_body,
+        };
+        sim.latched = sim.active_latches();
+        Ok(sim)
+    }
+
+    fn active_latches(&self) -> [Option<usize>; 2] {
+        let active = self.data.eq_active();
+        let mut out = [None, None];
+        for (s, socket) in self.sockets.iter().enumerate() {
+            for f in [Foot::A, Foot::B] {
+                if active[socket.welds[f.index()]] {
+                    out[f.index()] = Some(s);
+                }
+            }
+        }
+        out
+    }
+
+    /// The sockets, in model order.
+    pub fn sockets(&self) -> &[Socket] {
+        &self.sockets
+    }
+
+    /// Index of the socket called `name`.
+    pub fn socket_index(&self, name: &str) -> Result<usize, SimError> {
+        self.sockets
+            .iter()
+            .position(|s| s.name == name)
+            .ok_or_else(|| SimError::UnknownSocket {
+                name: name.to_string(),
+                known: self
+                    .sockets
+                    .iter()
+                    .map(|s| s.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
+    }
+
+    /// Puts the arm in its `home` keyframe posture with `foot` docked and latched on socket
+    /// `socket`: the root is placed so the two latch frames coincide, only that weld is active,
+    /// velocities are zero and the actuators hold the home angles.
+    pub fn reset_home(&mut self, foot: Foot, socket: usize) -> Result<(), SimError> {
+        self.data
+            .reset_keyframe(self.home_key)
+            .map_err(|_| SimError::MissingElement {
+                kind: "keyframe",
+                name: "home".into(),
+            })?;
+        let q_home = self.joint_positions();
+        // Root at identity: the foot's latch site pose is then root → foot.
+        self.set_root(&Isometry3::identity());
+        self.data.forward_kinematics();
+        let root_to_foot = self.site_pose(self.feet[foot.index()].site);
+        let world_root = self.socket_pose(socket) * root_to_foot.inverse();
+        self.set_root(&world_root);
+        {
+            let qvel = self.data.qvel_mut();
+            qvel.iter_mut().for_each(|v| *v = 0.0);
+        }
+        self.set_command(&q_home);
+        self.data
+            .eq_active_mut()
+            .iter_mut()
+            .for_each(|a| *a = false);
+        self.latched = [None, None];
+        self.data.forward();
+        self.engage(foot, socket);
+        self.data.forward();
+        Ok(())
+    }
+
+    /// Places the arm kinematically (no dynamics): root pose and joint angles, then updates
+    /// every pose. For cross-checks against the kinematics core.
+    pub fn set_configuration(&mut self, root: &Isometry3<f64>, q: &[f64; 7]) {
+        self.set_root(root);
+        let qpos = self.data.qpos_mut();
+        for (a, v) in self.qpos_adr.iter().zip(q) {
+            qpos[*a] = *v;
+        }
+        self.data.forward_kinematics();
+    }
+
+    fn set_root(&mut self, pose: &Isometry3<f64>) {
+        let adr = self.root_qpos;
+        let q = quat_wxyz(&pose.rotation);
+        let qpos = self.data.qpos_mut();
+        qpos[adr..adr + 3].copy_from_slice(pose.translation.vector.as_slice());
+        qpos[adr + 3..adr + 7].copy_from_slice(&q);
+    }
+
+    fn body_pose(&self, body: usize) -> Isometry3<f64> {
+        let p = self.data.xpos()[body];
+        let q = self.data.xquat()[body];
+        Isometry3::from_parts(
+            Translation3::new(p[0], p[1], p[2]),
+            UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])),
+        )
+    }
+
+    fn site_pose(&self, site: usize) -> Isometry3<f64> {
+        iso_from(&self.data.site_xpos()[site], &self.data.site_xmat()[site])
+    }
+
+    /// World pose of a foot's latch frame (as of the last step).
+    pub fn foot_pose(&self, foot: Foot) -> Isometry3<f64> {
+        self.site_pose(self.feet[foot.index()].site)
+    }
+
+    /// World pose of a socket's latch frame.
+    pub fn socket_pose(&self, socket: usize) -> Isometry3<f64> {
+        self.site_pose(self.sockets[socket].site)
+    }
+
+    /// Socket axis (latch z) in world coordinates, unit vector.
+    pub fn socket_axis(&self, socket: usize) -> Vector3<f64> {
+        self.socket_pose(socket).rotation * Vector3::z()
+    }
+
+    /// Measured joint angles, radians, foot A to foot B.
+    pub fn joint_positions(&self) -> [f64; 7] {
+        let qpos = self.data.qpos();
+        self.qpos_adr.map(|a| qpos[a])
+    }
+
+    /// Measured joint rates, rad/s.
+    pub fn joint_velocities(&self) -> [f64; 7] {
+        let qvel = self.data.qvel();
+        self.dof_adr.map(|a| qvel[a])
+    }
+
+    /// Commanded joint angles (actuator set-points), radians.
+    pub fn command(&self) -> [f64; 7] {
+        let ctrl = self.data.ctrl();
+        self.actuators.map(|a| ctrl[a])
+    }
+
+    /// Sets the position actuators' set-points, radians.
+    pub fn set_command(&mut self, q: &[f64]) {
+        let ctrl = self.data.ctrl_mut();
+        for (a, v) in self.actuators.iter().zip(q) {
+            ctrl[*a] = *v;
+        }
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.data.time()
+    }
+
+    /// Physics time step, s.
+    pub fn timestep(&self) -> f64 {
+        self.data.model().opt().timestep
+    }
+
+    /// Advances one physics step; fails if the state stops being finite.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        self.data.step();
+        if !self
+            .data
+            .qpos()
+            .iter()
+            .chain(self.data.qvel())
+            .all(|v| v.is_finite())
+        {
+            return Err(SimError::Diverged {
+                time: self.time(),
+                what: "non-finite qpos or qvel".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The socket each foot is latched to.
+    pub fn latched(&self, foot: Foot) -> Option<usize> {
+        self.latched[foot.index()]
+    }
+
+    /// Latches `foot` to `socket` where it is now: the weld's relative pose is set to the
+    /// current relative pose of the two bodies, so switching it on moves nothing.
+    pub fn latch(&mut self, foot: Foot, socket: usize) {
+        self.engage(foot, socket);
+    }
+
+    fn engage(&mut self, foot: Foot, socket: usize) {
+        let weld = self.sockets[socket].welds[foot.index()];
+        let rel = self.body_pose(self.sockets[socket].body).inverse()
+            * self.body_pose(self.feet[foot.index()].body);
+        let q = quat_wxyz(&rel.rotation);
+        // SAFETY: eq_data is a plain array of numbers owned by the model; writing the relpose
+        // entries of a weld ([3..6] position, [6..10] quaternion) changes no sizes or indices.
+        let eq_data = unsafe { self.data.model_mut().eq_data_mut() };
+        eq_data[weld][3..6].copy_from_slice(rel.translation.vector.as_slice());
+        eq_data[weld][6..10].copy_from_slice(&q);
+        self.data.eq_active_mut()[weld] = true;
+        self.latched[foot.index()] = Some(socket);
+    }
+
+    /// Releases `foot`. Refused unless the other foot is latched.
+    pub fn release(&mut self, foot: Foot) -> Result<(), SimError> {
+        if self.latched[foot.other().index()].is_none() {
+            return Err(SimError::UnsafeRelease { foot });
+        }
+        if let Some(s) = self.latched[foot.index()].take() {
+            let weld = self.sockets[s].welds[foot.index()];
+            self.data.eq_active_mut()[weld] = false;
+        }
+        Ok(())
+    }
+
+    /// Number of contacts between the arm and anything that is not the arm (the station).
+    /// Foot–socket pairs are excluded in the model.
+    pub fn arm_station_contacts(&self) -> usize {
+        let geom_body = self.data.model().geom_bodyid();
+        self.data
+            .contact()
+            .iter()
+            .filter(|c| {
+                let a = self.arm_body[geom_body[c.geom[0] as usize] as usize];
+                let b = self.arm_body[geom_body[c.geom[1] as usize] as usize];
+                a != b
+            })
+            .count()
+    }
+
+    /// The model.
+    pub fn model(&self) -> &MjModel {
+        self.data.model()
+    }
+
+    /// Mutable access to the data, for the renderer's scene update only.
+    pub(crate) fn data_mut(&mut self) -> &mut MjData<Box<MjModel>> {
+        &mut self.data
+    }
+
+    /// Camera names in the model.
+    pub fn cameras(&self) -> Vec<String> {
+        let model = self.data.model();
+        (0..model.ffi().ncam as usize)
+            .filter_map(|i| {
+                model
+                    .id_to_name(MjtObjBase::mjOBJ_CAMERA, i)
+                    .map(str::to_string)
+            })
+            .collect()
+    }
+}
