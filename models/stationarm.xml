@@ -81,7 +81,7 @@
       <geom name="panel_starboard" class="station" type="box" pos="-0.40 -0.24 0"
             size="0.05 0.16 0.003" material="panel"/>
     </body>
-    <body name="view_target" pos="0.05 0.06 0.06"/>
+    <body name="view_target" pos="0.09 0.07 0.05"/>
 
     <!-- Base sockets: body frame = latch frame, z = socket axis (outward normal). -->
     <body name="socket_s0" pos="0 0 0.115" childclass="socket">
@@ -109,7 +109,7 @@
       <site name="foot_a_latch" type="box" size="0.004 0.004 0.001" rgba="0.1 0.9 0.1 1" group="3"/>
       <geom name="foot_a_plate" class="foot" fromto="0 0 0 0 0 0.02"/>
       <body name="shoulder_roll_link" pos="0 0 0.025">
-        <joint name="shoulder_roll" axis="0 0 1" range="-180 180"/>
+        <joint name="shoulder_roll" axis="0 0 1" range="-270 270"/>
         <geom class="housing" fromto="0 0 -0.005 0 0 0.035"/>
         <body name="shoulder_yaw_link" pos="0 0 0.035">
           <joint name="shoulder_yaw" axis="1 0 0" range="-120 120"/>
@@ -131,7 +131,7 @@
                   <joint name="wrist_yaw" axis="1 0 0" range="-120 120"/>
                   <geom class="housing" fromto="-0.02 0 0 0.02 0 0"/>
                   <body name="wrist_roll_link" pos="0 0 0.035">
-                    <joint name="wrist_roll" axis="0 0 1" range="-180 180"/>
+                    <joint name="wrist_roll" axis="0 0 1" range="-270 270"/>
                     <geom class="housing" fromto="0 0 -0.035 0 0 0.005"/>
                     <body name="foot_b" pos="0 0 0.025" quat="0 1 0 0">
                       <site name="foot_b_latch" type="box" size="0.004 0.004 0.001"
@@ -147,8 +147,8 @@
       </body>
     </body>
 
-    <camera name="overview" mode="targetbody" target="view_target" pos="0.75 1.05 0.75"/>
-    <camera name="side" mode="targetbody" target="view_target" pos="0.05 1.35 0.15"/>
+    <camera name="overview" mode="targetbody" target="view_target" pos="0.55 0.80 0.50"/>
+    <camera name="side" mode="targetbody" target="view_target" pos="0.09 1.05 0.12"/>
     <camera name="top" pos="0 0.05 1.3" xyaxes="1 0 0 0 1 0"/>
   </worldbody>
 

@@ -5,5 +5,8 @@
 //! [`render`] owns the GL context; [`walk`] runs a whole walk and writes its outputs.
 
 pub mod kinematics;
+pub mod plan;
+pub mod render;
 pub mod sim;
 pub mod trajectory;
+pub mod walk;

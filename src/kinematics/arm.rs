@@ -42,13 +42,13 @@ pub fn stationarm_dh() -> DhTable {
     let deg = |d: f64| d.to_radians();
     // (theta_offset, d, a, alpha, limit in degrees)
     let rows = [
-        (FRAC_PI_2, 0.060, 0.0, FRAC_PI_2, 180.0),
+        (FRAC_PI_2, 0.060, 0.0, FRAC_PI_2, 270.0),
         (FRAC_PI_2, 0.0, 0.035, FRAC_PI_2, 120.0),
         (0.0, 0.0, 0.215, 0.0, 150.0),
         (0.0, 0.0, 0.215, 0.0, 160.0),
         (0.0, 0.0, 0.035, -FRAC_PI_2, 150.0),
         (FRAC_PI_2, 0.0, 0.0, FRAC_PI_2, 120.0),
-        (FRAC_PI_2, 0.060, 0.0, PI, 180.0),
+        (FRAC_PI_2, 0.060, 0.0, PI, 270.0),
     ];
     DhTable {
         convention: DhConvention::Standard,

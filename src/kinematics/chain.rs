@@ -4,7 +4,7 @@
 //! one the IK works on. Reversing a chain gives the same arm seen from its other end, so a
 //! symmetric walking arm can use either foot as its base.
 
-use nalgebra::{Isometry3, Matrix6xX, Point3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix6xX, Point3, Unit, UnitQuaternion, Vector3};
 
 /// One revolute joint and the fixed transform that follows it.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,11 +141,6 @@ impl Chain {
     }
 }
 
-/// A pure translation by `(x, y, z)` metres.
-pub fn translation(x: f64, y: f64, z: f64) -> Isometry3<f64> {
-    Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::identity())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -160,13 +155,13 @@ mod tests {
                     name: "j1".into(),
                     axis: z,
                     limits: (-3.0, 3.0),
-                    then: translation(1.0, 0.0, 0.0),
+                    then: Isometry3::translation(1.0, 0.0, 0.0),
                 },
                 Joint {
                     name: "j2".into(),
                     axis: z,
                     limits: (-3.0, 3.0),
-                    then: translation(0.5, 0.0, 0.0),
+                    then: Isometry3::translation(0.5, 0.0, 0.0),
                 },
             ],
         }

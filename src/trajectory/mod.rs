@@ -43,7 +43,7 @@ pub enum TrajectoryError {
     #[error("a spline needs at least two waypoints, got {0}")]
     TooFewWaypoints(usize),
     /// The IK could not follow a Cartesian line.
-    #[error("straight-line motion broke off at {fraction:.0}% of the line: {source}")]
+    #[error("straight-line motion broke off at {fraction:.0}% of the line")]
     LineNotTrackable {
         /// Fraction of the line reached, percent.
         fraction: f64,

@@ -1,0 +1,143 @@
+//! Off-screen rendering through mujoco-rs's EGL renderer (Mesa llvmpipe here, no GPU) and PNG
+//! encoding. This module owns the GL context; it borrows the simulation's data to update the
+//! scene and never changes the simulation.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+
+use mujoco_rs::prelude::*;
+use mujoco_rs::renderer::MjRenderer;
+
+use crate::sim::Sim;
+
+/// Errors of the renderer.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RenderError {
+    /// The camera is not in the model.
+    #[error("unknown camera `{name}`; the model has: {known}")]
+    UnknownCamera {
+        /// Name asked for.
+        name: String,
+        /// Comma-separated camera names.
+        known: String,
+    },
+    /// The requested size is zero or larger than the model's off-screen buffer.
+    #[error(
+        "frame size {width}x{height} is outside 1x1..{max_width}x{max_height} \
+         (the model's <visual><global offwidth/offheight>)"
+    )]
+    BadSize {
+        /// Width asked for, px.
+        width: u32,
+        /// Height asked for, px.
+        height: u32,
+        /// Off-screen buffer width, px.
+        max_width: u32,
+        /// Off-screen buffer height, px.
+        max_height: u32,
+    },
+    /// The GL context or MuJoCo's renderer failed.
+    #[error("renderer failed: {0} (headless rendering needs Mesa's EGL: run `cargo xtask provision`)")]
+    Gl(String),
+    /// Writing a PNG failed.
+    #[error("could not write {path}: {message}")]
+    Write {
+        /// File path.
+        path: String,
+        /// Reason.
+        message: String,
+    },
+}
+
+/// What to render.
+#[derive(Debug, Clone)]
+pub struct RenderSettings {
+    /// Image width, px.
+    pub width: u32,
+    /// Image height, px.
+    pub height: u32,
+    /// Name of a camera in the model.
+    pub camera: String,
+    /// PNG compression.
+    pub compression: png::Compression,
+}
+
+/// An off-screen renderer bound to one model and camera.
+pub struct Renderer {
+    inner: MjRenderer,
+    width: u32,
+    height: u32,
+    compression: png::Compression,
+}
+
+impl Renderer {
+    /// Opens an EGL context and a MuJoCo rendering context for `sim`'s model.
+    pub fn new(sim: &Sim, settings: &RenderSettings) -> Result<Self, RenderError> {
+        let model = sim.model();
+        let cameras = sim.cameras();
+        let Some(cam_id) = cameras.iter().position(|c| *c == settings.camera) else {
+            return Err(RenderError::UnknownCamera {
+                name: settings.camera.clone(),
+                known: cameras.join(", "),
+            });
+        };
+        let global = &model.vis().global;
+        let (max_width, max_height) = (global.offwidth as u32, global.offheight as u32);
+        let (width, height) = (settings.width, settings.height);
+        if width == 0 || height == 0 || width > max_width || height > max_height {
+            return Err(RenderError::BadSize { width, height, max_width, max_height });
+        }
+        let inner = MjRenderer::builder()
+            .width(width)
+            .height(height)
+            .rgb(true)
+            .depth(false)
+            .camera(MjvCamera::new_fixed(cam_id))
+            .build(model)
+            .map_err(|e| RenderError::Gl(e.to_string()))?;
+        Ok(Self { inner, width, height, compression: settings.compression })
+    }
+
+    /// Frame size, px.
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// Renders the current state and returns the RGB pixels, row-major from the top.
+    pub fn render_rgb(&mut self, sim: &mut Sim) -> Result<&[u8], RenderError> {
+        self.inner.sync_data(sim.data_mut()).map_err(|e| RenderError::Gl(e.to_string()))?;
+        self.inner.render().map_err(|e| RenderError::Gl(e.to_string()))?;
+        self.inner.rgb_flat().ok_or_else(|| RenderError::Gl("no RGB buffer".into()))
+    }
+
+    /// Renders the current state into a PNG file.
+    pub fn render_png(&mut self, sim: &mut Sim, path: &Path) -> Result<(), RenderError> {
+        let (width, height, compression) = (self.width, self.height, self.compression);
+        let rgb = self.render_rgb(sim)?;
+        write_png(path, rgb, width, height, compression)
+    }
+}
+
+/// Writes 8-bit RGB pixels as a PNG file.
+pub fn write_png(
+    path: &Path,
+    rgb: &[u8],
+    width: u32,
+    height: u32,
+    compression: png::Compression,
+) -> Result<(), RenderError> {
+    let fail = |e: &dyn std::fmt::Display| RenderError::Write {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let file = File::create(path).map_err(|e| fail(&e))?;
+    let mut encoder = png::Encoder::new(BufWriter::new(file), width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(compression);
+    let mut writer = encoder.write_header().map_err(|e| fail(&e))?;
+    writer.write_image_data(rgb).map_err(|e| fail(&e))?;
+    writer.finish().map_err(|e| fail(&e))
+}
