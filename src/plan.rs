@@ -42,7 +42,10 @@ impl Default for StepSettings {
             via_height: 0.06,
             line_speed: 0.03,
             profile: Profile::Trapezoid,
-            joint_limits: JointLimits { velocity: 0.5, acceleration: 0.8 },
+            joint_limits: JointLimits {
+                velocity: 0.5,
+                acceleration: 0.8,
+            },
             grid: 0.0005,
         }
     }
@@ -145,43 +148,74 @@ pub fn plan_step(
         let lifted = along_axis(&start_pose, settings.lift);
         let lift = line(&req.q_start, &lifted).map_err(traj_err("lift-off"))?;
         let q = lift.end().to_vec();
-        phases.push(Phase { name: "lift-off", trajectory: Box::new(lift) });
+        phases.push(Phase {
+            name: "lift-off",
+            trajectory: Box::new(lift),
+        });
         (q, lifted, start_pose.rotation * Vector3::z())
     } else {
-        (req.q_start.clone(), start_pose, start_pose.rotation * Vector3::z())
+        (
+            req.q_start.clone(),
+            start_pose,
+            start_pose.rotation * Vector3::z(),
+        )
     };
 
     let pre_approach = along_axis(&target, settings.approach);
     let q_pre = solver
         .solve(chain, &pre_approach, &q_lifted)
-        .map_err(|source| PlanError::Unreachable { waypoint: "pre-approach", source })?
+        .map_err(|source| PlanError::Unreachable {
+            waypoint: "pre-approach",
+            source,
+        })?
         .q;
 
     // Via point: above the midpoint, along the mean of the two axes.
     let target_axis = target.rotation * Vector3::z();
     let mean_axis = lift_axis + target_axis;
-    let up = if mean_axis.norm() > 1e-6 { mean_axis.normalize() } else { target_axis };
+    let up = if mean_axis.norm() > 1e-6 {
+        mean_axis.normalize()
+    } else {
+        target_axis
+    };
     let mid = lifted_pose.lerp_slerp(&pre_approach, 0.5);
     let via = Isometry3::from_parts(
         Translation3::from(mid.translation.vector + settings.via_height * up),
         mid.rotation,
     );
-    let q_mid_guess: Vec<f64> = q_lifted.iter().zip(&q_pre).map(|(a, b)| 0.5 * (a + b)).collect();
+    let q_mid_guess: Vec<f64> = q_lifted
+        .iter()
+        .zip(&q_pre)
+        .map(|(a, b)| 0.5 * (a + b))
+        .collect();
     let q_via = solver
         .solve(chain, &via, &q_mid_guess)
-        .map_err(|source| PlanError::Unreachable { waypoint: "via", source })?
+        .map_err(|source| PlanError::Unreachable {
+            waypoint: "via",
+            source,
+        })?
         .q;
     let transfer = CubicSpline::through(&[q_lifted, q_via, q_pre.clone()], &limits)
         .map_err(traj_err("transfer"))?;
-    phases.push(Phase { name: "transfer", trajectory: Box::new(transfer) });
+    phases.push(Phase {
+        name: "transfer",
+        trajectory: Box::new(transfer),
+    });
 
     let approach = line(&q_pre, &target).map_err(|e| match e {
-        TrajectoryError::LineNotTrackable { source, .. } => {
-            PlanError::Unreachable { waypoint: "docked", source }
-        }
-        other => PlanError::Trajectory { phase: "approach", source: other },
+        TrajectoryError::LineNotTrackable { source, .. } => PlanError::Unreachable {
+            waypoint: "docked",
+            source,
+        },
+        other => PlanError::Trajectory {
+            phase: "approach",
+            source: other,
+        },
     })?;
     let q_goal = approach.end().to_vec();
-    phases.push(Phase { name: "approach", trajectory: Box::new(approach) });
+    phases.push(Phase {
+        name: "approach",
+        trajectory: Box::new(approach),
+    });
     Ok(StepPlan { phases, q_goal })
 }

@@ -39,7 +39,9 @@ pub enum RenderError {
         max_height: u32,
     },
     /// The GL context or MuJoCo's renderer failed.
-    #[error("renderer failed: {0} (headless rendering needs Mesa's EGL: run `cargo xtask provision`)")]
+    #[error(
+        "renderer failed: {0} (headless rendering needs Mesa's EGL: run `cargo xtask provision`)"
+    )]
     Gl(String),
     /// Writing a PNG failed.
     #[error("could not write {path}: {message}")]
@@ -87,7 +89,12 @@ impl Renderer {
         let (max_width, max_height) = (global.offwidth as u32, global.offheight as u32);
         let (width, height) = (settings.width, settings.height);
         if width == 0 || height == 0 || width > max_width || height > max_height {
-            return Err(RenderError::BadSize { width, height, max_width, max_height });
+            return Err(RenderError::BadSize {
+                width,
+                height,
+                max_width,
+                max_height,
+            });
         }
         let inner = MjRenderer::builder()
             .width(width)
@@ -97,7 +104,20 @@ impl Renderer {
             .camera(MjvCamera::new_fixed(cam_id))
             .build(model)
             .map_err(|e| RenderError::Gl(e.to_string()))?;
-        Ok(Self { inner, width, height, compression: settings.compression })
+        Ok(Self {
+            inner,
+            width,
+            height,
+            compression: settings.compression,
+        })
+    }
+
+    /// Shows or hides MuJoCo geom group `group` (0–5). The shipped model draws the station in
+    /// group 0 and the arm in group 1.
+    pub fn set_geom_group_visible(&mut self, group: usize, visible: bool) {
+        if let Some(flag) = self.inner.opts_mut().geomgroup.get_mut(group) {
+            *flag = u8::from(visible);
+        }
     }
 
     /// Frame size, px.
@@ -107,9 +127,15 @@ impl Renderer {
 
     /// Renders the current state and returns the RGB pixels, row-major from the top.
     pub fn render_rgb(&mut self, sim: &mut Sim) -> Result<&[u8], RenderError> {
-        self.inner.sync_data(sim.data_mut()).map_err(|e| RenderError::Gl(e.to_string()))?;
-        self.inner.render().map_err(|e| RenderError::Gl(e.to_string()))?;
-        self.inner.rgb_flat().ok_or_else(|| RenderError::Gl("no RGB buffer".into()))
+        self.inner
+            .sync_data(sim.data_mut())
+            .map_err(|e| RenderError::Gl(e.to_string()))?;
+        self.inner
+            .render()
+            .map_err(|e| RenderError::Gl(e.to_string()))?;
+        self.inner
+            .rgb_flat()
+            .ok_or_else(|| RenderError::Gl("no RGB buffer".into()))
     }
 
     /// Renders the current state into a PNG file.

@@ -162,13 +162,7 @@ impl Sim {
         }
         let model = MjModel::from_xml(path).map_err(|e| SimError::ModelLoad {
             path: path.to_path_buf(),
-            message: e
-                .to_string()
-                .lines()
-                .next()
-                .unwrap_or_default()
-                .trim()
-                .to_string(),
+            message: one_line(&e.to_string()),
         })?;
         Sim::from_model(model)
     }
@@ -177,13 +171,7 @@ impl Sim {
     pub fn from_xml_str(xml: &str) -> Result<Sim, SimError> {
         let model = MjModel::from_xml_string(xml).map_err(|e| SimError::ModelLoad {
             path: PathBuf::from("<string>"),
-            message: e
-                .to_string()
-                .lines()
-                .next()
-                .unwrap_or_default()
-                .trim()
-                .to_string(),
+            message: one_line(&e.to_string()),
         })?;
         Sim::from_model(model)
     }
@@ -248,20 +236,11 @@ impl Sim {
         }
         let home_key = id("keyframe", MjtObjBase::mjOBJ_KEY, "home")?;
 
-        // The arm's bodies: foot_a's subtree.
-        let nbody = model.ffi().nbody as usize;
+        // The arm's bodies: foot_a's subtree (MuJoCo numbers parents before children).
         let parents = model.body_parentid();
-        let mut arm_body = vec![false; nbody];
-        arm_body[feet[0].body] = true;
-        for b in 0..nbody {
-            let mut p = b;
-            while p != 0 {
-                if p == feet[0].body {
-                    arm_body[b] = true;
-                    break;
-                }
-                p = parents[p] as usize;
-            }
+        let mut arm_body = vec![false; model.ffi().nbody as usize];
+        for b in 1..arm_body.len() {
+            arm_body[b] = b == feet[0].body || arm_body[parents[b] as usize];
         }
 
         let data = MjData::new(Box::new(model));
@@ -522,4 +501,9 @@ impl Sim {
             })
             .collect()
     }
+}
+
+/// MuJoCo's multi-line messages folded into one line.
+fn one_line(text: &str) -> String {
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
 }

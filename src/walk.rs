@@ -183,7 +183,10 @@ pub struct WalkReport {
 }
 
 fn output_error(path: &Path, e: impl std::fmt::Display) -> WalkError {
-    WalkError::Output { path: path.to_path_buf(), message: e.to_string() }
+    WalkError::Output {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
 }
 
 /// Joint vector in chain order for `base` from model order (foot A to B), and back.
@@ -198,7 +201,9 @@ fn chain_order(base: Foot, q: &[f64]) -> Vec<f64> {
 /// Position error (mm) and orientation error (deg) between two latch frames.
 pub fn landing_error(foot: &Isometry3<f64>, socket: &Isometry3<f64>) -> (f64, f64) {
     let d = (foot.translation.vector - socket.translation.vector).norm() * 1000.0;
-    let a = (socket.rotation.inverse() * foot.rotation).angle().to_degrees();
+    let a = (socket.rotation.inverse() * foot.rotation)
+        .angle()
+        .to_degrees();
     (d, a)
 }
 
@@ -232,7 +237,9 @@ impl Runner<'_> {
     }
 
     fn row(&mut self) -> Result<(), WalkError> {
-        let Some(w) = self.telemetry.as_mut() else { return Ok(()) };
+        let Some(w) = self.telemetry.as_mut() else {
+            return Ok(());
+        };
         let q = self.sim.joint_positions();
         let c = self.sim.command();
         let latched = match (self.sim.latched(Foot::A), self.sim.latched(Foot::B)) {
@@ -314,7 +321,10 @@ fn prepare_output(dir: &Path, render: bool) -> Result<Option<PathBuf>, WalkError
     // Frames of an earlier, longer run would otherwise linger after ours.
     for entry in fs::read_dir(&frames).map_err(|e| output_error(&frames, e))? {
         let path = entry.map_err(|e| output_error(&frames, e))?.path();
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default();
         if name.starts_with("frame_") && name.ends_with(".png") {
             fs::remove_file(&path).map_err(|e| output_error(&path, e))?;
         }
@@ -324,13 +334,21 @@ fn prepare_output(dir: &Path, render: bool) -> Result<Option<PathBuf>, WalkError
 
 fn validate_route(sim: &Sim, cfg: &WalkConfig) -> Result<Vec<usize>, WalkError> {
     if cfg.route.len() < 2 {
-        return Err(WalkError::Route("a route needs a start socket and at least one more".into()));
+        return Err(WalkError::Route(
+            "a route needs a start socket and at least one more".into(),
+        ));
     }
-    let route: Vec<usize> =
-        cfg.route.iter().map(|name| sim.socket_index(name)).collect::<Result<_, _>>()?;
+    let route: Vec<usize> = cfg
+        .route
+        .iter()
+        .map(|name| sim.socket_index(name))
+        .collect::<Result<_, _>>()?;
     for k in 1..route.len() {
         if route[k] == route[k - 1] {
-            return Err(WalkError::Route(format!("step {k} goes from {0} to {0}", cfg.route[k])));
+            return Err(WalkError::Route(format!(
+                "step {k} goes from {0} to {0}",
+                cfg.route[k]
+            )));
         }
     }
     let positive = |v: f64| v.is_finite() && v > 0.0;
@@ -339,7 +357,9 @@ fn validate_route(sim: &Sim, cfg: &WalkConfig) -> Result<Vec<usize>, WalkError> 
     }
     if let Some((_, fps)) = &cfg.render {
         if !positive(*fps) {
-            return Err(WalkError::Route(format!("frame rate must be positive, got {fps}")));
+            return Err(WalkError::Route(format!(
+                "frame rate must be positive, got {fps}"
+            )));
         }
     }
     Ok(route)
@@ -387,7 +407,12 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
         }
     }
 
-    // Outputs and renderer, only once the route is known to be feasible.
+    // Renderer (this checks the camera and size), then outputs: only once the route is known
+    // to be feasible, so bad input leaves no files behind.
+    let (renderer, frame_period) = match (&cfg.render, &cfg.out_dir) {
+        (Some((settings, fps)), Some(_)) => (Some(Renderer::new(&sim, settings)?), 1.0 / fps),
+        _ => (None, 1.0),
+    };
     let (frames_dir, telemetry, telemetry_path) = match &cfg.out_dir {
         Some(dir) => {
             let frames = prepare_output(dir, cfg.render.is_some())?;
@@ -405,10 +430,6 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
             (frames, Some(w), path)
         }
         None => (None, None, PathBuf::new()),
-    };
-    let (renderer, frame_period) = match (&cfg.render, &frames_dir) {
-        (Some((settings, fps)), Some(_)) => (Some(Renderer::new(&sim, settings)?), 1.0 / fps),
-        _ => (None, 1.0),
     };
 
     let mut runner = Runner {
@@ -440,7 +461,10 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
         let swing_from = runner.sim.latched(swing);
         // The swing foot is free to go only while the base foot holds.
         if runner.sim.latched(base) != Some(from) {
-            return Err(WalkError::Route(format!("step {k}: foot {base} is not latched on {}", cfg.route[k - 1])));
+            return Err(WalkError::Route(format!(
+                "step {k}: foot {base} is not latched on {}",
+                cfg.route[k - 1]
+            )));
         }
         let req = StepRequest {
             chain: chain_for(base),
@@ -503,7 +527,8 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
     }
 
     if let Some(w) = runner.telemetry.as_mut() {
-        w.flush().map_err(|e| output_error(&runner.telemetry_path, e))?;
+        w.flush()
+            .map_err(|e| output_error(&runner.telemetry_path, e))?;
     }
     let sockets = (0..runner.sim.sockets().len())
         .map(|s| {
@@ -521,8 +546,16 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
         sockets,
         steps,
         frames: runner.frames,
-        fps: if runner.renderer.is_some() { 1.0 / frame_period } else { 0.0 },
-        camera: cfg.render.as_ref().filter(|_| runner.renderer.is_some()).map(|(s, _)| s.camera.clone()),
+        fps: if runner.renderer.is_some() {
+            1.0 / frame_period
+        } else {
+            0.0
+        },
+        camera: cfg
+            .render
+            .as_ref()
+            .filter(|_| runner.renderer.is_some())
+            .map(|(s, _)| s.camera.clone()),
         sim_time_s: runner.sim.time(),
         wall_time_s: wall.elapsed().as_secs_f64(),
     };

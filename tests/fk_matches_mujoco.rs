@@ -1,6 +1,8 @@
 //! Forward kinematics from the D-H table agrees with MuJoCo's own poses of the latch sites,
 //! from either foot as base, for many random joint vectors.
 
+mod common;
+
 use nalgebra::{Isometry3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

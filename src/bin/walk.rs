@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::{Parser, ValueEnum};
 use stationarm::render::RenderSettings;
 use stationarm::sim::Foot;
@@ -90,7 +90,7 @@ fn main() -> ExitCode {
 
 /// The model path: as given, or the shipped model when the default is used outside the repo.
 fn resolve_model(path: PathBuf) -> PathBuf {
-    if path == PathBuf::from(DEFAULT_MODEL) && !path.exists() {
+    if path == std::path::Path::new(DEFAULT_MODEL) && !path.exists() {
         let shipped = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_MODEL);
         if shipped.exists() {
             return shipped;
@@ -101,7 +101,10 @@ fn resolve_model(path: PathBuf) -> PathBuf {
 
 fn run(cli: Cli) -> Result<()> {
     if !(cli.fps.is_finite() && cli.fps > 0.0) {
-        bail!("frame rate must be a positive number of frames per second, got {}", cli.fps);
+        bail!(
+            "frame rate must be a positive number of frames per second, got {}",
+            cli.fps
+        );
     }
     let mut cfg = WalkConfig::new(resolve_model(cli.model));
     cfg.route = cli.route;
@@ -123,7 +126,7 @@ fn run(cli: Cli) -> Result<()> {
         };
         cfg.render = Some((settings, cli.fps));
     }
-    let report = run_walk(&cfg).with_context(|| format!("walk on {}", cfg.model.display()))?;
+    let report = run_walk(&cfg)?;
 
     println!("step  from -> to   base swing  time_s  landing_mm  landing_deg  drift_mm  latched");
     for s in &report.steps {
@@ -143,7 +146,10 @@ fn run(cli: Cli) -> Result<()> {
     }
     let out = cli.out.display();
     if report.frames > 0 {
-        println!("{} frames in {out}/frames/ ({} fps)", report.frames, report.fps);
+        println!(
+            "{} frames in {out}/frames/ ({} fps)",
+            report.frames, report.fps
+        );
     }
     println!(
         "report: {out}/report.json, telemetry: {out}/telemetry.csv ({:.1} s simulated in {:.1} s)",

@@ -1,0 +1,167 @@
+//! The `walk` binary as a user runs it: bad input gets a one-line error naming the problem,
+//! exit code 1, no panic and no backtrace; `--no-render` runs the default walk.
+
+mod common;
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+
+fn walk() -> Command {
+    Command::cargo_bin("walk").unwrap()
+}
+
+/// Runs `walk` with `args` and checks the failure shape; returns stderr.
+fn fails(args: &[&str]) -> String {
+    let out = walk()
+        .args(args)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(1), "args {args:?}: stderr {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "not one line: {stderr}"
+    );
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("backtrace"),
+        "{stderr}"
+    );
+    stderr
+}
+
+#[test]
+fn missing_model_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = fails(&[
+        "--model",
+        "no/such/model.xml",
+        "-o",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("no/such/model.xml") && err.contains("does not exist"),
+        "{err}"
+    );
+}
+
+#[test]
+fn malformed_model_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.xml");
+    std::fs::write(&bad, "<mujoco><worldbody><body></mujoco>").unwrap();
+    let err = fails(&[
+        "--model",
+        bad.to_str().unwrap(),
+        "-o",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("could not load model") && err.contains("bad.xml"),
+        "{err}"
+    );
+}
+
+#[test]
+fn model_without_the_arm() {
+    let dir = tempfile::tempdir().unwrap();
+    let bare = dir.path().join("bare.xml");
+    std::fs::write(
+        &bare,
+        "<mujoco><worldbody><geom size='1'/></worldbody></mujoco>",
+    )
+    .unwrap();
+    let err = fails(&[
+        "--model",
+        bare.to_str().unwrap(),
+        "-o",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("model has no joint named `shoulder_roll`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn unknown_camera() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = fails(&["--camera", "nope", "-o", dir.path().to_str().unwrap()]);
+    assert!(
+        err.contains("unknown camera `nope`") && err.contains("overview"),
+        "{err}"
+    );
+}
+
+#[test]
+fn unknown_socket() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = fails(&[
+        "--route",
+        "s0,s9",
+        "--no-render",
+        "-o",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("unknown socket `s9`") && err.contains("s0, s1"),
+        "{err}"
+    );
+}
+
+#[test]
+fn zero_frame_rate() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = fails(&["--fps", "0", "-o", dir.path().to_str().unwrap()]);
+    assert!(err.contains("frame rate must be a positive"), "{err}");
+}
+
+#[test]
+fn not_a_number() {
+    let err = fails(&["--fps", "fast"]);
+    assert!(err.contains("--fps"), "{err}");
+}
+
+#[test]
+fn output_folder_cannot_be_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a_file");
+    std::fs::write(&file, "not a folder").unwrap();
+    let out = file.join("walk");
+    let err = fails(&["--no-render", "-o", out.to_str().unwrap()]);
+    assert!(
+        err.contains("cannot write output") && err.contains("a_file"),
+        "{err}"
+    );
+}
+
+#[test]
+fn frame_size_beyond_the_offscreen_buffer() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = fails(&["--width", "5000", "-o", dir.path().to_str().unwrap()]);
+    assert!(err.contains("frame size 5000x480"), "{err}");
+}
+
+#[test]
+fn no_render_walk_prints_the_landing_table() {
+    let dir = tempfile::tempdir().unwrap();
+    walk()
+        .args(["--no-render", "-o", dir.path().to_str().unwrap()])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("s0 -> s1").and(predicate::str::contains("s1 -> s2")))
+        .stdout(predicate::str::contains("report:"));
+    assert!(dir.path().join("report.json").is_file());
+    assert!(dir.path().join("telemetry.csv").is_file());
+    assert!(!dir.path().join("frames").exists());
+}
+
+#[test]
+fn help_describes_the_options() {
+    walk()
+        .arg("--help")
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("--no-render").and(predicate::str::contains("--camera")));
+}
