@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use mujoco_rs::prelude::*;
 use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use crate::kinematics::JOINT_NAMES;
+use crate::kinematics::{mirrored, JOINT_NAMES};
 
 /// One end of the arm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
@@ -294,7 +294,7 @@ impl Sim {
             })
     }
 
-    /// Puts the arm in its `home` keyframe posture with `foot` docked and latched on socket
+    /// Puts the arm in its `home` keyframe posture (mirrored for foot B) with `foot` docked and latched on socket
     /// `socket`: the root is placed so the two latch frames coincide, only that weld is active,
     /// velocities are zero and the actuators hold the home angles.
     pub fn reset_home(&mut self, foot: Foot, socket: usize) -> Result<(), SimError> {
@@ -304,7 +304,15 @@ impl Sim {
                 kind: "keyframe",
                 name: "home".into(),
             })?;
-        let q_home = self.joint_positions();
+        // The keyframe is written for foot A as base; foot B gets the same posture mirrored.
+        let q_home = match foot {
+            Foot::A => self.joint_positions(),
+            Foot::B => mirrored(&self.joint_positions()),
+        };
+        let qpos = self.data.qpos_mut();
+        for (a, v) in self.qpos_adr.iter().zip(&q_home) {
+            qpos[*a] = *v;
+        }
         // Root at identity: the foot's latch site pose is then root → foot.
         self.set_root(&Isometry3::identity());
         self.data.forward_kinematics();

@@ -128,10 +128,10 @@ fn run(cli: Cli) -> Result<()> {
     }
     let report = run_walk(&cfg)?;
 
-    println!("step  from -> to   base swing  time_s  landing_mm  landing_deg  drift_mm  latched");
+    println!("step  from -> to   base swing  time_s  landing_mm  landing_deg   drift_mm  latched");
     for s in &report.steps {
         println!(
-            "{:>4}  {:>4} -> {:<4} {:>4} {:>5}  {:>6.2}  {:>10.4}  {:>11.4}  {:>8.4}  {}",
+            "{:>4}  {:>4} -> {:<4} {:>4} {:>5}  {:>6.2}  {:>10.6}  {:>11.6}  {:>9.6}  {}",
             s.index,
             s.from,
             s.to,

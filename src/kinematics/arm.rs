@@ -74,10 +74,32 @@ pub fn stationarm_chain() -> Chain {
     stationarm_dh().to_chain()
 }
 
+/// The same posture with the roles of the feet swapped: `mirrored(q)` (model order, foot A to
+/// foot B) puts foot A, seen from foot B, where `q` puts foot B seen from foot A. The arm is
+/// symmetric, so this is the order reversed with the two yaw joints negated.
+pub fn mirrored(q: &[f64; 7]) -> [f64; 7] {
+    let mut m = *q;
+    m.reverse();
+    m[1] = -m[1];
+    m[5] = -m[5];
+    m
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn mirrored_posture_seen_from_the_other_foot_is_the_same() {
+        let a = stationarm_chain();
+        let b = a.reversed();
+        let q = [0.3, -0.2, 0.5, 1.1, 0.7, 0.4, -0.9];
+        let mut m = mirrored(&q);
+        m.reverse(); // chain order for foot B as base
+        assert_relative_eq!(b.fk(&m).to_homogeneous(), a.fk(&q).to_homogeneous(), epsilon = 1e-12);
+        assert_eq!(mirrored(&mirrored(&q)), q);
+    }
 
     #[test]
     fn straight_span_is_62_cm_and_foot_b_faces_foot_a() {
