@@ -46,5 +46,8 @@ fn the_held_arm_stays_put_and_latching_in_place_moves_nothing() {
     }
     let moved_a = (sim.foot_pose(Foot::A).translation.vector - before_a.translation.vector).norm();
     let moved_b = (sim.foot_pose(Foot::B).translation.vector - before_b.translation.vector).norm();
-    assert!(moved_a < 1e-6 && moved_b < 1e-6, "latching moved the feet by {moved_a} / {moved_b} m");
+    assert!(
+        moved_a < 1e-6 && moved_b < 1e-6,
+        "latching moved the feet by {moved_a} / {moved_b} m"
+    );
 }

@@ -97,7 +97,11 @@ mod tests {
         let q = [0.3, -0.2, 0.5, 1.1, 0.7, 0.4, -0.9];
         let mut m = mirrored(&q);
         m.reverse(); // chain order for foot B as base
-        assert_relative_eq!(b.fk(&m).to_homogeneous(), a.fk(&q).to_homogeneous(), epsilon = 1e-12);
+        assert_relative_eq!(
+            b.fk(&m).to_homogeneous(),
+            a.fk(&q).to_homogeneous(),
+            epsilon = 1e-12
+        );
         assert_eq!(mirrored(&mirrored(&q)), q);
     }
 
