@@ -63,6 +63,9 @@
       <geom type="cylinder" size="0.026" material="socket" contype="1" conaffinity="2"/>
       <site type="box" size="0.004 0.004 0.001" rgba="0.1 0.9 0.1 1" group="3"/>
     </default>
+    <default class="latch">
+      <equality solref="0.002 1" solimp="0.99 0.999 0.001"/>
+    </default>
   </default>
 
   <worldbody>
@@ -84,21 +87,40 @@
     <body name="view_target" pos="0.09 0.07 0.05"/>
 
     <!-- Base sockets: body frame = latch frame, z = socket axis (outward normal). -->
+    <!-- s0: top of the large section -->
     <body name="socket_s0" pos="0 0 0.115" childclass="socket">
       <geom name="socket_s0" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s0_latch"/>
     </body>
+    <!-- s1: +y side, axis orthogonal to s0 -->
     <body name="socket_s1" pos="0.25 0.115 0" euler="-90 0 0" childclass="socket">
       <geom name="socket_s1" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s1_latch"/>
     </body>
+    <!-- s2: +y side, straight along the module from s1 -->
     <body name="socket_s2" pos="-0.05 0.115 0" euler="-90 0 0" childclass="socket">
       <geom name="socket_s2" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s2_latch"/>
     </body>
+    <!-- s3: top of the small section -->
     <body name="socket_s3" pos="-0.30 0 0.08" childclass="socket">
       <geom name="socket_s3" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s3_latch"/>
+    </body>
+    <!-- s4: underside of the large section -->
+    <body name="socket_s4" pos="0.10 0 -0.115" euler="180 0 0" childclass="socket">
+      <geom name="socket_s4" fromto="0 0 -0.015 0 0 -0.0005"/>
+      <site name="socket_s4_latch"/>
+    </body>
+    <!-- s5: -y side -->
+    <body name="socket_s5" pos="0.25 -0.115 0" euler="90 0 0" childclass="socket">
+      <geom name="socket_s5" fromto="0 0 -0.015 0 0 -0.0005"/>
+      <site name="socket_s5_latch"/>
+    </body>
+    <!-- s6: top, near the node -->
+    <body name="socket_s6" pos="0.30 0 0.115" childclass="socket">
+      <geom name="socket_s6" fromto="0 0 -0.015 0 0 -0.0005"/>
+      <site name="socket_s6_latch"/>
     </body>
 
     <!-- The arm. Its root (foot_a) floats: whichever weld is active holds it. In the straight
@@ -110,29 +132,29 @@
       <geom name="foot_a_plate" class="foot" fromto="0 0 0 0 0 0.02"/>
       <body name="shoulder_roll_link" pos="0 0 0.025">
         <joint name="shoulder_roll" axis="0 0 1" range="-270 270"/>
-        <geom class="housing" fromto="0 0 -0.005 0 0 0.035"/>
+        <geom name="shoulder_roll_housing" class="housing" fromto="0 0 -0.005 0 0 0.035"/>
         <body name="shoulder_yaw_link" pos="0 0 0.035">
           <joint name="shoulder_yaw" axis="1 0 0" range="-120 120"/>
-          <geom class="housing" fromto="-0.02 0 0 0.02 0 0"/>
-          <geom class="boom" size="0.014" fromto="0 0 0 0 0 0.035"/>
+          <geom name="shoulder_yaw_housing" class="housing" fromto="-0.02 0 0 0.02 0 0"/>
+          <geom name="shoulder_link" class="boom" size="0.014" fromto="0 0 0 0 0 0.035"/>
           <body name="shoulder_pitch_link" pos="0 0 0.035">
             <joint name="shoulder_pitch" axis="0 1 0" range="-150 150"/>
-            <geom class="housing" fromto="0 -0.02 0 0 0.02 0"/>
+            <geom name="shoulder_pitch_housing" class="housing" fromto="0 -0.02 0 0 0.02 0"/>
             <geom name="upper_boom" class="boom" fromto="0 0 0.015 0 0 0.2"/>
             <body name="elbow_link" pos="0 0 0.215">
               <joint name="elbow_pitch" axis="0 1 0" range="-160 160"/>
-              <geom class="housing" size="0.02" fromto="0 -0.022 0 0 0.022 0"/>
+              <geom name="elbow_housing" class="housing" size="0.02" fromto="0 -0.022 0 0 0.022 0"/>
               <geom name="lower_boom" class="boom" fromto="0 0 0.015 0 0 0.2"/>
               <body name="wrist_pitch_link" pos="0 0 0.215">
                 <joint name="wrist_pitch" axis="0 1 0" range="-150 150"/>
-                <geom class="housing" fromto="0 -0.02 0 0 0.02 0"/>
-                <geom class="boom" size="0.014" fromto="0 0 0 0 0 0.035"/>
+                <geom name="wrist_pitch_housing" class="housing" fromto="0 -0.02 0 0 0.02 0"/>
+                <geom name="wrist_link" class="boom" size="0.014" fromto="0 0 0 0 0 0.035"/>
                 <body name="wrist_yaw_link" pos="0 0 0.035">
                   <joint name="wrist_yaw" axis="1 0 0" range="-120 120"/>
-                  <geom class="housing" fromto="-0.02 0 0 0.02 0 0"/>
+                  <geom name="wrist_yaw_housing" class="housing" fromto="-0.02 0 0 0.02 0 0"/>
                   <body name="wrist_roll_link" pos="0 0 0.035">
                     <joint name="wrist_roll" axis="0 0 1" range="-270 270"/>
-                    <geom class="housing" fromto="0 0 -0.035 0 0 0.005"/>
+                    <geom name="wrist_roll_housing" class="housing" fromto="0 0 -0.035 0 0 0.005"/>
                     <body name="foot_b" pos="0 0 0.025" quat="0 1 0 0">
                       <site name="foot_b_latch" type="box" size="0.004 0.004 0.001"
                             rgba="0.1 0.9 0.1 1" group="3"/>
@@ -157,31 +179,49 @@
     <exclude body1="foot_a" body2="socket_s1"/>
     <exclude body1="foot_a" body2="socket_s2"/>
     <exclude body1="foot_a" body2="socket_s3"/>
+    <exclude body1="foot_a" body2="socket_s4"/>
+    <exclude body1="foot_a" body2="socket_s5"/>
+    <exclude body1="foot_a" body2="socket_s6"/>
     <exclude body1="foot_b" body2="socket_s0"/>
     <exclude body1="foot_b" body2="socket_s1"/>
     <exclude body1="foot_b" body2="socket_s2"/>
     <exclude body1="foot_b" body2="socket_s3"/>
+    <exclude body1="foot_b" body2="socket_s4"/>
+    <exclude body1="foot_b" body2="socket_s5"/>
+    <exclude body1="foot_b" body2="socket_s6"/>
   </contact>
 
   <equality>
     <!-- Latches (electromagnets). solref ~2x timestep with a hard solimp keeps the held foot
          within a fraction of a millimetre under the arm's reaction forces (see ENV notes). -->
-    <weld name="weld_a_s0" body1="socket_s0" body2="foot_a" relpose="0 0 0 1 0 0 0" active="true"
-          solref="0.002 1" solimp="0.99 0.999 0.001"/>
-    <weld name="weld_a_s1" body1="socket_s1" body2="foot_a" relpose="0 0 0 1 0 0 0" active="false"
-          solref="0.002 1" solimp="0.99 0.999 0.001"/>
-    <weld name="weld_a_s2" body1="socket_s2" body2="foot_a" relpose="0 0 0 1 0 0 0" active="false"
-          solref="0.002 1" solimp="0.99 0.999 0.001"/>
-    <weld name="weld_a_s3" body1="socket_s3" body2="foot_a" relpose="0 0 0 1 0 0 0" active="false"
-          solref="0.002 1" solimp="0.99 0.999 0.001"/>
-    <weld name="weld_b_s0" body1="socket_s0" body2="foot_b" relpose="0 0 0 1 0 0 0" active="false"
-          solref="0.002 1" solimp="0.99 0.999 0.001"/>
-    <weld name="weld_b_s1" body1="socket_s1" body2="foot_b" relpose="0 0 0 1 0 0 0" active="false"
-          solref="0.002 1" solimp="0.99 0.999 0.001"/>
-    <weld name="weld_b_s2" body1="socket_s2" body2="foot_b" relpose="0 0 0 1 0 0 0" active="false"
-          solref="0.002 1" solimp="0.99 0.999 0.001"/>
-    <weld name="weld_b_s3" body1="socket_s3" body2="foot_b" relpose="0 0 0 1 0 0 0" active="false"
-          solref="0.002 1" solimp="0.99 0.999 0.001"/>
+    <weld name="weld_a_s0" body1="socket_s0" body2="foot_a" relpose="0 0 0 1 0 0 0"
+          active="true" class="latch"/>
+    <weld name="weld_a_s1" body1="socket_s1" body2="foot_a" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_a_s2" body1="socket_s2" body2="foot_a" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_a_s3" body1="socket_s3" body2="foot_a" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_a_s4" body1="socket_s4" body2="foot_a" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_a_s5" body1="socket_s5" body2="foot_a" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_a_s6" body1="socket_s6" body2="foot_a" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_b_s0" body1="socket_s0" body2="foot_b" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_b_s1" body1="socket_s1" body2="foot_b" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_b_s2" body1="socket_s2" body2="foot_b" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_b_s3" body1="socket_s3" body2="foot_b" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_b_s4" body1="socket_s4" body2="foot_b" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_b_s5" body1="socket_s5" body2="foot_b" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
+    <weld name="weld_b_s6" body1="socket_s6" body2="foot_b" relpose="0 0 0 1 0 0 0"
+          active="false" class="latch"/>
   </equality>
 
   <actuator>

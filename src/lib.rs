@@ -7,6 +7,9 @@
 pub mod kinematics;
 pub mod plan;
 pub mod render;
+pub mod route;
+pub mod scenario;
 pub mod sim;
+pub mod tour;
 pub mod trajectory;
 pub mod walk;

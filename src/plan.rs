@@ -21,9 +21,11 @@ pub struct StepSettings {
     pub lift: f64,
     /// Approach distance along the target socket's axis, m.
     pub approach: f64,
-    /// Height of the transfer's via point above the midpoint of lift-off end and approach start,
-    /// along the mean of the two socket axes, m.
+    /// Height of the transfer's guide arc above the chord from the lift-off end to the approach
+    /// start, at its middle, m.
     pub via_height: f64,
+    /// Via points on the guide arc.
+    pub via_points: usize,
     /// Largest foot speed on the straight lines, m/s.
     pub line_speed: f64,
     /// Time law of the straight lines.
@@ -40,6 +42,7 @@ impl Default for StepSettings {
             lift: 0.04,
             approach: 0.04,
             via_height: 0.06,
+            via_points: 3,
             line_speed: 0.03,
             profile: Profile::Trapezoid,
             joint_limits: JointLimits {
@@ -62,6 +65,19 @@ pub enum PlanError {
         waypoint: &'static str,
         /// The IK error with its residuals.
         source: IkError,
+    },
+    /// Every candidate path comes closer to the station (or to the arm itself) than allowed.
+    #[error(
+        "no collision-free path: the best candidate comes within {clearance_mm:.1} mm \
+         ({between}), below the {margin_mm:.1} mm margin"
+    )]
+    NoClearPath {
+        /// Smallest distance of the best candidate, mm (negative: penetration).
+        clearance_mm: f64,
+        /// Required margin, mm.
+        margin_mm: f64,
+        /// The two geoms involved.
+        between: String,
     },
     /// A trajectory could not be built.
     #[error("{phase} trajectory")]
@@ -111,6 +127,29 @@ pub struct StepRequest<'a> {
     pub swing_docked: bool,
     /// Target socket's latch frame in the world.
     pub target: Isometry3<f64>,
+    /// Joint vector (chain order) to use at the pre-approach pose — one of that pose's IK
+    /// solutions, see [`pre_approach_pose`]; `None`: the solution closest to the lifted
+    /// configuration.
+    pub pre_approach: Option<Vec<f64>>,
+}
+
+/// The pose where the final approach starts: `approach` metres out along the target socket's
+/// axis, in the base foot's latch frame.
+pub fn pre_approach_pose(
+    base: &Isometry3<f64>,
+    target: &Isometry3<f64>,
+    approach: f64,
+) -> Isometry3<f64> {
+    along_axis(&(base.inverse() * target), approach)
+}
+
+/// Unit vector a fraction `s` of the way from `a` to `b` on the great circle (or `b` when they
+/// are opposite).
+fn slerp_axis(a: &Vector3<f64>, b: &Vector3<f64>, s: f64) -> Vector3<f64> {
+    match nalgebra::UnitQuaternion::rotation_between(a, b) {
+        Some(r) => nalgebra::UnitQuaternion::identity().slerp(&r, s) * a,
+        None => *b,
+    }
 }
 
 /// Pose `offset` metres out along a latch frame's own z axis.
@@ -162,41 +201,54 @@ pub fn plan_step(
     };
 
     let pre_approach = along_axis(&target, settings.approach);
-    let q_pre = solver
-        .solve(chain, &pre_approach, &q_lifted)
-        .map_err(|source| PlanError::Unreachable {
-            waypoint: "pre-approach",
-            source,
-        })?
-        .q;
-
-    // Via point: above the midpoint, along the mean of the two axes.
-    let target_axis = target.rotation * Vector3::z();
-    let mean_axis = lift_axis + target_axis;
-    let up = if mean_axis.norm() > 1e-6 {
-        mean_axis.normalize()
-    } else {
-        target_axis
+    let q_pre = match &req.pre_approach {
+        Some(q) => q.clone(),
+        None => {
+            solver
+                .solve(chain, &pre_approach, &q_lifted)
+                .map_err(|source| PlanError::Unreachable {
+                    waypoint: "pre-approach",
+                    source,
+                })?
+                .q
+        }
     };
-    let mid = lifted_pose.lerp_slerp(&pre_approach, 0.5);
-    let via = Isometry3::from_parts(
-        Translation3::from(mid.translation.vector + settings.via_height * up),
-        mid.rotation,
-    );
-    let q_mid_guess: Vec<f64> = q_lifted
-        .iter()
-        .zip(&q_pre)
-        .map(|(a, b)| 0.5 * (a + b))
-        .collect();
-    let q_via = solver
-        .solve(chain, &via, &q_mid_guess)
-        .map_err(|source| PlanError::Unreachable {
-            waypoint: "via",
-            source,
-        })?
-        .q;
-    let transfer = CubicSpline::through(&[q_lifted, q_via, q_pre.clone()], &limits)
-        .map_err(traj_err("transfer"))?;
+
+    // Via points: on the chord from the lift-off end to the pre-approach pose, pushed out
+    // along the swing foot's axis turning from the one to the other (slerp), by
+    // `via_height · 4s(1 − s)` — a guide that arcs over a curved hull. Each via's IK starts
+    // from the previous one, so the joint path stays on one branch.
+    let target_axis = target.rotation * Vector3::z();
+    let n = settings.via_points.max(1);
+    let mut waypoints = vec![q_lifted.clone()];
+    for k in 1..=n {
+        let s = k as f64 / (n + 1) as f64;
+        let guide = lifted_pose.lerp_slerp(&pre_approach, s);
+        let axis = slerp_axis(&lift_axis, &target_axis, s);
+        let offset = settings.via_height * 4.0 * s * (1.0 - s);
+        let via = Isometry3::from_parts(
+            Translation3::from(guide.translation.vector + offset * axis),
+            guide.rotation,
+        );
+        let prev = waypoints
+            .last()
+            .expect("waypoints start with the lifted configuration");
+        let guess: Vec<f64> = prev
+            .iter()
+            .zip(&q_pre)
+            .map(|(a, b)| a + (b - a) / (n + 2 - k) as f64)
+            .collect();
+        let q_via = solver
+            .solve(chain, &via, &guess)
+            .map_err(|source| PlanError::Unreachable {
+                waypoint: "via",
+                source,
+            })?
+            .q;
+        waypoints.push(q_via);
+    }
+    waypoints.push(q_pre.clone());
+    let transfer = CubicSpline::through(&waypoints, &limits).map_err(traj_err("transfer"))?;
     phases.push(Phase {
         name: "transfer",
         trajectory: Box::new(transfer),

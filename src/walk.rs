@@ -5,6 +5,7 @@
 //! Architecture invariant: a foot is released only while the other foot is latched (checked
 //! again by [`Sim::release`]); an unlatched landing stops the walk with the arm still held.
 
+use std::collections::BTreeSet;
 use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -13,22 +14,40 @@ use std::time::Instant;
 use nalgebra::Isometry3;
 use serde::Serialize;
 
-use crate::kinematics::{stationarm_chain, Chain, IkOptions, IkSolver};
-use crate::plan::{plan_step, PlanError, StepPlan, StepRequest, StepSettings};
+use crate::kinematics::{IkOptions, IkSolver};
+use crate::plan::{PlanError, StepPlan, StepSettings};
 use crate::render::{RenderError, RenderSettings, Renderer};
 use crate::sim::{Foot, Sim, SimError};
+use crate::tour::{chain_order, Planner, SafetySettings, Stance};
+
+/// Where a walk goes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Goal {
+    /// The shortest route to this socket, planned over the socket network.
+    Socket(String),
+    /// These sockets in this order, one step each.
+    Route(Vec<String>),
+}
 
 /// Everything a walk needs.
 #[derive(Debug, Clone)]
 pub struct WalkConfig {
     /// MJCF model file.
     pub model: PathBuf,
-    /// Sockets in order: the first is where `start_foot` is latched, then one step per socket.
-    pub route: Vec<String>,
-    /// The foot latched on the first socket at the start.
+    /// Socket where `start_foot` is latched at the start.
+    pub start: String,
+    /// The foot latched on the start socket.
     pub start_foot: Foot,
+    /// Where to go.
+    pub goal: Goal,
+    /// Sockets the route planner may use (`None`: all of the model's).
+    pub sockets: Option<Vec<String>>,
+    /// Longest route the planner considers, steps.
+    pub max_steps: usize,
     /// Step geometry and timing.
     pub step: StepSettings,
+    /// Clearance requirements of planned steps.
+    pub safety: SafetySettings,
     /// IK settings.
     pub ik: IkOptions,
     /// Rest after the approach before the landing is measured, s.
@@ -41,10 +60,14 @@ pub struct WalkConfig {
     pub capture_orientation_deg: f64,
     /// Output folder; `None` writes nothing.
     pub out_dir: Option<PathBuf>,
+    /// Replace an output folder even when it holds files this tool did not write.
+    pub force: bool,
     /// Frames: renderer settings and frame rate (frames per simulated second).
     pub render: Option<(RenderSettings, f64)>,
     /// Telemetry rows per simulated second.
     pub telemetry_hz: f64,
+    /// Clearance measurements per simulated second during execution.
+    pub clearance_hz: f64,
 }
 
 impl WalkConfig {
@@ -52,17 +75,23 @@ impl WalkConfig {
     pub fn new(model: PathBuf) -> Self {
         Self {
             model,
-            route: vec!["s0".into(), "s1".into(), "s2".into()],
+            start: "s0".into(),
             start_foot: Foot::A,
+            goal: Goal::Route(vec!["s1".into(), "s2".into()]),
+            sockets: None,
+            max_steps: 12,
             step: StepSettings::default(),
+            safety: SafetySettings::default(),
             ik: IkOptions::default(),
             settle: 0.5,
             hold: 0.3,
             capture_position_mm: 2.0,
             capture_orientation_deg: 2.0,
             out_dir: None,
+            force: false,
             render: None,
             telemetry_hz: 100.0,
+            clearance_hz: 50.0,
         }
     }
 }
@@ -91,6 +120,31 @@ pub enum WalkError {
         to: String,
         /// Why.
         source: PlanError,
+    },
+    /// No route reaches the goal socket.
+    #[error(
+        "no route from {start} to {goal} within {max_steps} steps; reachable from {start}: {reachable}"
+    )]
+    NoRoute {
+        /// Start socket.
+        start: String,
+        /// Goal socket.
+        goal: String,
+        /// Depth bound used.
+        max_steps: usize,
+        /// Comma-separated sockets the arm can reach from the start.
+        reachable: String,
+    },
+    /// The output folder holds files this tool did not write.
+    #[error(
+        "output folder {path} holds `{example}`, which no earlier run wrote; choose another \
+         folder or pass --force to replace it"
+    )]
+    OutputInUse {
+        /// Folder.
+        path: PathBuf,
+        /// One foreign entry.
+        example: String,
     },
     /// The foot landed outside the capture tolerance; it stays unlatched, the base holds.
     #[error(
@@ -155,8 +209,15 @@ pub struct StepReport {
     pub base_drift_mm: f64,
     /// How far the swing foot moved while the weld switched on and during the hold, mm.
     pub latch_jump_mm: f64,
-    /// Physics steps with any arm–station contact (foot–socket pairs excluded).
-    pub contact_steps: usize,
+    /// Smallest distance between the arm and the station during the step, measured in MuJoCo
+    /// (latched foot excluded, feet to sockets not counted), mm.
+    pub min_clearance_mm: f64,
+    /// Smallest distance between non-neighbouring links of the arm during the step, mm.
+    pub min_self_clearance_mm: f64,
+    /// Distinct pairs of geoms that touched other than a foot on a socket (must be 0).
+    pub unexpected_contacts: usize,
+    /// Height of the transfer's via point chosen by the planner, m.
+    pub via_height_m: f64,
     /// Whether the foot was latched at the end of the step.
     pub latched: bool,
 }
@@ -168,6 +229,10 @@ pub struct WalkReport {
     pub model: String,
     /// All sockets of the model.
     pub sockets: Vec<SocketReport>,
+    /// Sockets visited, the start first.
+    pub route: Vec<String>,
+    /// Wall-clock time spent planning the route before any motion, s.
+    pub planning_time_s: f64,
     /// Steps in order.
     pub steps: Vec<StepReport>,
     /// PNG files written.
@@ -189,15 +254,6 @@ fn output_error(path: &Path, e: impl std::fmt::Display) -> WalkError {
     }
 }
 
-/// Joint vector in chain order for `base` from model order (foot A to B), and back.
-fn chain_order(base: Foot, q: &[f64]) -> Vec<f64> {
-    let mut v = q.to_vec();
-    if base == Foot::B {
-        v.reverse();
-    }
-    v
-}
-
 /// Position error (mm) and orientation error (deg) between two latch frames.
 pub fn landing_error(foot: &Isometry3<f64>, socket: &Isometry3<f64>) -> (f64, f64) {
     let d = (foot.translation.vector - socket.translation.vector).norm() * 1000.0;
@@ -205,6 +261,20 @@ pub fn landing_error(foot: &Isometry3<f64>, socket: &Isometry3<f64>) -> (f64, f6
         .angle()
         .to_degrees();
     (d, a)
+}
+
+/// Distances beyond this are not resolved when measuring clearance, m.
+const CLEARANCE_REACH: f64 = 0.05;
+
+/// What is watched during one step.
+#[derive(Debug, Default)]
+struct StepWatch {
+    /// Base foot and socket.
+    base: Option<(Foot, usize)>,
+    drift_mm: f64,
+    station_m: f64,
+    self_m: f64,
+    contacts: BTreeSet<(usize, usize)>,
 }
 
 /// Steps the simulation, renders frames, records telemetry.
@@ -219,10 +289,8 @@ struct Runner<'a> {
     telemetry: Option<BufWriter<fs::File>>,
     telemetry_path: PathBuf,
     next_row: f64,
-    /// Base foot and socket of the step in progress, for drift.
-    base: Option<(Foot, usize)>,
-    drift_mm: f64,
-    contact_steps: usize,
+    next_clearance: f64,
+    watch: StepWatch,
 }
 
 impl Runner<'_> {
@@ -261,17 +329,31 @@ impl Runner<'_> {
         writeln!(w, "{line}").map_err(|e| output_error(&self.telemetry_path, e))
     }
 
+    fn measure(&mut self) {
+        let Some((foot, socket)) = self.watch.base else {
+            return;
+        };
+        let (d, _) = landing_error(&self.sim.foot_pose(foot), &self.sim.socket_pose(socket));
+        self.watch.drift_mm = self.watch.drift_mm.max(d);
+        for pair in self.sim.unexpected_contact_pairs() {
+            self.watch.contacts.insert(pair);
+        }
+        if self.sim.time() + 1e-9 >= self.next_clearance {
+            self.next_clearance += 1.0 / self.cfg.clearance_hz;
+            let c = self.sim.clearance_now(foot, CLEARANCE_REACH);
+            self.watch.station_m = self.watch.station_m.min(c.station);
+            self.watch.self_m = self.watch.self_m.min(c.self_links);
+            if c.self_links < 0.0 {
+                self.watch.contacts.insert(c.self_pair);
+            }
+        }
+    }
+
     /// One physics step with set-point `q_model` (model order).
     fn advance(&mut self, q_model: &[f64]) -> Result<(), WalkError> {
         self.sim.set_command(q_model);
         self.sim.step()?;
-        if let Some((foot, socket)) = self.base {
-            let (d, _) = landing_error(&self.sim.foot_pose(foot), &self.sim.socket_pose(socket));
-            self.drift_mm = self.drift_mm.max(d);
-        }
-        if self.sim.arm_station_contacts() > 0 {
-            self.contact_steps += 1;
-        }
+        self.measure();
         let t = self.sim.time() + 1e-9;
         if self.renderer.is_some() {
             while t >= self.next_frame {
@@ -311,49 +393,88 @@ impl Runner<'_> {
     }
 }
 
-fn prepare_output(dir: &Path, render: bool) -> Result<Option<PathBuf>, WalkError> {
+/// Entries an earlier run of this tool leaves in its output folder.
+fn is_our_output(path: &Path) -> bool {
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or_default();
+    match name {
+        "report.json" | "report.json.tmp" | "telemetry.csv" => path.is_file(),
+        "frames" => {
+            path.is_dir()
+                && fs::read_dir(path).is_ok_and(|entries| {
+                    entries.flatten().all(|e| {
+                        let n = e.file_name().to_string_lossy().into_owned();
+                        n.starts_with("frame_") && n.ends_with(".png") && e.path().is_file()
+                    })
+                })
+        }
+        _ => false,
+    }
+}
+
+/// Makes `dir` ready for a run: creates it, or clears an earlier run's outputs from it. A folder
+/// holding anything else is refused unless `force`, which replaces it whole.
+fn prepare_output(dir: &Path, render: bool, force: bool) -> Result<Option<PathBuf>, WalkError> {
+    if dir.exists() {
+        if !dir.is_dir() {
+            return Err(output_error(dir, "exists and is not a folder"));
+        }
+        let entries: Vec<PathBuf> = fs::read_dir(dir)
+            .map_err(|e| output_error(dir, e))?
+            .map(|e| e.map(|e| e.path()))
+            .collect::<Result<_, _>>()
+            .map_err(|e| output_error(dir, e))?;
+        let foreign = entries.iter().find(|p| !is_our_output(p));
+        match (foreign, force) {
+            (Some(p), false) => {
+                let example = p
+                    .file_name()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .into_owned();
+                return Err(WalkError::OutputInUse {
+                    path: dir.to_path_buf(),
+                    example,
+                });
+            }
+            (Some(_), true) => fs::remove_dir_all(dir).map_err(|e| output_error(dir, e))?,
+            (None, _) => {
+                for p in &entries {
+                    let removed = if p.is_dir() {
+                        fs::remove_dir_all(p)
+                    } else {
+                        fs::remove_file(p)
+                    };
+                    removed.map_err(|e| output_error(p, e))?;
+                }
+            }
+        }
+    }
     fs::create_dir_all(dir).map_err(|e| output_error(dir, e))?;
     if !render {
         return Ok(None);
     }
     let frames = dir.join("frames");
     fs::create_dir_all(&frames).map_err(|e| output_error(&frames, e))?;
-    // Frames of an earlier, longer run would otherwise linger after ours.
-    for entry in fs::read_dir(&frames).map_err(|e| output_error(&frames, e))? {
-        let path = entry.map_err(|e| output_error(&frames, e))?.path();
-        let name = path
-            .file_name()
-            .and_then(|n| n.to_str())
-            .unwrap_or_default();
-        if name.starts_with("frame_") && name.ends_with(".png") {
-            fs::remove_file(&path).map_err(|e| output_error(&path, e))?;
-        }
-    }
     Ok(Some(frames))
 }
 
-fn validate_route(sim: &Sim, cfg: &WalkConfig) -> Result<Vec<usize>, WalkError> {
-    if cfg.route.len() < 2 {
-        return Err(WalkError::Route(
-            "a route needs a start socket and at least one more".into(),
-        ));
-    }
-    let route: Vec<usize> = cfg
-        .route
-        .iter()
-        .map(|name| sim.socket_index(name))
-        .collect::<Result<_, _>>()?;
-    for k in 1..route.len() {
-        if route[k] == route[k - 1] {
-            return Err(WalkError::Route(format!(
-                "step {k} goes from {0} to {0}",
-                cfg.route[k]
-            )));
-        }
-    }
+/// Writes `text` to `path` through a temporary file and a rename, so a crash never leaves a
+/// truncated file.
+fn write_atomically(path: &Path, text: &str) -> Result<(), WalkError> {
+    let tmp = path.with_extension("json.tmp");
+    fs::write(&tmp, text).map_err(|e| output_error(&tmp, e))?;
+    fs::rename(&tmp, path).map_err(|e| output_error(path, e))
+}
+
+fn check_settings(cfg: &WalkConfig) -> Result<(), WalkError> {
     let positive = |v: f64| v.is_finite() && v > 0.0;
-    if !positive(cfg.telemetry_hz) {
-        return Err(WalkError::Route("telemetry rate must be positive".into()));
+    if !positive(cfg.telemetry_hz) || !positive(cfg.clearance_hz) {
+        return Err(WalkError::Route(
+            "telemetry and clearance rates must be positive".into(),
+        ));
     }
     if let Some((_, fps)) = &cfg.render {
         if !positive(*fps) {
@@ -362,50 +483,114 @@ fn validate_route(sim: &Sim, cfg: &WalkConfig) -> Result<Vec<usize>, WalkError> 
             )));
         }
     }
-    Ok(route)
+    Ok(())
+}
+
+/// The planned route: targets with their checked steps.
+type PlannedRoute = Vec<(usize, std::rc::Rc<crate::tour::CheckedStep>)>;
+
+/// Plans the whole walk on nominal socket poses before anything moves.
+fn plan_walk(
+    sim: &mut Sim,
+    cfg: &WalkConfig,
+    planner: &Planner,
+    start: &Stance,
+) -> Result<PlannedRoute, WalkError> {
+    let name = |sim: &Sim, s: usize| sim.sockets()[s].name.clone();
+    match &cfg.goal {
+        Goal::Route(names) => {
+            if names.is_empty() {
+                return Err(WalkError::Route(
+                    "the route names no socket to step to".into(),
+                ));
+            }
+            let targets: Vec<usize> = names
+                .iter()
+                .map(|n| sim.socket_index(n))
+                .collect::<Result<_, _>>()?;
+            let mut stance = start.clone();
+            let mut out = Vec::new();
+            for (k, &t) in targets.iter().enumerate() {
+                if t == stance.base_socket {
+                    return Err(WalkError::Route(format!(
+                        "step {} goes from {} to itself",
+                        k + 1,
+                        name(sim, t)
+                    )));
+                }
+                let base_pose = sim.socket_pose(stance.base_socket);
+                let step = planner
+                    .plan_step(sim, &stance, &base_pose, t)
+                    .map_err(|source| WalkError::Plan {
+                        index: k + 1,
+                        from: name(sim, stance.base_socket),
+                        to: name(sim, t),
+                        source,
+                    })?;
+                stance = step.next.clone();
+                out.push((t, std::rc::Rc::new(step)));
+            }
+            Ok(out)
+        }
+        Goal::Socket(goal_name) => {
+            let goal = sim.socket_index(goal_name)?;
+            if goal == start.base_socket {
+                return Err(WalkError::Route(format!(
+                    "the arm already stands on {goal_name}"
+                )));
+            }
+            let allowed: Vec<usize> = match &cfg.sockets {
+                Some(names) => names
+                    .iter()
+                    .map(|n| sim.socket_index(n))
+                    .collect::<Result<_, _>>()?,
+                None => (0..sim.sockets().len()).collect(),
+            };
+            if !allowed.contains(&goal) {
+                return Err(WalkError::Route(format!(
+                    "goal {goal_name} is not among the scenario's sockets"
+                )));
+            }
+            planner
+                .plan_route(sim, start, goal, &allowed, cfg.max_steps)
+                .map_err(|e| WalkError::NoRoute {
+                    start: name(sim, start.base_socket),
+                    goal: goal_name.clone(),
+                    max_steps: cfg.max_steps,
+                    reachable: e
+                        .reachable
+                        .iter()
+                        .map(|&s| name(sim, s))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                })
+        }
+    }
 }
 
 /// Runs a walk and writes its outputs (when `cfg.out_dir` is set).
 pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
     let wall = Instant::now();
+    check_settings(cfg)?;
     let mut sim = Sim::load(&cfg.model)?;
-    let route = validate_route(&sim, cfg)?;
-    sim.reset_home(cfg.start_foot, route[0])?;
-
-    let chain_a = stationarm_chain();
-    let chain_b = chain_a.reversed();
-    let chain_for = |base: Foot| -> &Chain {
-        match base {
-            Foot::A => &chain_a,
-            Foot::B => &chain_b,
-        }
+    let start_socket = sim.socket_index(&cfg.start)?;
+    sim.reset_home(cfg.start_foot, start_socket)?;
+    let planner = Planner::new(
+        cfg.step.clone(),
+        cfg.safety.clone(),
+        IkSolver::new(cfg.ik.clone()),
+    );
+    let start = Stance {
+        base: cfg.start_foot,
+        base_socket: start_socket,
+        swing_socket: None,
+        q: sim.joint_positions(),
     };
-    let solver = IkSolver::new(cfg.ik.clone());
 
-    // Dry run on nominal poses: every step must plan before anything moves.
-    {
-        let mut base = cfg.start_foot;
-        let mut q_model = sim.joint_positions().to_vec();
-        let mut swing_docked = false;
-        for k in 1..route.len() {
-            let req = StepRequest {
-                chain: chain_for(base),
-                base: sim.socket_pose(route[k - 1]),
-                q_start: chain_order(base, &q_model),
-                swing_docked,
-                target: sim.socket_pose(route[k]),
-            };
-            let plan = plan_step(&req, &cfg.step, &solver).map_err(|source| WalkError::Plan {
-                index: k,
-                from: cfg.route[k - 1].clone(),
-                to: cfg.route[k].clone(),
-                source,
-            })?;
-            q_model = chain_order(base, &plan.q_goal);
-            base = base.other();
-            swing_docked = true;
-        }
-    }
+    // Every step is planned, on nominal poses, before anything moves.
+    let t_plan = Instant::now();
+    let planned = plan_walk(&mut sim, cfg, &planner, &start)?;
+    let planning_time_s = t_plan.elapsed().as_secs_f64();
 
     // Renderer (this checks the camera and size), then outputs: only once the route is known
     // to be feasible, so bad input leaves no files behind.
@@ -415,7 +600,7 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
     };
     let (frames_dir, telemetry, telemetry_path) = match &cfg.out_dir {
         Some(dir) => {
-            let frames = prepare_output(dir, cfg.render.is_some())?;
+            let frames = prepare_output(dir, renderer.is_some(), cfg.force)?;
             let path = dir.join("telemetry.csv");
             let file = fs::File::create(&path).map_err(|e| output_error(&path, e))?;
             let mut w = BufWriter::new(file);
@@ -443,49 +628,56 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
         telemetry,
         telemetry_path,
         next_row: 0.0,
-        base: None,
-        drift_mm: 0.0,
-        contact_steps: 0,
+        next_clearance: 0.0,
+        watch: StepWatch::default(),
     };
     runner.frame()?;
     runner.next_frame = frame_period;
     runner.row()?;
     runner.next_row = 1.0 / cfg.telemetry_hz;
 
+    let names: Vec<String> = runner
+        .sim
+        .sockets()
+        .iter()
+        .map(|s| s.name.clone())
+        .collect();
+    let mut route = vec![names[start_socket].clone()];
     let mut steps = Vec::new();
-    let mut base = cfg.start_foot;
+    let mut stance = start;
     let mut failure = None;
-    for k in 1..route.len() {
-        let swing = base.other();
-        let (from, to) = (route[k - 1], route[k]);
-        let swing_from = runner.sim.latched(swing);
+    for (k, (to, _nominal)) in planned.iter().enumerate() {
+        let (index, to) = (k + 1, *to);
+        let (base, swing, from) = (stance.base, stance.base.other(), stance.base_socket);
         // The swing foot is free to go only while the base foot holds.
         if runner.sim.latched(base) != Some(from) {
             return Err(WalkError::Route(format!(
-                "step {k}: foot {base} is not latched on {}",
-                cfg.route[k - 1]
+                "step {index}: foot {base} is not latched on {}",
+                names[from]
             )));
         }
-        let req = StepRequest {
-            chain: chain_for(base),
-            base: runner.sim.foot_pose(base),
-            q_start: chain_order(base, &runner.sim.joint_positions()),
-            swing_docked: swing_from.is_some(),
-            target: runner.sim.socket_pose(to),
-        };
-        let plan = plan_step(&req, &cfg.step, &solver).map_err(|source| WalkError::Plan {
-            index: k,
-            from: cfg.route[k - 1].clone(),
-            to: cfg.route[k].clone(),
-            source,
-        })?;
+        // Re-plan from the measured state: base foot pose and joint angles.
+        stance.q = runner.sim.joint_positions();
+        let base_pose = runner.sim.foot_pose(base);
+        let step = planner
+            .plan_step(&mut runner.sim, &stance, &base_pose, to)
+            .map_err(|source| WalkError::Plan {
+                index,
+                from: names[from].clone(),
+                to: names[to].clone(),
+                source,
+            })?;
 
         let t0 = runner.sim.time();
-        runner.base = Some((base, from));
-        runner.drift_mm = 0.0;
-        runner.contact_steps = 0;
+        runner.watch = StepWatch {
+            base: Some((base, from)),
+            station_m: CLEARANCE_REACH,
+            self_m: CLEARANCE_REACH,
+            ..StepWatch::default()
+        };
+        runner.next_clearance = t0;
         runner.sim.release(swing)?;
-        runner.play(base, &plan)?;
+        runner.play(base, &step.plan)?;
         runner.hold(cfg.settle)?;
         let (pos_mm, ang_deg) =
             landing_error(&runner.sim.foot_pose(swing), &runner.sim.socket_pose(to));
@@ -497,53 +689,55 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
             runner.hold(cfg.hold)?;
             jump_mm = (runner.sim.foot_pose(swing).translation.vector - before).norm() * 1000.0;
         }
+        let watch = std::mem::take(&mut runner.watch);
         steps.push(StepReport {
-            index: k,
-            from: cfg.route[k - 1].clone(),
-            to: cfg.route[k].clone(),
-            swing_from: swing_from.map(|s| runner.sim.sockets()[s].name.clone()),
+            index,
+            from: names[from].clone(),
+            to: names[to].clone(),
+            swing_from: stance.swing_socket.map(|s| names[s].clone()),
             base_foot: base,
             swing_foot: swing,
             duration_s: runner.sim.time() - t0,
             landing_position_error_mm: pos_mm,
             landing_orientation_error_deg: ang_deg,
-            base_drift_mm: runner.drift_mm,
+            base_drift_mm: watch.drift_mm,
             latch_jump_mm: jump_mm,
-            contact_steps: runner.contact_steps,
+            min_clearance_mm: 1000.0 * watch.station_m,
+            min_self_clearance_mm: 1000.0 * watch.self_m,
+            unexpected_contacts: watch.contacts.len(),
+            via_height_m: step.via_height,
             latched: captured,
         });
-        runner.base = None;
         if !captured {
             failure = Some(WalkError::NotCaptured {
-                index: k,
+                index,
                 foot: swing,
-                socket: cfg.route[k].clone(),
+                socket: names[to].clone(),
                 position_mm: pos_mm,
                 orientation_deg: ang_deg,
             });
             break;
         }
-        base = swing;
+        route.push(names[to].clone());
+        stance = step.next.clone();
     }
 
     if let Some(w) = runner.telemetry.as_mut() {
         w.flush()
             .map_err(|e| output_error(&runner.telemetry_path, e))?;
     }
-    let sockets = (0..runner.sim.sockets().len())
-        .map(|s| {
-            let pose = runner.sim.socket_pose(s);
-            let axis = runner.sim.socket_axis(s);
-            SocketReport {
-                name: runner.sim.sockets()[s].name.clone(),
-                position: pose.translation.vector.into(),
-                axis: axis.into(),
-            }
+    let sockets = (0..names.len())
+        .map(|s| SocketReport {
+            name: names[s].clone(),
+            position: runner.sim.socket_pose(s).translation.vector.into(),
+            axis: runner.sim.socket_axis(s).into(),
         })
         .collect();
     let report = WalkReport {
         model: cfg.model.display().to_string(),
         sockets,
+        route,
+        planning_time_s,
         steps,
         frames: runner.frames,
         fps: if runner.renderer.is_some() {
@@ -562,7 +756,7 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
     if let Some(dir) = &cfg.out_dir {
         let path = dir.join("report.json");
         let text = serde_json::to_string_pretty(&report).map_err(|e| output_error(&path, e))?;
-        fs::write(&path, text + "\n").map_err(|e| output_error(&path, e))?;
+        write_atomically(&path, &(text + "\n"))?;
     }
     match failure {
         Some(e) => Err(e),

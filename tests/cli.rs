@@ -165,3 +165,94 @@ fn help_describes_the_options() {
         .success()
         .stdout(predicate::str::contains("--no-render").and(predicate::str::contains("--camera")));
 }
+
+#[test]
+fn bad_scenario_names_file_key_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "[output]\nfps = \"fast\"\n").unwrap();
+    let err = fails(&["--scenario", bad.to_str().unwrap()]);
+    assert!(err.contains("bad.toml, line 2, key `output.fps`"), "{err}");
+}
+
+#[test]
+fn no_route_is_reported_before_motion() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("walled.toml");
+    let model = common::model_path();
+    std::fs::write(
+        &scenario,
+        format!(
+            "model = {:?}\nsockets = [\"s0\", \"s3\", \"s4\"]\n[goal]\nsocket = \"s4\"\n",
+            model.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let err = fails(&[
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--no-render",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("no route from s0 to s4") && err.contains("reachable from s0: s0, s3"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing is written when no route exists");
+}
+
+#[test]
+fn output_folder_with_foreign_files_needs_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let err = fails(&["--no-render", "-o", out.to_str().unwrap()]);
+    assert!(
+        err.contains("holds `notes.txt`") && err.contains("--force"),
+        "{err}"
+    );
+    assert!(
+        out.join("notes.txt").exists(),
+        "the user's file is untouched"
+    );
+    walk()
+        .args(["--no-render", "--force", "-o", out.to_str().unwrap()])
+        .assert()
+        .success();
+    assert!(!out.join("notes.txt").exists() && out.join("report.json").exists());
+}
+
+#[test]
+fn an_earlier_run_is_replaced_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(out.join("frames")).unwrap();
+    // Leftovers of a longer earlier run.
+    std::fs::write(out.join("frames/frame_009999.png"), "old").unwrap();
+    std::fs::write(out.join("report.json"), "{}").unwrap();
+    walk()
+        .args([
+            "--route",
+            "s0,s1",
+            "--fps",
+            "1",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "-o",
+            out.to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    assert!(
+        !out.join("frames/frame_009999.png").exists(),
+        "stale frame left behind"
+    );
+    assert!(out.join("frames/frame_000000.png").exists());
+    let report = std::fs::read_to_string(out.join("report.json")).unwrap();
+    assert!(report.contains("\"steps\""));
+}

@@ -9,7 +9,15 @@ use stationarm::walk::{run_walk, WalkConfig};
 
 #[test]
 fn default_walk_lands_within_tolerance() {
-    let report = run_walk(&WalkConfig::new(common::model_path())).expect("default walk runs");
+    // The default scenario is the built-in default walk.
+    let scenario =
+        stationarm::scenario::Scenario::load(&common::root().join("scenarios/default.toml"))
+            .unwrap();
+    let mut cfg = scenario.walk.clone();
+    cfg.out_dir = None;
+    cfg.render = None;
+    assert_eq!(cfg.goal, WalkConfig::new(common::model_path()).goal);
+    let report = run_walk(&cfg).expect("default walk runs");
     assert_eq!(report.steps.len(), 2, "the default walk takes two steps");
     assert_eq!(report.frames, 0, "no frames without rendering");
     let bases: Vec<Foot> = report.steps.iter().map(|s| s.base_foot).collect();
@@ -51,9 +59,15 @@ fn default_walk_lands_within_tolerance() {
             s.latch_jump_mm
         );
         assert_eq!(
-            s.contact_steps, 0,
+            s.unexpected_contacts, 0,
             "step {}: the arm touched the station",
             s.index
+        );
+        assert!(
+            s.min_clearance_mm > 3.0,
+            "step {}: clearance {} mm",
+            s.index,
+            s.min_clearance_mm
         );
     }
     // The first two sockets of the default walk have orthogonal axes.

@@ -42,7 +42,7 @@ fn the_held_arm_stays_put_and_latching_in_place_moves_nothing() {
             sim.latch(Foot::A, 1);
         }
         sim.step().unwrap();
-        assert_eq!(sim.arm_station_contacts(), 0);
+        assert!(sim.unexpected_contact_pairs().is_empty());
     }
     let moved_a = (sim.foot_pose(Foot::A).translation.vector - before_a.translation.vector).norm();
     let moved_b = (sim.foot_pose(Foot::B).translation.vector - before_b.translation.vector).norm();

@@ -52,7 +52,7 @@ fn arm_is_visible_against_the_background() {
 fn walk_frames_have_the_requested_size_and_change_as_the_arm_moves() {
     let out = tempfile::tempdir().unwrap();
     let mut cfg = WalkConfig::new(common::model_path());
-    cfg.route = vec!["s0".into(), "s1".into()];
+    cfg.goal = stationarm::walk::Goal::Route(vec!["s1".into()]);
     cfg.out_dir = Some(out.path().to_path_buf());
     cfg.render = Some((settings(96, 64), 1.0));
     let report = run_walk(&cfg).unwrap();

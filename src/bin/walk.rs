@@ -1,54 +1,67 @@
-//! `walk`: runs the stationarm walk headless and writes PNG frames, telemetry and a report.
+//! `walk`: runs a stationarm scenario headless and writes PNG frames, telemetry and a report.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{bail, Result};
 use clap::{Parser, ValueEnum};
-use stationarm::render::RenderSettings;
+use stationarm::scenario::Scenario;
 use stationarm::sim::Foot;
 use stationarm::trajectory::Profile;
-use stationarm::walk::{run_walk, WalkConfig};
+use stationarm::walk::{run_walk, Goal};
 
-const DEFAULT_MODEL: &str = "models/stationarm.xml";
+const DEFAULT_SCENARIO: &str = "scenarios/default.toml";
 
 /// Walk the 7-DOF station arm inchworm-style over the module, in headless MuJoCo.
 ///
-/// Writes OUT/frames/frame_NNNNNN.png, OUT/telemetry.csv and OUT/report.json, and prints the
-/// landing error of every step.
+/// Runs a scenario (default: scenarios/default.toml, two steps s0 -> s1 -> s2); options given
+/// here override the scenario's values. Writes OUT/frames/frame_NNNNNN.png, OUT/telemetry.csv
+/// and OUT/report.json, and prints the landing error and clearance of every step.
 #[derive(Debug, Parser)]
 #[command(version, about, long_about)]
 struct Cli {
-    /// MJCF model of the station and the arm.
-    #[arg(long, default_value = DEFAULT_MODEL)]
-    model: PathBuf,
-    /// Sockets to visit, comma-separated; the first is where the start foot is latched.
-    #[arg(long, value_delimiter = ',', default_value = "s0,s1,s2")]
-    route: Vec<String>,
-    /// Foot latched on the first socket at the start.
-    #[arg(long, value_enum, default_value_t = FootArg::A)]
-    start_foot: FootArg,
+    /// Scenario file (TOML).
+    #[arg(long, default_value = DEFAULT_SCENARIO)]
+    scenario: PathBuf,
+    /// MJCF model of the station and the arm (overrides the scenario's `model`).
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// Sockets to visit, comma-separated, the start socket first (overrides start and goal).
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["goal", "start"])]
+    route: Option<Vec<String>>,
+    /// Socket where the start foot is latched.
+    #[arg(long)]
+    start: Option<String>,
+    /// Plan the shortest route to this socket.
+    #[arg(long)]
+    goal: Option<String>,
+    /// Foot latched on the start socket.
+    #[arg(long, value_enum)]
+    start_foot: Option<FootArg>,
     /// Output folder.
-    #[arg(short, long, default_value = "out/walk")]
-    out: PathBuf,
+    #[arg(short, long)]
+    out: Option<PathBuf>,
+    /// Replace the output folder even if it holds files an earlier run did not write.
+    #[arg(long)]
+    force: bool,
     /// Frames per second of simulated time.
-    #[arg(long, default_value_t = 30.0)]
-    fps: f64,
+    #[arg(long)]
+    fps: Option<f64>,
     /// Frame width, pixels.
-    #[arg(long, default_value_t = 640)]
-    width: u32,
+    #[arg(long)]
+    width: Option<u32>,
     /// Frame height, pixels.
-    #[arg(long, default_value_t = 480)]
-    height: u32,
+    #[arg(long)]
+    height: Option<u32>,
     /// Camera (a named camera of the model: overview, side, top in the shipped model).
-    #[arg(long, default_value = "overview")]
-    camera: String,
+    #[arg(long)]
+    camera: Option<String>,
     /// Simulate and report without rendering frames.
     #[arg(long)]
     no_render: bool,
     /// Time law of the straight lift-off and approach lines.
-    #[arg(long, value_enum, default_value_t = ProfileArg::Trapezoid)]
-    profile: ProfileArg,
+    #[arg(long, value_enum)]
+    profile: Option<ProfileArg>,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -88,10 +101,10 @@ fn main() -> ExitCode {
     }
 }
 
-/// The model path: as given, or the shipped model when the default is used outside the repo.
-fn resolve_model(path: PathBuf) -> PathBuf {
-    if path == std::path::Path::new(DEFAULT_MODEL) && !path.exists() {
-        let shipped = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_MODEL);
+/// The default scenario: in the working folder, else the one shipped with the source.
+fn resolve_scenario(path: PathBuf) -> PathBuf {
+    if path == Path::new(DEFAULT_SCENARIO) && !path.exists() {
+        let shipped = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_SCENARIO);
         if shipped.exists() {
             return shipped;
         }
@@ -100,38 +113,63 @@ fn resolve_model(path: PathBuf) -> PathBuf {
 }
 
 fn run(cli: Cli) -> Result<()> {
-    if !(cli.fps.is_finite() && cli.fps > 0.0) {
-        bail!(
-            "frame rate must be a positive number of frames per second, got {}",
-            cli.fps
-        );
+    let scenario = Scenario::load(&resolve_scenario(cli.scenario))?;
+    let mut cfg = scenario.walk.clone();
+    if let Some(model) = cli.model {
+        cfg.model = model;
     }
-    let mut cfg = WalkConfig::new(resolve_model(cli.model));
-    cfg.route = cli.route;
-    cfg.start_foot = match cli.start_foot {
-        FootArg::A => Foot::A,
-        FootArg::B => Foot::B,
-    };
-    cfg.step.profile = match cli.profile {
-        ProfileArg::Trapezoid => Profile::Trapezoid,
-        ProfileArg::Quintic => Profile::Quintic,
-    };
-    cfg.out_dir = Some(cli.out.clone());
-    if !cli.no_render {
-        let settings = RenderSettings {
-            width: cli.width,
-            height: cli.height,
-            camera: cli.camera,
-            compression: png::Compression::Fast,
+    if let Some(route) = cli.route {
+        let Some((start, rest)) = route.split_first() else {
+            bail!("--route names no socket")
         };
-        cfg.render = Some((settings, cli.fps));
+        cfg.start = start.clone();
+        cfg.goal = Goal::Route(rest.to_vec());
     }
+    if let Some(start) = cli.start {
+        cfg.start = start;
+    }
+    if let Some(goal) = cli.goal {
+        cfg.goal = Goal::Socket(goal);
+    }
+    if let Some(foot) = cli.start_foot {
+        cfg.start_foot = match foot {
+            FootArg::A => Foot::A,
+            FootArg::B => Foot::B,
+        };
+    }
+    if let Some(profile) = cli.profile {
+        cfg.step.profile = match profile {
+            ProfileArg::Trapezoid => Profile::Trapezoid,
+            ProfileArg::Quintic => Profile::Quintic,
+        };
+    }
+    let out = cli.out.unwrap_or(scenario.out_dir);
+    cfg.out_dir = Some(out.clone());
+    cfg.force = cli.force;
+    let fps = cli.fps.unwrap_or(scenario.fps);
+    if !(fps.is_finite() && fps > 0.0) {
+        bail!("frame rate must be a positive number of frames per second, got {fps}");
+    }
+    let mut settings = scenario.render_settings;
+    settings.width = cli.width.unwrap_or(settings.width);
+    settings.height = cli.height.unwrap_or(settings.height);
+    settings.camera = cli.camera.unwrap_or(settings.camera);
+    cfg.render = (scenario.render && !cli.no_render).then_some((settings, fps));
+
     let report = run_walk(&cfg)?;
 
-    println!("step  from -> to   base swing  time_s  landing_mm  landing_deg   drift_mm  latched");
+    println!(
+        "route {} ({} steps, planned in {:.2} s)",
+        report.route.join(" -> "),
+        report.steps.len(),
+        report.planning_time_s
+    );
+    println!(
+        "step  from -> to   base swing  time_s  landing_mm  landing_deg   drift_mm  clearance_mm  contacts  latched"
+    );
     for s in &report.steps {
         println!(
-            "{:>4}  {:>4} -> {:<4} {:>4} {:>5}  {:>6.2}  {:>10.6}  {:>11.6}  {:>9.6}  {}",
+            "{:>4}  {:>4} -> {:<4} {:>4} {:>5}  {:>6.2}  {:>10.6}  {:>11.6}  {:>9.6}  {:>12.1}  {:>8}  {}",
             s.index,
             s.from,
             s.to,
@@ -141,10 +179,12 @@ fn run(cli: Cli) -> Result<()> {
             s.landing_position_error_mm,
             s.landing_orientation_error_deg,
             s.base_drift_mm,
+            s.min_clearance_mm,
+            s.unexpected_contacts,
             if s.latched { "yes" } else { "no" },
         );
     }
-    let out = cli.out.display();
+    let out = out.display();
     if report.frames > 0 {
         println!(
             "{} frames in {out}/frames/ ({} fps)",

@@ -57,6 +57,9 @@ pub struct IkOptions {
     pub position_tolerance: f64,
     /// Converged when the orientation error is below this, radians.
     pub orientation_tolerance: f64,
+    /// A start whose iterations run out is still accepted when both errors are below this
+    /// (m and rad): near singular configurations the last digits converge slowly.
+    pub accept_tolerance: f64,
     /// Extra random starts tried even when the first converges, to compare solutions.
     pub extra_starts: usize,
     /// Total starts allowed when none has converged yet.
@@ -75,6 +78,7 @@ impl Default for IkOptions {
             max_iterations: 150,
             position_tolerance: 1e-9,
             orientation_tolerance: 1e-9,
+            accept_tolerance: 1e-7,
             extra_starts: 3,
             max_attempts: 60,
             rotation_weight: 0.2,
@@ -130,6 +134,37 @@ impl IkSolver {
         target: &Isometry3<f64>,
         q_current: &[f64],
     ) -> Result<IkSolution, IkError> {
+        let extra = self.options.extra_starts;
+        let mut all = self.search(chain, target, q_current, |converged, attempts| {
+            converged > 0 && attempts > extra
+        })?;
+        Ok(all.swap_remove(0))
+    }
+
+    /// All distinct solutions found from the current configuration and `starts` random starts,
+    /// closest to `q_current` first (solutions closer than 1e-3 rad to one already found are
+    /// dropped). Errors as [`IkSolver::solve`] when none converges.
+    pub fn solve_all(
+        &self,
+        chain: &Chain,
+        target: &Isometry3<f64>,
+        q_current: &[f64],
+        starts: usize,
+    ) -> Result<Vec<IkSolution>, IkError> {
+        self.search(chain, target, q_current, |converged, attempts| {
+            attempts > starts && converged > 0
+        })
+    }
+
+    /// Runs starts until `done(converged, attempts)` or the attempt budget is spent; returns the
+    /// distinct converged solutions, closest to `q_current` first.
+    fn search(
+        &self,
+        chain: &Chain,
+        target: &Isometry3<f64>,
+        q_current: &[f64],
+        done: impl Fn(usize, usize) -> bool,
+    ) -> Result<Vec<IkSolution>, IkError> {
         let n = chain.dof();
         if q_current.len() != n {
             return Err(IkError::DimensionMismatch {
@@ -155,11 +190,11 @@ impl IkSolver {
         let o = &self.options;
         let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
         let q_ref: Vec<f64> = clamp_to_limits(chain, q_current.to_vec());
-        let mut best: Option<(f64, Vec<f64>, (f64, f64))> = None;
+        let mut found: Vec<(f64, IkSolution)> = Vec::new();
         let mut best_residual = (f64::INFINITY, f64::INFINITY);
         let mut converged = 0usize;
         let mut attempts = 0usize;
-        while attempts < o.max_attempts && !(converged > 0 && attempts > o.extra_starts) {
+        while attempts < o.max_attempts && !done(converged, attempts) {
             let start = if attempts == 0 {
                 q_ref.clone()
             } else {
@@ -171,34 +206,41 @@ impl IkSolver {
             };
             attempts += 1;
             let (q, res) = self.descend(chain, target, start);
-            if !self.converged(res) {
-                if res.0 + o.rotation_weight * res.1
-                    < best_residual.0 + o.rotation_weight * best_residual.1
-                {
+            if !self.acceptable(res) {
+                let weigh = |r: (f64, f64)| r.0 + o.rotation_weight * r.1;
+                if weigh(res) < weigh(best_residual) {
                     best_residual = res;
                 }
                 continue;
             }
-            let (q, res) = self.refine_toward(chain, target, q, res, &q_ref);
+            let (q, (pr, or)) = self.refine_toward(chain, target, q, res, &q_ref);
             converged += 1;
-            let dist = distance(&q, &q_ref);
-            if best.as_ref().is_none_or(|(d, _, _)| dist < *d) {
-                best = Some((dist, q, res));
+            if found.iter().all(|(_, s)| distance(&s.q, &q) > 1e-3) {
+                let dist = distance(&q, &q_ref);
+                let sol = IkSolution {
+                    q,
+                    position_residual: pr,
+                    orientation_residual: or,
+                    candidates: 0,
+                };
+                found.push((dist, sol));
             }
         }
-        match best {
-            Some((_, q, (pr, or))) => Ok(IkSolution {
-                q,
-                position_residual: pr,
-                orientation_residual: or,
-                candidates: converged,
-            }),
-            None => Err(IkError::Unreachable {
+        if found.is_empty() {
+            return Err(IkError::Unreachable {
                 position_residual_m: best_residual.0,
                 orientation_residual_rad: best_residual.1,
                 attempts,
-            }),
+            });
         }
+        found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Ok(found
+            .into_iter()
+            .map(|(_, mut s)| {
+                s.candidates = converged;
+                s
+            })
+            .collect())
     }
 
     /// Follows a target that moves in small increments (e.g. a straight-line approach) from the
@@ -215,6 +257,11 @@ impl IkSolver {
             ..self.options.clone()
         });
         tracking.solve(chain, target, q_prev)
+    }
+
+    fn acceptable(&self, (p, r): (f64, f64)) -> bool {
+        let tol = self.options.accept_tolerance;
+        p <= tol && r <= tol
     }
 
     fn converged(&self, (p, r): (f64, f64)) -> bool {
@@ -296,7 +343,10 @@ impl IkSolver {
         }
         // Polish the pose back to tolerance.
         let (q, res) = self.descend(chain, target, q);
-        if self.converged(res) && distance(&q, q_ref) <= distance(&q_in, q_ref) + 1e-12 {
+        let no_worse = res.0 <= res_in.0.max(self.options.position_tolerance)
+            && res.1 <= res_in.1.max(self.options.orientation_tolerance);
+        if self.acceptable(res) && no_worse && distance(&q, q_ref) <= distance(&q_in, q_ref) + 1e-12
+        {
             (q, res)
         } else {
             (q_in, res_in)

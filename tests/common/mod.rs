@@ -10,3 +10,8 @@ pub fn model_path() -> PathBuf {
         "/models/stationarm.xml"
     ))
 }
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}

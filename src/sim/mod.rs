@@ -12,6 +12,11 @@ use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuat
 
 use crate::kinematics::{mirrored, JOINT_NAMES};
 
+mod clearance;
+
+pub use clearance::Clearance;
+use clearance::GeomPairs;
+
 /// One end of the arm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -138,8 +143,12 @@ pub struct Sim {
     /// Socket index each foot is latched to.
     latched: [Option<usize>; 2],
     home_key: usize,
-    /// Geoms of the station (for contact counting): those on bodies outside the arm.
+    /// Whether each body belongs to the arm (foot A's subtree).
     arm_body: Vec<bool>,
+    /// Geom pairs watched for clearance.
+    pairs: GeomPairs,
+    /// A second data for kinematic probes of planned paths; never stepped.
+    probe: MjData<Box<MjModel>>,
 }
 
 fn iso_from(pos: &[f64; 3], mat: &[f64; 9]) -> Isometry3<f64> {
@@ -243,6 +252,10 @@ impl Sim {
             arm_body[b] = b == feet[0].body || arm_body[parents[b] as usize];
         }
 
+        let foot_bodies = [feet[0].body, feet[1].body];
+        let socket_bodies: Vec<usize> = sockets.iter().map(|s| s.body).collect();
+        let pairs = GeomPairs::new(&model, &arm_body, foot_bodies, &socket_bodies);
+        let probe = MjData::new(Box::new(model.clone()));
         let data = MjData::new(Box::new(model));
         let mut sim = Sim {
             data,
@@ -255,6 +268,8 @@ impl Sim {
             latched: [None, None],
             home_key,
             arm_body,
+            pairs,
+            probe,
         };
         sim.latched = sim.active_latches();
         Ok(sim)
@@ -473,19 +488,75 @@ impl Sim {
         Ok(())
     }
 
-    /// Number of contacts between the arm and anything that is not the arm (the station).
-    /// Foot–socket pairs are excluded in the model.
-    pub fn arm_station_contacts(&self) -> usize {
+    /// Clearance of the arm now: smallest distance from the arm to the station (the geoms of
+    /// `base`, the latched foot, excluded; feet to sockets never counted) and between
+    /// non-neighbouring links of the arm. Distances beyond `reach` (m) read as `reach`.
+    pub fn clearance_now(&mut self, base: Foot, reach: f64) -> Clearance {
+        let base_body = self.feet[base.index()].body;
+        self.pairs.measure(&mut self.data, base_body, reach)
+    }
+
+    /// Clearance of a configuration that is only planned: `base` docked on `socket`, joints at
+    /// `q` (model order). Computed kinematically on a separate data; the simulation is untouched.
+    pub fn probe_clearance(
+        &mut self,
+        base: Foot,
+        socket: usize,
+        q: &[f64; 7],
+        reach: f64,
+    ) -> Clearance {
+        let socket_pose = self.socket_pose(socket);
+        let base_ids = &self.feet[base.index()];
+        let (base_body, base_site) = (base_ids.body, base_ids.site);
+        let set = |probe: &mut MjData<Box<MjModel>>,
+                   root: &Isometry3<f64>,
+                   qpos_adr: &[usize; 7],
+                   root_qpos: usize| {
+            let qpos = probe.qpos_mut();
+            qpos[root_qpos..root_qpos + 3].copy_from_slice(root.translation.vector.as_slice());
+            qpos[root_qpos + 3..root_qpos + 7].copy_from_slice(&quat_wxyz(&root.rotation));
+            for (a, v) in qpos_adr.iter().zip(q) {
+                qpos[*a] = *v;
+            }
+            probe.forward_kinematics();
+        };
+        set(
+            &mut self.probe,
+            &Isometry3::identity(),
+            &self.qpos_adr,
+            self.root_qpos,
+        );
+        let root_to_base = iso_from(
+            &self.probe.site_xpos()[base_site],
+            &self.probe.site_xmat()[base_site],
+        );
+        let root = socket_pose * root_to_base.inverse();
+        set(&mut self.probe, &root, &self.qpos_adr, self.root_qpos);
+        self.pairs.measure(&mut self.probe, base_body, reach)
+    }
+
+    /// Names of the geom pairs (arm, other) in contact in the last step that are not a foot on
+    /// a socket: touches of the station, which a correct walk never makes.
+    pub fn unexpected_contact_pairs(&self) -> Vec<(usize, usize)> {
         let geom_body = self.data.model().geom_bodyid();
         self.data
             .contact()
             .iter()
-            .filter(|c| {
-                let a = self.arm_body[geom_body[c.geom[0] as usize] as usize];
-                let b = self.arm_body[geom_body[c.geom[1] as usize] as usize];
-                a != b
+            .filter_map(|c| {
+                let (g0, g1) = (c.geom[0] as usize, c.geom[1] as usize);
+                let a = self.arm_body[geom_body[g0] as usize];
+                let b = self.arm_body[geom_body[g1] as usize];
+                (a != b).then_some(if a { (g0, g1) } else { (g1, g0) })
             })
-            .count()
+            .collect()
+    }
+
+    /// Name of geom `id` (or `geom<id>`).
+    pub fn geom_name(&self, id: usize) -> String {
+        self.data
+            .model()
+            .id_to_name(MjtObjBase::mjOBJ_GEOM, id)
+            .map_or_else(|| format!("geom{id}"), str::to_string)
     }
 
     /// The model.

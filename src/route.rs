@@ -1,0 +1,211 @@
+//! Shortest routes over a graph whose edges are found on demand: fewest steps first, then least
+//! cost (joint travel). Pure: the caller supplies the successors, each with the payload (e.g.
+//! the arm's configuration) that the next expansion needs.
+//!
+//! This is Dijkstra's algorithm on the lexicographic cost `(steps, travel)`, label-setting: a
+//! state's payload is the one of its best path, and each state is expanded once.
+
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap};
+use std::hash::Hash;
+
+/// A route: the states from start to goal with their payloads and the cost of each edge.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Route<S, P> {
+    /// States in order, the start first, each with its payload.
+    pub states: Vec<(S, P)>,
+    /// Number of edges (steps).
+    pub steps: usize,
+    /// Sum of edge costs.
+    pub travel: f64,
+}
+
+/// No state satisfying the goal can be reached.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NoRoute<S> {
+    /// Every state reached from the start, in the order they were settled.
+    pub reachable: Vec<S>,
+}
+
+struct Entry<S> {
+    steps: usize,
+    travel: f64,
+    state: S,
+    seq: usize,
+}
+
+impl<S> PartialEq for Entry<S> {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl<S> Eq for Entry<S> {}
+impl<S> PartialOrd for Entry<S> {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl<S> Ord for Entry<S> {
+    /// Reversed, so the max-heap pops the cheapest; ties go to the earliest pushed.
+    fn cmp(&self, other: &Self) -> Ordering {
+        (other.steps, other.travel)
+            .partial_cmp(&(self.steps, self.travel))
+            .unwrap_or(Ordering::Equal)
+            .then_with(|| other.seq.cmp(&self.seq))
+    }
+}
+
+/// Finds the cheapest route from `start` (with `payload`) to any state where `is_goal` holds.
+/// `successors(state, payload)` lists `(next, edge cost ≥ 0, next payload)`.
+/// `max_steps` bounds the search depth.
+pub fn shortest_route<S, P, G, F>(
+    start: S,
+    payload: P,
+    is_goal: G,
+    mut successors: F,
+    max_steps: usize,
+) -> Result<Route<S, P>, NoRoute<S>>
+where
+    S: Clone + Eq + Hash,
+    P: Clone,
+    G: Fn(&S) -> bool,
+    F: FnMut(&S, &P) -> Vec<(S, f64, P)>,
+{
+    // Best known label of every seen state: (steps, travel, parent, payload).
+    let mut best: HashMap<S, (usize, f64, Option<S>, P)> = HashMap::new();
+    let mut settled: Vec<S> = Vec::new();
+    let mut done: HashMap<S, ()> = HashMap::new();
+    let mut heap = BinaryHeap::new();
+    let mut seq = 0;
+    best.insert(start.clone(), (0, 0.0, None, payload));
+    heap.push(Entry {
+        steps: 0,
+        travel: 0.0,
+        state: start,
+        seq,
+    });
+    while let Some(Entry {
+        steps,
+        travel,
+        state,
+        ..
+    }) = heap.pop()
+    {
+        if done.contains_key(&state) {
+            continue;
+        }
+        done.insert(state.clone(), ());
+        settled.push(state.clone());
+        if is_goal(&state) {
+            let mut states = Vec::new();
+            let mut cur = Some(state);
+            while let Some(s) = cur {
+                let (_, _, parent, p) = best[&s].clone();
+                states.push((s, p));
+                cur = parent;
+            }
+            states.reverse();
+            return Ok(Route {
+                states,
+                steps,
+                travel,
+            });
+        }
+        if steps >= max_steps {
+            continue;
+        }
+        let payload = best[&state].3.clone();
+        for (next, cost, next_payload) in successors(&state, &payload) {
+            if done.contains_key(&next) {
+                continue;
+            }
+            let label = (steps + 1, travel + cost);
+            let better = best
+                .get(&next)
+                .is_none_or(|(s, t, _, _)| (label.0, label.1) < (*s, *t));
+            if better {
+                best.insert(
+                    next.clone(),
+                    (label.0, label.1, Some(state.clone()), next_payload),
+                );
+                seq += 1;
+                heap.push(Entry {
+                    steps: label.0,
+                    travel: label.1,
+                    state: next,
+                    seq,
+                });
+            }
+        }
+    }
+    Err(NoRoute { reachable: settled })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A graph from an edge list: (from, to, cost), directed.
+    fn graph(edges: &[(u32, u32, f64)]) -> impl FnMut(&u32, &()) -> Vec<(u32, f64, ())> + '_ {
+        move |s, _| {
+            edges
+                .iter()
+                .filter(|e| e.0 == *s)
+                .map(|e| (e.1, e.2, ()))
+                .collect()
+        }
+    }
+
+    fn names(r: &Route<u32, ()>) -> Vec<u32> {
+        r.states.iter().map(|(s, _)| *s).collect()
+    }
+
+    #[test]
+    fn fewest_steps_win_over_cheaper_longer_routes() {
+        // 1 -> 4 directly costs 10; 1 -> 2 -> 3 -> 4 costs 3.
+        let edges = [(1, 4, 10.0), (1, 2, 1.0), (2, 3, 1.0), (3, 4, 1.0)];
+        let r = shortest_route(1, (), |s| *s == 4, graph(&edges), 10).unwrap();
+        assert_eq!(names(&r), [1, 4]);
+        assert_eq!((r.steps, r.travel), (1, 10.0));
+    }
+
+    #[test]
+    fn ties_in_steps_go_to_least_travel() {
+        let edges = [(1, 2, 5.0), (1, 3, 1.0), (2, 4, 1.0), (3, 4, 2.0)];
+        let r = shortest_route(1, (), |s| *s == 4, graph(&edges), 10).unwrap();
+        assert_eq!(names(&r), [1, 3, 4]);
+        assert_eq!(r.travel, 3.0);
+    }
+
+    #[test]
+    fn no_route_lists_what_is_reachable() {
+        let edges = [(1, 2, 1.0), (2, 1, 1.0), (2, 3, 1.0), (5, 6, 1.0)];
+        let err = shortest_route(1, (), |s| *s == 6, graph(&edges), 10).unwrap_err();
+        let mut reach = err.reachable.clone();
+        reach.sort();
+        assert_eq!(reach, [1, 2, 3]);
+    }
+
+    #[test]
+    fn depth_bound_and_payloads_follow_the_best_path() {
+        // Payload: the path so far, as a string.
+        let edges = [(1, 2, 1.0), (2, 3, 1.0), (3, 4, 1.0)];
+        let succ = |s: &u32, p: &String| -> Vec<(u32, f64, String)> {
+            edges
+                .iter()
+                .filter(|e| e.0 == *s)
+                .map(|e| (e.1, e.2, format!("{p}{}", e.1)))
+                .collect()
+        };
+        let r = shortest_route(1, "1".to_string(), |s| *s == 4, succ, 10).unwrap();
+        assert_eq!(r.states.last().unwrap().1, "1234");
+        assert!(shortest_route(1, "1".to_string(), |s| *s == 4, succ, 2).is_err());
+    }
+
+    #[test]
+    fn a_start_that_is_a_goal_is_a_route_of_no_steps() {
+        let edges = [(1, 2, 1.0), (2, 1, 1.0)];
+        let r = shortest_route(1, (), |s| *s == 1, graph(&edges), 10).unwrap();
+        assert_eq!((names(&r), r.steps), (vec![1], 0));
+    }
+}

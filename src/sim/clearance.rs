@@ -1,0 +1,117 @@
+//! Distances between the arm and the station, and between the arm's own links, from MuJoCo's
+//! `mj_geomDistance`.
+
+use mujoco_rs::prelude::*;
+
+/// Smallest distances found, metres (negative: penetration).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clearance {
+    /// Arm to station (latched foot excluded, feet to sockets not counted).
+    pub station: f64,
+    /// Between links of the arm that are not neighbours in the chain (three or more apart).
+    pub self_links: f64,
+    /// Geoms (arm, station) of the smallest station distance.
+    pub station_pair: (usize, usize),
+    /// Geoms of the smallest self distance.
+    pub self_pair: (usize, usize),
+}
+
+impl Clearance {
+    /// The smaller of the two distances, metres.
+    pub fn min(&self) -> f64 {
+        self.station.min(self.self_links)
+    }
+}
+
+/// The pairs of geoms watched, fixed at load.
+pub(super) struct GeomPairs {
+    /// (arm geom, its body, station geom).
+    station: Vec<(usize, usize, usize)>,
+    /// Pairs of arm geoms three or more links apart.
+    self_links: Vec<(usize, usize)>,
+}
+
+impl GeomPairs {
+    pub(super) fn new(
+        model: &MjModel,
+        arm_body: &[bool],
+        feet: [usize; 2],
+        sockets: &[usize],
+    ) -> Self {
+        let ngeom = model.ffi().ngeom as usize;
+        let geom_body = model.geom_bodyid();
+        let parents = model.body_parentid();
+        // Depth of each arm body below foot A: its index along the serial chain.
+        let depth = |mut b: usize| {
+            let mut d = 0usize;
+            while b != feet[0] {
+                b = parents[b] as usize;
+                d += 1;
+            }
+            d
+        };
+        let arm: Vec<usize> = (0..ngeom)
+            .filter(|&g| arm_body[geom_body[g] as usize])
+            .collect();
+        let other: Vec<usize> = (0..ngeom)
+            .filter(|&g| !arm_body[geom_body[g] as usize])
+            .collect();
+        let mut station = Vec::new();
+        for &a in &arm {
+            let body = geom_body[a] as usize;
+            for &o in &other {
+                let is_socket = sockets.contains(&(geom_body[o] as usize));
+                if feet.contains(&body) && is_socket {
+                    continue; // a foot on a socket is meant to touch
+                }
+                station.push((a, body, o));
+            }
+        }
+        let mut self_links = Vec::new();
+        for (i, &a) in arm.iter().enumerate() {
+            for &b in &arm[i + 1..] {
+                let (da, db) = (depth(geom_body[a] as usize), depth(geom_body[b] as usize));
+                if da.abs_diff(db) >= 3 {
+                    self_links.push((a, b));
+                }
+            }
+        }
+        Self {
+            station,
+            self_links,
+        }
+    }
+
+    /// Measures on `data` (poses must be current), skipping geoms of body `excluded`.
+    pub(super) fn measure(
+        &self,
+        data: &mut MjData<Box<MjModel>>,
+        excluded: usize,
+        reach: f64,
+    ) -> Clearance {
+        let mut out = Clearance {
+            station: reach,
+            self_links: reach,
+            station_pair: (0, 0),
+            self_pair: (0, 0),
+        };
+        for &(a, body, o) in &self.station {
+            if body == excluded {
+                continue;
+            }
+            let d = data.geom_distance(a, o, reach, None);
+            if d < out.station {
+                out.station = d;
+                out.station_pair = (a, o);
+            }
+        }
+        for &(a, b) in &self.self_links {
+            let d = data.geom_distance(a, b, reach, None);
+            if d < out.self_links {
+                out.self_links = d;
+                out.self_pair = (a, b);
+            }
+        }
+        out
+    }
+}

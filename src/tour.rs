@@ -1,0 +1,306 @@
+//! Planning a walk over the station's socket network: steps checked for clearance in MuJoCo
+//! along their whole path, and shortest routes over the graph of steps one stance can reach.
+//!
+//! The pure step planner ([`crate::plan`]) proposes candidates (via points at several heights);
+//! each candidate's joint path is sampled and placed kinematically in a probe copy of the
+//! MuJoCo data ([`Sim::probe_clearance`]); the first whose smallest distance to the station and
+//! between the arm's own links stays above the margins is kept.
+
+use std::rc::Rc;
+
+use nalgebra::Isometry3;
+
+use crate::kinematics::{stationarm_chain, Chain, IkSolver};
+use crate::plan::{plan_step, pre_approach_pose, PlanError, StepPlan, StepRequest, StepSettings};
+use crate::route::{shortest_route, NoRoute};
+use crate::sim::{Clearance, Foot, Sim};
+
+/// Clearance requirements of planned steps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SafetySettings {
+    /// Smallest allowed distance between the arm and the station along a planned path, m
+    /// (the latched foot excluded, feet on sockets not counted).
+    pub margin: f64,
+    /// Smallest allowed distance between non-neighbouring links of the arm, m.
+    pub self_margin: f64,
+    /// Via-point heights tried in order, m: the first that clears wins.
+    pub via_heights: Vec<f64>,
+    /// Sampling interval along a planned path, s.
+    pub sample_dt: f64,
+    /// How many of the pre-approach pose's IK solutions (closest first) to try.
+    pub ik_candidates: usize,
+}
+
+impl Default for SafetySettings {
+    fn default() -> Self {
+        Self {
+            margin: 0.005,
+            self_margin: 0.003,
+            via_heights: vec![0.06, 0.10, 0.14, 0.18, 0.03],
+            sample_dt: 0.1,
+            ik_candidates: 4,
+        }
+    }
+}
+
+/// Where the arm stands between steps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stance {
+    /// The latched foot.
+    pub base: Foot,
+    /// Its socket.
+    pub base_socket: usize,
+    /// Socket the other foot rests on (`None`: in the air).
+    pub swing_socket: Option<usize>,
+    /// Joint angles, model order (foot A to foot B), rad.
+    pub q: [f64; 7],
+}
+
+/// A step planned and checked for clearance.
+#[derive(Debug)]
+pub struct CheckedStep {
+    /// The step, in chain order for the stance's base foot.
+    pub plan: StepPlan,
+    /// Smallest distances along the planned path.
+    pub clearance: Clearance,
+    /// Via-point height used, m.
+    pub via_height: f64,
+    /// Joint travel along the path, rad (sum over joints of |Δq|).
+    pub travel: f64,
+    /// The stance after the step (roles swapped).
+    pub next: Stance,
+}
+
+/// Joint vector in chain order for `base` from model order (foot A to B), and back.
+pub fn chain_order(base: Foot, q: &[f64]) -> Vec<f64> {
+    let mut v = q.to_vec();
+    if base == Foot::B {
+        v.reverse();
+    }
+    v
+}
+
+fn to_array(v: &[f64]) -> [f64; 7] {
+    std::array::from_fn(|i| v[i])
+}
+
+/// Plans steps and routes for the stationarm arm.
+pub struct Planner {
+    /// Step geometry and timing.
+    pub step: StepSettings,
+    /// Clearance requirements.
+    pub safety: SafetySettings,
+    /// IK solver.
+    pub solver: IkSolver,
+    chain_a: Chain,
+    chain_b: Chain,
+}
+
+impl Planner {
+    /// A planner with these settings.
+    pub fn new(step: StepSettings, safety: SafetySettings, solver: IkSolver) -> Self {
+        let chain_a = stationarm_chain();
+        let chain_b = chain_a.reversed();
+        Self {
+            step,
+            safety,
+            solver,
+            chain_a,
+            chain_b,
+        }
+    }
+
+    /// The chain from `base`'s latch frame to the other foot's.
+    pub fn chain(&self, base: Foot) -> &Chain {
+        match base {
+            Foot::A => &self.chain_a,
+            Foot::B => &self.chain_b,
+        }
+    }
+
+    /// Plans the step from `stance` to socket `target` with the base foot at `base_pose`
+    /// (world), and checks its whole path for clearance in MuJoCo. Nothing moves.
+    pub fn plan_step(
+        &self,
+        sim: &mut Sim,
+        stance: &Stance,
+        base_pose: &Isometry3<f64>,
+        target: usize,
+    ) -> Result<CheckedStep, PlanError> {
+        let base = stance.base;
+        let chain = self.chain(base);
+        let q_start = chain_order(base, &stance.q);
+        let target_pose = sim.socket_pose(target);
+        // Candidate configurations at the pre-approach pose, closest to the current one first:
+        // they choose the branch (elbow, wrist) the arm docks in.
+        let pre = pre_approach_pose(base_pose, &target_pose, self.step.approach);
+        let candidates = self
+            .solver
+            .solve_all(chain, &pre, &q_start, self.safety.ik_candidates * 3)
+            .map_err(|source| PlanError::Unreachable {
+                waypoint: "pre-approach",
+                source,
+            })?;
+        let mut best: Option<(Clearance, PlanError)> = None;
+        let mut last_err = None;
+        let tries = candidates
+            .iter()
+            .take(self.safety.ik_candidates)
+            .flat_map(|c| self.safety.via_heights.iter().map(move |&h| (c, h)));
+        for (candidate, via_height) in tries {
+            let settings = StepSettings {
+                via_height,
+                ..self.step.clone()
+            };
+            let req = StepRequest {
+                chain,
+                base: *base_pose,
+                q_start: q_start.clone(),
+                swing_docked: stance.swing_socket.is_some(),
+                target: target_pose,
+                pre_approach: Some(candidate.q.clone()),
+            };
+            let plan = match plan_step(&req, &settings, &self.solver) {
+                Ok(plan) => plan,
+                Err(e) => {
+                    last_err = Some(e);
+                    continue;
+                }
+            };
+            let (clearance, travel) = self.check(sim, stance, &plan);
+            let clear = clearance.station >= self.safety.margin
+                && clearance.self_links >= self.safety.self_margin;
+            if clear {
+                let next = Stance {
+                    base: base.other(),
+                    base_socket: target,
+                    swing_socket: Some(stance.base_socket),
+                    q: to_array(&chain_order(base, &plan.q_goal)),
+                };
+                return Ok(CheckedStep {
+                    plan,
+                    clearance,
+                    via_height,
+                    travel,
+                    next,
+                });
+            }
+            let worse = best.as_ref().is_none_or(|(c, _)| clearance.min() > c.min());
+            if worse {
+                let (pair, margin) = if clearance.station - self.safety.margin
+                    <= clearance.self_links - self.safety.self_margin
+                {
+                    (clearance.station_pair, self.safety.margin)
+                } else {
+                    (clearance.self_pair, self.safety.self_margin)
+                };
+                let between = format!("{} and {}", sim.geom_name(pair.0), sim.geom_name(pair.1));
+                let err = PlanError::NoClearPath {
+                    clearance_mm: 1000.0 * clearance.min(),
+                    margin_mm: 1000.0 * margin,
+                    between,
+                };
+                best = Some((clearance, err));
+            }
+        }
+        match (best, last_err) {
+            (Some((_, err)), _) => Err(err),
+            (None, Some(err)) => Err(err),
+            (None, None) => Err(PlanError::NoClearPath {
+                clearance_mm: f64::NAN,
+                margin_mm: 1000.0 * self.safety.margin,
+                between: "no via height configured".into(),
+            }),
+        }
+    }
+
+    /// Smallest clearance and joint travel along a plan, sampled every `sample_dt`.
+    fn check(&self, sim: &mut Sim, stance: &Stance, plan: &StepPlan) -> (Clearance, f64) {
+        let reach = 0.05;
+        let mut worst: Option<Clearance> = None;
+        let mut travel = 0.0;
+        let mut prev = chain_order(stance.base, &stance.q);
+        for phase in &plan.phases {
+            let traj = &phase.trajectory;
+            let n = (traj.duration() / self.safety.sample_dt).ceil().max(1.0) as usize;
+            for k in 1..=n {
+                let q = traj.position(traj.duration() * k as f64 / n as f64);
+                travel += q.iter().zip(&prev).map(|(a, b)| (a - b).abs()).sum::<f64>();
+                let q_model = to_array(&chain_order(stance.base, &q));
+                let c = sim.probe_clearance(stance.base, stance.base_socket, &q_model, reach);
+                if worst.is_none_or(|w| c.min() < w.min()) {
+                    worst = Some(c);
+                }
+                prev = q;
+            }
+        }
+        let none = Clearance {
+            station: reach,
+            self_links: reach,
+            station_pair: (0, 0),
+            self_pair: (0, 0),
+        };
+        (worst.unwrap_or(none), travel)
+    }
+
+    /// The shortest route (fewest steps, then least joint travel) from `start` to a stance whose
+    /// base is on socket `goal`, over steps between the `allowed` sockets. Each edge is a
+    /// checked step planned on nominal socket poses from the stance its best path reached.
+    pub fn plan_route(
+        &self,
+        sim: &mut Sim,
+        start: &Stance,
+        goal: usize,
+        allowed: &[usize],
+        max_steps: usize,
+    ) -> Result<Vec<(usize, Rc<CheckedStep>)>, NoRoute<usize>> {
+        type Key = (usize, Foot, Option<usize>);
+        type Payload = (Stance, Option<Rc<CheckedStep>>);
+        let key = |s: &Stance| -> Key { (s.base_socket, s.base, s.swing_socket) };
+        let positions: Vec<_> = (0..sim.sockets().len())
+            .map(|s| sim.socket_pose(s).translation.vector)
+            .collect();
+        let reach = self.chain_a.reach_bound();
+        let successors = |k: &Key, (stance, _): &Payload| -> Vec<(Key, f64, Payload)> {
+            let mut out = Vec::new();
+            for &t in allowed {
+                // Not where the base stands, not back where the swing foot came from, and not
+                // beyond the arm's span.
+                if t == k.0 || Some(t) == k.2 || (positions[t] - positions[k.0]).norm() > reach {
+                    continue;
+                }
+                let base_pose = sim.socket_pose(k.0);
+                if let Ok(step) = self.plan_step(sim, stance, &base_pose, t) {
+                    let next = step.next.clone();
+                    out.push((key(&next), step.travel, (next, Some(Rc::new(step)))));
+                }
+            }
+            out
+        };
+        let route = shortest_route(
+            key(start),
+            (start.clone(), None),
+            |k| k.0 == goal,
+            successors,
+            max_steps,
+        )
+        .map_err(|e| NoRoute {
+            reachable: dedup(e.reachable.iter().map(|k| k.0)),
+        })?;
+        Ok(route
+            .states
+            .into_iter()
+            .filter_map(|(k, (_, step))| step.map(|s| (k.0, s)))
+            .collect())
+    }
+}
+
+fn dedup(it: impl Iterator<Item = usize>) -> Vec<usize> {
+    let mut out = Vec::new();
+    for v in it {
+        if !out.contains(&v) {
+            out.push(v);
+        }
+    }
+    out
+}
