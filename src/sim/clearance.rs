@@ -95,8 +95,15 @@ impl GeomPairs {
             station_pair: (0, 0),
             self_pair: (0, 0),
         };
+        // Bounding spheres first: pairs farther apart than `reach` need no exact distance.
+        let far = |data: &MjData<Box<MjModel>>, a: usize, b: usize| {
+            let (pa, pb) = (data.geom_xpos()[a], data.geom_xpos()[b]);
+            let rb = data.model().geom_rbound();
+            let d2 = (0..3).map(|i| (pa[i] - pb[i]).powi(2)).sum::<f64>();
+            d2.sqrt() - rb[a] - rb[b] > reach
+        };
         for &(a, body, o) in &self.station {
-            if body == excluded {
+            if body == excluded || far(data, a, o) {
                 continue;
             }
             let d = data.geom_distance(a, o, reach, None);
@@ -106,6 +113,9 @@ impl GeomPairs {
             }
         }
         for &(a, b) in &self.self_links {
+            if far(data, a, b) {
+                continue;
+            }
             let d = data.geom_distance(a, b, reach, None);
             if d < out.self_links {
                 out.self_links = d;
