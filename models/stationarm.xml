@@ -93,7 +93,7 @@
       <site name="socket_s0_latch"/>
     </body>
     <!-- s1: +y side, axis orthogonal to s0 -->
-    <body name="socket_s1" pos="0.25 0.115 0" euler="-90 0 0" childclass="socket">
+    <body name="socket_s1" pos="0.25 0.115 0" euler="-90 0 180" childclass="socket">
       <geom name="socket_s1" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s1_latch"/>
     </body>

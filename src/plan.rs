@@ -238,13 +238,20 @@ pub fn plan_step(
             .zip(&q_pre)
             .map(|(a, b)| a + (b - a) / (n + 2 - k) as f64)
             .collect();
-        let q_via = solver
-            .solve(chain, &via, &guess)
-            .map_err(|source| PlanError::Unreachable {
-                waypoint: "via",
-                source,
-            })?
-            .q;
+        // A single start from the guess first: its answer moves continuously with the inputs,
+        // so a re-plan from a slightly different measured state keeps the same path.
+        let q_via = match solver.track(chain, &via, &guess) {
+            Ok(sol) => sol.q,
+            Err(_) => {
+                solver
+                    .solve(chain, &via, &guess)
+                    .map_err(|source| PlanError::Unreachable {
+                        waypoint: "via",
+                        source,
+                    })?
+                    .q
+            }
+        };
         waypoints.push(q_via);
     }
     waypoints.push(q_pre.clone());

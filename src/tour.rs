@@ -69,6 +69,8 @@ pub struct CheckedStep {
     pub travel: f64,
     /// The stance after the step (roles swapped).
     pub next: Stance,
+    /// The IK solution used at the pre-approach pose (chain order), rad.
+    pub pre_approach_q: Vec<f64>,
 }
 
 /// Joint vector in chain order for `base` from model order (foot A to B), and back.
@@ -120,6 +122,11 @@ impl Planner {
 
     /// Plans the step from `stance` to socket `target` with the base foot at `base_pose`
     /// (world), and checks its whole path for clearance in MuJoCo. Nothing moves.
+    ///
+    /// Candidates: the pre-approach pose's IK solutions (closest to the current configuration
+    /// first) × the via heights. For each IK branch the first via height that clears is kept;
+    /// among branches the least joint travel wins (a far branch can clear the hull yet swing
+    /// the arm wide).
     pub fn plan_step(
         &self,
         sim: &mut Sim,
@@ -127,13 +134,9 @@ impl Planner {
         base_pose: &Isometry3<f64>,
         target: usize,
     ) -> Result<CheckedStep, PlanError> {
-        let base = stance.base;
-        let chain = self.chain(base);
-        let q_start = chain_order(base, &stance.q);
-        let target_pose = sim.socket_pose(target);
-        // Candidate configurations at the pre-approach pose, closest to the current one first:
-        // they choose the branch (elbow, wrist) the arm docks in.
-        let pre = pre_approach_pose(base_pose, &target_pose, self.step.approach);
+        let chain = self.chain(stance.base);
+        let q_start = chain_order(stance.base, &stance.q);
+        let pre = pre_approach_pose(base_pose, &sim.socket_pose(target), self.step.approach);
         let candidates = self
             .solver
             .solve_all(chain, &pre, &q_start, self.safety.ik_candidates * 3)
@@ -141,77 +144,117 @@ impl Planner {
                 waypoint: "pre-approach",
                 source,
             })?;
-        let mut best: Option<(Clearance, PlanError)> = None;
+        let mut chosen: Option<CheckedStep> = None;
+        let mut closest_miss: Option<PlanError> = None;
+        let mut miss_clearance = f64::NEG_INFINITY;
         let mut last_err = None;
-        let tries = candidates
-            .iter()
-            .take(self.safety.ik_candidates)
-            .flat_map(|c| self.safety.via_heights.iter().map(move |&h| (c, h)));
-        for (candidate, via_height) in tries {
-            let settings = StepSettings {
-                via_height,
-                ..self.step.clone()
-            };
-            let req = StepRequest {
-                chain,
-                base: *base_pose,
-                q_start: q_start.clone(),
-                swing_docked: stance.swing_socket.is_some(),
-                target: target_pose,
-                pre_approach: Some(candidate.q.clone()),
-            };
-            let plan = match plan_step(&req, &settings, &self.solver) {
-                Ok(plan) => plan,
-                Err(e) => {
-                    last_err = Some(e);
-                    continue;
+        for candidate in candidates.iter().take(self.safety.ik_candidates) {
+            for &via_height in &self.safety.via_heights {
+                match self.candidate(sim, stance, base_pose, target, &candidate.q, via_height) {
+                    Ok(Ok(step)) => {
+                        if chosen.as_ref().is_none_or(|c| step.travel < c.travel) {
+                            chosen = Some(step);
+                        }
+                        break;
+                    }
+                    Ok(Err((clearance, miss))) => {
+                        if clearance > miss_clearance {
+                            miss_clearance = clearance;
+                            closest_miss = Some(miss);
+                        }
+                    }
+                    Err(e) => last_err = Some(e),
                 }
-            };
-            let (clearance, travel) = self.check(sim, stance, &plan);
-            let clear = clearance.station >= self.safety.margin
-                && clearance.self_links >= self.safety.self_margin;
-            if clear {
-                let next = Stance {
-                    base: base.other(),
-                    base_socket: target,
-                    swing_socket: Some(stance.base_socket),
-                    q: to_array(&chain_order(base, &plan.q_goal)),
-                };
-                return Ok(CheckedStep {
-                    plan,
-                    clearance,
-                    via_height,
-                    travel,
-                    next,
-                });
-            }
-            let worse = best.as_ref().is_none_or(|(c, _)| clearance.min() > c.min());
-            if worse {
-                let (pair, margin) = if clearance.station - self.safety.margin
-                    <= clearance.self_links - self.safety.self_margin
-                {
-                    (clearance.station_pair, self.safety.margin)
-                } else {
-                    (clearance.self_pair, self.safety.self_margin)
-                };
-                let between = format!("{} and {}", sim.geom_name(pair.0), sim.geom_name(pair.1));
-                let err = PlanError::NoClearPath {
-                    clearance_mm: 1000.0 * clearance.min(),
-                    margin_mm: 1000.0 * margin,
-                    between,
-                };
-                best = Some((clearance, err));
             }
         }
-        match (best, last_err) {
-            (Some((_, err)), _) => Err(err),
-            (None, Some(err)) => Err(err),
-            (None, None) => Err(PlanError::NoClearPath {
+        chosen.ok_or_else(|| {
+            closest_miss.or(last_err).unwrap_or(PlanError::NoClearPath {
                 clearance_mm: f64::NAN,
                 margin_mm: 1000.0 * self.safety.margin,
                 between: "no via height configured".into(),
-            }),
+            })
+        })
+    }
+
+    /// Re-plans a step that was planned before (`nominal`) from a state measured since: the
+    /// same IK branch and via height first, the full search only if that no longer clears.
+    pub fn replan_step(
+        &self,
+        sim: &mut Sim,
+        stance: &Stance,
+        base_pose: &Isometry3<f64>,
+        target: usize,
+        nominal: &CheckedStep,
+    ) -> Result<CheckedStep, PlanError> {
+        let chain = self.chain(stance.base);
+        let pre = pre_approach_pose(base_pose, &sim.socket_pose(target), self.step.approach);
+        if let Ok(sol) = self.solver.track(chain, &pre, &nominal.pre_approach_q) {
+            let tried = self.candidate(sim, stance, base_pose, target, &sol.q, nominal.via_height);
+            if let Ok(Ok(step)) = tried {
+                return Ok(step);
+            }
         }
+        self.plan_step(sim, stance, base_pose, target)
+    }
+
+    /// One candidate: the step through IK solution `q_pre` at the pre-approach pose and a via
+    /// arc of `via_height`. `Ok(Ok)` when it clears, `Ok(Err)` with its clearance (m) and the
+    /// error naming the closest pair when it does not, `Err` when it cannot be planned.
+    #[allow(clippy::type_complexity)]
+    fn candidate(
+        &self,
+        sim: &mut Sim,
+        stance: &Stance,
+        base_pose: &Isometry3<f64>,
+        target: usize,
+        q_pre: &[f64],
+        via_height: f64,
+    ) -> Result<Result<CheckedStep, (f64, PlanError)>, PlanError> {
+        let base = stance.base;
+        let req = StepRequest {
+            chain: self.chain(base),
+            base: *base_pose,
+            q_start: chain_order(base, &stance.q),
+            swing_docked: stance.swing_socket.is_some(),
+            target: sim.socket_pose(target),
+            pre_approach: Some(q_pre.to_vec()),
+        };
+        let settings = StepSettings {
+            via_height,
+            ..self.step.clone()
+        };
+        let plan = plan_step(&req, &settings, &self.solver)?;
+        let (clearance, travel) = self.check(sim, stance, &plan);
+        let station_slack = clearance.station - self.safety.margin;
+        let self_slack = clearance.self_links - self.safety.self_margin;
+        if station_slack >= 0.0 && self_slack >= 0.0 {
+            let next = Stance {
+                base: base.other(),
+                base_socket: target,
+                swing_socket: Some(stance.base_socket),
+                q: to_array(&chain_order(base, &plan.q_goal)),
+            };
+            let pre_approach_q = q_pre.to_vec();
+            return Ok(Ok(CheckedStep {
+                plan,
+                clearance,
+                via_height,
+                travel,
+                next,
+                pre_approach_q,
+            }));
+        }
+        let (pair, margin) = if station_slack <= self_slack {
+            (clearance.station_pair, self.safety.margin)
+        } else {
+            (clearance.self_pair, self.safety.self_margin)
+        };
+        let miss = PlanError::NoClearPath {
+            clearance_mm: 1000.0 * clearance.min(),
+            margin_mm: 1000.0 * margin,
+            between: format!("{} and {}", sim.geom_name(pair.0), sim.geom_name(pair.1)),
+        };
+        Ok(Err((station_slack.min(self_slack), miss)))
     }
 
     /// Smallest clearance and joint travel along a plan, sampled every `sample_dt`.

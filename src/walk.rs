@@ -18,7 +18,7 @@ use crate::kinematics::{IkOptions, IkSolver};
 use crate::plan::{PlanError, StepPlan, StepSettings};
 use crate::render::{RenderError, RenderSettings, Renderer};
 use crate::sim::{Foot, Sim, SimError};
-use crate::tour::{chain_order, Planner, SafetySettings, Stance};
+use crate::tour::{chain_order, CheckedStep, Planner, SafetySettings, Stance};
 
 /// Where a walk goes.
 #[derive(Debug, Clone, PartialEq)]
@@ -218,6 +218,10 @@ pub struct StepReport {
     pub unexpected_contacts: usize,
     /// Height of the transfer's via point chosen by the planner, m.
     pub via_height_m: f64,
+    /// Whether the step ran on a plan made from the measured state (`false`: on the nominal
+    /// plan made before any motion, when re-planning found no clear path and the measured
+    /// state was within 1e-4 rad and 0.1 mm of the nominal one).
+    pub replanned: bool,
     /// Whether the foot was latched at the end of the step.
     pub latched: bool,
 }
@@ -261,6 +265,24 @@ pub fn landing_error(foot: &Isometry3<f64>, socket: &Isometry3<f64>) -> (f64, f6
         .angle()
         .to_degrees();
     (d, a)
+}
+
+/// Whether the measured stance and base pose are close enough to the nominal ones for the
+/// nominal plan to stand: joints within 1e-4 rad, base foot within 0.1 mm and 0.01 deg.
+fn close_to(
+    measured: &Stance,
+    nominal: &Stance,
+    base: &Isometry3<f64>,
+    socket: &Isometry3<f64>,
+) -> bool {
+    let dq = measured
+        .q
+        .iter()
+        .zip(&nominal.q)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let (mm, deg) = landing_error(base, socket);
+    dq < 1e-4 && mm < 0.1 && deg < 0.01
 }
 
 /// Distances beyond this are not resolved when measuring clearance, m.
@@ -644,9 +666,10 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
         .collect();
     let mut route = vec![names[start_socket].clone()];
     let mut steps = Vec::new();
+    let mut nominal_stance = start.clone();
     let mut stance = start;
     let mut failure = None;
-    for (k, (to, _nominal)) in planned.iter().enumerate() {
+    for (k, (to, nominal)) in planned.iter().enumerate() {
         let (index, to) = (k + 1, *to);
         let (base, swing, from) = (stance.base, stance.base.other(), stance.base_socket);
         // The swing foot is free to go only while the base foot holds.
@@ -659,14 +682,24 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
         // Re-plan from the measured state: base foot pose and joint angles.
         stance.q = runner.sim.joint_positions();
         let base_pose = runner.sim.foot_pose(base);
-        let step = planner
-            .plan_step(&mut runner.sim, &stance, &base_pose, to)
-            .map_err(|source| WalkError::Plan {
-                index,
-                from: names[from].clone(),
-                to: names[to].clone(),
-                source,
-            })?;
+        // The nominal plan was checked before any motion; the measured state differs from it
+        // by micrometres, so when re-planning finds nothing better the nominal plan is used.
+        let nominal_base = runner.sim.socket_pose(from);
+        let replanned = match planner.replan_step(&mut runner.sim, &stance, &base_pose, to, nominal)
+        {
+            Ok(step) => Some(step),
+            Err(_) if close_to(&stance, &nominal_stance, &base_pose, &nominal_base) => None,
+            Err(source) => {
+                let (from, to) = (names[from].clone(), names[to].clone());
+                return Err(WalkError::Plan {
+                    index,
+                    from,
+                    to,
+                    source,
+                });
+            }
+        };
+        let step: &CheckedStep = replanned.as_ref().unwrap_or(nominal);
 
         let t0 = runner.sim.time();
         runner.watch = StepWatch {
@@ -706,6 +739,7 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
             min_self_clearance_mm: 1000.0 * watch.self_m,
             unexpected_contacts: watch.contacts.len(),
             via_height_m: step.via_height,
+            replanned: replanned.is_some(),
             latched: captured,
         });
         if !captured {
@@ -720,6 +754,7 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
         }
         route.push(names[to].clone());
         stance = step.next.clone();
+        nominal_stance = nominal.next.clone();
     }
 
     if let Some(w) = runner.telemetry.as_mut() {

@@ -78,7 +78,7 @@ impl Default for IkOptions {
             max_iterations: 150,
             position_tolerance: 1e-9,
             orientation_tolerance: 1e-9,
-            accept_tolerance: 1e-7,
+            accept_tolerance: 1e-6,
             extra_starts: 3,
             max_attempts: 60,
             rotation_weight: 0.2,
