@@ -22,7 +22,7 @@
 
   <visual>
     <global offwidth="1920" offheight="1080" azimuth="120" elevation="-25"/>
-    <quality shadowsize="0" offsamples="4"/>
+    <quality shadowsize="2048" offsamples="8"/>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>
     <map znear="0.01"/>
   </visual>

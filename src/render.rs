@@ -9,7 +9,7 @@ use std::path::Path;
 use mujoco_rs::prelude::*;
 use mujoco_rs::renderer::MjRenderer;
 
-use crate::sim::Sim;
+use crate::sim::{Foot, Sim};
 
 /// Errors of the renderer.
 #[derive(Debug, thiserror::Error)]
@@ -53,6 +53,44 @@ pub enum RenderError {
     },
 }
 
+/// Rendering quality presets: MuJoCo's `<visual><quality>` off-screen multisampling and shadow
+/// map size. Measured at 640×480 on this project's machine kind (Mesa llvmpipe, 2 cores), see
+/// README: `draft` is the fastest, `default` the best-looking setting that still renders at
+/// least 15 frames per second, `high` for figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Quality {
+    /// No multisampling, no shadows.
+    Draft,
+    /// 8× multisampling, 2048 px shadow map.
+    #[default]
+    Default,
+    /// 8× multisampling, 4096 px shadow map.
+    High,
+}
+
+impl Quality {
+    /// `(offsamples, shadowsize)` for `<visual><quality>`.
+    pub fn settings(self) -> (i32, i32) {
+        match self {
+            Quality::Draft => (0, 0),
+            Quality::Default => (8, 2048),
+            Quality::High => (8, 4096),
+        }
+    }
+
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quality::Draft => "draft",
+            Quality::Default => "default",
+            Quality::High => "high",
+        }
+    }
+}
+
+/// Name of the virtual camera that follows the midpoint of the two feet.
+pub const FOLLOW_CAMERA: &str = "follow";
+
 /// What to render.
 #[derive(Debug, Clone)]
 pub struct RenderSettings {
@@ -64,27 +102,39 @@ pub struct RenderSettings {
     pub camera: String,
     /// PNG compression.
     pub compression: png::Compression,
+    /// Quality preset (`None`: the model's own `<visual><quality>`).
+    pub quality: Option<Quality>,
 }
 
 /// An off-screen renderer bound to one model and camera.
 pub struct Renderer {
     inner: MjRenderer,
+    /// Whether the camera follows the feet's midpoint.
+    follow: bool,
     width: u32,
     height: u32,
     compression: png::Compression,
 }
 
 impl Renderer {
-    /// Opens an EGL context and a MuJoCo rendering context for `sim`'s model.
-    pub fn new(sim: &Sim, settings: &RenderSettings) -> Result<Self, RenderError> {
+    /// Opens an EGL context and a MuJoCo rendering context for `sim`'s model, after applying
+    /// the quality preset to the model's visual settings.
+    pub fn new(sim: &mut Sim, settings: &RenderSettings) -> Result<Self, RenderError> {
+        if let Some(q) = settings.quality {
+            let (samples, shadow) = q.settings();
+            sim.set_visual_quality(samples, shadow);
+        }
+        let sim: &Sim = sim;
         let model = sim.model();
         let cameras = sim.cameras();
-        let Some(cam_id) = cameras.iter().position(|c| *c == settings.camera) else {
+        let fixed = cameras.iter().position(|c| *c == settings.camera);
+        let follow = fixed.is_none() && settings.camera == FOLLOW_CAMERA;
+        if fixed.is_none() && !follow {
             return Err(RenderError::UnknownCamera {
                 name: settings.camera.clone(),
-                known: cameras.join(", "),
+                known: format!("{}, {FOLLOW_CAMERA}", cameras.join(", ")),
             });
-        };
+        }
         let global = &model.vis().global;
         let (max_width, max_height) = (global.offwidth as u32, global.offheight as u32);
         let (width, height) = (settings.width, settings.height);
@@ -101,15 +151,26 @@ impl Renderer {
             .height(height)
             .rgb(true)
             .depth(false)
-            .camera(MjvCamera::new_fixed(cam_id))
+            .camera(match fixed {
+                Some(id) => MjvCamera::new_fixed(id),
+                None => MjvCamera::new_free(model),
+            })
             .build(model)
             .map_err(|e| RenderError::Gl(e.to_string()))?;
-        Ok(Self {
+        let mut renderer = Self {
             inner,
+            follow,
             width,
             height,
             compression: settings.compression,
-        })
+        };
+        if follow {
+            let cam = renderer.inner.camera_mut();
+            cam.distance = 1.0;
+            cam.azimuth = model.vis().global.azimuth as f64;
+            cam.elevation = model.vis().global.elevation as f64;
+        }
+        Ok(renderer)
     }
 
     /// Shows or hides MuJoCo geom group `group` (0–5). The shipped model draws the station in
@@ -127,6 +188,12 @@ impl Renderer {
 
     /// Renders the current state and returns the RGB pixels, row-major from the top.
     pub fn render_rgb(&mut self, sim: &mut Sim) -> Result<&[u8], RenderError> {
+        if self.follow {
+            let mid = 0.5
+                * (sim.foot_pose(Foot::A).translation.vector
+                    + sim.foot_pose(Foot::B).translation.vector);
+            self.inner.camera_mut().lookat = mid.into();
+        }
         self.inner
             .sync_data(sim.data_mut())
             .map_err(|e| RenderError::Gl(e.to_string()))?;

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::plan::StepSettings;
-use crate::render::RenderSettings;
+use crate::render::{Quality, RenderSettings};
 use crate::sim::Foot;
 use crate::tour::SafetySettings;
 use crate::trajectory::{JointLimits, Profile};
@@ -121,6 +121,18 @@ struct Output {
     height: Option<u32>,
     camera: Option<String>,
     telemetry_hz: Option<f64>,
+    quality: Option<QualityName>,
+    video: Option<bool>,
+    plots: Option<bool>,
+}
+
+/// Quality preset names in scenario files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum QualityName {
+    Draft,
+    Default,
+    High,
 }
 
 /// A loaded scenario: the walk it describes plus its output choices.
@@ -138,6 +150,10 @@ pub struct Scenario {
     pub fps: f64,
     /// Renderer settings.
     pub render_settings: RenderSettings,
+    /// Whether to write a video too.
+    pub video: bool,
+    /// Whether to write plots.
+    pub plots: bool,
 }
 
 /// Line (1-based) of `key` in section `section` of a TOML text, found by scanning.
@@ -329,11 +345,19 @@ impl Scenario {
             height: o.height.unwrap_or(480),
             camera: o.camera.clone().unwrap_or_else(|| "overview".into()),
             compression: png::Compression::Fast,
+            quality: Some(match o.quality {
+                Some(QualityName::Draft) => Quality::Draft,
+                Some(QualityName::High) => Quality::High,
+                Some(QualityName::Default) | None => Quality::Default,
+            }),
         };
         let out_dir = o.dir.clone().unwrap_or_else(|| PathBuf::from("out/walk"));
         let render = o.render.unwrap_or(true);
         walk.out_dir = Some(out_dir.clone());
         walk.render = render.then(|| (render_settings.clone(), fps));
+        let (video, plots) = (o.video.unwrap_or(false), o.plots.unwrap_or(true));
+        walk.video = video;
+        walk.plots = plots;
         Ok(Scenario {
             path: path.to_path_buf(),
             walk,
@@ -341,6 +365,8 @@ impl Scenario {
             render,
             fps,
             render_settings,
+            video,
+            plots,
         })
     }
 }

@@ -14,11 +14,14 @@ use std::time::Instant;
 use nalgebra::Isometry3;
 use serde::Serialize;
 
+use crate::frames::{FrameWriter, WriteMode};
 use crate::kinematics::{IkOptions, IkSolver};
 use crate::plan::{PlanError, StepPlan, StepSettings};
+use crate::plots::{write_plots, PlotError, Sample, StepSpan};
 use crate::render::{RenderError, RenderSettings, Renderer};
 use crate::sim::{Foot, Sim, SimError};
 use crate::tour::{chain_order, CheckedStep, Planner, SafetySettings, Stance};
+use crate::video::{find_ffmpeg, write_apng, FfmpegPipe, VideoError};
 
 /// Where a walk goes.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,6 +71,12 @@ pub struct WalkConfig {
     pub telemetry_hz: f64,
     /// Clearance measurements per simulated second during execution.
     pub clearance_hz: f64,
+    /// How PNG frames are encoded and written.
+    pub write_mode: WriteMode,
+    /// Also write the walk as one video (MP4 with ffmpeg, else an animated PNG).
+    pub video: bool,
+    /// Write the joint-angle and landing plots (SVG and PNG) into `plots/`.
+    pub plots: bool,
 }
 
 impl WalkConfig {
@@ -92,6 +101,9 @@ impl WalkConfig {
             render: None,
             telemetry_hz: 100.0,
             clearance_hz: 50.0,
+            write_mode: WriteMode::default(),
+            video: false,
+            plots: true,
         }
     }
 }
@@ -163,6 +175,12 @@ pub enum WalkError {
         /// Orientation error, deg.
         orientation_deg: f64,
     },
+    /// The video could not be written.
+    #[error(transparent)]
+    Video(#[from] VideoError),
+    /// A plot could not be written.
+    #[error(transparent)]
+    Plot(#[from] PlotError),
     /// Output files could not be written.
     #[error("cannot write output {path}: {message}")]
     Output {
@@ -245,6 +263,14 @@ pub struct WalkReport {
     pub fps: f64,
     /// Camera used (`null` without rendering).
     pub camera: Option<String>,
+    /// The MP4 written (`--video` with an ffmpeg), relative to the output folder.
+    pub video: Option<String>,
+    /// The animated PNG written instead (`--video` without an ffmpeg).
+    pub animation: Option<String>,
+    /// Plot files, relative to the output folder.
+    pub plots: Vec<String>,
+    /// Things the user should know about this run (e.g. a fallback taken).
+    pub notes: Vec<String>,
     /// Simulated time, s.
     pub sim_time_s: f64,
     /// Wall-clock time of the run, s.
@@ -299,15 +325,35 @@ struct StepWatch {
     contacts: BTreeSet<(usize, usize)>,
 }
 
+/// Where a running walk is, for progress displays.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Simulated time so far, s.
+    pub sim_time: f64,
+    /// Simulated time the planned walk takes, s.
+    pub total_time: f64,
+    /// Frames rendered so far.
+    pub frames: usize,
+    /// Step under way, from 1.
+    pub step: usize,
+    /// Steps planned.
+    pub steps: usize,
+}
+
 /// Steps the simulation, renders frames, records telemetry.
 struct Runner<'a> {
     sim: Sim,
     cfg: &'a WalkConfig,
     renderer: Option<Renderer>,
-    frames_dir: Option<PathBuf>,
+    writer: Option<FrameWriter>,
+    video: Option<FfmpegPipe>,
     frame_period: f64,
     next_frame: f64,
     frames: usize,
+    samples: Vec<Sample>,
+    progress: &'a mut dyn FnMut(&Progress),
+    status: Progress,
+    next_report: f64,
     telemetry: Option<BufWriter<fs::File>>,
     telemetry_path: PathBuf,
     next_row: f64,
@@ -317,11 +363,14 @@ struct Runner<'a> {
 
 impl Runner<'_> {
     fn frame(&mut self) -> Result<(), WalkError> {
-        let (Some(r), Some(dir)) = (self.renderer.as_mut(), self.frames_dir.as_ref()) else {
+        let (Some(r), Some(writer)) = (self.renderer.as_mut(), self.writer.as_mut()) else {
             return Ok(());
         };
-        let path = dir.join(format!("frame_{:06}.png", self.frames));
-        r.render_png(&mut self.sim, &path)?;
+        let rgb = r.render_rgb(&mut self.sim)?;
+        writer.submit(rgb)?;
+        if let Some(video) = self.video.as_mut() {
+            video.push(rgb)?;
+        }
         self.frames += 1;
         Ok(())
     }
@@ -332,6 +381,13 @@ impl Runner<'_> {
         };
         let q = self.sim.joint_positions();
         let c = self.sim.command();
+        if self.cfg.plots {
+            self.samples.push(Sample {
+                t: self.sim.time(),
+                q,
+                cmd: c,
+            });
+        }
         let latched = match (self.sim.latched(Foot::A), self.sim.latched(Foot::B)) {
             (Some(_), Some(_)) => "a+b",
             (Some(_), None) => "a",
@@ -387,6 +443,12 @@ impl Runner<'_> {
             self.row()?;
             self.next_row += 1.0 / self.cfg.telemetry_hz;
         }
+        if t >= self.next_report {
+            self.next_report += 0.05;
+            self.status.sim_time = self.sim.time();
+            self.status.frames = self.frames;
+            (self.progress)(&self.status);
+        }
         Ok(())
     }
 
@@ -422,7 +484,18 @@ fn is_our_output(path: &Path) -> bool {
         .and_then(|n| n.to_str())
         .unwrap_or_default();
     match name {
-        "report.json" | "report.json.tmp" | "telemetry.csv" => path.is_file(),
+        "report.json" | "report.json.tmp" | "telemetry.csv" | "walk.mp4" | "walk.apng" => {
+            path.is_file()
+        }
+        "plots" => {
+            path.is_dir()
+                && fs::read_dir(path).is_ok_and(|entries| {
+                    entries.flatten().all(|e| {
+                        let n = e.file_name().to_string_lossy().into_owned();
+                        (n.ends_with(".svg") || n.ends_with(".png")) && e.path().is_file()
+                    })
+                })
+        }
         "frames" => {
             path.is_dir()
                 && fs::read_dir(path).is_ok_and(|entries| {
@@ -592,6 +665,14 @@ fn plan_walk(
 
 /// Runs a walk and writes its outputs (when `cfg.out_dir` is set).
 pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
+    run_walk_with(cfg, &mut |_| {})
+}
+
+/// [`run_walk`], calling `progress` every 50 ms of simulated time.
+pub fn run_walk_with(
+    cfg: &WalkConfig,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<WalkReport, WalkError> {
     let wall = Instant::now();
     check_settings(cfg)?;
     let mut sim = Sim::load(&cfg.model)?;
@@ -617,7 +698,7 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
     // Renderer (this checks the camera and size), then outputs: only once the route is known
     // to be feasible, so bad input leaves no files behind.
     let (renderer, frame_period) = match (&cfg.render, &cfg.out_dir) {
-        (Some((settings, fps)), Some(_)) => (Some(Renderer::new(&sim, settings)?), 1.0 / fps),
+        (Some((settings, fps)), Some(_)) => (Some(Renderer::new(&mut sim, settings)?), 1.0 / fps),
         _ => (None, 1.0),
     };
     let (frames_dir, telemetry, telemetry_path) = match &cfg.out_dir {
@@ -639,14 +720,73 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
         None => (None, None, PathBuf::new()),
     };
 
+    let total_time: f64 = planned
+        .iter()
+        .map(|(_, s)| s.plan.duration() + cfg.settle + cfg.hold)
+        .sum();
+    let writer = match (&renderer, &frames_dir) {
+        (Some(r), Some(dir)) => {
+            let (w, h) = r.size();
+            let compression = cfg
+                .render
+                .as_ref()
+                .map_or(png::Compression::Fast, |(s, _)| s.compression);
+            Some(FrameWriter::new(dir, w, h, compression, cfg.write_mode))
+        }
+        _ => None,
+    };
+    let mut notes = Vec::new();
+    let (video, video_name) = match (&renderer, &cfg.out_dir, cfg.video) {
+        (Some(r), Some(dir), true) => match find_ffmpeg() {
+            Some(ffmpeg) => {
+                let (w, h) = r.size();
+                let name = "walk.mp4";
+                (
+                    Some(FfmpegPipe::start(
+                        &ffmpeg,
+                        &dir.join(name),
+                        w,
+                        h,
+                        1.0 / frame_period,
+                    )?),
+                    Some(name),
+                )
+            }
+            None => {
+                notes.push(
+                    "no ffmpeg found (on PATH or in $FFMPEG): wrote walk.apng, an animated PNG, \
+                     instead of walk.mp4"
+                        .to_string(),
+                );
+                (None, None)
+            }
+        },
+        (None, _, true) => {
+            notes.push("--video needs rendering: no video written".to_string());
+            (None, None)
+        }
+        _ => (None, None),
+    };
+
     let mut runner = Runner {
         sim,
         cfg,
         renderer,
-        frames_dir,
+        writer,
+        video,
         frame_period,
         next_frame: 0.0,
         frames: 0,
+        samples: Vec::new(),
+        progress,
+        status: Progress {
+            sim_time: 0.0,
+            total_time,
+            frames: 0,
+            step: 0,
+            steps: planned.len(),
+        },
+        next_report: 0.0,
         telemetry,
         telemetry_path,
         next_row: 0.0,
@@ -669,8 +809,10 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
     let mut nominal_stance = start.clone();
     let mut stance = start;
     let mut failure = None;
+    let mut spans = Vec::new();
     for (k, (to, nominal)) in planned.iter().enumerate() {
         let (index, to) = (k + 1, *to);
+        runner.status.step = index;
         let (base, swing, from) = (stance.base, stance.base.other(), stance.base_socket);
         // The swing foot is free to go only while the base foot holds.
         if runner.sim.latched(base) != Some(from) {
@@ -723,6 +865,14 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
             jump_mm = (runner.sim.foot_pose(swing).translation.vector - before).norm() * 1000.0;
         }
         let watch = std::mem::take(&mut runner.watch);
+        spans.push(StepSpan {
+            index,
+            label: format!("{} -> {} (foot {swing})", names[from], names[to]),
+            t0,
+            t1: runner.sim.time(),
+            landing_mm: pos_mm,
+            landing_deg: ang_deg,
+        });
         steps.push(StepReport {
             index,
             from: names[from].clone(),
@@ -761,6 +911,32 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
         w.flush()
             .map_err(|e| output_error(&runner.telemetry_path, e))?;
     }
+    // Every frame on disk before anything reads them.
+    if let Some(mut writer) = runner.writer.take() {
+        writer.finish()?;
+    }
+    let mut video_path = None;
+    let mut animation = None;
+    if let Some(pipe) = runner.video.take() {
+        pipe.finish()?;
+        video_path = video_name.map(str::to_string);
+    }
+    let mut plots = Vec::new();
+    if let Some(dir) = &cfg.out_dir {
+        if cfg.video && video_path.is_none() && runner.frames > 0 {
+            if let Some(frames_dir) = &frames_dir {
+                let fps = 1.0 / frame_period;
+                write_apng(frames_dir, runner.frames, fps, 10.0, &dir.join("walk.apng"))?;
+                animation = Some("walk.apng".to_string());
+            }
+        }
+        if cfg.plots && !spans.is_empty() {
+            for path in write_plots(&dir.join("plots"), &runner.samples, &spans)? {
+                let rel = path.strip_prefix(dir).unwrap_or(&path);
+                plots.push(rel.display().to_string());
+            }
+        }
+    }
     let sockets = (0..names.len())
         .map(|s| SocketReport {
             name: names[s].clone(),
@@ -785,6 +961,10 @@ pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
             .as_ref()
             .filter(|_| runner.renderer.is_some())
             .map(|(s, _)| s.camera.clone()),
+        video: video_path,
+        animation,
+        plots,
+        notes,
         sim_time_s: runner.sim.time(),
         wall_time_s: wall.elapsed().as_secs_f64(),
     };

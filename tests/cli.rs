@@ -256,3 +256,96 @@ fn an_earlier_run_is_replaced_cleanly() {
     let report = std::fs::read_to_string(out.join("report.json")).unwrap();
     assert!(report.contains("\"steps\""));
 }
+
+#[test]
+fn video_pipes_raw_frames_to_ffmpeg() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    // A stand-in ffmpeg: stores what it is fed in the output file (its last argument).
+    let fake = dir.path().join("ffmpeg");
+    std::fs::write(
+        &fake,
+        "#!/bin/sh\nfor a; do last=\"$a\"; done\ncat > \"$last\"\n",
+    )
+    .unwrap();
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let out = dir.path().join("out");
+    walk()
+        .env("FFMPEG", &fake)
+        .args([
+            "--route",
+            "s0,s1",
+            "--fps",
+            "2",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--quality",
+            "draft",
+        ])
+        .args(["--video", "--no-plots", "-o", out.to_str().unwrap()])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("video:"));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let frames = report["frames"].as_u64().unwrap();
+    let video = std::fs::metadata(out.join("walk.mp4")).unwrap().len();
+    assert_eq!(
+        video,
+        frames * 64 * 48 * 3,
+        "every frame piped once, raw RGB"
+    );
+    assert!(!out.join("plots").exists());
+}
+
+#[test]
+fn video_without_ffmpeg_is_a_note_not_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    walk()
+        .env("FFMPEG", dir.path().join("missing"))
+        .args([
+            "--route",
+            "s0,s1",
+            "--fps",
+            "2",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--quality",
+            "draft",
+        ])
+        .args(["--video", "-o", out.to_str().unwrap()])
+        .assert()
+        .success()
+        .stdout(
+            predicate::str::contains("note: no ffmpeg found")
+                .and(predicate::str::contains("walk.apng")),
+        );
+    assert!(std::fs::metadata(out.join("walk.apng")).unwrap().len() > 0);
+}
+
+#[test]
+fn list_cameras_includes_the_follow_camera() {
+    walk()
+        .arg("--list-cameras")
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("overview").and(predicate::str::contains("follow")));
+}
+
+#[test]
+fn not_a_terminal_gets_one_summary_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = walk()
+        .args(["--no-render", "-o", dir.path().to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(out.status.success());
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with("walked 2 steps"), "{stderr}");
+}

@@ -15,6 +15,7 @@ fn settings(width: u32, height: u32) -> RenderSettings {
         height,
         camera: "overview".into(),
         compression: png::Compression::Fast,
+        quality: Some(stationarm::render::Quality::Draft),
     }
 }
 
@@ -39,7 +40,7 @@ fn differing_pixels(a: &[u8], b: &[u8]) -> usize {
 fn arm_is_visible_against_the_background() {
     let mut sim = Sim::load(&common::model_path()).unwrap();
     sim.reset_home(Foot::A, 0).unwrap();
-    let mut renderer = Renderer::new(&sim, &settings(160, 120)).unwrap();
+    let mut renderer = Renderer::new(&mut sim, &settings(160, 120)).unwrap();
     let with_arm = renderer.render_rgb(&mut sim).unwrap().to_vec();
     renderer.set_geom_group_visible(1, false);
     let without_arm = renderer.render_rgb(&mut sim).unwrap().to_vec();

@@ -5,10 +5,13 @@ use std::process::ExitCode;
 
 use anyhow::{bail, Result};
 use clap::{Parser, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use stationarm::render::Quality;
 use stationarm::scenario::Scenario;
 use stationarm::sim::Foot;
 use stationarm::trajectory::Profile;
-use stationarm::walk::{run_walk, Goal};
+use stationarm::walk::{run_walk, run_walk_with, Goal, Progress};
+use std::io::IsTerminal;
 
 const DEFAULT_SCENARIO: &str = "scenarios/default.toml";
 
@@ -62,6 +65,44 @@ struct Cli {
     /// Time law of the straight lift-off and approach lines.
     #[arg(long, value_enum)]
     profile: Option<ProfileArg>,
+    /// Rendering quality preset (default: the scenario's, else `default`).
+    #[arg(long, value_enum)]
+    quality: Option<QualityArg>,
+    /// PNG compression of the frames.
+    #[arg(long, value_enum)]
+    png_compression: Option<CompressionArg>,
+    /// Also write the walk as walk.mp4 (needs an ffmpeg on PATH or in $FFMPEG; without one,
+    /// an animated PNG walk.apng and a note).
+    #[arg(long)]
+    video: bool,
+    /// Do not write the joint-angle and landing plots.
+    #[arg(long)]
+    no_plots: bool,
+    /// List the model's cameras and exit.
+    #[arg(long)]
+    list_cameras: bool,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum QualityArg {
+    /// No multisampling, no shadows: quick looks.
+    Draft,
+    /// 8x multisampling, 2048 px shadows: at least 15 frames/s at 640x480 here.
+    Default,
+    /// 8x multisampling, 4096 px shadows: figures.
+    High,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum CompressionArg {
+    /// Fastest encoding, larger files.
+    Fast,
+    /// zlib's default level.
+    Balanced,
+    /// Smallest files, slowest.
+    Best,
+    /// Stored, no compression: fastest, largest.
+    None,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -114,6 +155,18 @@ fn resolve_scenario(path: PathBuf) -> PathBuf {
 
 fn run(cli: Cli) -> Result<()> {
     let scenario = Scenario::load(&resolve_scenario(cli.scenario))?;
+    if cli.list_cameras {
+        let model = cli.model.unwrap_or(scenario.walk.model.clone());
+        let sim = stationarm::sim::Sim::load(&model)?;
+        for camera in sim.cameras() {
+            println!("{camera}");
+        }
+        println!(
+            "{}  (virtual: follows the midpoint of the feet)",
+            stationarm::render::FOLLOW_CAMERA
+        );
+        return Ok(());
+    }
     let mut cfg = scenario.walk.clone();
     if let Some(model) = cli.model {
         cfg.model = model;
@@ -154,9 +207,58 @@ fn run(cli: Cli) -> Result<()> {
     settings.width = cli.width.unwrap_or(settings.width);
     settings.height = cli.height.unwrap_or(settings.height);
     settings.camera = cli.camera.unwrap_or(settings.camera);
+    if let Some(q) = cli.quality {
+        settings.quality = Some(match q {
+            QualityArg::Draft => Quality::Draft,
+            QualityArg::Default => Quality::Default,
+            QualityArg::High => Quality::High,
+        });
+    }
+    if let Some(c) = cli.png_compression {
+        settings.compression = match c {
+            CompressionArg::Fast => png::Compression::Fast,
+            CompressionArg::Balanced => png::Compression::Balanced,
+            CompressionArg::Best => png::Compression::High,
+            CompressionArg::None => png::Compression::NoCompression,
+        };
+    }
+    cfg.video = cli.video || scenario.video;
+    cfg.plots = !cli.no_plots && scenario.plots;
     cfg.render = (scenario.render && !cli.no_render).then_some((settings, fps));
 
-    let report = run_walk(&cfg)?;
+    let report = if std::io::stderr().is_terminal() {
+        let bar = ProgressBar::new(1000);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} [{bar:30}] step {msg} {elapsed_precise} ETA {eta}",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
+        );
+        let result = run_walk_with(&cfg, &mut |p: &Progress| {
+            let done = if p.total_time > 0.0 {
+                p.sim_time / p.total_time
+            } else {
+                0.0
+            };
+            bar.set_position((done.clamp(0.0, 1.0) * 1000.0) as u64);
+            bar.set_message(format!(
+                "{}/{}, {:.1}/{:.1} s simulated, {} frames",
+                p.step, p.steps, p.sim_time, p.total_time, p.frames
+            ));
+        });
+        bar.finish_and_clear();
+        result?
+    } else {
+        run_walk(&cfg)?
+    };
+    eprintln!(
+        "walked {} steps ({:.1} s simulated) in {:.1} s, {} frames",
+        report.steps.len(),
+        report.sim_time_s,
+        report.wall_time_s,
+        report.frames
+    );
 
     println!(
         "route {} ({} steps, planned in {:.2} s)",
@@ -190,6 +292,18 @@ fn run(cli: Cli) -> Result<()> {
             "{} frames in {out}/frames/ ({} fps)",
             report.frames, report.fps
         );
+    }
+    if let Some(v) = &report.video {
+        println!("video: {out}/{v}");
+    }
+    if let Some(a) = &report.animation {
+        println!("animation: {out}/{a}");
+    }
+    if !report.plots.is_empty() {
+        println!("plots: {out}/plots/ ({} files)", report.plots.len());
+    }
+    for note in &report.notes {
+        println!("note: {note}");
     }
     println!(
         "report: {out}/report.json, telemetry: {out}/telemetry.csv ({:.1} s simulated in {:.1} s)",

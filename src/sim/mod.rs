@@ -569,6 +569,14 @@ impl Sim {
         &mut self.data
     }
 
+    /// Sets the model's off-screen multisampling and shadow map size (`<visual><quality>`),
+    /// read when a renderer is created. Changes no physics.
+    pub fn set_visual_quality(&mut self, offsamples: i32, shadowsize: i32) {
+        let quality = &mut self.data.model_vis_mut().quality;
+        quality.offsamples = offsamples;
+        quality.shadowsize = shadowsize;
+    }
+
     /// Camera names in the model.
     pub fn cameras(&self) -> Vec<String> {
         let model = self.data.model();

@@ -3,6 +3,7 @@
 //! - `cargo xtask provision`: fetch MuJoCo 3.17.0 and the headless GL packages.
 //! - `cargo xtask walk [ARGS]`: provision, then run the `walk` binary (release).
 //! - `cargo xtask test [ARGS]`: provision, then run every test of the workspace.
+//! - `cargo xtask bench`: provision, then print the benchmark figures (release build).
 
 mod provision;
 
@@ -17,6 +18,9 @@ Tasks:
   provision       install what the build needs (MuJoCo 3.17.0, Mesa EGL); idempotent
   walk [ARGS]     provision, then `cargo run --release --bin walk -- ARGS`
   test [ARGS]     provision, then `cargo test --workspace ARGS`
+  bench           provision, then `cargo run --release --bin bench`: real-time factor,
+                  frames/s and bytes/frame per quality preset, PNG levels, pipelined vs
+                  sequential frame writing, IK solves/s
 ";
 
 fn main() -> ExitCode {
@@ -42,6 +46,10 @@ fn run() -> Result<()> {
         Some("test") => {
             provision::provision()?;
             cargo(&["test", "--workspace"], &rest)
+        }
+        Some("bench") => {
+            provision::provision()?;
+            cargo(&["run", "--release", "--bin", "bench", "--"], &rest)
         }
         Some("-h" | "--help" | "help") | None => {
             print!("{HELP}");

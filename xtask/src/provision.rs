@@ -20,8 +20,15 @@ const WHEEL_SHA256: &str = "d66928d86a2d1b601bbaa4dc11db50214d17d5301bb8afd84721
 const LIB_IN_WHEEL: &str = "mujoco/libmujoco.so.3.17.0";
 const LIB_NAME: &str = "libmujoco.so.3.17.0";
 const LIB_SHA256: &str = "23496b023ee80fb61ab71167e94bc649f9941710fde96b18bb8204fb332523ad";
-/// Debian packages that give EGL on Mesa's software rasteriser (llvmpipe).
-const GL_PACKAGES: &[&str] = &["libegl1", "libegl-mesa0", "libgl1-mesa-dri"];
+/// Debian packages: EGL on Mesa's software rasteriser (llvmpipe) for the frames; fontconfig's
+/// headers (the plots' font lookup builds against them) and a font for the plots' text.
+const GL_PACKAGES: &[&str] = &[
+    "libegl1",
+    "libegl-mesa0",
+    "libgl1-mesa-dri",
+    "libfontconfig1-dev",
+    "fonts-dejavu-core",
+];
 
 /// The workspace root (the folder above `xtask/`).
 pub fn project_root() -> PathBuf {
@@ -129,7 +136,7 @@ fn provision_gl() -> Result<()> {
     let list = missing.join(" ");
     if !is_root() {
         bail!(
-            "headless rendering needs the Debian packages {list}; install them with:\n  \
+            "headless rendering and plots need the Debian packages {list}; install them with:\n  \
              sudo apt-get update && sudo apt-get install -y {list}"
         );
     }
