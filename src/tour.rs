@@ -149,6 +149,18 @@ impl Planner {
         let mut miss_clearance = f64::NEG_INFINITY;
         let mut last_err = None;
         for candidate in candidates.iter().take(self.safety.ik_candidates) {
+            // The path passes through this branch's pre-approach configuration, so its joint
+            // travel is at least the L1 distance there: a branch that cannot beat the best
+            // clear step so far is skipped without planning it.
+            let bound: f64 = candidate
+                .q
+                .iter()
+                .zip(&q_start)
+                .map(|(a, b)| (a - b).abs())
+                .sum();
+            if chosen.as_ref().is_some_and(|c| bound >= c.travel) {
+                continue;
+            }
             for &via_height in &self.safety.via_heights {
                 match self.candidate(sim, stance, base_pose, target, &candidate.q, via_height) {
                     Ok(Ok(step)) => {

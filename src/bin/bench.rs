@@ -133,34 +133,40 @@ fn main() -> Result<()> {
         );
     }
 
-    // 4. Pipelined writer against one-frame-at-a-time, same walk (s0 -> s1), same run.
-    println!("\n4. frames pipeline: walk s0 -> s1 at 640x480, 30 fps, default preset, fast PNG");
-    let mut walls = Vec::new();
-    for (name, mode) in [
-        ("sequential", WriteMode::Sequential),
-        ("pipelined", WriteMode::default()),
+    // 4. Pipelined writer against one-frame-at-a-time, same walk (s0 -> s1), same run, at the
+    //    default (fast) PNG level and at zlib's default level, where encoding costs more.
+    println!("\n4. frames pipeline: walk s0 -> s1 at 640x480, 30 fps, default preset");
+    for (level_name, level) in [
+        ("fast", png::Compression::Fast),
+        ("balanced", png::Compression::Balanced),
     ] {
-        let out = tempfile::tempdir()?;
-        let mut cfg = WalkConfig::new(model());
-        cfg.goal = Goal::Route(vec!["s1".into()]);
-        cfg.out_dir = Some(out.path().join("run"));
-        cfg.render = Some((settings(Quality::Default, png::Compression::Fast), 30.0));
-        cfg.write_mode = mode;
-        cfg.plots = false;
-        let t = Instant::now();
-        let report = run_walk(&cfg)?;
-        let wall = t.elapsed().as_secs_f64();
+        let mut walls = Vec::new();
+        for (name, mode) in [
+            ("sequential", WriteMode::Sequential),
+            ("pipelined", WriteMode::default()),
+        ] {
+            let out = tempfile::tempdir()?;
+            let mut cfg = WalkConfig::new(model());
+            cfg.goal = Goal::Route(vec!["s1".into()]);
+            cfg.out_dir = Some(out.path().join("run"));
+            cfg.render = Some((settings(Quality::Default, level), 30.0));
+            cfg.write_mode = mode;
+            cfg.plots = false;
+            let t = Instant::now();
+            let report = run_walk(&cfg)?;
+            let wall = t.elapsed().as_secs_f64();
+            println!(
+                "   {level_name:<9} PNG, {name:<10} {} frames in {wall:.2} s: {:.1} frames/s",
+                report.frames,
+                report.frames as f64 / wall
+            );
+            walls.push(wall);
+        }
         println!(
-            "   {name:<10} {} frames in {wall:.2} s: {:.1} frames/s",
-            report.frames,
-            report.frames as f64 / wall
+            "   {level_name:<9} PNG, pipelined / sequential speed-up: {:.2}x",
+            walls[0] / walls[1]
         );
-        walls.push(wall);
     }
-    println!(
-        "   pipelined / sequential speed-up: {:.2}x",
-        walls[0] / walls[1]
-    );
 
     // 5. IK solves per second.
     let chain = stationarm_chain();
