@@ -67,6 +67,26 @@ struct File {
     capture: Capture,
     #[serde(default)]
     output: Output,
+    perturb: Option<Perturb>,
+    #[serde(default)]
+    magnet: Magnet,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Perturb {
+    seed: Option<u64>,
+    socket_position_mm: Option<f64>,
+    socket_angle_deg: Option<f64>,
+    joint_offset_deg: Option<f64>,
+    gain_error: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Magnet {
+    force_n: Option<f64>,
+    torque_nm: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -109,6 +129,9 @@ struct Safety {
 struct Capture {
     position_mm: Option<f64>,
     orientation_deg: Option<f64>,
+    retries: Option<usize>,
+    correction_range_mm: Option<f64>,
+    correction_range_deg: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -329,6 +352,44 @@ impl Scenario {
         if let Some(v) = positive("capture", "orientation_deg", file.capture.orientation_deg)? {
             walk.capture_orientation_deg = v;
         }
+        if let Some(v) = file.capture.retries {
+            walk.capture_retries = v;
+        }
+        if let Some(v) = positive(
+            "capture",
+            "correction_range_mm",
+            file.capture.correction_range_mm,
+        )? {
+            walk.correction_range_mm = v;
+        }
+        if let Some(v) = positive(
+            "capture",
+            "correction_range_deg",
+            file.capture.correction_range_deg,
+        )? {
+            walk.correction_range_deg = v;
+        }
+        if let Some(p) = &file.perturb {
+            let non_negative = |key: &str, v: Option<f64>| -> Result<f64, ScenarioError> {
+                match v {
+                    Some(x) if !(x.is_finite() && x >= 0.0) => Err(err(
+                        "perturb",
+                        key,
+                        format!("must be a number >= 0, got {x}"),
+                    )),
+                    other => Ok(other.unwrap_or(0.0)),
+                }
+            };
+            walk.perturb = Some(crate::sim::Perturbation {
+                seed: p.seed.unwrap_or(0),
+                socket_position: non_negative("socket_position_mm", p.socket_position_mm)? / 1000.0,
+                socket_angle: non_negative("socket_angle_deg", p.socket_angle_deg)?.to_radians(),
+                joint_offset: non_negative("joint_offset_deg", p.joint_offset_deg)?.to_radians(),
+                gain_error: non_negative("gain_error", p.gain_error)?,
+            });
+        }
+        walk.magnet_force_n = positive("magnet", "force_n", file.magnet.force_n)?;
+        walk.magnet_torque_nm = positive("magnet", "torque_nm", file.magnet.torque_nm)?;
 
         let o = &file.output;
         let fps = positive("output", "fps", o.fps)?.unwrap_or(30.0);

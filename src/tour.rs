@@ -136,7 +136,11 @@ impl Planner {
     ) -> Result<CheckedStep, PlanError> {
         let chain = self.chain(stance.base);
         let q_start = chain_order(stance.base, &stance.q);
-        let pre = pre_approach_pose(base_pose, &sim.socket_pose(target), self.step.approach);
+        let pre = pre_approach_pose(
+            base_pose,
+            &sim.nominal_socket_pose(target),
+            self.step.approach,
+        );
         let candidates = self
             .solver
             .solve_all(chain, &pre, &q_start, self.safety.ik_candidates * 3)
@@ -199,7 +203,11 @@ impl Planner {
         nominal: &CheckedStep,
     ) -> Result<CheckedStep, PlanError> {
         let chain = self.chain(stance.base);
-        let pre = pre_approach_pose(base_pose, &sim.socket_pose(target), self.step.approach);
+        let pre = pre_approach_pose(
+            base_pose,
+            &sim.nominal_socket_pose(target),
+            self.step.approach,
+        );
         if let Ok(sol) = self.solver.track(chain, &pre, &nominal.pre_approach_q) {
             let tried = self.candidate(sim, stance, base_pose, target, &sol.q, nominal.via_height);
             if let Ok(Ok(step)) = tried {
@@ -228,7 +236,7 @@ impl Planner {
             base: *base_pose,
             q_start: chain_order(base, &stance.q),
             swing_docked: stance.swing_socket.is_some(),
-            target: sim.socket_pose(target),
+            target: sim.nominal_socket_pose(target),
             pre_approach: Some(q_pre.to_vec()),
         };
         let settings = StepSettings {
@@ -236,7 +244,7 @@ impl Planner {
             ..self.step.clone()
         };
         let plan = plan_step(&req, &settings, &self.solver)?;
-        let (clearance, travel) = self.check(sim, stance, &plan);
+        let (clearance, travel) = self.check(sim, stance, base_pose, &plan);
         let station_slack = clearance.station - self.safety.margin;
         let self_slack = clearance.self_links - self.safety.self_margin;
         if station_slack >= 0.0 && self_slack >= 0.0 {
@@ -270,7 +278,13 @@ impl Planner {
     }
 
     /// Smallest clearance and joint travel along a plan, sampled every `sample_dt`.
-    fn check(&self, sim: &mut Sim, stance: &Stance, plan: &StepPlan) -> (Clearance, f64) {
+    fn check(
+        &self,
+        sim: &mut Sim,
+        stance: &Stance,
+        base_pose: &Isometry3<f64>,
+        plan: &StepPlan,
+    ) -> (Clearance, f64) {
         let reach = 0.05;
         let mut worst: Option<Clearance> = None;
         let mut travel = 0.0;
@@ -282,7 +296,7 @@ impl Planner {
                 let q = traj.position(traj.duration() * k as f64 / n as f64);
                 travel += q.iter().zip(&prev).map(|(a, b)| (a - b).abs()).sum::<f64>();
                 let q_model = to_array(&chain_order(stance.base, &q));
-                let c = sim.probe_clearance(stance.base, stance.base_socket, &q_model, reach);
+                let c = sim.probe_clearance(stance.base, base_pose, &q_model, reach);
                 if worst.is_none_or(|w| c.min() < w.min()) {
                     worst = Some(c);
                 }
@@ -313,7 +327,7 @@ impl Planner {
         type Payload = (Stance, Option<Rc<CheckedStep>>);
         let key = |s: &Stance| -> Key { (s.base_socket, s.base, s.swing_socket) };
         let positions: Vec<_> = (0..sim.sockets().len())
-            .map(|s| sim.socket_pose(s).translation.vector)
+            .map(|s| sim.nominal_socket_pose(s).translation.vector)
             .collect();
         let reach = self.chain_a.reach_bound();
         let successors = |k: &Key, (stance, _): &Payload| -> Vec<(Key, f64, Payload)> {
@@ -324,7 +338,7 @@ impl Planner {
                 if t == k.0 || Some(t) == k.2 || (positions[t] - positions[k.0]).norm() > reach {
                     continue;
                 }
-                let base_pose = sim.socket_pose(k.0);
+                let base_pose = sim.nominal_socket_pose(k.0);
                 if let Ok(step) = self.plan_step(sim, stance, &base_pose, t) {
                     let next = step.next.clone();
                     out.push((key(&next), step.travel, (next, Some(Rc::new(step)))));

@@ -16,11 +16,12 @@ use serde::Serialize;
 
 use crate::frames::{FrameWriter, WriteMode};
 use crate::kinematics::{IkOptions, IkSolver};
-use crate::plan::{PlanError, StepPlan, StepSettings};
+use crate::plan::{PlanError, StepSettings};
 use crate::plots::{write_plots, PlotError, Sample, StepSpan};
 use crate::render::{RenderError, RenderSettings, Renderer};
-use crate::sim::{Foot, Sim, SimError};
+use crate::sim::{Foot, Perturbation, Sim, SimError};
 use crate::tour::{chain_order, CheckedStep, Planner, SafetySettings, Stance};
+use crate::trajectory::{CartesianLine, JointTrajectory};
 use crate::video::{find_ffmpeg, write_apng, FfmpegPipe, VideoError};
 
 /// Where a walk goes.
@@ -61,6 +62,20 @@ pub struct WalkConfig {
     pub capture_position_mm: f64,
     /// Largest landing orientation error at which the magnet may latch, deg.
     pub capture_orientation_deg: f64,
+    /// Approaches retried after a missed capture before the step aborts.
+    pub capture_retries: usize,
+    /// Pause at the pre-approach pose to measure the socket, s.
+    pub look: f64,
+    /// Largest socket error (from where the plan expects it) the final approach corrects, mm.
+    pub correction_range_mm: f64,
+    /// The same, as an angle, deg.
+    pub correction_range_deg: f64,
+    /// Errors of the simulated station, encoders and actuators (`None`: as drawn).
+    pub perturb: Option<Perturbation>,
+    /// Holding force of each latch, N (`None`: unlimited).
+    pub magnet_force_n: Option<f64>,
+    /// Holding torque of each latch, N·m (`None`: unlimited).
+    pub magnet_torque_nm: Option<f64>,
     /// Output folder; `None` writes nothing.
     pub out_dir: Option<PathBuf>,
     /// Replace an output folder even when it holds files this tool did not write.
@@ -96,6 +111,13 @@ impl WalkConfig {
             hold: 0.3,
             capture_position_mm: 2.0,
             capture_orientation_deg: 2.0,
+            capture_retries: 2,
+            look: 0.2,
+            correction_range_mm: 25.0,
+            correction_range_deg: 5.0,
+            perturb: None,
+            magnet_force_n: None,
+            magnet_torque_nm: None,
             out_dir: None,
             force: false,
             render: None,
@@ -240,6 +262,13 @@ pub struct StepReport {
     /// plan made before any motion, when re-planning found no clear path and the measured
     /// state was within 1e-4 rad and 0.1 mm of the nominal one).
     pub replanned: bool,
+    /// How far the socket was, as the foot saw it before the final approach, from where the
+    /// plan expected it, mm (0 when the approach ran uncorrected).
+    pub correction_mm: f64,
+    /// The same, as an angle, deg.
+    pub correction_deg: f64,
+    /// Approaches made (1 + retries after a missed capture).
+    pub capture_attempts: usize,
     /// Whether the foot was latched at the end of the step.
     pub latched: bool,
 }
@@ -309,6 +338,132 @@ fn close_to(
         .fold(0.0, f64::max);
     let (mm, deg) = landing_error(base, socket);
     dq < 1e-4 && mm < 0.1 && deg < 0.01
+}
+
+/// How a docking went.
+struct Docking {
+    position_mm: f64,
+    orientation_deg: f64,
+    correction_mm: f64,
+    correction_deg: f64,
+    attempts: usize,
+    captured: bool,
+}
+
+/// The final approach: the swing foot pauses at the pre-approach pose, measures the socket
+/// relative to itself (what a camera on the end effector sees), corrects the approach line to
+/// it when the error is within `correction_range`, approaches along the socket's axis, rests,
+/// and latches when the landing is within the capture tolerance. A miss backs off along the
+/// axis and tries again, up to `capture_retries` times; then the step aborts with the arm
+/// still held by the base foot.
+fn dock(
+    runner: &mut Runner<'_>,
+    planner: &Planner,
+    base: Foot,
+    to: usize,
+    nominal: &dyn JointTrajectory,
+) -> Result<Docking, WalkError> {
+    let cfg = runner.cfg;
+    let swing = base.other();
+    let chain = planner.chain(base);
+    let approach = planner.step.approach;
+    let mut docking = Docking {
+        position_mm: f64::NAN,
+        orientation_deg: f64::NAN,
+        correction_mm: 0.0,
+        correction_deg: 0.0,
+        attempts: 0,
+        captured: false,
+    };
+    while docking.attempts <= cfg.capture_retries {
+        docking.attempts += 1;
+        runner.hold(cfg.look)?;
+        // The socket as the foot sees it, against where it should be from here.
+        let seen = runner.sim.foot_pose(swing).inverse() * runner.sim.socket_pose(to);
+        let expected = Isometry3::translation(0.0, 0.0, -approach);
+        let (off_mm, off_deg) = landing_error(&seen, &expected);
+        let q_now = chain_order(base, &runner.sim.joint_positions());
+        let limits = vec![planner.step.joint_limits; chain.dof()];
+        let corrected = if off_mm <= cfg.correction_range_mm && off_deg <= cfg.correction_range_deg
+        {
+            let goal = chain.fk(&q_now) * seen;
+            CartesianLine::new(
+                chain,
+                &planner.solver,
+                &q_now,
+                &goal,
+                &limits,
+                planner.step.profile,
+                planner.step.line_speed,
+                planner.step.grid,
+            )
+            .ok()
+        } else {
+            None
+        };
+        if docking.attempts == 1 {
+            (docking.correction_mm, docking.correction_deg) = if corrected.is_some() {
+                (off_mm, off_deg)
+            } else {
+                (0.0, 0.0)
+            };
+        }
+        match &corrected {
+            Some(line) => runner.play_trajectory(base, line)?,
+            None if docking.attempts == 1 => runner.play_trajectory(base, nominal)?,
+            None => {
+                // Nothing better to aim at than where the plan said.
+                let goal = chain.fk(&q_now) * expected;
+                if let Ok(line) = CartesianLine::new(
+                    chain,
+                    &planner.solver,
+                    &q_now,
+                    &goal,
+                    &limits,
+                    planner.step.profile,
+                    planner.step.line_speed,
+                    planner.step.grid,
+                ) {
+                    runner.play_trajectory(base, &line)?;
+                }
+            }
+        }
+        runner.hold(cfg.settle)?;
+        let (pos_mm, ang_deg) =
+            landing_error(&runner.sim.foot_pose(swing), &runner.sim.socket_pose(to));
+        (docking.position_mm, docking.orientation_deg) = (pos_mm, ang_deg);
+        if pos_mm <= cfg.capture_position_mm && ang_deg <= cfg.capture_orientation_deg {
+            docking.captured = true;
+            return Ok(docking);
+        }
+        if docking.attempts > cfg.capture_retries {
+            break;
+        }
+        // Missed: back off along the foot's own axis to the approach distance, and retry.
+        let q_now = chain_order(base, &runner.sim.joint_positions());
+        let back = chain.fk(&q_now) * Isometry3::translation(0.0, 0.0, approach);
+        let line = CartesianLine::new(
+            chain,
+            &planner.solver,
+            &q_now,
+            &back,
+            &limits,
+            planner.step.profile,
+            planner.step.line_speed,
+            planner.step.grid,
+        )
+        .map_err(|source| WalkError::Plan {
+            index: runner.status.step,
+            from: "the missed socket".into(),
+            to: "the back-off pose".into(),
+            source: PlanError::Trajectory {
+                phase: "back-off",
+                source,
+            },
+        })?;
+        runner.play_trajectory(base, &line)?;
+    }
+    Ok(docking)
 }
 
 /// Distances beyond this are not resolved when measuring clearance, m.
@@ -462,16 +617,13 @@ impl Runner<'_> {
         Ok(())
     }
 
-    /// Plays a step plan (chain order for `base`).
-    fn play(&mut self, base: Foot, plan: &StepPlan) -> Result<(), WalkError> {
+    /// Plays a joint trajectory (chain order for `base`).
+    fn play_trajectory(&mut self, base: Foot, traj: &dyn JointTrajectory) -> Result<(), WalkError> {
         let dt = self.sim.timestep();
-        for phase in &plan.phases {
-            let traj = &phase.trajectory;
-            let n = (traj.duration() / dt).ceil() as usize;
-            for k in 1..=n {
-                let q = traj.position(k as f64 * dt);
-                self.advance(&chain_order(base, &q))?;
-            }
+        let n = (traj.duration() / dt).ceil() as usize;
+        for k in 1..=n {
+            let q = traj.position(k as f64 * dt);
+            self.advance(&chain_order(base, &q))?;
         }
         Ok(())
     }
@@ -613,7 +765,7 @@ fn plan_walk(
                         name(sim, t)
                     )));
                 }
-                let base_pose = sim.socket_pose(stance.base_socket);
+                let base_pose = sim.nominal_socket_pose(stance.base_socket);
                 let step = planner
                     .plan_step(sim, &stance, &base_pose, t)
                     .map_err(|source| WalkError::Plan {
@@ -676,6 +828,9 @@ pub fn run_walk_with(
     let wall = Instant::now();
     check_settings(cfg)?;
     let mut sim = Sim::load(&cfg.model)?;
+    if let Some(p) = &cfg.perturb {
+        sim.perturb(p);
+    }
     let start_socket = sim.socket_index(&cfg.start)?;
     sim.reset_home(cfg.start_foot, start_socket)?;
     let planner = Planner::new(
@@ -807,6 +962,9 @@ pub fn run_walk_with(
     let mut route = vec![names[start_socket].clone()];
     let mut steps = Vec::new();
     let mut nominal_stance = start.clone();
+    // Where the arm believes its base foot is: the start socket as drawn, then, after each
+    // step, the landed foot as its joints place it (the latch holds it where it landed).
+    let mut believed_base = runner.sim.nominal_socket_pose(start_socket);
     let mut stance = start;
     let mut failure = None;
     let mut spans = Vec::new();
@@ -821,12 +979,12 @@ pub fn run_walk_with(
                 names[from]
             )));
         }
-        // Re-plan from the measured state: base foot pose and joint angles.
+        // Re-plan from the measured joint angles; the base foot is where its socket is drawn
+        // (all the arm knows of it). The nominal plan was checked before any motion; the state
+        // differs from it by micrometres, so when re-planning finds nothing better it is used.
         stance.q = runner.sim.joint_positions();
-        let base_pose = runner.sim.foot_pose(base);
-        // The nominal plan was checked before any motion; the measured state differs from it
-        // by micrometres, so when re-planning finds nothing better the nominal plan is used.
-        let nominal_base = runner.sim.socket_pose(from);
+        let base_pose = believed_base;
+        let nominal_base = runner.sim.nominal_socket_pose(from);
         let replanned = match planner.replan_step(&mut runner.sim, &stance, &base_pose, to, nominal)
         {
             Ok(step) => Some(step),
@@ -852,11 +1010,26 @@ pub fn run_walk_with(
         };
         runner.next_clearance = t0;
         runner.sim.release(swing)?;
-        runner.play(base, &step.plan)?;
-        runner.hold(cfg.settle)?;
-        let (pos_mm, ang_deg) =
-            landing_error(&runner.sim.foot_pose(swing), &runner.sim.socket_pose(to));
-        let captured = pos_mm <= cfg.capture_position_mm && ang_deg <= cfg.capture_orientation_deg;
+        let (approach, before_approach) = step
+            .plan
+            .phases
+            .split_last()
+            .expect("a step ends with its approach");
+        for phase in before_approach {
+            runner.play_trajectory(base, phase.trajectory.as_ref())?;
+        }
+        let docking = dock(
+            &mut runner,
+            &planner,
+            base,
+            to,
+            approach.trajectory.as_ref(),
+        )?;
+        let (pos_mm, ang_deg, captured) = (
+            docking.position_mm,
+            docking.orientation_deg,
+            docking.captured,
+        );
         let mut jump_mm = 0.0;
         if captured {
             let before = runner.sim.foot_pose(swing).translation.vector;
@@ -890,6 +1063,9 @@ pub fn run_walk_with(
             unexpected_contacts: watch.contacts.len(),
             via_height_m: step.via_height,
             replanned: replanned.is_some(),
+            correction_mm: docking.correction_mm,
+            correction_deg: docking.correction_deg,
+            capture_attempts: docking.attempts,
             latched: captured,
         });
         if !captured {
@@ -903,6 +1079,8 @@ pub fn run_walk_with(
             break;
         }
         route.push(names[to].clone());
+        let q_latched = chain_order(base, &runner.sim.joint_positions());
+        believed_base *= planner.chain(base).fk(&q_latched);
         stance = step.next.clone();
         nominal_stance = nominal.next.clone();
     }
@@ -940,8 +1118,8 @@ pub fn run_walk_with(
     let sockets = (0..names.len())
         .map(|s| SocketReport {
             name: names[s].clone(),
-            position: runner.sim.socket_pose(s).translation.vector.into(),
-            axis: runner.sim.socket_axis(s).into(),
+            position: runner.sim.nominal_socket_pose(s).translation.vector.into(),
+            axis: (runner.sim.nominal_socket_pose(s).rotation * nalgebra::Vector3::z()).into(),
         })
         .collect();
     let report = WalkReport {

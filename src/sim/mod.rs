@@ -147,8 +147,28 @@ pub struct Sim {
     arm_body: Vec<bool>,
     /// Geom pairs watched for clearance.
     pairs: GeomPairs,
-    /// A second data for kinematic probes of planned paths; never stepped.
+    /// A second data for kinematic probes of planned paths; never stepped. Its model is the
+    /// nominal one (unperturbed).
     probe: MjData<Box<MjModel>>,
+    /// Socket latch poses as drawn (before any perturbation), world.
+    nominal_sockets: Vec<Isometry3<f64>>,
+    /// Encoder bias: measured = true + bias, rad, model order.
+    bias: [f64; 7],
+}
+
+/// Errors of the simulated world against its drawing, drawn from a seed.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct Perturbation {
+    /// Seed of the draw.
+    pub seed: u64,
+    /// Largest socket displacement, m (each socket: random direction, size uniform up to this).
+    pub socket_position: f64,
+    /// Largest socket tilt, rad (random axis, angle uniform up to this).
+    pub socket_angle: f64,
+    /// Largest encoder bias per joint, rad (uniform in ±this).
+    pub joint_offset: f64,
+    /// Largest relative error of each actuator's gain (uniform in ±this).
+    pub gain_error: f64,
 }
 
 fn iso_from(pos: &[f64; 3], mat: &[f64; 9]) -> Isometry3<f64> {
@@ -270,7 +290,11 @@ impl Sim {
             arm_body,
             pairs,
             probe,
+            nominal_sockets: Vec::new(),
+            bias: [0.0; 7],
         };
+        sim.data.forward();
+        sim.nominal_sockets = (0..sim.sockets.len()).map(|s| sim.socket_pose(s)).collect();
         sim.latched = sim.active_latches();
         Ok(sim)
     }
@@ -320,9 +344,13 @@ impl Sim {
                 name: "home".into(),
             })?;
         // The keyframe is written for foot A as base; foot B gets the same posture mirrored.
+        let key_q = {
+            let qpos = self.data.qpos();
+            self.qpos_adr.map(|a| qpos[a])
+        };
         let q_home = match foot {
-            Foot::A => self.joint_positions(),
-            Foot::B => mirrored(&self.joint_positions()),
+            Foot::A => key_q,
+            Foot::B => mirrored(&key_q),
         };
         let qpos = self.data.qpos_mut();
         for (a, v) in self.qpos_adr.iter().zip(&q_home) {
@@ -338,7 +366,12 @@ impl Sim {
             let qvel = self.data.qvel_mut();
             qvel.iter_mut().for_each(|v| *v = 0.0);
         }
-        self.set_command(&q_home);
+        {
+            let ctrl = self.data.ctrl_mut();
+            for (a, v) in self.actuators.iter().zip(&q_home) {
+                ctrl[*a] = *v;
+            }
+        }
         self.data
             .eq_active_mut()
             .iter_mut()
@@ -392,15 +425,82 @@ impl Sim {
         self.site_pose(self.sockets[socket].site)
     }
 
+    /// A socket's latch pose as drawn in the model, before any perturbation: what a planner
+    /// knows. [`Sim::socket_pose`] is where the socket really is.
+    pub fn nominal_socket_pose(&self, socket: usize) -> Isometry3<f64> {
+        self.nominal_sockets[socket]
+    }
+
+    /// Moves the sockets off their drawn poses, biases the joint encoders and changes the
+    /// actuator gains, all drawn from `p.seed`. Call before [`Sim::reset_home`].
+    pub fn perturb(&mut self, p: &Perturbation) {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(p.seed);
+        let unit = |rng: &mut rand_chacha::ChaCha8Rng| loop {
+            let v = Vector3::new(
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+                rng.gen_range(-1.0..1.0),
+            );
+            if v.norm() > 1e-3 && v.norm() <= 1.0 {
+                return v.normalize();
+            }
+        };
+        let offsets: Vec<(Vector3<f64>, UnitQuaternion<f64>)> = (0..self.sockets.len())
+            .map(|_| {
+                let d = unit(&mut rng) * rng.gen_range(0.0..=p.socket_position.max(0.0));
+                let axis = nalgebra::Unit::new_normalize(unit(&mut rng));
+                let r = UnitQuaternion::from_axis_angle(
+                    &axis,
+                    rng.gen_range(0.0..=p.socket_angle.max(0.0)),
+                );
+                (d, r)
+            })
+            .collect();
+        self.bias = std::array::from_fn(|_| rng.gen_range(-1.0..=1.0) * p.joint_offset);
+        let gains: Vec<f64> = (0..7)
+            .map(|_| 1.0 + rng.gen_range(-1.0..=1.0) * p.gain_error)
+            .collect();
+        let bodies: Vec<usize> = self.sockets.iter().map(|s| s.body).collect();
+        let actuators = self.actuators;
+        // SAFETY: body_pos/body_quat of bodies whose parent is the world, and the gain and bias
+        // parameters of position actuators, are plain numbers: writing them changes no sizes
+        // or indices. The sockets are static bodies, so no derived quantity goes stale
+        // beyond what the next forward pass recomputes.
+        let model = unsafe { self.data.model_mut() };
+        for (b, (d, r)) in bodies.iter().zip(&offsets) {
+            let pos = &mut model.body_pos_mut()[*b];
+            for i in 0..3 {
+                pos[i] += d[i];
+            }
+            let q0 = model.body_quat()[*b];
+            let q =
+                *r * UnitQuaternion::from_quaternion(Quaternion::new(q0[0], q0[1], q0[2], q0[3]));
+            model.body_quat_mut()[*b] = quat_wxyz(&q);
+        }
+        for (a, g) in actuators.iter().zip(&gains) {
+            // SAFETY: see above.
+            let gain = unsafe { model.actuator_gainprm_mut() };
+            gain[*a][0] *= g;
+            let kp = gain[*a][0];
+            model.actuator_biasprm_mut()[*a][1] = -kp;
+        }
+        self.data.forward();
+    }
+
     /// Socket axis (latch z) in world coordinates, unit vector.
     pub fn socket_axis(&self, socket: usize) -> Vector3<f64> {
         self.socket_pose(socket).rotation * Vector3::z()
     }
 
-    /// Measured joint angles, radians, foot A to foot B.
+    /// Measured joint angles (encoder readings, bias included), radians, foot A to foot B.
     pub fn joint_positions(&self) -> [f64; 7] {
         let qpos = self.data.qpos();
-        self.qpos_adr.map(|a| qpos[a])
+        let mut q = self.qpos_adr.map(|a| qpos[a]);
+        for (v, b) in q.iter_mut().zip(&self.bias) {
+            *v += b;
+        }
+        q
     }
 
     /// Measured joint rates, rad/s.
@@ -409,17 +509,23 @@ impl Sim {
         self.dof_adr.map(|a| qvel[a])
     }
 
-    /// Commanded joint angles (actuator set-points), radians.
+    /// Commanded joint angles, in encoder terms like [`Sim::joint_positions`], radians.
     pub fn command(&self) -> [f64; 7] {
         let ctrl = self.data.ctrl();
-        self.actuators.map(|a| ctrl[a])
+        let mut q = self.actuators.map(|a| ctrl[a]);
+        for (v, b) in q.iter_mut().zip(&self.bias) {
+            *v += b;
+        }
+        q
     }
 
-    /// Sets the position actuators' set-points, radians.
+    /// Sets the position actuators' set-points, in encoder terms, radians: the servo brings
+    /// the encoder reading (not the true angle) to `q`.
     pub fn set_command(&mut self, q: &[f64]) {
+        let bias = self.bias;
         let ctrl = self.data.ctrl_mut();
-        for (a, v) in self.actuators.iter().zip(q) {
-            ctrl[*a] = *v;
+        for ((a, v), b) in self.actuators.iter().zip(q).zip(&bias) {
+            ctrl[*a] = *v - b;
         }
     }
 
@@ -496,16 +602,16 @@ impl Sim {
         self.pairs.measure(&mut self.data, base_body, reach)
     }
 
-    /// Clearance of a configuration that is only planned: `base` docked on `socket`, joints at
-    /// `q` (model order). Computed kinematically on a separate data; the simulation is untouched.
+    /// Clearance of a configuration that is only planned: `base` latched at `base_pose` (world),
+    /// joints at `q` (model order). Computed kinematically on a separate data; the simulation is untouched.
     pub fn probe_clearance(
         &mut self,
         base: Foot,
-        socket: usize,
+        base_pose: &Isometry3<f64>,
         q: &[f64; 7],
         reach: f64,
     ) -> Clearance {
-        let socket_pose = self.socket_pose(socket);
+        let socket_pose = *base_pose;
         let base_ids = &self.feet[base.index()];
         let (base_body, base_site) = (base_ids.body, base_ids.site);
         let set = |probe: &mut MjData<Box<MjModel>>,
