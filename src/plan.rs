@@ -79,6 +79,26 @@ pub enum PlanError {
         /// The two geoms involved.
         between: String,
     },
+    /// Even slowed down, the step would load the base foot's latch beyond its capacity.
+    #[error(
+        "the latch would have to hold {force_n:.4} N and {torque_nm:.4} N·m (capacity \
+         {force_capacity_n:.4} N, {torque_capacity_nm:.4} N·m) even with the step slowed {slowdown:.1}x"
+    )]
+    MagnetOverload {
+        /// Predicted peak force, N.
+        force_n: f64,
+        /// Predicted peak torque, N·m.
+        torque_nm: f64,
+        /// Holding force, N.
+        force_capacity_n: f64,
+        /// Holding torque, N·m.
+        torque_capacity_nm: f64,
+        /// Slow-down tried last.
+        slowdown: f64,
+    },
+    /// The load prediction failed.
+    #[error("latch load prediction failed: {0}")]
+    Prediction(String),
     /// A trajectory could not be built.
     #[error("{phase} trajectory")]
     Trajectory {

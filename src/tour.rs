@@ -73,6 +73,9 @@ pub struct CheckedStep {
     pub pre_approach_q: Vec<f64>,
 }
 
+/// The most a step is slowed to keep its latch load within the magnet's capacity.
+pub const MAX_SLOWDOWN: f64 = 8.0;
+
 /// Joint vector in chain order for `base` from model order (foot A to B), and back.
 pub fn chain_order(base: Foot, q: &[f64]) -> Vec<f64> {
     let mut v = q.to_vec();
@@ -275,6 +278,75 @@ impl Planner {
             between: format!("{} and {}", sim.geom_name(pair.0), sim.geom_name(pair.1)),
         };
         Ok(Err((station_slack.min(self_slack), miss)))
+    }
+
+    /// The peak load the step puts on the base foot's latch, predicted by simulating it on the
+    /// nominal model from rest: `(force N, torque N·m)`.
+    pub fn predict_load(
+        &self,
+        sim: &mut Sim,
+        stance: &Stance,
+        base_pose: &Isometry3<f64>,
+        step: &CheckedStep,
+    ) -> Result<(f64, f64), crate::sim::SimError> {
+        let dt = sim.timestep();
+        let base = stance.base;
+        let commands = step.plan.phases.iter().flat_map(move |phase| {
+            let traj = &phase.trajectory;
+            let n = (traj.duration() / dt).ceil() as usize;
+            (1..=n).map(move |k| to_array(&chain_order(base, &traj.position(k as f64 * dt))))
+        });
+        sim.predict_latch_load(base, base_pose, stance.base_socket, &stance.q, commands)
+    }
+
+    /// Plans the step like [`Planner::plan_step`] (or, given `nominal`, like
+    /// [`Planner::replan_step`]) and, when `magnet` limits the latch's holding force and
+    /// torque, slows it until the predicted peak load fits: velocity limits and line speed
+    /// divided by `k`, accelerations by `k²`, up to `k = 8`. Returns the step and `k`.
+    pub fn plan_step_within(
+        &self,
+        sim: &mut Sim,
+        stance: &Stance,
+        base_pose: &Isometry3<f64>,
+        target: usize,
+        nominal: Option<&CheckedStep>,
+        magnet: Option<(f64, f64)>,
+    ) -> Result<(CheckedStep, f64), PlanError> {
+        let plan = |planner: &Planner, sim: &mut Sim| match nominal {
+            Some(n) => planner.replan_step(sim, stance, base_pose, target, n),
+            None => planner.plan_step(sim, stance, base_pose, target),
+        };
+        let mut step = plan(self, sim)?;
+        let Some((force_cap, torque_cap)) = magnet else {
+            return Ok((step, 1.0));
+        };
+        let mut k = 1.0f64;
+        loop {
+            let (force, torque) = self
+                .predict_load(sim, stance, base_pose, &step)
+                .map_err(|e| PlanError::Prediction(e.to_string()))?;
+            let ratio = (force / force_cap).max(torque / torque_cap);
+            if ratio <= 1.0 {
+                return Ok((step, k));
+            }
+            if k >= MAX_SLOWDOWN {
+                return Err(PlanError::MagnetOverload {
+                    force_n: force,
+                    torque_nm: torque,
+                    force_capacity_n: force_cap,
+                    torque_capacity_nm: torque_cap,
+                    slowdown: k,
+                });
+            }
+            // Inertial loads scale with 1/k²; aim a little below the capacity.
+            k = (k * (1.1 * ratio.sqrt()).max(1.25)).min(MAX_SLOWDOWN);
+            let mut slow = self.step.clone();
+            slow.joint_limits.velocity /= k;
+            slow.joint_limits.acceleration /= k * k;
+            slow.line_speed /= k;
+            let slower = Planner::new(slow, self.safety.clone(), self.solver.clone());
+            step = plan(&slower, sim)?;
+        }
     }
 
     /// Smallest clearance and joint travel along a plan, sampled every `sample_dt`.

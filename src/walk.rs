@@ -95,6 +95,14 @@ pub struct WalkConfig {
 }
 
 impl WalkConfig {
+    /// The magnet's holding force (N) and torque (N·m), when either is limited.
+    pub fn magnet(&self) -> Option<(f64, f64)> {
+        match (self.magnet_force_n, self.magnet_torque_nm) {
+            (None, None) => None,
+            (f, t) => Some((f.unwrap_or(f64::INFINITY), t.unwrap_or(f64::INFINITY))),
+        }
+    }
+
     /// The default walk on `model`: s0 → s1 → s2 with foot A starting on s0, no outputs.
     pub fn new(model: PathBuf) -> Self {
         Self {
@@ -154,6 +162,16 @@ pub enum WalkError {
         to: String,
         /// Why.
         source: PlanError,
+    },
+    /// The simulation stopped being sound during a step.
+    #[error("simulation stopped at t = {time:.3} s during step {step}: {what}")]
+    Diverged {
+        /// Step under way (0: before the first).
+        step: usize,
+        /// Simulated time, s.
+        time: f64,
+        /// What was found.
+        what: String,
     },
     /// No route reaches the goal socket.
     #[error(
@@ -269,6 +287,12 @@ pub struct StepReport {
     pub correction_deg: f64,
     /// Approaches made (1 + retries after a missed capture).
     pub capture_attempts: usize,
+    /// Largest constraint force on any active latch during the step, N.
+    pub peak_latch_force_n: f64,
+    /// Largest constraint torque on any active latch during the step, N·m.
+    pub peak_latch_torque_nm: f64,
+    /// How much the step was slowed to stay within the magnet's capacity (1: not at all).
+    pub slowdown: f64,
     /// Whether the foot was latched at the end of the step.
     pub latched: bool,
 }
@@ -478,6 +502,8 @@ struct StepWatch {
     station_m: f64,
     self_m: f64,
     contacts: BTreeSet<(usize, usize)>,
+    force_n: f64,
+    torque_nm: f64,
 }
 
 /// Where a running walk is, for progress displays.
@@ -571,6 +597,10 @@ impl Runner<'_> {
         for pair in self.sim.unexpected_contact_pairs() {
             self.watch.contacts.insert(pair);
         }
+        for (_, force, torque) in self.sim.latch_loads() {
+            self.watch.force_n = self.watch.force_n.max(force);
+            self.watch.torque_nm = self.watch.torque_nm.max(torque);
+        }
         if self.sim.time() + 1e-9 >= self.next_clearance {
             self.next_clearance += 1.0 / self.cfg.clearance_hz;
             let c = self.sim.clearance_now(foot, CLEARANCE_REACH);
@@ -585,7 +615,11 @@ impl Runner<'_> {
     /// One physics step with set-point `q_model` (model order).
     fn advance(&mut self, q_model: &[f64]) -> Result<(), WalkError> {
         self.sim.set_command(q_model);
-        self.sim.step()?;
+        let step = self.status.step;
+        self.sim.step().map_err(|e| match e {
+            SimError::Diverged { time, what } => WalkError::Diverged { step, time, what },
+            other => WalkError::Sim(other),
+        })?;
         self.measure();
         let t = self.sim.time() + 1e-9;
         if self.renderer.is_some() {
@@ -847,7 +881,26 @@ pub fn run_walk_with(
 
     // Every step is planned, on nominal poses, before anything moves.
     let t_plan = Instant::now();
-    let planned = plan_walk(&mut sim, cfg, &planner, &start)?;
+    let mut planned = plan_walk(&mut sim, cfg, &planner, &start)?;
+    // With a magnet capacity, every step is checked against it (and slowed) before motion.
+    let mut slowdowns = vec![1.0; planned.len()];
+    if let Some(magnet) = cfg.magnet() {
+        let mut stance = start.clone();
+        for (k, (to, step)) in planned.iter_mut().enumerate() {
+            let base_pose = sim.nominal_socket_pose(stance.base_socket);
+            let (fitted, slowdown) = planner
+                .plan_step_within(&mut sim, &stance, &base_pose, *to, Some(step), Some(magnet))
+                .map_err(|source| WalkError::Plan {
+                    index: k + 1,
+                    from: sim.sockets()[stance.base_socket].name.clone(),
+                    to: sim.sockets()[*to].name.clone(),
+                    source,
+                })?;
+            stance = fitted.next.clone();
+            *step = std::rc::Rc::new(fitted);
+            slowdowns[k] = slowdown;
+        }
+    }
     let planning_time_s = t_plan.elapsed().as_secs_f64();
 
     // Renderer (this checks the camera and size), then outputs: only once the route is known
@@ -985,9 +1038,18 @@ pub fn run_walk_with(
         stance.q = runner.sim.joint_positions();
         let base_pose = believed_base;
         let nominal_base = runner.sim.nominal_socket_pose(from);
-        let replanned = match planner.replan_step(&mut runner.sim, &stance, &base_pose, to, nominal)
-        {
-            Ok(step) => Some(step),
+        let replanned = match planner.plan_step_within(
+            &mut runner.sim,
+            &stance,
+            &base_pose,
+            to,
+            Some(nominal),
+            cfg.magnet(),
+        ) {
+            Ok((step, slowdown)) => {
+                slowdowns[k] = slowdown;
+                Some(step)
+            }
             Err(_) if close_to(&stance, &nominal_stance, &base_pose, &nominal_base) => None,
             Err(source) => {
                 let (from, to) = (names[from].clone(), names[to].clone());
@@ -1066,6 +1128,9 @@ pub fn run_walk_with(
             correction_mm: docking.correction_mm,
             correction_deg: docking.correction_deg,
             capture_attempts: docking.attempts,
+            peak_latch_force_n: watch.force_n,
+            peak_latch_torque_nm: watch.torque_nm,
+            slowdown: slowdowns[k],
             latched: captured,
         });
         if !captured {

@@ -101,6 +101,18 @@ pub enum SimError {
         /// Foot asked to release.
         foot: Foot,
     },
+    /// The other foot's latch is not holding as it should.
+    #[error("refusing to release: the latch of foot {foot} is not confirmed")]
+    UnconfirmedLatch {
+        /// The foot whose latch was checked.
+        foot: Foot,
+    },
+    /// No foot is latched: the arm would float away.
+    #[error("no foot is latched at t = {time:.3} s")]
+    Unheld {
+        /// Simulated time, s.
+        time: f64,
+    },
     /// The simulation state became non-finite.
     #[error("simulation diverged at t = {time:.3} s: {what}")]
     Diverged {
@@ -154,7 +166,21 @@ pub struct Sim {
     nominal_sockets: Vec<Isometry3<f64>>,
     /// Encoder bias: measured = true + bias, rad, model order.
     bias: [f64; 7],
+    /// MuJoCo's warning counters after the last step.
+    warnings: Vec<i32>,
 }
+
+/// MuJoCo's warning kinds, in `mjtWarning` order.
+const WARNING_NAMES: [&str; 8] = [
+    "inertia matrix too close to singular",
+    "too many contacts",
+    "too many constraints",
+    "too many visual geoms",
+    "bad qpos",
+    "bad qvel",
+    "bad qacc",
+    "bad ctrl",
+];
 
 /// Errors of the simulated world against its drawing, drawn from a seed.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
@@ -292,10 +318,12 @@ impl Sim {
             probe,
             nominal_sockets: Vec::new(),
             bias: [0.0; 7],
+            warnings: Vec::new(),
         };
         sim.data.forward();
         sim.nominal_sockets = (0..sim.sockets.len()).map(|s| sim.socket_pose(s)).collect();
         sim.latched = sim.active_latches();
+        sim.warnings = sim.data.warning().iter().map(|w| w.number).collect();
         Ok(sim)
     }
 
@@ -403,12 +431,7 @@ impl Sim {
     }
 
     fn body_pose(&self, body: usize) -> Isometry3<f64> {
-        let p = self.data.xpos()[body];
-        let q = self.data.xquat()[body];
-        Isometry3::from_parts(
-            Translation3::new(p[0], p[1], p[2]),
-            UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])),
-        )
+        body_pose_of(&self.data, body)
     }
 
     fn site_pose(&self, site: usize) -> Isometry3<f64> {
@@ -539,8 +562,12 @@ impl Sim {
         self.data.model().opt().timestep
     }
 
-    /// Advances one physics step; fails if the state stops being finite.
+    /// Advances one physics step. Fails when the state stops being finite, when MuJoCo raises
+    /// a warning, or when no foot is latched (the arm would drift away).
     pub fn step(&mut self) -> Result<(), SimError> {
+        if self.latched.iter().all(Option::is_none) {
+            return Err(SimError::Unheld { time: self.time() });
+        }
         self.data.step();
         if !self
             .data
@@ -553,6 +580,17 @@ impl Sim {
                 time: self.time(),
                 what: "non-finite qpos or qvel".into(),
             });
+        }
+        let counts: Vec<i32> = self.data.warning().iter().map(|w| w.number).collect();
+        for (i, (now, before)) in counts.iter().zip(&self.warnings).enumerate() {
+            if now > before {
+                let what = WARNING_NAMES.get(i).copied().unwrap_or("unknown warning");
+                self.warnings = counts.clone();
+                return Err(SimError::Diverged {
+                    time: self.time(),
+                    what: format!("MuJoCo warning: {what}"),
+                });
+            }
         }
         Ok(())
     }
@@ -582,10 +620,27 @@ impl Sim {
         self.latched[foot.index()] = Some(socket);
     }
 
-    /// Releases `foot`. Refused unless the other foot is latched.
+    /// Releases `foot`. Refused unless the other foot's latch is confirmed: its weld is on and
+    /// holds the foot within 1 mm and 1 deg of where it latched.
     pub fn release(&mut self, foot: Foot) -> Result<(), SimError> {
-        if self.latched[foot.other().index()].is_none() {
+        let other = foot.other();
+        let Some(s) = self.latched[other.index()] else {
             return Err(SimError::UnsafeRelease { foot });
+        };
+        let weld = self.sockets[s].welds[other.index()];
+        let data = self.data.model().eq_data()[weld];
+        let relpose = Isometry3::from_parts(
+            Translation3::new(data[3], data[4], data[5]),
+            UnitQuaternion::from_quaternion(Quaternion::new(data[6], data[7], data[8], data[9])),
+        );
+        let now = self.body_pose(self.sockets[s].body).inverse()
+            * self.body_pose(self.feet[other.index()].body);
+        let off = relpose.inverse() * now;
+        if !self.data.eq_active()[weld]
+            || off.translation.vector.norm() > 1e-3
+            || off.rotation.angle() > 1f64.to_radians()
+        {
+            return Err(SimError::UnconfirmedLatch { foot: other });
         }
         if let Some(s) = self.latched[foot.index()].take() {
             let weld = self.sockets[s].welds[foot.index()];
@@ -611,13 +666,16 @@ impl Sim {
         q: &[f64; 7],
         reach: f64,
     ) -> Clearance {
-        let socket_pose = *base_pose;
-        let base_ids = &self.feet[base.index()];
-        let (base_body, base_site) = (base_ids.body, base_ids.site);
-        let set = |probe: &mut MjData<Box<MjModel>>,
-                   root: &Isometry3<f64>,
-                   qpos_adr: &[usize; 7],
-                   root_qpos: usize| {
+        self.place_probe(base, base_pose, q);
+        self.pairs
+            .measure(&mut self.probe, self.feet[base.index()].body, reach)
+    }
+
+    /// Places the arm in the probe data kinematically: joints at `q` (model order, true
+    /// angles), the root chosen so that `base`'s latch site lies at `base_pose`.
+    fn place_probe(&mut self, base: Foot, base_pose: &Isometry3<f64>, q: &[f64; 7]) {
+        let (qpos_adr, root_qpos) = (self.qpos_adr, self.root_qpos);
+        let set = |probe: &mut MjData<Box<MjModel>>, root: &Isometry3<f64>| {
             let qpos = probe.qpos_mut();
             qpos[root_qpos..root_qpos + 3].copy_from_slice(root.translation.vector.as_slice());
             qpos[root_qpos + 3..root_qpos + 7].copy_from_slice(&quat_wxyz(&root.rotation));
@@ -626,19 +684,82 @@ impl Sim {
             }
             probe.forward_kinematics();
         };
-        set(
-            &mut self.probe,
-            &Isometry3::identity(),
-            &self.qpos_adr,
-            self.root_qpos,
-        );
-        let root_to_base = iso_from(
-            &self.probe.site_xpos()[base_site],
-            &self.probe.site_xmat()[base_site],
-        );
-        let root = socket_pose * root_to_base.inverse();
-        set(&mut self.probe, &root, &self.qpos_adr, self.root_qpos);
-        self.pairs.measure(&mut self.probe, base_body, reach)
+        set(&mut self.probe, &Isometry3::identity());
+        let site = self.feet[base.index()].site;
+        let root_to_base = iso_from(&self.probe.site_xpos()[site], &self.probe.site_xmat()[site]);
+        set(&mut self.probe, &(base_pose * root_to_base.inverse()));
+    }
+
+    /// Load on each active latch in the last step: `(foot, force N, torque N·m)`, from the
+    /// weld's constraint forces (its three translational rows, and its three rotational rows,
+    /// which MuJoCo scales like torques).
+    pub fn latch_loads(&self) -> Vec<(Foot, f64, f64)> {
+        let active = self.data.eq_active();
+        let mut out = Vec::new();
+        for foot in [Foot::A, Foot::B] {
+            let Some(s) = self.latched[foot.index()] else {
+                continue;
+            };
+            let weld = self.sockets[s].welds[foot.index()];
+            if active[weld] {
+                let (f, t) = weld_load(&self.data, weld);
+                out.push((foot, f, t));
+            }
+        }
+        out
+    }
+
+    /// Predicts the peak load on `base`'s latch over a planned motion, by simulating it on the
+    /// probe data (the nominal model): the arm starts at rest at `q_start` (model order) with
+    /// `base` latched at `base_pose`, and each element of `commands` is one physics step's
+    /// set-point. Returns `(peak force N, peak torque N·m)`. The simulation is untouched.
+    pub fn predict_latch_load(
+        &mut self,
+        base: Foot,
+        base_pose: &Isometry3<f64>,
+        socket: usize,
+        q_start: &[f64; 7],
+        commands: impl Iterator<Item = [f64; 7]>,
+    ) -> Result<(f64, f64), SimError> {
+        // Place the arm kinematically, at rest, its base foot on the believed pose.
+        self.probe.reset();
+        self.place_probe(base, base_pose, q_start);
+        let base_body = self.feet[base.index()].body;
+        // Latch the base where it is, in the probe.
+        let weld = self.sockets[socket].welds[base.index()];
+        let socket_body = self.sockets[socket].body;
+        let rel =
+            body_pose_of(&self.probe, socket_body).inverse() * body_pose_of(&self.probe, base_body);
+        {
+            // SAFETY: as in `engage`: plain numbers of the probe's own model.
+            let eq_data = unsafe { self.probe.model_mut().eq_data_mut() };
+            eq_data[weld][3..6].copy_from_slice(rel.translation.vector.as_slice());
+            eq_data[weld][6..10].copy_from_slice(&quat_wxyz(&rel.rotation));
+        }
+        self.probe
+            .eq_active_mut()
+            .iter_mut()
+            .for_each(|a| *a = false);
+        self.probe.eq_active_mut()[weld] = true;
+        let actuators = self.actuators;
+        let (mut force, mut torque) = (0.0f64, 0.0f64);
+        for q in commands {
+            let ctrl = self.probe.ctrl_mut();
+            for (a, v) in actuators.iter().zip(&q) {
+                ctrl[*a] = *v;
+            }
+            self.probe.step();
+            let (f, t) = weld_load(&self.probe, weld);
+            force = force.max(f);
+            torque = torque.max(t);
+            if !f.is_finite() {
+                return Err(SimError::Diverged {
+                    time: self.probe.time(),
+                    what: "load prediction".into(),
+                });
+            }
+        }
+        Ok((force, torque))
     }
 
     /// Names of the geom pairs (arm, other) in contact in the last step that are not a foot on
@@ -694,6 +815,35 @@ impl Sim {
             })
             .collect()
     }
+}
+
+/// Force (N) and torque (N·m) magnitudes of weld `weld`'s constraint rows in `data`.
+fn weld_load(data: &MjData<Box<MjModel>>, weld: usize) -> (f64, f64) {
+    let types = data.efc_type();
+    let ids = data.efc_id();
+    // SAFETY: efc_force holds nefc values once a step has run; it is only read here.
+    let forces = unsafe { data.efc_force() };
+    let rows: Vec<f64> = types
+        .iter()
+        .zip(ids)
+        .zip(forces)
+        .filter(|((t, id), _)| **t == MjtConstraint::mjCNSTR_EQUALITY && **id as usize == weld)
+        .map(|(_, f)| *f)
+        .collect();
+    if rows.len() < 6 {
+        return (0.0, 0.0);
+    }
+    let norm = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
+    (norm(&rows[0..3]), norm(&rows[3..6]))
+}
+
+fn body_pose_of(data: &MjData<Box<MjModel>>, body: usize) -> Isometry3<f64> {
+    let p = data.xpos()[body];
+    let q = data.xquat()[body];
+    Isometry3::from_parts(
+        Translation3::new(p[0], p[1], p[2]),
+        UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])),
+    )
 }
 
 /// MuJoCo's multi-line messages folded into one line.
