@@ -12,6 +12,7 @@ pub mod render;
 pub mod route;
 pub mod scenario;
 pub mod sim;
+pub mod sweep;
 pub mod tour;
 pub mod trajectory;
 pub mod video;

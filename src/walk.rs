@@ -670,9 +670,8 @@ fn is_our_output(path: &Path) -> bool {
         .and_then(|n| n.to_str())
         .unwrap_or_default();
     match name {
-        "report.json" | "report.json.tmp" | "telemetry.csv" | "walk.mp4" | "walk.apng" => {
-            path.is_file()
-        }
+        "report.json" | "report.json.tmp" | "telemetry.csv" | "walk.mp4" | "walk.apng"
+        | "runs.jsonl" | "runs.jsonl.tmp" | "summary.json" | "summary.json.tmp" => path.is_file(),
         "plots" => {
             path.is_dir()
                 && fs::read_dir(path).is_ok_and(|entries| {
@@ -740,6 +739,12 @@ fn prepare_output(dir: &Path, render: bool, force: bool) -> Result<Option<PathBu
     let frames = dir.join("frames");
     fs::create_dir_all(&frames).map_err(|e| output_error(&frames, e))?;
     Ok(Some(frames))
+}
+
+/// Makes an output folder ready (see [`WalkConfig::force`]): creates it, or clears an earlier
+/// run's outputs from it; refuses one that holds anything else unless `force`.
+pub fn prepare_output_dir(dir: &Path, force: bool) -> Result<(), WalkError> {
+    prepare_output(dir, false, force).map(|_| ())
 }
 
 /// Writes `text` to `path` through a temporary file and a rename, so a crash never leaves a

@@ -21,8 +21,92 @@ const DEFAULT_SCENARIO: &str = "scenarios/default.toml";
 /// here override the scenario's values. Writes OUT/frames/frame_NNNNNN.png, OUT/telemetry.csv
 /// and OUT/report.json, and prints the landing error and clearance of every step.
 #[derive(Debug, Parser)]
-#[command(version, about, long_about)]
+#[command(version, about, long_about, args_conflicts_with_subcommands = true)]
 struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    #[command(flatten)]
+    walk: WalkArgs,
+}
+
+#[derive(Debug, clap::Subcommand)]
+enum Command {
+    /// Run many walks of a scenario on perturbed stations (no rendering) and summarise them.
+    Sweep(SweepArgs),
+    /// Combine the runs of sweep shards into one runs.jsonl and summary.json.
+    Merge(MergeArgs),
+}
+
+/// Monte Carlo sweep: writes OUT/runs.jsonl (one line per run) and OUT/summary.json.
+#[derive(Debug, clap::Args)]
+struct SweepArgs {
+    /// Scenario every run walks.
+    #[arg(long, default_value = DEFAULT_SCENARIO)]
+    scenario: PathBuf,
+    /// Runs in the whole sweep (all shards together).
+    #[arg(long, default_value_t = 100)]
+    runs: usize,
+    /// Seed of the sweep: run i is perturbed from a seed derived from this and i.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Run only shard I of N (0-based); default from SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT
+    /// or JOB_COMPLETION_INDEX (with --shards).
+    #[arg(long)]
+    shard: Option<String>,
+    /// Number of shards when the index comes from JOB_COMPLETION_INDEX.
+    #[arg(long)]
+    shards: Option<usize>,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Largest socket displacement, mm.
+    #[arg(long, default_value_t = 3.0)]
+    socket_mm: f64,
+    /// Largest socket tilt, deg.
+    #[arg(long, default_value_t = 2.0)]
+    socket_deg: f64,
+    /// Largest encoder bias per joint, deg.
+    #[arg(long, default_value_t = 0.0)]
+    joint_deg: f64,
+    /// Largest relative actuator gain error.
+    #[arg(long, default_value_t = 0.0)]
+    gain: f64,
+    /// A run succeeds when every landing is within this, mm.
+    #[arg(long, default_value_t = 0.5)]
+    tolerance_mm: f64,
+    /// And within this, deg.
+    #[arg(long, default_value_t = 0.2)]
+    tolerance_deg: f64,
+    /// Output folder.
+    #[arg(short, long, default_value = "out/sweep")]
+    out: PathBuf,
+    /// Replace the output folder even if it holds files an earlier run did not write.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Merge sweep shards.
+#[derive(Debug, clap::Args)]
+struct MergeArgs {
+    /// Shard output folders (each with a runs.jsonl).
+    #[arg(required = true)]
+    shards: Vec<PathBuf>,
+    /// Output folder.
+    #[arg(short, long, default_value = "out/sweep")]
+    out: PathBuf,
+    /// Tolerances recorded in the summary, mm.
+    #[arg(long, default_value_t = 0.5)]
+    tolerance_mm: f64,
+    /// And deg.
+    #[arg(long, default_value_t = 0.2)]
+    tolerance_deg: f64,
+    /// Replace the output folder even if it holds files an earlier run did not write.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Debug, clap::Args)]
+struct WalkArgs {
     /// Scenario file (TOML).
     #[arg(long, default_value = DEFAULT_SCENARIO)]
     scenario: PathBuf,
@@ -133,7 +217,12 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    match run(cli) {
+    let result = match cli.command {
+        Some(Command::Sweep(args)) => sweep(args),
+        Some(Command::Merge(args)) => merge(args),
+        None => run(cli.walk),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("Error: {e:#}");
@@ -153,7 +242,102 @@ fn resolve_scenario(path: PathBuf) -> PathBuf {
     path
 }
 
-fn run(cli: Cli) -> Result<()> {
+fn print_summary(s: &stationarm::sweep::Summary) {
+    println!(
+        "{} runs: success rate {:.3} ({} succeeded, {} completed; success = every step latched \
+         within {} mm and {} deg)",
+        s.runs, s.success_rate, s.successes, s.completed, s.tolerance_mm, s.tolerance_deg
+    );
+    let show = |name: &str, d: &Option<stationarm::sweep::Distribution>| {
+        if let Some(d) = d {
+            println!(
+                "  {name:<28} median {:.4}  p95 {:.4}  max {:.4}",
+                d.median, d.p95, d.max
+            );
+        }
+    };
+    show("worst landing error (mm)", &s.landing_position_mm);
+    show("worst landing error (deg)", &s.landing_orientation_deg);
+    show("peak latch force (N)", &s.latch_force_n);
+    show("peak latch torque (N m)", &s.latch_torque_nm);
+}
+
+fn sweep(args: SweepArgs) -> Result<()> {
+    use stationarm::sweep::{run_sweep, summarize, write_outputs, Shard, SweepConfig};
+    let scenario = Scenario::load(&resolve_scenario(args.scenario))?;
+    let shard = match &args.shard {
+        Some(text) => Shard::parse(text).map_err(anyhow::Error::msg)?,
+        None => Shard::from_env(args.shards)
+            .map_err(anyhow::Error::msg)?
+            .unwrap_or(Shard::ALL),
+    };
+    for (name, v) in [
+        ("--socket-mm", args.socket_mm),
+        ("--socket-deg", args.socket_deg),
+        ("--joint-deg", args.joint_deg),
+        ("--gain", args.gain),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            bail!("{name} must be a number >= 0, got {v}");
+        }
+    }
+    if args.runs == 0 {
+        bail!("--runs must be at least 1");
+    }
+    stationarm::walk::prepare_output_dir(&args.out, args.force)?;
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let cfg = SweepConfig {
+        walk: scenario.walk,
+        runs: args.runs,
+        seed: args.seed,
+        limits: stationarm::sim::Perturbation {
+            seed: 0,
+            socket_position: args.socket_mm / 1000.0,
+            socket_angle: args.socket_deg.to_radians(),
+            joint_offset: args.joint_deg.to_radians(),
+            gain_error: args.gain,
+        },
+        shard,
+        threads,
+        tolerance_mm: args.tolerance_mm,
+        tolerance_deg: args.tolerance_deg,
+    };
+    let t = std::time::Instant::now();
+    let records = run_sweep(&cfg);
+    let summary = summarize(&records, args.tolerance_mm, args.tolerance_deg);
+    write_outputs(&args.out, &records, &summary)?;
+    println!(
+        "shard {}/{}: {} runs in {:.1} s on {threads} threads",
+        shard.index,
+        shard.count,
+        records.len(),
+        t.elapsed().as_secs_f64()
+    );
+    print_summary(&summary);
+    println!(
+        "runs: {0}/runs.jsonl, summary: {0}/summary.json",
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn merge(args: MergeArgs) -> Result<()> {
+    use stationarm::sweep::{merge, summarize, write_outputs};
+    let records = merge(&args.shards)?;
+    stationarm::walk::prepare_output_dir(&args.out, args.force)?;
+    let summary = summarize(&records, args.tolerance_mm, args.tolerance_deg);
+    write_outputs(&args.out, &records, &summary)?;
+    print_summary(&summary);
+    println!(
+        "runs: {0}/runs.jsonl, summary: {0}/summary.json",
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn run(cli: WalkArgs) -> Result<()> {
     let scenario = Scenario::load(&resolve_scenario(cli.scenario))?;
     if cli.list_cameras {
         let model = cli.model.unwrap_or(scenario.walk.model.clone());
