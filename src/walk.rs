@@ -21,7 +21,7 @@ use crate::plots::{write_plots, PlotError, Sample, StepSpan};
 use crate::render::{RenderError, RenderSettings, Renderer};
 use crate::sim::{Foot, Perturbation, Sim, SimError};
 use crate::tour::{chain_order, CheckedStep, Planner, SafetySettings, Stance};
-use crate::trajectory::{CartesianLine, JointTrajectory};
+use crate::trajectory::{CartesianLine, JointTrajectory, PointToPoint, Profile};
 use crate::video::{find_ffmpeg, write_apng, FfmpegPipe, VideoError};
 
 /// Where a walk goes.
@@ -408,23 +408,39 @@ fn dock(
         let (off_mm, off_deg) = landing_error(&seen, &expected);
         let q_now = chain_order(base, &runner.sim.joint_positions());
         let limits = vec![planner.step.joint_limits; chain.dof()];
-        let corrected = if off_mm <= cfg.correction_range_mm && off_deg <= cfg.correction_range_deg
-        {
-            let goal = chain.fk(&q_now) * seen;
+        let line = |from: &[f64], goal: &Isometry3<f64>| {
             CartesianLine::new(
                 chain,
                 &planner.solver,
-                &q_now,
-                &goal,
+                from,
+                goal,
                 &limits,
                 planner.step.profile,
                 planner.step.line_speed,
                 planner.step.grid,
             )
             .ok()
-        } else {
-            None
         };
+        let in_range = off_mm <= cfg.correction_range_mm && off_deg <= cfg.correction_range_deg;
+        let mut corrected = None;
+        if in_range {
+            let goal = chain.fk(&q_now) * seen;
+            corrected = line(&q_now, &goal);
+            if corrected.is_none() {
+                // The straight line from here cannot be followed: move in joint space to the
+                // corrected pre-approach pose first, then go straight in from there.
+                let pre = goal * Isometry3::translation(0.0, 0.0, approach);
+                if let Ok(sol) = planner.solver.solve(chain, &pre, &q_now) {
+                    if let Some(last) = line(&sol.q, &goal) {
+                        let mv = PointToPoint::new(&q_now, &sol.q, &limits, Profile::Trapezoid);
+                        if let Ok(mv) = mv {
+                            runner.play_trajectory(base, &mv)?;
+                            corrected = Some(last);
+                        }
+                    }
+                }
+            }
+        }
         if docking.attempts == 1 {
             (docking.correction_mm, docking.correction_deg) = if corrected.is_some() {
                 (off_mm, off_deg)

@@ -14,7 +14,7 @@ use super::{check_limits, JointLimits, JointTrajectory, TrajectoryError};
 use crate::kinematics::{Chain, IkSolver};
 
 /// Largest joint change accepted between neighbouring grid points, radians.
-const MAX_GRID_JUMP: f64 = 0.05;
+const MAX_GRID_JUMP: f64 = 0.25;
 
 /// A straight-line motion of a chain's tip, as a joint trajectory.
 #[derive(Debug, Clone, PartialEq)]

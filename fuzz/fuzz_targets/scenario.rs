@@ -1,0 +1,11 @@
+//! Scenario parsing and validation on arbitrary input: a scenario or a `ScenarioError`, never a
+//! panic.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    if let Ok(text) = std::str::from_utf8(data) {
+        let _ = stationarm::scenario::Scenario::parse(text, std::path::Path::new("fuzz.toml"));
+    }
+});
