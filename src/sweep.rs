@@ -158,6 +158,18 @@ pub fn run_seed(seed: u64, run: usize) -> u64 {
     z ^ (z >> 31)
 }
 
+/// An error and its sources, joined by ": " on one line.
+fn error_chain(e: &WalkError) -> String {
+    let mut text = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    text
+}
+
 fn one_run(cfg: &SweepConfig, run: usize) -> RunRecord {
     let seed = run_seed(cfg.seed, run);
     let mut walk = cfg.walk.clone();
@@ -184,7 +196,7 @@ fn one_run(cfg: &SweepConfig, run: usize) -> RunRecord {
             max_landing_orientation_deg: ang,
             peak_latch_force_n: max(|s| s.peak_latch_force_n),
             peak_latch_torque_nm: max(|s| s.peak_latch_torque_nm),
-            error: error.map(|e| e.to_string()),
+            error: error.map(error_chain),
         }
     };
     match run_walk(&walk) {

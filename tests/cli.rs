@@ -349,3 +349,55 @@ fn not_a_terminal_gets_one_summary_line() {
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(stderr.starts_with("walked 2 steps"), "{stderr}");
 }
+
+#[test]
+fn sweep_shards_from_slurm_and_merge() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut shards = Vec::new();
+    for i in 0..2 {
+        let out = dir.path().join(format!("shard{i}"));
+        walk()
+            .args([
+                "sweep",
+                "--runs",
+                "4",
+                "--seed",
+                "9",
+                "--threads",
+                "1",
+                "-o",
+                out.to_str().unwrap(),
+            ])
+            .env("SLURM_ARRAY_TASK_ID", i.to_string())
+            .env("SLURM_ARRAY_TASK_COUNT", "2")
+            .assert()
+            .success()
+            .stdout(predicate::str::contains(format!("shard {i}/2: 2 runs")));
+        shards.push(out);
+    }
+    let merged = dir.path().join("merged");
+    walk()
+        .arg("merge")
+        .args(shards.iter().map(|p| p.to_str().unwrap()))
+        .args(["-o", merged.to_str().unwrap()])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("4 runs: success rate 1.000"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(merged.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["runs"].as_u64(), Some(4));
+    assert_eq!(
+        std::fs::read_to_string(merged.join("runs.jsonl"))
+            .unwrap()
+            .lines()
+            .count(),
+        4
+    );
+}
+
+#[test]
+fn sweep_bad_shard() {
+    let err = fails(&["sweep", "--runs", "4", "--shard", "4/4"]);
+    assert!(err.contains("shard 4/4"), "{err}");
+}
