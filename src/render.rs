@@ -113,7 +113,6 @@ pub struct Renderer {
     follow: bool,
     width: u32,
     height: u32,
-    compression: png::Compression,
 }
 
 impl Renderer {
@@ -162,7 +161,6 @@ impl Renderer {
             follow,
             width,
             height,
-            compression: settings.compression,
         };
         if follow {
             let cam = renderer.inner.camera_mut();
@@ -203,13 +201,6 @@ impl Renderer {
         self.inner
             .rgb_flat()
             .ok_or_else(|| RenderError::Gl("no RGB buffer".into()))
-    }
-
-    /// Renders the current state into a PNG file.
-    pub fn render_png(&mut self, sim: &mut Sim, path: &Path) -> Result<(), RenderError> {
-        let (width, height, compression) = (self.width, self.height, self.compression);
-        let rgb = self.render_rgb(sim)?;
-        write_png(path, rgb, width, height, compression)
     }
 }
 

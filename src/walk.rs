@@ -399,6 +399,21 @@ fn dock(
         attempts: 0,
         captured: false,
     };
+    let limits = vec![planner.step.joint_limits; chain.dof()];
+    // A straight line of the swing foot from configuration `from` (chain order) to `goal`.
+    let line = |from: &[f64], goal: &Isometry3<f64>| {
+        let s = &planner.step;
+        CartesianLine::new(
+            chain,
+            &planner.solver,
+            from,
+            goal,
+            &limits,
+            s.profile,
+            s.line_speed,
+            s.grid,
+        )
+    };
     while docking.attempts <= cfg.capture_retries {
         docking.attempts += 1;
         runner.hold(cfg.look)?;
@@ -407,31 +422,17 @@ fn dock(
         let expected = Isometry3::translation(0.0, 0.0, -approach);
         let (off_mm, off_deg) = landing_error(&seen, &expected);
         let q_now = chain_order(base, &runner.sim.joint_positions());
-        let limits = vec![planner.step.joint_limits; chain.dof()];
-        let line = |from: &[f64], goal: &Isometry3<f64>| {
-            CartesianLine::new(
-                chain,
-                &planner.solver,
-                from,
-                goal,
-                &limits,
-                planner.step.profile,
-                planner.step.line_speed,
-                planner.step.grid,
-            )
-            .ok()
-        };
         let in_range = off_mm <= cfg.correction_range_mm && off_deg <= cfg.correction_range_deg;
         let mut corrected = None;
         if in_range {
             let goal = chain.fk(&q_now) * seen;
-            corrected = line(&q_now, &goal);
+            corrected = line(&q_now, &goal).ok();
             if corrected.is_none() {
                 // The straight line from here cannot be followed: move in joint space to the
                 // corrected pre-approach pose first, then go straight in from there.
                 let pre = goal * Isometry3::translation(0.0, 0.0, approach);
                 if let Ok(sol) = planner.solver.solve(chain, &pre, &q_now) {
-                    if let Some(last) = line(&sol.q, &goal) {
+                    if let Ok(last) = line(&sol.q, &goal) {
                         let mv = PointToPoint::new(&q_now, &sol.q, &limits, Profile::Trapezoid);
                         if let Ok(mv) = mv {
                             runner.play_trajectory(base, &mv)?;
@@ -454,17 +455,8 @@ fn dock(
             None => {
                 // Nothing better to aim at than where the plan said.
                 let goal = chain.fk(&q_now) * expected;
-                if let Ok(line) = CartesianLine::new(
-                    chain,
-                    &planner.solver,
-                    &q_now,
-                    &goal,
-                    &limits,
-                    planner.step.profile,
-                    planner.step.line_speed,
-                    planner.step.grid,
-                ) {
-                    runner.play_trajectory(base, &line)?;
+                if let Ok(straight) = line(&q_now, &goal) {
+                    runner.play_trajectory(base, &straight)?;
                 }
             }
         }
@@ -482,17 +474,7 @@ fn dock(
         // Missed: back off along the foot's own axis to the approach distance, and retry.
         let q_now = chain_order(base, &runner.sim.joint_positions());
         let back = chain.fk(&q_now) * Isometry3::translation(0.0, 0.0, approach);
-        let line = CartesianLine::new(
-            chain,
-            &planner.solver,
-            &q_now,
-            &back,
-            &limits,
-            planner.step.profile,
-            planner.step.line_speed,
-            planner.step.grid,
-        )
-        .map_err(|source| WalkError::Plan {
+        let back_off = line(&q_now, &back).map_err(|source| WalkError::Plan {
             index: runner.status.step,
             from: "the missed socket".into(),
             to: "the back-off pose".into(),
@@ -501,7 +483,7 @@ fn dock(
                 source,
             },
         })?;
-        runner.play_trajectory(base, &line)?;
+        runner.play_trajectory(base, &back_off)?;
     }
     Ok(docking)
 }
