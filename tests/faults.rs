@@ -146,3 +146,20 @@ fn random_routes_keep_a_foot_latched_at_every_step() {
     }
     assert!(walked >= 4, "only {walked} steps walked");
 }
+
+#[test]
+fn a_mujoco_warning_stops_the_simulation() {
+    use stationarm::sim::{Foot, Sim, SimError};
+    let mut sim = Sim::load(&common::model_path()).unwrap();
+    sim.reset_home(Foot::A, 0).unwrap();
+    sim.step().unwrap();
+    let mut q = sim.command();
+    q[3] = f64::NAN;
+    sim.set_command(&q);
+    match sim.step() {
+        Err(SimError::Diverged { what, .. }) => {
+            assert!(what.starts_with("MuJoCo warning: bad"), "{what}")
+        }
+        other => panic!("expected Diverged, got {other:?}"),
+    }
+}
