@@ -158,7 +158,7 @@ fn a_mujoco_warning_stops_the_simulation() {
     sim.set_command(&q);
     match sim.step() {
         Err(SimError::Diverged { what, .. }) => {
-            assert!(what.starts_with("MuJoCo warning: bad"), "{what}")
+            assert_eq!(what, "MuJoCo warning: bad ctrl")
         }
         other => panic!("expected Diverged, got {other:?}"),
     }

@@ -170,12 +170,11 @@ pub struct Sim {
     warnings: Vec<i32>,
 }
 
-/// MuJoCo's warning kinds, in `mjtWarning` order.
-const WARNING_NAMES: [&str; 8] = [
+/// MuJoCo 3.17's warning kinds, in `mjtWarning` order (mjtype.h).
+const WARNING_NAMES: [&str; 7] = [
     "inertia matrix too close to singular",
     "too many contacts",
     "too many constraints",
-    "too many visual geoms",
     "bad qpos",
     "bad qvel",
     "bad qacc",
