@@ -405,7 +405,7 @@ impl Sim {
             .for_each(|a| *a = false);
         self.latched = [None, None];
         self.data.forward();
-        self.engage(foot, socket);
+        self.latch(foot, socket);
         self.data.forward();
         Ok(())
     }
@@ -602,20 +602,13 @@ impl Sim {
     /// Latches `foot` to `socket` where it is now: the weld's relative pose is set to the
     /// current relative pose of the two bodies, so switching it on moves nothing.
     pub fn latch(&mut self, foot: Foot, socket: usize) {
-        self.engage(foot, socket);
-    }
-
-    fn engage(&mut self, foot: Foot, socket: usize) {
         let weld = self.sockets[socket].welds[foot.index()];
-        let rel = self.body_pose(self.sockets[socket].body).inverse()
-            * self.body_pose(self.feet[foot.index()].body);
-        let q = quat_wxyz(&rel.rotation);
-        // SAFETY: eq_data is a plain array of numbers owned by the model; writing the relpose
-        // entries of a weld ([3..6] position, [6..10] quaternion) changes no sizes or indices.
-        let eq_data = unsafe { self.data.model_mut().eq_data_mut() };
-        eq_data[weld][3..6].copy_from_slice(rel.translation.vector.as_slice());
-        eq_data[weld][6..10].copy_from_slice(&q);
-        self.data.eq_active_mut()[weld] = true;
+        weld_in_place(
+            &mut self.data,
+            weld,
+            self.sockets[socket].body,
+            self.feet[foot.index()].body,
+        );
         self.latched[foot.index()] = Some(socket);
     }
 
@@ -724,22 +717,13 @@ impl Sim {
         self.probe.reset();
         self.place_probe(base, base_pose, q_start);
         let base_body = self.feet[base.index()].body;
-        // Latch the base where it is, in the probe.
+        // Latch the base where it is, in the probe, and nothing else.
         let weld = self.sockets[socket].welds[base.index()];
-        let socket_body = self.sockets[socket].body;
-        let rel =
-            body_pose_of(&self.probe, socket_body).inverse() * body_pose_of(&self.probe, base_body);
-        {
-            // SAFETY: as in `engage`: plain numbers of the probe's own model.
-            let eq_data = unsafe { self.probe.model_mut().eq_data_mut() };
-            eq_data[weld][3..6].copy_from_slice(rel.translation.vector.as_slice());
-            eq_data[weld][6..10].copy_from_slice(&quat_wxyz(&rel.rotation));
-        }
         self.probe
             .eq_active_mut()
             .iter_mut()
             .for_each(|a| *a = false);
-        self.probe.eq_active_mut()[weld] = true;
+        weld_in_place(&mut self.probe, weld, self.sockets[socket].body, base_body);
         let actuators = self.actuators;
         let (mut force, mut torque) = (0.0f64, 0.0f64);
         for q in commands {
@@ -834,6 +818,23 @@ fn weld_load(data: &MjData<Box<MjModel>>, weld: usize) -> (f64, f64) {
     }
     let norm = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
     (norm(&rows[0..3]), norm(&rows[3..6]))
+}
+
+/// Switches weld `weld` on, holding `foot_body` where it is now relative to `socket_body`: its
+/// relative pose is set to the current one, so switching it on moves nothing.
+fn weld_in_place(
+    data: &mut MjData<Box<MjModel>>,
+    weld: usize,
+    socket_body: usize,
+    foot_body: usize,
+) {
+    let rel = body_pose_of(data, socket_body).inverse() * body_pose_of(data, foot_body);
+    // SAFETY: eq_data is a plain array of numbers owned by the model; writing the relpose
+    // entries of a weld ([3..6] position, [6..10] quaternion) changes no sizes or indices.
+    let eq_data = unsafe { data.model_mut().eq_data_mut() };
+    eq_data[weld][3..6].copy_from_slice(rel.translation.vector.as_slice());
+    eq_data[weld][6..10].copy_from_slice(&quat_wxyz(&rel.rotation));
+    data.eq_active_mut()[weld] = true;
 }
 
 fn body_pose_of(data: &MjData<Box<MjModel>>, body: usize) -> Isometry3<f64> {
