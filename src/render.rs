@@ -204,6 +204,34 @@ impl Renderer {
     }
 }
 
+/// Reads an 8-bit RGB PNG file (as [`write_png`] writes them): `(width, height, pixels)`,
+/// pixels row-major from the top.
+pub fn read_png(path: &Path) -> Result<(u32, u32, Vec<u8>), RenderError> {
+    let fail = |message: String| RenderError::Write {
+        path: path.display().to_string(),
+        message,
+    };
+    let file = File::open(path).map_err(|e| fail(e.to_string()))?;
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .map_err(|e| fail(e.to_string()))?;
+    let size = reader
+        .output_buffer_size()
+        .ok_or_else(|| fail("image too large".into()))?;
+    let mut buf = vec![0; size];
+    let info = reader
+        .next_frame(&mut buf)
+        .map_err(|e| fail(e.to_string()))?;
+    if info.color_type != png::ColorType::Rgb || info.bit_depth != png::BitDepth::Eight {
+        return Err(fail(format!(
+            "not 8-bit RGB ({:?}, {:?})",
+            info.color_type, info.bit_depth
+        )));
+    }
+    buf.truncate(info.buffer_size());
+    Ok((info.width, info.height, buf))
+}
+
 /// Writes 8-bit RGB pixels as a PNG file.
 pub fn write_png(
     path: &Path,

@@ -1,11 +1,12 @@
 //! The walk as one file to watch: an MP4 through ffmpeg (raw RGB frames piped to its standard
 //! input) when an ffmpeg is found, otherwise an animated PNG built from the PNG frames.
 
-use std::io::{BufReader, BufWriter, Write};
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 
 use crate::frames::frame_name;
+use crate::render::read_png;
 
 /// Errors of the video outputs.
 #[derive(Debug, thiserror::Error)]
@@ -160,23 +161,8 @@ pub fn write_apng(
     }
     let every = ((fps / max_fps).ceil() as usize).max(1);
     let picks: Vec<usize> = (0..count).step_by(every).collect();
-    let read = |k: usize| -> Result<(u32, u32, Vec<u8>), VideoError> {
-        let path = frames_dir.join(frame_name(k));
-        let file =
-            std::fs::File::open(&path).map_err(|e| fail(format!("{}: {e}", path.display())))?;
-        let mut reader = png::Decoder::new(BufReader::new(file))
-            .read_info()
-            .map_err(|e| fail(e.to_string()))?;
-        let size = reader
-            .output_buffer_size()
-            .ok_or_else(|| fail("frame too large".into()))?;
-        let mut buf = vec![0; size];
-        let info = reader
-            .next_frame(&mut buf)
-            .map_err(|e| fail(e.to_string()))?;
-        buf.truncate(info.buffer_size());
-        Ok((info.width, info.height, buf))
-    };
+    let read =
+        |k: usize| read_png(&frames_dir.join(frame_name(k))).map_err(|e| fail(e.to_string()));
     let (w0, h0, _) = read(0)?;
     let (w, h) = ((w0 / 2).max(1), (h0 / 2).max(1));
     let file = std::fs::File::create(out).map_err(|e| fail(e.to_string()))?;

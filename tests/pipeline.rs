@@ -10,12 +10,7 @@ use stationarm::render::{Quality, RenderSettings};
 use stationarm::walk::{run_walk, Goal, WalkConfig};
 
 fn decode(path: &Path) -> Vec<u8> {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    buf.truncate(info.buffer_size());
-    buf
+    stationarm::render::read_png(path).unwrap().2
 }
 
 fn walk(out: &Path, mode: WriteMode, video: bool) -> stationarm::walk::WalkReport {

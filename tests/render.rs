@@ -20,13 +20,7 @@ fn settings(width: u32, height: u32) -> RenderSettings {
 }
 
 fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!(info.color_type, png::ColorType::Rgb);
-    buf.truncate(info.buffer_size());
-    (info.width, info.height, buf)
+    stationarm::render::read_png(path).unwrap()
 }
 
 fn differing_pixels(a: &[u8], b: &[u8]) -> usize {
