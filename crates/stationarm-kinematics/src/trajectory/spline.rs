@@ -8,7 +8,7 @@
 //! hand: the Rust spline crates found interpolate scalars without end-derivative control.
 
 use super::profile::{PointToPoint, Profile};
-use super::{check_limits, JointLimits, JointTrajectory, TrajectoryError};
+use super::{check_limits, check_waypoints, JointLimits, JointTrajectory, TrajectoryError};
 
 /// A C²-continuous cubic spline through waypoints, zero velocity at the ends.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,23 +22,16 @@ pub struct CubicSpline {
 }
 
 impl CubicSpline {
-    /// The spline through `waypoints` (at least two), fastest within `limits`.
+    /// The spline through `waypoints` (at least two, rad), fastest within `limits` for the
+    /// shape its initial segment durations give (all durations are scaled by one factor, so it
+    /// is not the time-optimal spline). Waypoints that are all equal give a spline at rest of
+    /// 1 ms per segment. Limits so small that the duration overflows are
+    /// [`TrajectoryError::DurationNotFinite`].
     pub fn through(
         waypoints: &[Vec<f64>],
         limits: &[JointLimits],
     ) -> Result<Self, TrajectoryError> {
-        if waypoints.len() < 2 {
-            return Err(TrajectoryError::TooFewWaypoints(waypoints.len()));
-        }
-        let n = waypoints[0].len();
-        for w in waypoints {
-            if w.len() != n {
-                return Err(TrajectoryError::DimensionMismatch {
-                    expected: n,
-                    got: w.len(),
-                });
-            }
-        }
+        let n = check_waypoints(waypoints)?;
         check_limits(limits, n)?;
         // Initial segment durations: each segment's own synchronised trapezoid time.
         let mut durations = Vec::with_capacity(waypoints.len() - 1);
@@ -50,13 +43,18 @@ impl CubicSpline {
         // Speed scales as 1/k and acceleration as 1/k² when all durations scale by k.
         let (v_ratio, a_ratio) = spline.limit_ratios(limits);
         let k = v_ratio.max(a_ratio.sqrt());
-        if (k - 1.0).abs() > 1e-12 {
+        // k = 0: no joint moves at all; keep the 1 ms segments.
+        if k > 0.0 && (k - 1.0).abs() > 1e-12 {
             let scaled: Vec<f64> = durations.iter().map(|d| d * k).collect();
+            if !scaled.iter().sum::<f64>().is_finite() {
+                return Err(TrajectoryError::DurationNotFinite);
+            }
             spline = Self::with_durations(waypoints, &scaled);
         }
         Ok(spline)
     }
 
+    /// The spline with the given segment durations (s), knot velocities from the C² system.
     fn with_durations(points: &[Vec<f64>], durations: &[f64]) -> Self {
         let m = points.len();
         let n = points[0].len();
@@ -66,38 +64,11 @@ impl CubicSpline {
         }
         let mut velocities = vec![vec![0.0; n]; m];
         if m > 2 {
-            // Interior knots 1..m-1: h_{i}·v_{i-1} + 2(h_{i-1}+h_i)... (C² at each interior knot)
-            // h[i-1] v[i+1] + 2 (h[i-1] + h[i]) v[i] + h[i] v[i-1]
-            //   = 3 (h[i-1]/h[i] (p[i+1]-p[i]) + h[i]/h[i-1] (p[i]-p[i-1]))
-            let h = durations;
             for j in 0..n {
-                let k = m - 2;
-                let mut diag = vec![0.0; k];
-                let mut lower = vec![0.0; k];
-                let mut upper = vec![0.0; k];
-                let mut rhs = vec![0.0; k];
-                for r in 0..k {
-                    let i = r + 1;
-                    diag[r] = 2.0 * (h[i - 1] + h[i]);
-                    lower[r] = h[i];
-                    upper[r] = h[i - 1];
-                    rhs[r] = 3.0
-                        * (h[i - 1] / h[i] * (points[i + 1][j] - points[i][j])
-                            + h[i] / h[i - 1] * (points[i][j] - points[i - 1][j]));
-                }
-                // Thomas algorithm (end velocities are zero, so no boundary terms).
-                for r in 1..k {
-                    let w = lower[r] / diag[r - 1];
-                    diag[r] -= w * upper[r - 1];
-                    rhs[r] -= w * rhs[r - 1];
-                }
-                let mut v = vec![0.0; k];
-                for r in (0..k).rev() {
-                    let next = if r + 1 < k { upper[r] * v[r + 1] } else { 0.0 };
-                    v[r] = (rhs[r] - next) / diag[r];
-                }
-                for r in 0..k {
-                    velocities[r + 1][j] = v[r];
+                let column: Vec<f64> = points.iter().map(|p| p[j]).collect();
+                let interior = interior_velocities(&column, durations);
+                for (r, v) in interior.into_iter().enumerate() {
+                    velocities[r + 1][j] = v;
                 }
             }
         }
@@ -144,6 +115,8 @@ impl CubicSpline {
         (v_ratio, a_ratio)
     }
 
+    /// Segment containing `t` (s, clamped) and the time into it, s; a knot belongs to the
+    /// segment it starts, the last knot to the last segment.
     fn locate(&self, t: f64) -> (usize, f64) {
         let t = t.clamp(0.0, self.duration());
         let s = match self.times.iter().position(|&k| k > t) {
@@ -154,7 +127,7 @@ impl CubicSpline {
         (s, t - self.times[s])
     }
 
-    /// Knot times, s.
+    /// Knot times, s: the spline passes through waypoint `i` at `knot_times()[i]`.
     pub fn knot_times(&self) -> &[f64] {
         &self.times
     }
@@ -184,4 +157,59 @@ impl JointTrajectory for CubicSpline {
             })
             .collect()
     }
+
+    /// `2c₂ + 6c₃τ` of the segment containing `t`, rad/s² (piecewise linear and, by the C²
+    /// construction, continuous across the knots).
+    fn acceleration(&self, t: f64) -> Vec<f64> {
+        let (s, tau) = self.locate(t);
+        (0..self.points[0].len())
+            .map(|j| {
+                let [_, _, c2, c3] = self.coeffs(s, j);
+                2.0 * c2 + 6.0 * c3 * tau
+            })
+            .collect()
+    }
+}
+
+/// Velocities (rad/s) at the interior knots `1..m-1` of one joint's positions `p` (rad) with
+/// segment durations `h` (s), zero at both ends. C² at knot `i` reads
+/// `h[i]·v[i-1] + 2(h[i-1] + h[i])·v[i] + h[i-1]·v[i+1]
+///   = 3(h[i-1]/h[i]·(p[i+1] - p[i]) + h[i]/h[i-1]·(p[i] - p[i-1]))`.
+fn interior_velocities(p: &[f64], h: &[f64]) -> Vec<f64> {
+    let k = p.len() - 2;
+    let mut diag = vec![0.0; k];
+    let mut lower = vec![0.0; k];
+    let mut upper = vec![0.0; k];
+    let mut rhs = vec![0.0; k];
+    for r in 0..k {
+        let i = r + 1;
+        diag[r] = 2.0 * (h[i - 1] + h[i]);
+        lower[r] = h[i];
+        upper[r] = h[i - 1];
+        rhs[r] = 3.0 * (h[i - 1] / h[i] * (p[i + 1] - p[i]) + h[i] / h[i - 1] * (p[i] - p[i - 1]));
+    }
+    solve_tridiagonal(&lower, diag, &upper, rhs)
+}
+
+/// Thomas algorithm for `lower[r]·x[r-1] + diag[r]·x[r] + upper[r]·x[r+1] = rhs[r]`
+/// (`lower[0]` and the last `upper` unused). Stable without pivoting here: the C² system is
+/// strictly diagonally dominant (`2(h₀ + h₁) > h₀ + h₁`).
+fn solve_tridiagonal(
+    lower: &[f64],
+    mut diag: Vec<f64>,
+    upper: &[f64],
+    mut rhs: Vec<f64>,
+) -> Vec<f64> {
+    let k = diag.len();
+    for r in 1..k {
+        let w = lower[r] / diag[r - 1];
+        diag[r] -= w * upper[r - 1];
+        rhs[r] -= w * rhs[r - 1];
+    }
+    let mut x = vec![0.0; k];
+    for r in (0..k).rev() {
+        let next = if r + 1 < k { upper[r] * x[r + 1] } else { 0.0 };
+        x[r] = (rhs[r] - next) / diag[r];
+    }
+    x
 }

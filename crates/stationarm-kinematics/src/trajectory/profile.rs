@@ -6,10 +6,12 @@
 //! - Quintic (minimum jerk): `s = 10τ³ − 15τ⁴ + 6τ⁵`, zero velocity and acceleration at both
 //!   ends; peak `ṡ = 1.875/T`, peak `s̈ = 10/√3 /T²`.
 
-use super::{check_limits, JointLimits, JointTrajectory, TrajectoryError};
+use super::{check_limits, check_waypoints, JointLimits, JointTrajectory, TrajectoryError};
 
 /// Which time law a move uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+#[serde(rename_all = "lowercase")]
 pub enum Profile {
     /// Trapezoidal velocity (LSPB).
     #[default]
@@ -27,6 +29,10 @@ pub struct TimeLaw {
     /// Blend (acceleration) time of the trapezoid, s.
     blend: f64,
 }
+
+/// Largest normalised limit (1/s, 1/s²) a move uses, so that `s̈` of a tiny move, about the
+/// square of it, stays finite.
+const NORMALISED_LIMIT_CAP: f64 = 1e300;
 
 const QUINTIC_PEAK_VEL: f64 = 1.875;
 /// 10/√3: peak of |d²s/dτ²| for the quintic.
@@ -64,10 +70,20 @@ impl TimeLaw {
         }
     }
 
-    /// The same law stretched to last at least `duration` seconds.
+    /// The same law stretched to last at least `duration` seconds. Peak `ṡ` (1/s) and `s̈`
+    /// (1/s²) only drop: by `k` and `k²` for a trapezoid stretched `k` times (its blend fraction
+    /// is kept). A `duration` that is not longer, or not finite (NaN, ∞), leaves the law as it
+    /// is. A law of duration 0 s (a zero move) becomes a triangle of the given duration.
     pub fn stretched_to(self, duration: f64) -> Self {
-        if duration <= self.duration {
+        if !(duration.is_finite() && duration > self.duration) {
             return self;
+        }
+        if self.duration <= 0.0 {
+            return TimeLaw {
+                duration,
+                blend: 0.5 * duration,
+                ..self
+            };
         }
         match self.profile {
             Profile::Trapezoid => {
@@ -131,20 +147,19 @@ pub struct PointToPoint {
 }
 
 impl PointToPoint {
-    /// The fastest synchronised move within `limits`.
+    /// The fastest synchronised move from `start` to `goal` (rad) within `limits`.
+    ///
+    /// A zero move has duration 0 s; any other move, however tiny, has a finite positive
+    /// duration (the normalised limits are capped at 1e300 so that moves of
+    /// sub-normal size do not overflow them). Limits so small that the duration overflows are
+    /// [`TrajectoryError::DurationNotFinite`]; durations are otherwise not bounded here.
     pub fn new(
         start: &[f64],
         goal: &[f64],
         limits: &[JointLimits],
         profile: Profile,
     ) -> Result<Self, TrajectoryError> {
-        let n = start.len();
-        if goal.len() != n {
-            return Err(TrajectoryError::DimensionMismatch {
-                expected: n,
-                got: goal.len(),
-            });
-        }
+        let n = check_waypoints(&[start, goal])?;
         check_limits(limits, n)?;
         let delta: Vec<f64> = goal.iter().zip(start).map(|(g, s)| g - s).collect();
         // Normalised limits: |ṡ|·|Δq_i| ≤ v_i and |s̈|·|Δq_i| ≤ a_i for every joint.
@@ -152,8 +167,10 @@ impl PointToPoint {
         let mut a_max = f64::INFINITY;
         for (d, l) in delta.iter().zip(limits) {
             if d.abs() > 0.0 {
-                v_max = v_max.min(l.velocity / d.abs());
-                a_max = a_max.min(l.acceleration / d.abs());
+                v_max = v_max.min(l.velocity / d.abs()).min(NORMALISED_LIMIT_CAP);
+                a_max = a_max
+                    .min(l.acceleration / d.abs())
+                    .min(NORMALISED_LIMIT_CAP);
             }
         }
         let law = if v_max.is_finite() {
@@ -165,6 +182,9 @@ impl PointToPoint {
                 blend: 0.0,
             }
         };
+        if !law.duration.is_finite() {
+            return Err(TrajectoryError::DurationNotFinite);
+        }
         Ok(Self {
             start: start.to_vec(),
             delta,
@@ -172,7 +192,8 @@ impl PointToPoint {
         })
     }
 
-    /// The same move made to last at least `duration` seconds.
+    /// The same move made to last at least `duration` seconds (see [`TimeLaw::stretched_to`]:
+    /// peak speed and acceleration only drop).
     pub fn stretched_to(mut self, duration: f64) -> Self {
         self.law = self.law.stretched_to(duration);
         self
@@ -196,6 +217,13 @@ impl JointTrajectory for PointToPoint {
     fn velocity(&self, t: f64) -> Vec<f64> {
         let (_, ds, _) = self.law.eval(t);
         self.delta.iter().map(|d| ds * d).collect()
+    }
+
+    /// `s̈(t)·Δq`, rad/s². For the trapezoid the corners belong to the cruise phase (0) and
+    /// `t = 0` / `t = T` to the blends (`±A`).
+    fn acceleration(&self, t: f64) -> Vec<f64> {
+        let (_, _, dds) = self.law.eval(t);
+        self.delta.iter().map(|d| dds * d).collect()
     }
 }
 

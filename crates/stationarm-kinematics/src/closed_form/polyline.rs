@@ -1,0 +1,199 @@
+//! The samples of the branches' curves kept by the search, and the bounds drawn from them: a
+//! chord between two samples of a branch bounds from below the distance from the reference to
+//! that stretch of the curve.
+
+use std::cmp::Ordering;
+
+use super::geom::wrap_pi;
+use super::redundant::Q7;
+use super::search::{Cand, PerBranch};
+
+/// A joint turning more than this (rad) between samples makes their chord meaningless.
+pub(super) const JUMP: f64 = std::f64::consts::FRAC_PI_2;
+/// Sagitta allowance per squared chord length (rad⁻¹), see [`chord`].
+const SAGITTA: f64 = 0.25;
+/// Joint-space speed `|dq/dr|` above which a branch counts as turning fast (see [`chord`]).
+pub(super) const FAST: f64 = 8.0;
+
+/// A sample of one branch at `r`: the configuration (`None`: the branch does not exist there),
+/// the branch's existence margin and the label bit of its partner at the nearest merge.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Sample {
+    pub(super) r: f64,
+    pub(super) c: Option<Cand>,
+    pub(super) exist: f64,
+    pub(super) partner_bit: u8,
+}
+
+impl Sample {
+    /// Squared distance of a feasible sample; `+∞` otherwise.
+    pub(super) fn d2(&self) -> f64 {
+        self.feasible().map_or(f64::INFINITY, |c| c.d2)
+    }
+
+    pub(super) fn feasible(&self) -> Option<Cand> {
+        self.c.filter(|c| c.feasible)
+    }
+}
+
+/// A stretch of branch `b` between two samples, with a lower bound `lb` (rad) on the distance
+/// of its points to the reference; `predicted`: made by sampling a chord's nearest point or by
+/// locating a limit crossing or branch end (not to be done twice).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Node {
+    pub(super) lb: f64,
+    pub(super) b: usize,
+    pub(super) lo: Sample,
+    pub(super) hi: Sample,
+    pub(super) predicted: bool,
+    /// The chord between the ends, where the branch exists at both.
+    pub(super) chord: Option<Chord>,
+}
+
+impl PartialEq for Node {
+    fn eq(&self, other: &Self) -> bool {
+        self.lb == other.lb
+    }
+}
+impl Eq for Node {}
+impl PartialOrd for Node {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Node {
+    /// Smallest bound first out of a max-heap.
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.lb.total_cmp(&self.lb)
+    }
+}
+
+/// The chord between two samples of a branch, seen from the reference.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Chord {
+    /// Distance from the reference to the chord's nearest point, and that point's parameter.
+    pub(super) dist: f64,
+    pub(super) t: f64,
+    /// Length of the chord (rad, joint space).
+    pub(super) len: f64,
+    /// Whether a joint turns by more than [`JUMP`] along it.
+    pub(super) jumpy: bool,
+    /// Lower bound on the distance from the reference to the curve along the chord.
+    pub(super) lb: f64,
+}
+
+/// Nearest point of the segment `a + t·d`, `t ∈ [0, 1]`, to the origin, over the coordinates
+/// `use_i`: `(distance, t, segment length)`.
+fn segment(a: &Q7, d: &Q7, use_i: impl Fn(usize) -> bool) -> (f64, f64, f64) {
+    let (mut ad, mut dd) = (0.0, 0.0);
+    for i in (0..7).filter(|&i| use_i(i)) {
+        ad += a[i] * d[i];
+        dd += d[i] * d[i];
+    }
+    let t = if dd > 0.0 {
+        (-ad / dd).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let near2: f64 = (0..7)
+        .filter(|&i| use_i(i))
+        .map(|i| (a[i] + t * d[i]).powi(2))
+        .sum();
+    (near2.sqrt(), t, dd.sqrt())
+}
+
+/// The chord from `a` (at `r_a`) to `b` (at `r_b`), joint turns taken the short way and
+/// distances modulo full turns, so bounds hold whichever whole-turn values the limits later
+/// impose. The bound is separable: the redundant joint (`fixed`) is exactly `r`, so it
+/// contributes its gap from `[r_a, r_b]` to `r_ref`; the others contribute the distance to the
+/// chord of those that do not jump, less a sagitta allowance `min(len/2, SAGITTA·len²)` (a
+/// curve of curvature up to `8·SAGITTA` rad⁻¹ stays that close to its chord), or `len/2` where
+/// the branch moves faster than [`FAST`].
+pub(super) fn chord(a: (&Q7, f64), b: (&Q7, f64), q_ref: &Q7, fixed: usize) -> Chord {
+    let turn = |i: usize, x: f64| if i == fixed { x } else { wrap_pi(x) };
+    let delta: Q7 = std::array::from_fn(|i| turn(i, b.0[i] - a.0[i]));
+    let v: Q7 = std::array::from_fn(|i| turn(i, a.0[i] - q_ref[i]));
+    let (dist, t, len) = segment(&v, &delta, |_| true);
+    let jumpy = delta.iter().any(|d| d.abs() > JUMP);
+    let (rest, _, rest_len) = segment(&v, &delta, |i| i != fixed && delta[i].abs() <= JUMP);
+    let fast = rest_len > FAST * (b.1 - a.1).abs();
+    let sag = if fast { 0.5 } else { SAGITTA * rest_len }.min(0.5);
+    let rest = (rest - sag * rest_len).max(0.0);
+    let r_ref = q_ref[fixed];
+    let gap = (a.1.min(b.1) - r_ref).max(r_ref - a.1.max(b.1)).max(0.0);
+    Chord {
+        dist,
+        t,
+        len,
+        jumpy,
+        lb: (gap * gap + rest * rest).sqrt(),
+    }
+}
+
+/// Whether the branch exists at neither sample, failing at the same step.
+pub(super) fn gone_alike(x: &Sample, y: &Sample) -> bool {
+    x.c.is_none() && y.c.is_none() && x.partner_bit == y.partner_bit
+}
+
+/// What the branch and bound does with a stretch.
+pub(super) enum Step {
+    /// Nothing: resolved, or it cannot beat the bound.
+    Done,
+    /// Sample there (`true`: at a chord's nearest point).
+    Split(f64, bool),
+    /// Locate the limit crossed inside.
+    Limit,
+    /// Locate where the branch ends inside.
+    End,
+    /// Look for a feasible point inside (the branch exists at both ends, outside the limits).
+    Reach,
+}
+
+/// Samples per branch (sorted by `r`) and the best configuration per branch, while a search
+/// runs.
+pub(super) struct State {
+    pub(super) samples: [Vec<Sample>; 8],
+    pub(super) best: PerBranch,
+    /// Prune against the best of all branches (`solve`) or of each branch (`branches`).
+    pub(super) global: bool,
+    /// A squared distance achieved elsewhere, pruning as well.
+    pub(super) seed: f64,
+}
+
+impl State {
+    /// Inserts `s` into branch `b`'s samples; returns its neighbours (itself where none).
+    pub(super) fn record(&mut self, b: usize, s: Sample) -> (Sample, Sample) {
+        self.offer(s.c);
+        let list = &mut self.samples[b];
+        let i = list.partition_point(|x| x.r < s.r);
+        list.insert(i, s);
+        let prev = if i > 0 { list[i - 1] } else { s };
+        (prev, list.get(i + 1).copied().unwrap_or(s))
+    }
+
+    pub(super) fn offer(&mut self, c: Option<Cand>) {
+        if let Some(c) = c.filter(|c| c.feasible) {
+            let slot = &mut self.best[c.branch];
+            if slot.is_none_or(|s| c.d2 < s.d2) {
+                *slot = Some(c);
+            }
+        }
+    }
+
+    /// Squared distance a stretch of branch `b` must beat to be worth looking into.
+    pub(super) fn bound(&self, b: usize) -> f64 {
+        let d2 = |c: &Option<Cand>| c.map_or(f64::INFINITY, |c| c.d2);
+        if self.global {
+            self.best.iter().map(d2).fold(self.seed, f64::min)
+        } else {
+            d2(&self.best[b]).min(self.seed)
+        }
+    }
+
+    /// The sample of branch `b` at exactly `r`, if any.
+    pub(super) fn at(&self, b: usize, r: f64) -> Option<Sample> {
+        let list = &self.samples[b];
+        let i = list.partition_point(|x| x.r < r);
+        list.get(i).filter(|s| s.r == r).copied()
+    }
+}

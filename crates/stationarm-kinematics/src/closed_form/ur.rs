@@ -1,0 +1,362 @@
+//! The closed form of a UR-type six-joint chain, and [`UrLayout`], its public face.
+//!
+//! The chain is written in product-of-exponentials form on its own axis lines at `q = 0`
+//! (Murray, Li & Sastry, *A Mathematical Introduction to Robotic Manipulation*, 1994, §3.2):
+//! `H = T(q)·T(0)⁻¹ = e^{ξ₀q₀} e^{ξ₁q₁} ⋯ e^{ξ₅q₅}`, where `e^{ξq}` turns space by `q` about
+//! joint line `ξ`. Angle offsets and axis signs are thereby built in: the angles found are the
+//! chain's own joint values. In canonical order the lines satisfy (see `layout.rs`):
+//! `ξ₀ ⟂ ξ₁ ∥ ξ₂ ∥ ξ₃ ⟂ ξ₄ ⟂ ξ₅`, and `ξ₄`, `ξ₅` meet at the wrist centre `c_w`.
+//!
+//! The solve follows the order of Hawkins' UR solution (K. P. Hawkins, "Analytic Inverse
+//! Kinematics for the Universal Robots UR-5/UR-10 Arms", Georgia Tech, 2013) — shoulder,
+//! wrist, wrist roll, then the planar triple — derived geometrically so that it holds for any
+//! offsets that keep that structure (e.g. the stationarm's 35 mm common normals between the
+//! yaw and pitch axes, which the UR arms lack). With `u` the direction of the parallel triple:
+//!
+//! 1. `q₀`: joints 1–3 turn about lines parallel to `u`, which keeps every point's
+//!    `u`-component; joints 4 and 5 leave `c_w` in place. Hence
+//!    `(R₀(q₀)u)·(H c_w − p₀) = u·(c_w − p₀)`: `a cos q₀ + b sin q₀ = c`, two roots.
+//! 2. `q₄`: `R = R₀ Rot(u, φ) R₄ R₅` and `R₅ w₅ = w₅` give `(R₀u)·(R w₅) = u·(R₄ w₅)`,
+//!    again `a cos q₄ + b sin q₄ = c`, two roots.
+//! 3. `q₅`: `uᵀR₀ᵀR = uᵀR₄R₅`, i.e. `R₅ (RᵀR₀u) = R₄ᵀu`: the rotation about `w₅` that takes
+//!    one known vector to another (Paden–Kahan subproblem 1), one root.
+//! 4. `q₁, q₂, q₃`: `H' = e^{−ξ₀q₀} H e^{−ξ₅q₅} e^{−ξ₄q₄} = e^{ξ₁q₁}e^{ξ₂q₂}e^{ξ₃q₃}` is a
+//!    planar 3R problem: its rotation is `Rot(u, φ)`, `φ = q₁ ± q₂ ± q₃`; a point `p₃` on
+//!    axis 3 goes to `H'p₃ = e^{ξ₁q₁}e^{ξ₂q₂}p₃`, the law of cosines gives the elbow (two
+//!    roots, Paden–Kahan subproblem 3) and subproblem 1 the shoulder pitch.
+//!
+//! So up to 2 × 2 × 2 = 8 branches, labelled `4·i₀ + 2·i₄ + i₂` by the root taken at each
+//! step. Each step costs a square root and no trigonometric call (angles are carried as cosine
+//! and sine); six `atan2` give the angles.
+
+use nalgebra::{Isometry3, Point3, Vector2, Vector3};
+
+use super::geom::{atan2, rotate, trig_roots_with_margin, wrap_pi, Cs, Line};
+use super::{nearest_in_limits, polish, PolishTarget, POSE_TOLERANCE};
+use crate::chain::Chain;
+
+/// Six joint values, radians, in the order of the chain they belong to.
+pub type Q6 = [f64; 6];
+
+/// The solutions of one solve, indexed by branch label.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Branches {
+    /// Joint values (`None`: no real root on that branch).
+    pub q: [Option<Q6>; 8],
+    /// Existence margin of each branch: the smallest `1 − |c|/ρ` of its three root-taking
+    /// steps (negative at the step where it fails; the branch merges with its partner where it
+    /// crosses zero).
+    pub margin: [f64; 8],
+    /// The label bit of the step that sets `margin` (4 shoulder, 2 wrist, 1 elbow): the
+    /// branch merges with branch `label ^ bit` there.
+    pub partner_bit: [u8; 8],
+}
+
+impl Branches {
+    fn none() -> Branches {
+        Branches {
+            q: [None; 8],
+            margin: [-1.0; 8],
+            partner_bit: [4; 8],
+        }
+    }
+
+    /// Records the margin of a root-taking step for the branches `label..label + span`.
+    fn step_margin(&mut self, label: usize, span: usize, margin: f64, bit: u8) {
+        for b in label..label + span {
+            if margin < self.margin[b] || bit == 4 {
+                self.margin[b] = margin;
+                self.partner_bit[b] = bit;
+            }
+        }
+    }
+}
+
+/// Precomputed closed form of a UR-type chain in canonical order (parallel triple at 1–3).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct UrCore {
+    l: [Line; 6],
+    /// Direction of the parallel triple (`l[1].w`); `s2`, `s3`: signs of `l[2].w`, `l[3].w`.
+    u: Vector3<f64>,
+    s2: f64,
+    s3: f64,
+    /// Wrist centre: where lines 4 and 5 meet.
+    cw: Vector3<f64>,
+    /// Step 1: `R₀u = w0u·w₀ + cos q₀ · u_perp + sin q₀ · w0xu`, right side `k0`.
+    u_perp: Vector3<f64>,
+    w0xu: Vector3<f64>,
+    w0u: f64,
+    k0: f64,
+    /// Step 2: `u·R₄w₅ = a4 cos q₄ + b4 sin q₄ + c4`.
+    a4: f64,
+    b4: f64,
+    c4: f64,
+    /// Planar basis `(e1, e2 = u × e1)` of the plane normal to `u`.
+    e1: Vector3<f64>,
+    e2: Vector3<f64>,
+    /// Planar triple: `x` = axis 1 → axis 2, `y0` = axis 2 → `p₃` at `q = 0`, in the plane.
+    x: Vector2<f64>,
+    y0: Vector2<f64>,
+}
+
+fn perp2(v: &Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(-v.y, v.x)
+}
+
+fn cross2(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+impl UrCore {
+    /// Precomputes the solve for lines that passed `layout::is_ur_pattern`.
+    pub(crate) fn new(l: [Line; 6]) -> UrCore {
+        let u = l[1].w;
+        let (w0, w4, w5) = (l[0].w, l[4].w, l[5].w);
+        let (_, cw) = l[4].closest_approach(&l[5]);
+        let w0u = w0.dot(&u);
+        let d12 = l[2].p - l[1].p;
+        let e1 = (d12 - u * u.dot(&d12)).normalize();
+        let e2 = u.cross(&e1);
+        let plane = |v: Vector3<f64>| Vector2::new(e1.dot(&v), e2.dot(&v));
+        UrCore {
+            l,
+            u,
+            s2: l[2].w.dot(&u).signum(),
+            s3: l[3].w.dot(&u).signum(),
+            cw,
+            u_perp: u - w0 * w0u,
+            w0xu: w0.cross(&u),
+            w0u,
+            k0: u.dot(&(cw - l[0].p)),
+            a4: u.dot(&(w5 - w4 * w4.dot(&w5))),
+            b4: u.dot(&w4.cross(&w5)),
+            c4: u.dot(&w4) * w4.dot(&w5),
+            e1,
+            e2,
+            x: plane(d12),
+            y0: plane(l[3].p - l[2].p),
+        }
+    }
+
+    /// All branches for `h = T·T(0)⁻¹` (only branch `only` when given), canonical order.
+    pub(crate) fn solve(&self, h: &Isometry3<f64>, only: Option<usize>) -> Branches {
+        let mut out = Branches::none();
+        let want = |label: usize, shift: u32| only.is_none_or(|o| o >> shift == label);
+        // Step 1: shoulder q0 from the wrist centre's u-offset.
+        let d = (h * Point3::from(self.cw)).coords - self.l[0].p;
+        let rhs = self.k0 - self.w0u * self.l[0].w.dot(&d);
+        let (m0, roots0) = trig_roots_with_margin(self.u_perp.dot(&d), self.w0xu.dot(&d), rhs);
+        out.step_margin(0, 8, m0, 4);
+        let Some(roots0) = roots0 else {
+            return out;
+        };
+        let rw5 = h.rotation * self.l[5].w;
+        for (i0, cs0) in roots0.into_iter().enumerate() {
+            if want(i0, 2) {
+                self.solve_wrist(h, i0, (cs0, cs0.angle()), &rw5, only, &mut out);
+            }
+        }
+        out
+    }
+
+    /// Steps 2 and 3 for one shoulder root: wrist `q4`, then wrist roll `q5`.
+    fn solve_wrist(
+        &self,
+        h: &Isometry3<f64>,
+        i0: usize,
+        (cs0, q0): (Cs, f64),
+        rw5: &Vector3<f64>,
+        only: Option<usize>,
+        out: &mut Branches,
+    ) {
+        let r0u = rotate(&self.l[0].w, cs0, &self.u);
+        let (m4, roots4) = trig_roots_with_margin(self.a4, self.b4, r0u.dot(rw5) - self.c4);
+        out.step_margin(4 * i0, 4, m4, 2);
+        let Some(roots4) = roots4 else {
+            return;
+        };
+        let b = h.rotation.inverse_transform_vector(&r0u);
+        let w5 = self.l[5].w;
+        let b_perp = b - w5 * w5.dot(&b);
+        for (i4, cs4) in roots4.into_iter().enumerate() {
+            let label = 4 * i0 + 2 * i4;
+            if only.is_some_and(|o| o >> 1 != label >> 1) {
+                continue;
+            }
+            // Subproblem 1: R5 takes b = RᵀR₀u to a = R₄ᵀu. At the wrist singularity
+            // (b ∥ w5) q5 is free: take 0, the planar step absorbs the rest.
+            let a = rotate(&self.l[4].w, cs4.inv(), &self.u);
+            let a_perp = a - w5 * w5.dot(&a);
+            let cs5 = Cs::from_unnormalised(b_perp.dot(&a_perp), w5.dot(&b_perp.cross(&a_perp)))
+                .unwrap_or(Cs { c: 1.0, s: 0.0 });
+            let q045 = [q0, cs4.angle(), cs5.angle()];
+            self.solve_planar(h, [cs0, cs4, cs5], q045, label, only, out);
+        }
+    }
+
+    /// Step 4: the planar triple for given `q0, q4, q5` (as cosine–sine pairs).
+    fn solve_planar(
+        &self,
+        h: &Isometry3<f64>,
+        [cs0, cs4, cs5]: [Cs; 3],
+        [q0, q4, q5]: [f64; 3],
+        label: usize,
+        only: Option<usize>,
+        out: &mut Branches,
+    ) {
+        let l = &self.l;
+        // H' = e^{−ξ0q0} H e^{−ξ5q5} e^{−ξ4q4}, applied to p3 and to e1.
+        let p = l[5].turn_point(cs5.inv(), &l[4].turn_point(cs4.inv(), &l[3].p));
+        let t = l[0].turn_point(cs0.inv(), &(h * Point3::from(p)).coords);
+        let v = rotate(&l[5].w, cs5.inv(), &rotate(&l[4].w, cs4.inv(), &self.e1));
+        let m = rotate(&l[0].w, cs0.inv(), &(h.rotation * v));
+        let phi = atan2(self.e2.dot(&m), self.e1.dot(&m));
+        let dt = t - l[1].p;
+        let dv = Vector2::new(self.e1.dot(&dt), self.e2.dot(&dt));
+        // Law of cosines: |x + Rot(θ2) y0| = |dv|, i.e. x·Rot(θ2)y0 = (|dv|² − |x|² − |y0|²)/2.
+        let rhs = 0.5 * (dv.norm_squared() - self.x.norm_squared() - self.y0.norm_squared());
+        let (a, b) = (self.x.dot(&self.y0), self.x.dot(&perp2(&self.y0)));
+        let (m2, roots2) = trig_roots_with_margin(a, b, rhs);
+        out.step_margin(label, 2, m2, 1);
+        let Some(roots2) = roots2 else {
+            return;
+        };
+        for (i2, cs2) in roots2.into_iter().enumerate() {
+            if only.is_some_and(|o| o != label + i2) {
+                continue;
+            }
+            let y = self.y0 * cs2.c + perp2(&self.y0) * cs2.s;
+            let reach = self.x + y;
+            // Subproblem 1 in the plane: turn `reach` about axis 1 onto `dv`.
+            let Some(cs1) = Cs::from_unnormalised(reach.dot(&dv), cross2(&reach, &dv)) else {
+                out.step_margin(label + i2, 1, -1.0, 1);
+                continue;
+            };
+            let (th1, th2) = (cs1.angle(), cs2.angle());
+            let q3 = self.s3 * wrap_pi(phi - th1 - th2);
+            out.q[label + i2] = Some([q0, th1, self.s2 * th2, q3, q4, q5]);
+        }
+    }
+}
+
+/// A UR-type chain's closed form with the chain's own joint order: the canonical order, or
+/// its reverse when the parallel triple sits at the tip end (then the core solves the
+/// inverse pose on the lines reversed and negated).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Oriented {
+    pub(crate) core: UrCore,
+    pub(crate) flipped: bool,
+}
+
+impl Oriented {
+    /// All branches for `h = e^{ξ₀q₀}⋯e^{ξ₅q₅}` (lines in chain order), joint values in chain
+    /// order.
+    pub(crate) fn solve(&self, h: &Isometry3<f64>, only: Option<usize>) -> Branches {
+        if !self.flipped {
+            return self.core.solve(h, only);
+        }
+        // H⁻¹ = e^{−ξ₅q₅}⋯e^{−ξ₀q₀}: the same lines, reversed and negated, same angles.
+        let mut out = self.core.solve(&h.inverse(), only);
+        for q in out.q.iter_mut().flatten() {
+            q.reverse();
+        }
+        out
+    }
+}
+
+/// Equivalent geometric parameters of a UR-type chain, metres, in canonical order (joint 1
+/// = the joint before the parallel triple; on a UR arm these are Hawkins' `a1 = 0`, `a2`,
+/// `a3`, `d4`, `a4 = 0`, `d5`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UrParams {
+    /// Whether the canonical order is the chain's own (`false`: the parallel triple is at the
+    /// tip end and the canonical order is the chain reversed).
+    pub from_base: bool,
+    /// Common normal between axes 1 and 2 (35 mm on the stationarm, 0 on a UR).
+    pub shoulder_normal: f64,
+    /// Distance between parallel axes 2 and 3 (UR `a2`).
+    pub upper_arm: f64,
+    /// Distance between parallel axes 3 and 4 (UR `a3`).
+    pub forearm: f64,
+    /// Offset of the wrist centre from axis 1 along the parallel direction (UR `d4`, the sum of
+    /// the offsets along the parallel axes; 0 on the stationarm).
+    pub lateral_offset: f64,
+    /// Common normal between axes 4 and 5 (35 mm on the stationarm, 0 on a UR).
+    pub wrist_normal: f64,
+    /// Signs of axes 3 and 4 relative to axis 2 (+1 parallel, −1 antiparallel).
+    pub parallel_signs: [f64; 2],
+}
+
+impl UrParams {
+    pub(crate) fn of(o: &Oriented) -> UrParams {
+        let c = &o.core;
+        UrParams {
+            from_base: !o.flipped,
+            shoulder_normal: c.l[0].closest_approach(&c.l[1]).0,
+            upper_arm: c.x.norm(),
+            forearm: c.y0.norm(),
+            lateral_offset: c.k0,
+            wrist_normal: c.l[3].closest_approach(&c.l[4]).0,
+            parallel_signs: [c.s2, c.s3],
+        }
+    }
+}
+
+/// A six-joint chain recognised as UR-type (see [`UrLayout::detect`]), with its closed-form
+/// inverse kinematics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UrLayout {
+    pub(crate) solver: Oriented,
+    pub(crate) chain: Chain,
+    pub(crate) home_inv: Isometry3<f64>,
+}
+
+impl UrLayout {
+    /// Equivalent geometric parameters of the detected layout.
+    pub fn params(&self) -> UrParams {
+        UrParams::of(&self.solver)
+    }
+
+    /// Every real branch (up to 8) reaching `target` (tip pose in the chain's base frame), in
+    /// the chain's joint values wrapped into (−π, π], not yet checked against joint limits.
+    /// Each is verified by forward kinematics to [`POSE_TOLERANCE`] (m and rad), polished by
+    /// Newton steps when the closed form alone falls short; a branch that stays short is left
+    /// out. Order: by branch label (shoulder, wrist, elbow root).
+    pub fn solve_all(&self, target: &Isometry3<f64>) -> Vec<Q6> {
+        let h = target * self.home_inv;
+        let goal = PolishTarget::new(&self.chain, target, None);
+        self.solver
+            .solve(&h, None)
+            .q
+            .into_iter()
+            .flatten()
+            .filter_map(|mut q| {
+                let ok = polish(&goal, &mut q) <= POSE_TOLERANCE;
+                ok.then(|| q.map(wrap_pi))
+            })
+            .collect()
+    }
+
+    /// The branches of [`UrLayout::solve_all`] that fit the joint limits once each angle is
+    /// moved by whole turns to the value within limits closest to `q_near`; closest to
+    /// `q_near` (Euclidean, radians) first.
+    pub fn solve_within_limits(&self, target: &Isometry3<f64>, q_near: &Q6) -> Vec<Q6> {
+        let limits = self.chain.limits();
+        let mut out: Vec<(f64, Q6)> = Vec::new();
+        for q in self.solve_all(target) {
+            let mut placed = [0.0; 6];
+            let fits = (0..6).all(|i| match nearest_in_limits(q[i], q_near[i], limits[i]) {
+                Some(v) => {
+                    placed[i] = v;
+                    true
+                }
+                None => false,
+            });
+            if fits {
+                out.push((super::distance(&placed, q_near), placed));
+            }
+        }
+        out.sort_by(|a, b| a.0.total_cmp(&b.0));
+        out.into_iter().map(|(_, q)| q).collect()
+    }
+}

@@ -1,0 +1,207 @@
+//! The numeric core: Levenberg–Marquardt descent on a task's weighted error, with joint limits
+//! as an active set, and the null-space refinement toward a reference configuration.
+//!
+//! **Descent.** With `e_W`, `J_W` from [`Objective::linearize`] the step is
+//! `Δq = (J_WᵀJ_W + μ·I)⁻¹ J_Wᵀ e_W` with `μ = E + λ̄·min(1, |e_W|)`, `E = ½|e_W|²`,
+//! `λ̄ = 1e-6`: Sugihara's damping `μ = E + λ̄` (T. Sugihara, "Solvability-unconcerned inverse
+//! kinematics by the Levenberg–Marquardt method", IEEE T-RO 27(5), 2011), which converges from
+//! far-off starts, quadratically near a regular solution, and to the least-squares point when
+//! the task cannot be met. The floor `λ̄` is scaled by the error once that is below 1: with a
+//! constant floor, a solution at a singular configuration (the seed report's arm folded back,
+//! a 5-joint wrist at ±90°) stalls where `σ² ≈ λ̄` for the vanishing singular value `σ`,
+//! residuals around 1e-7 m; with the scaled floor the step stays Newton-like down to 1e-12.
+//!
+//! **Limits.** A joint sitting on a limit whose step would push it further out (and cannot
+//! wrap a full turn back inside) is taken out of the step: its column of `J_W` is zeroed and
+//! the step recomputed, until no free joint pushes out. The others then move as the reduced
+//! problem says instead of compensating a motion that clamping would undo, so a solution on a
+//! limit still converges quadratically. Any remaining excursion is wrapped or clamped
+//! ([`clamp_to_limits`]).
+//!
+//! **Refinement.** For a redundant task (more joints than rows) the steps
+//! `Δq = J_W⁺ e_W + (I − J_W⁺ J_W)·β·(q_ref − q)`, `β = 0.5`, slide along the self-motion
+//! manifold toward `q_ref` while holding the task (the gradient projection of A. Liégeois,
+//! "Automatic supervisory control of the configuration and behavior of multibody mechanisms",
+//! IEEE T-SMC 7(12), 1977), then a descent polishes the result.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::limits::{clamp_to_limits, fits, nearest_equivalent};
+use super::task::{Objective, Residual};
+use super::IkOptions;
+use crate::chain::Chain;
+
+/// Damping floor `λ̄` of the descent.
+const LAMBDA_BAR: f64 = 1e-6;
+/// Gain of the pull toward the reference configuration.
+const BETA: f64 = 0.5;
+/// A joint closer than this to a limit (rad) counts as sitting on it.
+const ON_LIMIT: f64 = 1e-12;
+
+/// Adds `dq` to `q` and brings the result inside the limits.
+fn step(chain: &Chain, mut q: Vec<f64>, dq: &DVector<f64>) -> Vec<f64> {
+    for (qi, d) in q.iter_mut().zip(dq.iter()) {
+        *qi += d;
+    }
+    clamp_to_limits(chain, q)
+}
+
+/// Levenberg–Marquardt from `q`; returns the last iterate and its residuals. Stops early once
+/// the task's tolerances are met, or when the step is no longer finite.
+pub(crate) fn descend(
+    chain: &Chain,
+    obj: &Objective,
+    opts: &IkOptions,
+    mut q: Vec<f64>,
+) -> (Vec<f64>, Residual) {
+    let (ptol, otol) = (opts.position_tolerance, opts.orientation_tolerance);
+    for _ in 0..opts.max_iterations {
+        let (tip, jac) = chain.jacobian_unchecked(&q);
+        let (e, j, res) = obj.linearize(&tip, &jac);
+        if obj.accepts(&res, ptol, otol) {
+            return (q, res);
+        }
+        match limited_step(chain, &q, &e, &j, opts.scaled_damping) {
+            Some(dq) if dq.iter().all(|d| d.is_finite()) => q = step(chain, q, &dq),
+            _ => break,
+        }
+    }
+    let res = obj.residual(&chain.fk_unchecked(&q));
+    (q, res)
+}
+
+/// `m + v·I` in place.
+fn add_diagonal(m: &mut DMatrix<f64>, v: f64) {
+    for i in 0..m.nrows().min(m.ncols()) {
+        m[(i, i)] += v;
+    }
+}
+
+/// The damped step with the joints in `blocked` held still. Solved in the smaller of the two
+/// equivalent forms, `(JᵀJ + μI)⁻¹Jᵀe = Jᵀ(JJᵀ + μI)⁻¹e`, `μ = ½|e|² + λ̄·min(1, |e|)` (or
+/// `+ λ̄` without [`IkOptions::scaled_damping`]).
+fn lm_step(
+    e: &DVector<f64>,
+    j: &DMatrix<f64>,
+    blocked: &[bool],
+    scaled: bool,
+) -> Option<DVector<f64>> {
+    let held;
+    let j = if blocked.contains(&true) {
+        let mut jb = j.clone();
+        for (c, _) in blocked.iter().enumerate().filter(|(_, b)| **b) {
+            jb.column_mut(c).fill(0.0);
+        }
+        held = jb;
+        &held
+    } else {
+        j
+    };
+    let norm = e.norm();
+    let floor = if scaled {
+        LAMBDA_BAR * norm.min(1.0)
+    } else {
+        LAMBDA_BAR
+    };
+    let damping = 0.5 * norm * norm + floor;
+    let jt = j.transpose();
+    if j.nrows() < j.ncols() {
+        let mut a = j * &jt;
+        add_diagonal(&mut a, damping);
+        Some(jt * a.cholesky()?.solve(e))
+    } else {
+        let mut h = &jt * j;
+        add_diagonal(&mut h, damping);
+        Some(h.cholesky()?.solve(&(jt * e)))
+    }
+}
+
+/// The step with every joint that sits on a limit and would be pushed out of it held still.
+fn limited_step(
+    chain: &Chain,
+    q: &[f64],
+    e: &DVector<f64>,
+    j: &DMatrix<f64>,
+    scaled: bool,
+) -> Option<DVector<f64>> {
+    let mut blocked = vec![false; q.len()];
+    loop {
+        let dq = lm_step(e, j, &blocked, scaled)?;
+        let mut changed = false;
+        for (i, joint) in chain.joints().iter().enumerate() {
+            let (lo, hi) = joint.limits;
+            let pushes =
+                (q[i] >= hi - ON_LIMIT && dq[i] > 0.0) || (q[i] <= lo + ON_LIMIT && dq[i] < 0.0);
+            if !blocked[i] && pushes && !fits(joint, q[i] + dq[i]) {
+                blocked[i] = true;
+                changed = true;
+            }
+        }
+        if !changed {
+            return Some(dq);
+        }
+    }
+}
+
+/// Slides a converged `q_in` toward `q_ref` keeping the task, and returns it with its
+/// residuals. Full-turn equivalents closest to `q_ref` are taken first; for a task with as many
+/// rows as joints or more there is no self-motion and only that is done. The refined
+/// configuration replaces the input only if it is acceptable, no worse than the input, and
+/// closer to `q_ref`.
+pub(crate) fn refine_toward(
+    chain: &Chain,
+    obj: &Objective,
+    opts: &IkOptions,
+    q_in: Vec<f64>,
+    q_ref: &[f64],
+) -> (Vec<f64>, Residual) {
+    let q_in = nearest_equivalent(chain, q_in, q_ref);
+    let res_in = obj.residual(&chain.fk_unchecked(&q_in));
+    if chain.dof() <= obj.dims() {
+        return (q_in, res_in);
+    }
+    let q = slide(chain, obj, opts, q_in.clone(), q_ref);
+    let (q, res) = descend(chain, obj, opts, q);
+    let acc = opts.accept_tolerance;
+    let no_worse = res.position <= res_in.position.max(opts.position_tolerance)
+        && res.orientation <= res_in.orientation.max(opts.orientation_tolerance);
+    let closer = super::distance(&q, q_ref) <= super::distance(&q_in, q_ref) + 1e-12;
+    if obj.accepts(&res, acc, acc) && no_worse && closer {
+        (q, res)
+    } else {
+        (q_in, res_in)
+    }
+}
+
+/// The null-space iterations of [`refine_toward`]. With `J⁺ = Jᵀ(JJᵀ + εI)⁻¹` and the pull
+/// `g = β(q_ref − q)`, the step `J⁺e + (I − J⁺J)g` is computed as `g + Jᵀ(JJᵀ + εI)⁻¹(e − Jg)`
+/// (one factorisation, no explicit inverse); its null-space part is `g − J⁺Jg`.
+fn slide(
+    chain: &Chain,
+    obj: &Objective,
+    opts: &IkOptions,
+    mut q: Vec<f64>,
+    q_ref: &[f64],
+) -> Vec<f64> {
+    let n = chain.dof();
+    for _ in 0..opts.null_space_iterations {
+        let (tip, jac) = chain.jacobian_unchecked(&q);
+        let (e, j, _) = obj.linearize(&tip, &jac);
+        let mut jjt = &j * j.transpose();
+        add_diagonal(&mut jjt, 1e-12);
+        let Some(chol) = jjt.cholesky() else { break };
+        let g = DVector::from_iterator(n, q.iter().zip(q_ref).map(|(a, b)| BETA * (b - a)));
+        let jg = &j * &g;
+        let jt = j.transpose();
+        let dq_null = &g - &jt * chol.solve(&jg);
+        let dq = &g + &jt * chol.solve(&(e - jg));
+        if !dq.iter().all(|d| d.is_finite()) {
+            break;
+        }
+        q = step(chain, q, &dq);
+        if dq_null.norm() < 1e-10 {
+            break;
+        }
+    }
+    q
+}

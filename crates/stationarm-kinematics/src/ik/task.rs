@@ -1,0 +1,321 @@
+//! What an IK target asks of the tip: [`Task`] (documented there with the error vector and
+//! Jacobian rows of each task), and the [`Objective`] that evaluates them for the solver.
+
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix6xX, Unit, Vector3, Vector6};
+
+/// What a target asks of the chain's tip. The target itself is always an `Isometry3<f64>` in
+/// the chain's base frame; a task says which parts of it count.
+///
+/// # The equations of each task
+///
+/// Every task starts from the tip pose `T = (R, p)` and the target `T_t = (R_t, p_t)`, both in
+/// the chain's base frame, and from the geometric Jacobian `J = [J_v; J_ω]` (6 × n, base frame,
+/// [`Chain::jacobian`](crate::Chain::jacobian)). It builds a 6-vector of errors `e` and the
+/// matching 6 × n rows `A` with `ė ≈ −A·q̇`, then keeps the rows with a non-zero weight `w_i`,
+/// scaled by it: the solver sees `e_W = (w_i e_i)` and `J_W = (w_i A_i)` over the kept rows.
+///
+/// | task | `e` | `A` | weights |
+/// |---|---|---|---|
+/// | [`Task::Pose`] | `[p_t − p; log(R_t Rᵀ)]` ([`pose_error`]) | `[J_v; J_ω]` | `[1,1,1, ρ,ρ,ρ]` |
+/// | [`Task::Position`] | `[p_t − p; 0]` | `[J_v; 0]` | `[1,1,1, 0,0,0]` |
+/// | [`Task::PositionAxis`] | `[p_t − p; u·r; v·r; 0]` | `[J_v; uᵀJ_ω; vᵀJ_ω; 0]` | `[1,1,1, ρ,ρ,0]` |
+/// | [`Task::Weighted`]`(w)` | as `Pose` | as `Pose` | `w` |
+///
+/// `ρ` is [`IkOptions::rotation_weight`](crate::IkOptions::rotation_weight) (metres per
+/// radian); `ρ = 0` drops the orientation rows, so a `Pose` task becomes a position task.
+///
+/// The orientation error `log(R_t Rᵀ)` is the rotation vector (axis × angle) that turns the tip
+/// onto the target, the angle-and-axis orientation error of Siciliano, Sciavicco, Villani and
+/// Oriolo, *Robotics: Modelling, Planning and Control* (Springer 2009), §3.7; to first order it
+/// changes by `−ω dt`, hence the rows `J_ω`.
+///
+/// For [`Task::PositionAxis`] with tool axis `a` (tip frame), let `a_w = R a` and
+/// `a_t = R_t a` be the current and wanted axis in the base frame. The smallest rotation taking
+/// `a_w` onto `a_t` has the rotation vector `r = θ·(a_w × a_t)/|a_w × a_t|`,
+/// `θ = atan2(|a_w × a_t|, a_w·a_t)` (any axis normal to `a_w` when `θ = π`). The tip's angular
+/// velocity turns `a_w` as `ȧ_w = ω × a_w`: only the part of `ω` normal to `a_w` matters, so
+/// with `(u, v)` an orthonormal basis of the plane normal to `a_w` (where `r` lies) the two rows
+/// are `u·r`, `v·r` and `uᵀJ_ω`, `vᵀJ_ω`. Rotation about the tool axis is left free: 5
+/// equations, so a 5-joint chain can meet them.
+///
+/// The weighted rows of [`Task::Weighted`] are base-frame components of the position error and
+/// of the rotation vector; since a rotation vector with only a z component is a rotation about
+/// z, the weights `[1, 1, 1, ρ, ρ, 0]` leave exactly the rotations about the base z axis free.
+///
+/// A task with more equations than the chain has joints (a pose for a 4-joint arm) is solved
+/// in the least-squares sense: a target the arm can meet converges, any other is reported
+/// unreachable with the residuals of the least-squares point. With more joints than equations
+/// the solver keeps pulling toward the current configuration in the task's null space.
+///
+/// Residuals reported for a task are the plain (unweighted) norms of the rows it measures, in
+/// metres and radians: [`Task::Pose`] always measures all six (the orientation even when `ρ = 0`
+/// drops its rows from the solve); [`Task::Position`] measures no orientation (reported as 0);
+/// [`Task::PositionAxis`] measures the axis angle `θ`; [`Task::Weighted`] measures the rows with a
+/// non-zero weight. A residual counts toward convergence only when the task's rows include it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Task {
+    /// The full pose: position and orientation (6 equations).
+    #[default]
+    Pose,
+    /// The tip origin's position only; the target's rotation is ignored (3 equations).
+    Position,
+    /// The tip origin's position and the direction of one tool axis, rotation about that axis
+    /// free (5 equations), e.g. a symmetric tool held by a 5-joint arm.
+    PositionAxis {
+        /// The tool axis, in the tip frame; the target's rotation applied to it gives the wanted
+        /// direction in the base frame.
+        axis: Unit<Vector3<f64>>,
+    },
+    /// The full pose error `[p_t − p; log(R_t Rᵀ)]` (base-frame components) with a weight per
+    /// row: 0 leaves that component free, any other value scales it in the least-squares solve
+    /// (the rotation weight of the options does not apply). Weights must be finite and `>= 0`.
+    Weighted([f64; 6]),
+}
+
+impl Task {
+    /// Position plus the direction of the tip frame's z axis.
+    pub fn position_and_z_axis() -> Self {
+        Task::PositionAxis {
+            axis: Vector3::z_axis(),
+        }
+    }
+
+    /// Number of equations the task imposes with a positive rotation weight (the rows of its
+    /// Jacobian): 6, 3, 5, or the number of non-zero weights.
+    pub fn dimension(&self) -> usize {
+        row_weights(self, 1.0).iter().filter(|w| **w != 0.0).count()
+    }
+
+    /// Why the task cannot be used, if it cannot: weights negative or not finite, an axis not
+    /// finite.
+    pub(crate) fn invalid(&self) -> Option<&'static str> {
+        match self {
+            Task::Weighted(w) if w.iter().any(|x| !x.is_finite() || *x < 0.0) => {
+                Some("task weights must be finite and non-negative")
+            }
+            Task::PositionAxis { axis } if !axis.iter().all(|x| x.is_finite()) => {
+                Some("task axis must be finite")
+            }
+            _ => None,
+        }
+    }
+}
+
+/// Weights of the six rows `e` for `task` with rotation weight `rho`.
+fn row_weights(task: &Task, rho: f64) -> [f64; 6] {
+    match task {
+        Task::Pose => [1.0, 1.0, 1.0, rho, rho, rho],
+        Task::Position => [1.0, 1.0, 1.0, 0.0, 0.0, 0.0],
+        Task::PositionAxis { .. } => [1.0, 1.0, 1.0, rho, rho, 0.0],
+        Task::Weighted(w) => *w,
+    }
+}
+
+/// Pose error `[p_t − p; log(R_t·Rᵀ)]` of `current` with respect to `target`, both in the same
+/// frame: metres for the first three entries, radians (rotation vector) for the last three.
+pub fn pose_error(current: &Isometry3<f64>, target: &Isometry3<f64>) -> Vector6<f64> {
+    let dp = target.translation.vector - current.translation.vector;
+    let dr = (target.rotation * current.rotation.inverse()).scaled_axis();
+    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+}
+
+/// Residuals of one configuration for a task.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Residual {
+    /// Position residual, metres (see the module documentation for what each task measures).
+    pub position: f64,
+    /// Orientation residual, radians.
+    pub orientation: f64,
+    /// `|e_W|²`, what the solver minimises.
+    pub merit: f64,
+}
+
+/// A task bound to its target and weights: evaluates errors and Jacobian rows.
+#[derive(Debug, Clone)]
+pub(crate) struct Objective {
+    task: Task,
+    target: Isometry3<f64>,
+    weights: [f64; 6],
+    /// Rows whose plain error goes into the residuals.
+    measured: [bool; 6],
+    /// Indices of the rows with a non-zero weight.
+    rows: Vec<usize>,
+}
+
+impl Objective {
+    /// The objective of `task` toward `target` with rotation weight `rho` (m/rad).
+    pub fn new(task: Task, target: &Isometry3<f64>, rho: f64) -> Self {
+        let weights = row_weights(&task, rho);
+        let measured = match task {
+            Task::Pose => [true; 6],
+            _ => row_weights(&task, 1.0).map(|w| w != 0.0),
+        };
+        let rows = (0..6).filter(|&i| weights[i] != 0.0).collect();
+        Self {
+            task,
+            target: *target,
+            weights,
+            measured,
+            rows,
+        }
+    }
+
+    /// Number of equations (rows of `J_W`).
+    pub fn dims(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Whether all three position rows take part (the reach bound then applies).
+    pub fn constrains_full_position(&self) -> bool {
+        (0..3).all(|i| self.weights[i] != 0.0)
+    }
+
+    /// Whether `res` meets the tolerances on the residuals the task's rows include.
+    pub fn accepts(&self, res: &Residual, position_tol: f64, orientation_tol: f64) -> bool {
+        let pos_on = self.rows.iter().any(|&i| i < 3);
+        let rot_on = self.rows.iter().any(|&i| i >= 3);
+        (!pos_on || res.position <= position_tol) && (!rot_on || res.orientation <= orientation_tol)
+    }
+
+    /// Residuals of the tip pose `tip`.
+    pub fn residual(&self, tip: &Isometry3<f64>) -> Residual {
+        let (e, _) = self.rows6(tip, None);
+        self.residual_of(&e)
+    }
+
+    /// Weighted errors `e_W`, Jacobian rows `J_W` (dims × n) and residuals at `tip` with the
+    /// geometric Jacobian `jac`.
+    pub fn linearize(
+        &self,
+        tip: &Isometry3<f64>,
+        jac: &Matrix6xX<f64>,
+    ) -> (DVector<f64>, DMatrix<f64>, Residual) {
+        let (e, a) = self.rows6(tip, Some(jac));
+        let a = a.unwrap_or_else(|| jac.clone());
+        let n = jac.ncols();
+        let m = self.rows.len();
+        let ew = DVector::from_iterator(m, self.rows.iter().map(|&i| self.weights[i] * e[i]));
+        let jw = DMatrix::from_fn(m, n, |r, c| {
+            let i = self.rows[r];
+            self.weights[i] * a[(i, c)]
+        });
+        (ew, jw, self.residual_of(&e))
+    }
+
+    fn residual_of(&self, e: &Vector6<f64>) -> Residual {
+        let sq = |range: std::ops::Range<usize>| {
+            range
+                .filter(|&i| self.measured[i])
+                .fold(0.0, |acc, i| acc + e[i] * e[i])
+        };
+        let merit = self
+            .rows
+            .iter()
+            .fold(0.0, |acc, &i| acc + (self.weights[i] * e[i]).powi(2));
+        Residual {
+            position: sq(0..3).sqrt(),
+            orientation: sq(3..6).sqrt(),
+            merit,
+        }
+    }
+
+    /// The six errors `e` and, when `jac` is given, the six rows `A` (see the module docs).
+    fn rows6(
+        &self,
+        tip: &Isometry3<f64>,
+        jac: Option<&Matrix6xX<f64>>,
+    ) -> (Vector6<f64>, Option<Matrix6xX<f64>>) {
+        let Task::PositionAxis { axis } = self.task else {
+            return (pose_error(tip, &self.target), jac.cloned());
+        };
+        let a_w = tip.rotation * axis.into_inner();
+        let a_t = self.target.rotation * axis.into_inner();
+        let (u, v) = normal_basis(&a_w);
+        let r = rotation_between(&a_w, &a_t, &u);
+        let dp = self.target.translation.vector - tip.translation.vector;
+        let e = Vector6::new(dp.x, dp.y, dp.z, u.dot(&r), v.dot(&r), 0.0);
+        let a = jac.map(|j| {
+            let mut a = Matrix6xX::zeros(j.ncols());
+            let jw = j.fixed_rows::<3>(3);
+            a.fixed_rows_mut::<3>(0).copy_from(&j.fixed_rows::<3>(0));
+            a.row_mut(3).copy_from(&(u.transpose() * jw));
+            a.row_mut(4).copy_from(&(v.transpose() * jw));
+            a
+        });
+        (e, a)
+    }
+}
+
+/// An orthonormal pair `(u, v)` normal to the unit vector `a`.
+fn normal_basis(a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let k = a.iamin();
+    let u = a.cross(&Vector3::ith(k, 1.0)).normalize();
+    (u, a.cross(&u))
+}
+
+/// Rotation vector of the smallest rotation taking unit `from` onto unit `to`; about `fallback`
+/// (normal to `from`) when they are opposite.
+fn rotation_between(
+    from: &Vector3<f64>,
+    to: &Vector3<f64>,
+    fallback: &Vector3<f64>,
+) -> Vector3<f64> {
+    let c = from.cross(to);
+    let s = c.norm();
+    let theta = s.atan2(from.dot(to));
+    if s > 1e-12 {
+        c * (theta / s)
+    } else if theta > 1.0 {
+        fallback * theta
+    } else {
+        c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn dimensions_of_the_tasks() {
+        assert_eq!(Task::Pose.dimension(), 6);
+        assert_eq!(Task::Position.dimension(), 3);
+        assert_eq!(Task::position_and_z_axis().dimension(), 5);
+        assert_eq!(
+            Task::Weighted([1.0, 1.0, 0.0, 0.0, 0.0, 2.0]).dimension(),
+            3
+        );
+    }
+
+    #[test]
+    fn axis_rows_match_finite_differences() {
+        let chain = crate::fixtures::stationarm();
+        let q = [0.1, 0.5, -0.3, 1.2, 0.7, -0.6, 0.2];
+        let target = chain.fk(&[0.3, 0.2, -0.1, 1.0, 0.5, -0.4, 0.9]).unwrap();
+        let obj = Objective::new(Task::position_and_z_axis(), &target, 1.0);
+        let (tip, jac) = chain.jacobian(&q).unwrap();
+        let (e, j, res) = obj.linearize(&tip, &jac);
+        assert_eq!(j.nrows(), 5);
+        assert_relative_eq!(res.orientation, e.rows(3, 2).norm(), epsilon = 1e-12);
+        // The axis angle shrinks at the rate the rows predict: θ̇ = −(r/θ)·(J_r q̇).
+        let h = 1e-7;
+        for i in 0..7 {
+            let mut qp = q;
+            qp[i] += h;
+            let rp = obj.residual(&chain.fk(&qp).unwrap());
+            let predicted = -(e.rows(3, 2).dot(&j.view((3, i), (2, 1)))) / res.orientation;
+            assert_relative_eq!(
+                (rp.orientation - res.orientation) / h,
+                predicted,
+                epsilon = 1e-5
+            );
+        }
+    }
+
+    #[test]
+    fn opposite_axes_give_a_half_turn() {
+        let r = rotation_between(&Vector3::z(), &-Vector3::z(), &Vector3::x());
+        assert_relative_eq!(r, Vector3::x() * std::f64::consts::PI, epsilon = 1e-12);
+    }
+}

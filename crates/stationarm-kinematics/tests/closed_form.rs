@@ -1,0 +1,481 @@
+//! Closed-form IK (`stationarm_kinematics::closed_form`): structure detection, the six-joint
+//! branches, the redundant seven-joint solve against the numeric solver, continuity along a
+//! Cartesian line, the success rate on 10,000 random poses, and (ignored) timings.
+
+use nalgebra::{DMatrix, Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use stationarm_kinematics::closed_form::{RedundantUr, UrLayout, POSE_TOLERANCE};
+use stationarm_kinematics::fixtures::{self, STATIONARM_DH};
+use stationarm_kinematics::{Chain, DhRow, DhTable, IkOptions, IkSolver, Joint};
+
+const TAU: f64 = std::f64::consts::TAU;
+
+/// The numeric solver alone (the default one now tries the closed form first).
+fn numeric_only() -> IkSolver {
+    IkSolver::new(IkOptions {
+        closed_form: false,
+        ..IkOptions::default()
+    })
+}
+
+fn rng(seed: u64) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(seed)
+}
+
+fn random_q(chain: &Chain, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    chain
+        .limits()
+        .iter()
+        .map(|&(lo, hi)| rng.gen_range(lo.max(-TAU)..=hi.min(TAU)))
+        .collect()
+}
+
+/// `q` moved by up to `by` rad per joint, kept within limits.
+fn near(chain: &Chain, q: &[f64], by: f64, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    q.iter()
+        .zip(chain.limits())
+        .map(|(v, (lo, hi))| (v + rng.gen_range(-by..=by)).clamp(lo, hi))
+        .collect()
+}
+
+/// Larger of the position (m) and orientation (rad) residuals.
+fn residual(chain: &Chain, q: &[f64], target: &Isometry3<f64>) -> f64 {
+    let t = chain.fk(q).unwrap();
+    let dp = (t.translation.vector - target.translation.vector).norm();
+    let dr = (target.rotation * t.rotation.inverse()).angle();
+    dp.max(dr)
+}
+
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// `a` and `b` equal modulo full turns, joint by joint, within `tol`.
+fn same_angles(a: &[f64], b: &[f64], tol: f64) -> bool {
+    a.iter().zip(b).all(|(x, y)| {
+        let d = (x - y).rem_euclid(TAU);
+        d.min(TAU - d) <= tol
+    })
+}
+
+/// The stationarm with its shoulder roll held at 0 and folded into the base: the six-joint
+/// yaw–pitch–pitch–pitch–yaw–roll chain.
+fn six_joint_part(chain: &Chain) -> Chain {
+    let first = &chain.joints()[0];
+    Chain::new(chain.base() * first.then, chain.joints()[1..].to_vec()).unwrap()
+}
+
+/// The stationarm's table with `edit` applied to its rows.
+fn edited_stationarm(edit: impl FnOnce(&mut Vec<DhRow>)) -> Chain {
+    let mut table = DhTable::from_toml_str(STATIONARM_DH).unwrap();
+    edit(&mut table.rows);
+    table.to_chain().unwrap()
+}
+
+/// `chain` with joint `i`'s axis tilted by `angle` about its frame's x axis.
+fn tilted(chain: &Chain, i: usize, angle: f64) -> Chain {
+    let mut joints: Vec<Joint> = chain.joints().to_vec();
+    let turn = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), angle);
+    joints[i].axis = Unit::new_normalize(turn * joints[i].axis.into_inner());
+    Chain::new(*chain.base(), joints).unwrap()
+}
+
+/// Unit null vector of the 6 × 7 Jacobian at `q` (cofactor expansion): the self-motion
+/// direction.
+fn self_motion(chain: &Chain, q: &[f64]) -> Vec<f64> {
+    let (_, jac) = chain.jacobian(q).unwrap();
+    let j = DMatrix::from_column_slice(6, 7, jac.as_slice());
+    let n: Vec<f64> = (0..7)
+        .map(|i| {
+            let minor = j.clone().remove_column(i);
+            let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+            sign * minor.determinant()
+        })
+        .collect();
+    let norm = n.iter().map(|v| v * v).sum::<f64>().sqrt();
+    n.iter().map(|v| v / norm).collect()
+}
+
+/// Whether some joint of `q` is within `tol` of one of its limits.
+fn at_a_limit(chain: &Chain, q: &[f64], tol: f64) -> bool {
+    q.iter()
+        .zip(chain.limits())
+        .any(|(v, (lo, hi))| (v - lo).abs() < tol || (hi - v).abs() < tol)
+}
+
+#[test]
+fn detects_the_stationarm_from_either_foot() {
+    for chain in [fixtures::stationarm(), fixtures::stationarm().reversed()] {
+        let ur = RedundantUr::detect(&chain).expect("Tianhe layout detected");
+        // Either roll can be held: the shoulder roll first (foot A's view), else the other.
+        assert_eq!(ur.redundant_joints(), vec![0, 6]);
+        assert_eq!(ur.redundant_joint(), 0);
+        let p = ur.params();
+        assert!(p.from_base);
+        assert!((p.upper_arm - 0.215).abs() < 1e-12 && (p.forearm - 0.215).abs() < 1e-12);
+        assert!((p.shoulder_normal - 0.035).abs() < 1e-12);
+        assert!((p.wrist_normal - 0.035).abs() < 1e-12);
+        assert!(p.lateral_offset.abs() < 1e-12);
+    }
+    let six = six_joint_part(&fixtures::stationarm());
+    assert!(
+        UrLayout::detect(&six)
+            .expect("six-joint part")
+            .params()
+            .from_base
+    );
+    let six_rev = six.reversed();
+    assert!(
+        !UrLayout::detect(&six_rev)
+            .expect("seen from the tip")
+            .params()
+            .from_base
+    );
+}
+
+#[test]
+fn rejects_chains_without_the_structure() {
+    let seed = fixtures::seed_report();
+    assert!(UrLayout::detect(&seed).is_none() && RedundantUr::detect(&seed).is_none());
+    // A planar 6R arm: all axes parallel.
+    let planar = DhTable::standard(
+        (0..6)
+            .map(|i| DhRow::mm_deg(format!("j{i}"), 100.0, 0.0, 0.0, 0.0))
+            .collect(),
+    )
+    .to_chain()
+    .unwrap();
+    assert!(UrLayout::detect(&planar).is_none());
+    // The elbow's axis tilted by 1 mrad: the pitch axes are no longer parallel.
+    let stationarm = fixtures::stationarm();
+    assert!(RedundantUr::detect(&tilted(&stationarm, 3, 1e-3)).is_none());
+    assert!(UrLayout::detect(&tilted(&six_joint_part(&stationarm), 2, 1e-3)).is_none());
+    // A 1 mm common normal between wrist yaw and wrist roll: no wrist centre at that end.
+    let wrist = edited_stationarm(|rows| rows[5].a = 1e-3);
+    assert!(UrLayout::detect(&six_joint_part(&wrist)).is_none());
+    // ... the arm is still solvable holding the wrist roll (the shoulder end is intact) ...
+    assert_eq!(
+        RedundantUr::detect(&wrist).unwrap().redundant_joints(),
+        vec![6]
+    );
+    // ... but not with the same offset at the shoulder end as well.
+    let both = edited_stationarm(|rows| {
+        rows[5].a = 1e-3;
+        rows[0].a = 1e-3;
+    });
+    assert!(RedundantUr::detect(&both).is_none());
+    // A generic seven-joint arm.
+    let generic = DhTable::standard(
+        [
+            (0.0, 90.0, 300.0),
+            (200.0, 0.0, 0.0),
+            (150.0, -90.0, 50.0),
+            (0.0, 90.0, 250.0),
+            (30.0, -90.0, 0.0),
+            (0.0, 90.0, 80.0),
+            (0.0, 0.0, 60.0),
+        ]
+        .iter()
+        .enumerate()
+        .map(|(i, &(a, alpha, d))| DhRow::mm_deg(format!("j{i}"), a, alpha, d, 0.0))
+        .collect(),
+    )
+    .to_chain()
+    .unwrap();
+    assert!(RedundantUr::detect(&generic).is_none());
+}
+
+#[test]
+fn six_joint_branches_all_reproduce_the_pose() {
+    let mut rng = rng(11);
+    for chain in [
+        six_joint_part(&fixtures::stationarm()),
+        six_joint_part(&fixtures::stationarm()).reversed(),
+    ] {
+        let layout = UrLayout::detect(&chain).unwrap();
+        let mut counts = [0usize; 9];
+        for _ in 0..500 {
+            let q = random_q(&chain, &mut rng);
+            let target = chain.fk(&q).unwrap();
+            let all = layout.solve_all(&target);
+            counts[all.len()] += 1;
+            for s in &all {
+                assert!(residual(&chain, s, &target) <= POSE_TOLERANCE, "{s:?}");
+            }
+            assert!(
+                all.iter().any(|s| same_angles(s, &q, 1e-7)),
+                "{q:?}: {all:?}"
+            );
+            // Distinct branches.
+            for (i, a) in all.iter().enumerate() {
+                assert!(all[..i].iter().all(|b| !same_angles(a, b, 1e-9)));
+            }
+            for s in layout.solve_within_limits(&target, &[0.0; 6]) {
+                assert!(chain.within_limits(&s, 0.0) && residual(&chain, &s, &target) < 1e-9);
+            }
+        }
+        // Branches come in pairs of roots; all 8 are real for most poses (see the report for
+        // why not for all: the 35 mm shoulder offset makes the flipped shoulder reach less).
+        println!("branch counts 0..=8: {counts:?}");
+        assert!(counts.iter().skip(1).step_by(2).all(|&c| c == 0));
+        assert!(counts[8] > 250, "{counts:?}");
+    }
+}
+
+#[test]
+fn agrees_with_the_numeric_solver_from_nearby_starts() {
+    let chain = fixtures::stationarm();
+    let ur = RedundantUr::detect(&chain).unwrap();
+    let numeric = numeric_only();
+    let mut rng = rng(12);
+    let (mut same, mut worst_same) = (0usize, 0.0f64);
+    for _ in 0..150 {
+        let q_true = random_q(&chain, &mut rng);
+        let target = chain.fk(&q_true).unwrap();
+        let q_start = near(&chain, &q_true, 0.03, &mut rng);
+        let cf = ur.solve(&chain, &target, &q_start).expect("reachable");
+        assert!(residual(&chain, &cf, &target) <= POSE_TOLERANCE);
+        assert!(chain.within_limits(&cf, 0.0));
+        let (d_cf, d_true) = (dist(&cf, &q_start), dist(&q_true, &q_start));
+        assert!(d_cf <= d_true + 1e-9, "farther than the true configuration");
+        // Stationary on the self-motion manifold: q − q_start is normal to it, to 1e-7 rad
+        // (unless a joint limit holds it).
+        let n = self_motion(&chain, &cf);
+        let off: Vec<f64> = cf.iter().zip(&q_start).map(|(a, b)| a - b).collect();
+        let along = n.iter().zip(&off).map(|(a, b)| a * b).sum::<f64>();
+        if !at_a_limit(&chain, &cf, 1e-6) {
+            assert!(along.abs() <= 1e-7, "not stationary: {along:e}");
+        }
+        let num = numeric.solve(&chain, &target, &q_start).expect("numeric");
+        let d_num = dist(&num.q, &q_start);
+        assert!(
+            d_cf <= d_num + 1e-6,
+            "closed form {d_cf} vs numeric {d_num}"
+        );
+        if (d_cf - d_num).abs() <= 1e-6 {
+            // The same local minimum: the same configuration.
+            same += 1;
+            worst_same = worst_same.max(dist(&cf, &num.q));
+        }
+    }
+    println!("same configuration as the numeric solver: {same}/150, worst {worst_same:e} rad");
+    assert!(worst_same <= 1e-6, "{worst_same:e}");
+    assert!(same >= 140, "{same}");
+}
+
+#[test]
+fn no_farther_than_the_numeric_solver_from_random_starts() {
+    let mut rng = rng(13);
+    let numeric = numeric_only();
+    for chain in [fixtures::stationarm(), fixtures::stationarm().reversed()] {
+        let ur = RedundantUr::detect(&chain).unwrap();
+        let mut closer = 0usize;
+        for _ in 0..120 {
+            let target = chain.fk(&random_q(&chain, &mut rng)).unwrap();
+            let q_start = random_q(&chain, &mut rng);
+            let cf = ur.solve(&chain, &target, &q_start).expect("reachable");
+            assert!(residual(&chain, &cf, &target) <= POSE_TOLERANCE);
+            assert!(chain.within_limits(&cf, 0.0));
+            let num = numeric.solve(&chain, &target, &q_start).expect("numeric");
+            let (d_cf, d_num) = (dist(&cf, &q_start), dist(&num.q, &q_start));
+            assert!(
+                d_cf <= d_num + 1e-6,
+                "closed form {d_cf} vs numeric {d_num}"
+            );
+            closer += usize::from(d_cf < d_num - 1e-6);
+        }
+        println!("closed form strictly closer than numeric on {closer}/120 random starts");
+    }
+}
+
+#[test]
+fn branches_are_distinct_verified_and_sorted() {
+    let chain = fixtures::stationarm();
+    let ur = RedundantUr::detect(&chain).unwrap();
+    let mut rng = rng(14);
+    for _ in 0..20 {
+        let target = chain.fk(&random_q(&chain, &mut rng)).unwrap();
+        let q_start = random_q(&chain, &mut rng);
+        let all = ur.branches(&chain, &target, &q_start);
+        assert!(!all.is_empty());
+        let d: Vec<f64> = all.iter().map(|q| dist(q, &q_start)).collect();
+        assert!(d.windows(2).all(|w| w[0] <= w[1]));
+        for (i, q) in all.iter().enumerate() {
+            assert!(residual(&chain, q, &target) <= POSE_TOLERANCE && chain.within_limits(q, 0.0));
+            assert!(all[..i].iter().all(|o| dist(o, q) > 1e-3));
+        }
+        let best = ur.solve(&chain, &target, &q_start).unwrap();
+        assert!(d[0] <= dist(&best, &q_start) + 1e-9);
+    }
+}
+
+#[test]
+fn follows_a_straight_line_without_joint_jumps() {
+    let chain = fixtures::stationarm();
+    let ur = RedundantUr::detect(&chain).unwrap();
+    let mut rng = rng(15);
+    let mut lines = 0;
+    while lines < 12 {
+        // A start well inside the limits and the workspace, a random direction.
+        let q0: Vec<f64> = chain
+            .limits()
+            .iter()
+            .map(|&(lo, hi)| rng.gen_range(0.6 * lo..=0.6 * hi))
+            .collect();
+        let start = chain.fk(&q0).unwrap();
+        let dir = Vector3::new(rng.gen(), rng.gen(), rng.gen()).map(|v: f64| v - 0.5);
+        let step = dir.normalize() * 0.5e-3;
+        let ends = [start, Translation3::from(step * 80.0) * start];
+        if ends.iter().any(|t| ur.solve(&chain, t, &q0).is_none()) {
+            continue; // leaves the workspace: another line
+        }
+        let mut q = q0.clone();
+        for k in 1..=80 {
+            let target = Translation3::from(step * k as f64) * start;
+            let next = ur.solve(&chain, &target, &q).expect("on the line");
+            assert!(residual(&chain, &next, &target) <= POSE_TOLERANCE);
+            let jump = next
+                .iter()
+                .zip(&q)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(jump <= 0.05, "line {lines}, step {k}: jump {jump} rad");
+            q = next;
+        }
+        lines += 1;
+    }
+}
+
+#[test]
+fn solves_ten_thousand_random_poses_from_random_starts() {
+    for (seed, chain) in [
+        (16, fixtures::stationarm()),
+        (17, fixtures::stationarm().reversed()),
+    ] {
+        let ur = RedundantUr::detect(&chain).unwrap();
+        let mut rng = rng(seed);
+        let n = 10_000;
+        let (mut solved, mut worst) = (0usize, 0.0f64);
+        for _ in 0..n {
+            let target = chain.fk(&random_q(&chain, &mut rng)).unwrap();
+            let q_start = random_q(&chain, &mut rng);
+            if let Some(q) = ur.solve(&chain, &target, &q_start) {
+                let r = residual(&chain, &q, &target);
+                worst = worst.max(r);
+                solved += usize::from(r <= POSE_TOLERANCE && chain.within_limits(&q, 0.0));
+            }
+        }
+        let rate = solved as f64 / n as f64;
+        println!(
+            "solved {solved}/{n} ({:.2} %), worst residual {worst:.2e}",
+            rate * 100.0
+        );
+        assert!(rate >= 0.9999, "{solved}/{n}");
+        assert!(worst <= POSE_TOLERANCE);
+    }
+}
+
+#[test]
+fn refuses_bad_inputs_and_unreachable_targets() {
+    let chain = fixtures::stationarm();
+    let ur = RedundantUr::detect(&chain).unwrap();
+    let target = chain.fk(&[0.1; 7]).unwrap();
+    assert!(ur.solve(&chain, &target, &[0.0; 6]).is_none());
+    assert!(ur.solve(&chain, &target, &[f64::NAN; 7]).is_none());
+    let far = Isometry3::translation(0.0, 0.0, 0.9);
+    assert!(ur.solve(&chain, &far, &[0.0; 7]).is_none());
+    assert!(ur.branches(&chain, &far, &[0.0; 7]).is_empty());
+    let layout = UrLayout::detect(&six_joint_part(&chain)).unwrap();
+    assert!(layout.solve_all(&far).is_empty());
+}
+
+/// Median and 95th percentile, µs.
+fn percentiles(mut t: Vec<f64>) -> (f64, f64) {
+    t.sort_by(f64::total_cmp);
+    (t[t.len() / 2], t[t.len() * 95 / 100])
+}
+
+/// Timings, release build: `cargo test --release -p stationarm-kinematics --test closed_form
+/// timing -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn timing() {
+    let chain = fixtures::stationarm();
+    let ur = RedundantUr::detect(&chain).unwrap();
+    let numeric = numeric_only();
+    let mut rng = rng(18);
+    for (label, from_near) in [("random starts", false), ("nearby starts (0.03 rad)", true)] {
+        let (mut t_cf, mut t_num) = (Vec::new(), Vec::new());
+        for k in 0..2000 {
+            let q_true = random_q(&chain, &mut rng);
+            let target = chain.fk(&q_true).unwrap();
+            let q_start = if from_near {
+                near(&chain, &q_true, 0.03, &mut rng)
+            } else {
+                random_q(&chain, &mut rng)
+            };
+            // Best of three runs of the same solve: robust to a loaded machine.
+            let mut best = f64::INFINITY;
+            for _ in 0..3 {
+                let t0 = std::time::Instant::now();
+                let q = ur.solve(&chain, &target, &q_start);
+                best = best.min(t0.elapsed().as_secs_f64() * 1e6);
+                assert!(q.is_some());
+            }
+            t_cf.push(best);
+            if k % 5 == 0 {
+                let t0 = std::time::Instant::now();
+                let s = numeric.solve(&chain, &target, &q_start);
+                t_num.push(t0.elapsed().as_secs_f64() * 1e6);
+                assert!(s.is_ok());
+            }
+        }
+        let ((m, p), (nm, np)) = (percentiles(t_cf), percentiles(t_num));
+        println!("{label}: closed form median {m:.1} µs, p95 {p:.1} µs; numeric median {nm:.0} µs, p95 {np:.0} µs");
+    }
+}
+
+/// The comparison with the numeric solver on many more poses, both feet, release build:
+/// `cargo test --release -p stationarm-kinematics --test closed_form compare_at_length --
+/// --ignored --nocapture`. Prints how often each answer is the closer one.
+#[test]
+#[ignore]
+fn compare_at_length() {
+    let numeric = numeric_only();
+    for (seed, chain) in [
+        (19, fixtures::stationarm()),
+        (20, fixtures::stationarm().reversed()),
+    ] {
+        let ur = RedundantUr::detect(&chain).unwrap();
+        let mut rng = rng(seed);
+        for (label, from_near) in [("random", false), ("nearby", true)] {
+            let (mut closer, mut farther, mut n) = (0, 0, 0);
+            for _ in 0..2000 {
+                let q_true = random_q(&chain, &mut rng);
+                let target = chain.fk(&q_true).unwrap();
+                let q_start = if from_near {
+                    near(&chain, &q_true, 0.03, &mut rng)
+                } else {
+                    random_q(&chain, &mut rng)
+                };
+                let cf = ur.solve(&chain, &target, &q_start).expect("reachable");
+                let num = numeric.solve(&chain, &target, &q_start).expect("numeric");
+                let (d_cf, d_num) = (dist(&cf, &q_start), dist(&num.q, &q_start));
+                closer += usize::from(d_cf < d_num - 1e-6);
+                farther += usize::from(d_cf > d_num + 1e-6);
+                if d_cf > d_num + 1e-6 {
+                    println!("  {label}: closed form {d_cf:.6} vs numeric {d_num:.6}");
+                }
+                n += 1;
+            }
+            println!(
+                "{label} starts: closed form closer on {closer}/{n}, farther on {farther}/{n}"
+            );
+        }
+    }
+}
