@@ -5,8 +5,8 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 
-use crate::frames::frame_name;
-use crate::render::read_png;
+use super::pipeline::frame_name;
+use super::png_file::read_png;
 
 /// Errors of the video outputs.
 #[derive(Debug, thiserror::Error)]

@@ -1,22 +1,51 @@
-//! Plots written with each run (plotters, SVG and PNG): each step's joint angles against time,
-//! commanded and measured (like the seed report's figures 5 and 7), and the landing errors.
+//! Plots written with each run (plotters, SVG and PNG): each step's joint positions, velocities
+//! and accelerations against time, commanded and measured (like the seed report's figures 5
+//! and 7), and the landing errors. Joint names and count come from the model.
 
 use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::kinematics::JOINT_NAMES;
-
-/// One telemetry sample for plotting.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// One sample for plotting: measured and commanded joint positions, velocities and
+/// accelerations, model order.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Sample {
     /// Simulated time, s.
     pub t: f64,
-    /// Measured joint angles, rad, model order.
-    pub q: [f64; 7],
-    /// Commanded joint angles, rad.
-    pub cmd: [f64; 7],
+    /// Measured (index 0) and commanded (index 1) joint angles, rad.
+    pub q: [Vec<f64>; 2],
+    /// Measured and commanded joint rates, rad/s.
+    pub qd: [Vec<f64>; 2],
+    /// Measured and commanded joint accelerations, rad/s².
+    pub qdd: [Vec<f64>; 2],
+}
+
+/// Which quantity a panel shows.
+#[derive(Debug, Clone, Copy)]
+enum Quantity {
+    Position,
+    Velocity,
+    Acceleration,
+}
+
+impl Quantity {
+    fn of(self, s: &Sample, which: usize, j: usize) -> f64 {
+        let v = match self {
+            Quantity::Position => &s.q[which],
+            Quantity::Velocity => &s.qd[which],
+            Quantity::Acceleration => &s.qdd[which],
+        };
+        v.get(j).copied().unwrap_or(f64::NAN).to_degrees()
+    }
+
+    fn label(self) -> &'static str {
+        match self {
+            Quantity::Position => "angle (deg)",
+            Quantity::Velocity => "rate (deg/s)",
+            Quantity::Acceleration => "acceleration (deg/s²)",
+        }
+    }
 }
 
 /// A step's time span and label.
@@ -47,7 +76,8 @@ pub struct PlotError {
 }
 
 const SIZE: (u32, u32) = (960, 540);
-const COLORS: [RGBColor; 7] = [
+const JOINT_SIZE: (u32, u32) = (960, 1080);
+const COLORS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -55,12 +85,17 @@ const COLORS: [RGBColor; 7] = [
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
     RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
 ];
 
-/// Draws the joint-angle chart of one step.
+/// Draws one step's three panels (positions, rates, accelerations), measured solid and
+/// commanded dashed.
 fn draw_joints<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     span: &StepSpan,
+    names: &[String],
     samples: &[Sample],
 ) -> Result<(), String>
 where
@@ -72,70 +107,98 @@ where
         .iter()
         .filter(|s| s.t >= span.t0 && s.t <= span.t1)
         .collect();
+    let panels = root.split_evenly((3, 1));
+    for (k, (area, quantity)) in panels
+        .into_iter()
+        .zip([
+            Quantity::Position,
+            Quantity::Velocity,
+            Quantity::Acceleration,
+        ])
+        .enumerate()
+    {
+        let caption = (k == 0).then(|| format!("Step {}: {}", span.index, span.label));
+        draw_panel(area, span, names, &pts, quantity, caption).map_err(|e| e.to_string())?;
+    }
+    root.draw(&Text::new(
+        "solid: measured, dashed: commanded",
+        (70, JOINT_SIZE.1 as i32 - 18),
+        ("sans-serif", 13).into_font(),
+    ))
+    .map_err(err)?;
+    root.present().map_err(err)
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: DrawingArea<DB, Shift>,
+    span: &StepSpan,
+    names: &[String],
+    pts: &[&Sample],
+    quantity: Quantity,
+    caption: Option<String>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB::ErrorType: 'static,
+{
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for s in &pts {
-        for v in s.q.iter().chain(&s.cmd) {
-            lo = lo.min(v.to_degrees());
-            hi = hi.max(v.to_degrees());
+    for s in pts {
+        for j in 0..names.len() {
+            for which in 0..2 {
+                let v = quantity.of(s, which, j);
+                if v.is_finite() {
+                    lo = lo.min(v);
+                    hi = hi.max(v);
+                }
+            }
         }
     }
     if !lo.is_finite() {
         (lo, hi) = (-1.0, 1.0);
     }
     let pad = ((hi - lo) * 0.05).max(1.0);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("Step {}: {} — joint angles", span.index, span.label),
-            ("sans-serif", 22),
-        )
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(56)
-        .build_cartesian_2d(span.t0..span.t1.max(span.t0 + 1e-3), (lo - pad)..(hi + pad))
-        .map_err(err)?;
+    let mut builder = ChartBuilder::on(&area);
+    if let Some(c) = caption {
+        builder.caption(c, ("sans-serif", 20));
+    }
+    let mut chart = builder
+        .margin(10)
+        .x_label_area_size(34)
+        .y_label_area_size(64)
+        .build_cartesian_2d(span.t0..span.t1.max(span.t0 + 1e-3), (lo - pad)..(hi + pad))?;
     chart
         .configure_mesh()
         .x_desc("simulated time (s)")
-        .y_desc("angle (deg)")
+        .y_desc(quantity.label())
         .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(err)?;
-    for (j, name) in JOINT_NAMES.iter().enumerate() {
-        let color = COLORS[j];
+        .draw()?;
+    for (j, name) in names.iter().enumerate() {
+        let color = COLORS[j % COLORS.len()];
         chart
             .draw_series(LineSeries::new(
-                pts.iter().map(|s| (s.t, s.q[j].to_degrees())),
+                pts.iter().map(|s| (s.t, quantity.of(s, 0, j))),
                 color.stroke_width(2),
-            ))
-            .map_err(err)?
-            .label(format!("{name} measured"))
+            ))?
+            .label(name.clone())
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
             });
-        chart
-            .draw_series(DashedLineSeries::new(
-                pts.iter().map(|s| (s.t, s.cmd[j].to_degrees())),
-                6,
-                4,
-                color.stroke_width(1),
-            ))
-            .map_err(err)?;
+        chart.draw_series(DashedLineSeries::new(
+            pts.iter().map(|s| (s.t, quantity.of(s, 1, j))),
+            6,
+            4,
+            color.stroke_width(1),
+        ))?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(err)?;
-    root.draw(&Text::new(
-        "solid: measured, dashed: commanded",
-        (70, SIZE.1 as i32 - 18),
-        ("sans-serif", 13).into_font(),
-    ))
-    .map_err(err)?;
-    root.present().map_err(err)
+    if matches!(quantity, Quantity::Position) {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 12))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()?;
+    }
+    Ok(())
 }
 
 /// One panel of the landing chart: title, unit, value of a step, colour.
@@ -195,6 +258,7 @@ where
 fn write_both(
     dir: &Path,
     stem: &str,
+    size: (u32, u32),
     svg: impl FnOnce(DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), String>,
     bitmap: impl FnOnce(DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
 ) -> Result<Vec<PathBuf>, PlotError> {
@@ -204,36 +268,50 @@ fn write_both(
         path: path.to_path_buf(),
         message,
     };
-    svg(SVGBackend::new(&svg_path, SIZE).into_drawing_area()).map_err(|m| fail(&svg_path, m))?;
-    bitmap(BitMapBackend::new(&png_path, SIZE).into_drawing_area())
+    svg(SVGBackend::new(&svg_path, size).into_drawing_area()).map_err(|m| fail(&svg_path, m))?;
+    bitmap(BitMapBackend::new(&png_path, size).into_drawing_area())
         .map_err(|m| fail(&png_path, m))?;
     Ok(vec![svg_path, png_path])
 }
 
-/// Writes `step_NN_joints.{svg,png}` for every step and `landing.{svg,png}` into `dir`.
+/// The plot files [`write_plots`] writes for `steps` steps, relative to its folder.
+pub fn plot_files(steps: usize) -> Vec<String> {
+    let mut out = Vec::new();
+    for k in 1..=steps {
+        for ext in ["svg", "png"] {
+            out.push(format!("step_{k:02}_joints.{ext}"));
+        }
+    }
+    if steps > 0 {
+        out.extend(["landing.svg".to_string(), "landing.png".to_string()]);
+    }
+    out
+}
+
+/// Writes `step_NN_joints.{svg,png}` for every step and `landing.{svg,png}` into `dir`
+/// (which must exist), joints named `names`.
 pub fn write_plots(
     dir: &Path,
+    names: &[String],
     samples: &[Sample],
     spans: &[StepSpan],
 ) -> Result<Vec<PathBuf>, PlotError> {
-    std::fs::create_dir_all(dir).map_err(|e| PlotError {
-        path: dir.to_path_buf(),
-        message: e.to_string(),
-    })?;
     let mut out = Vec::new();
     for span in spans {
         let stem = format!("step_{:02}_joints", span.index);
         out.extend(write_both(
             dir,
             &stem,
-            |a| draw_joints(a, span, samples),
-            |a| draw_joints(a, span, samples),
+            JOINT_SIZE,
+            |a| draw_joints(a, span, names, samples),
+            |a| draw_joints(a, span, names, samples),
         )?);
     }
     if !spans.is_empty() {
         out.extend(write_both(
             dir,
             "landing",
+            SIZE,
             |a| draw_landing(a, spans),
             |a| draw_landing(a, spans),
         )?);

@@ -3,6 +3,8 @@
 
 use mujoco_rs::prelude::*;
 
+use crate::model::{Arm, Foot};
+
 /// Smallest distances found, metres (negative: penetration).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Clearance {
@@ -24,7 +26,7 @@ impl Clearance {
 }
 
 /// The pairs of geoms watched, fixed at load.
-pub(super) struct GeomPairs {
+pub(crate) struct GeomPairs {
     /// (arm geom, its body, station geom).
     station: Vec<(usize, usize, usize)>,
     /// Pairs of arm geoms three or more links apart.
@@ -32,46 +34,48 @@ pub(super) struct GeomPairs {
 }
 
 impl GeomPairs {
-    pub(super) fn new(
-        model: &MjModel,
-        arm_body: &[bool],
-        feet: [usize; 2],
-        sockets: &[usize],
-    ) -> Self {
+    /// The pairs of `model` for `arm`: every arm geom against every other geom (a foot's
+    /// geoms against the sockets' excepted: they are meant to touch), and arm geoms whose
+    /// bodies are three or more links apart in the tree.
+    pub(super) fn new(model: &MjModel, arm: &Arm, sockets: &[usize]) -> Self {
         let ngeom = model.ffi().ngeom as usize;
         let geom_body = model.geom_bodyid();
         let parents = model.body_parentid();
-        // Depth of each arm body below foot A: its index along the serial chain.
-        let depth = |mut b: usize| {
-            let mut d = 0usize;
-            while b != feet[0] {
+        let arm_body = arm.arm_bodies();
+        let feet = [arm.foot(Foot::A).body, arm.foot(Foot::B).body];
+        let lineage = |mut b: usize| {
+            let mut out = vec![b];
+            while b != 0 {
                 b = parents[b] as usize;
-                d += 1;
+                out.push(b);
             }
-            d
+            out
         };
-        let arm: Vec<usize> = (0..ngeom)
-            .filter(|&g| arm_body[geom_body[g] as usize])
-            .collect();
-        let other: Vec<usize> = (0..ngeom)
-            .filter(|&g| !arm_body[geom_body[g] as usize])
-            .collect();
+        // Links between two bodies: edges on the tree path joining them.
+        let links_apart = |a: usize, b: usize| {
+            let (la, lb) = (lineage(a), lineage(b));
+            la.iter()
+                .enumerate()
+                .find_map(|(i, x)| lb.iter().position(|y| y == x).map(|k| i + k))
+                .unwrap_or(usize::MAX)
+        };
+        let body_of = |g: usize| geom_body[g] as usize;
+        let arm_geoms: Vec<usize> = (0..ngeom).filter(|&g| arm_body[body_of(g)]).collect();
+        let other: Vec<usize> = (0..ngeom).filter(|&g| !arm_body[body_of(g)]).collect();
         let mut station = Vec::new();
-        for &a in &arm {
-            let body = geom_body[a] as usize;
+        for &a in &arm_geoms {
+            let body = body_of(a);
             for &o in &other {
-                let is_socket = sockets.contains(&(geom_body[o] as usize));
-                if feet.contains(&body) && is_socket {
+                if feet.contains(&body) && sockets.contains(&body_of(o)) {
                     continue; // a foot on a socket is meant to touch
                 }
                 station.push((a, body, o));
             }
         }
         let mut self_links = Vec::new();
-        for (i, &a) in arm.iter().enumerate() {
-            for &b in &arm[i + 1..] {
-                let (da, db) = (depth(geom_body[a] as usize), depth(geom_body[b] as usize));
-                if da.abs_diff(db) >= 3 {
+        for (i, &a) in arm_geoms.iter().enumerate() {
+            for &b in &arm_geoms[i + 1..] {
+                if links_apart(body_of(a), body_of(b)) >= 3 {
                     self_links.push((a, b));
                 }
             }

@@ -1,0 +1,225 @@
+//! The final approach and the magnet's capture: the swing foot pauses at the pre-approach
+//! pose and measures the socket relative to itself (what a camera on the foot sees); within the
+//! correction range it corrects the approach line to it, approaches along the socket's axis,
+//! rests, and latches when the landing is within the capture tolerance. A miss backs off along
+//! the axis and tries again, up to `capture.retries` times; then the step aborts with the arm
+//! still held by the base foot.
+
+use nalgebra::Isometry3;
+use stationarm_kinematics::trajectory::{JointTrajectory, PointToPoint, Profile};
+
+use super::runner::Runner;
+use super::WalkError;
+use crate::model::{chain_order, ArmTask, Foot};
+use crate::planner::{joint_limits, straight_line, ClearanceProbe, PlanError};
+
+/// How a docking went.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Docking {
+    /// Landing position error of the last approach, mm.
+    pub position_mm: f64,
+    /// Its orientation error, deg.
+    pub orientation_deg: f64,
+    /// How far the socket was from where the plan expected it at the first look, mm.
+    pub correction_mm: f64,
+    /// The same, deg.
+    pub correction_deg: f64,
+    /// Approaches made.
+    pub attempts: usize,
+    /// Whether the magnet could latch.
+    pub captured: bool,
+}
+
+/// Position error (mm) and orientation error (deg) between two latch frames.
+pub fn landing_error(foot: &Isometry3<f64>, socket: &Isometry3<f64>) -> (f64, f64) {
+    let d = (foot.translation.vector - socket.translation.vector).norm() * 1000.0;
+    let a = (socket.rotation.inverse() * foot.rotation)
+        .angle()
+        .to_degrees();
+    (d, a)
+}
+
+/// Angle between two latch frames' z axes, rad.
+fn axis_angle(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
+    let (za, zb) = (
+        a.rotation * nalgebra::Vector3::z(),
+        b.rotation * nalgebra::Vector3::z(),
+    );
+    za.dot(&zb).clamp(-1.0, 1.0).acos()
+}
+
+/// Docks the swing foot (the other of `base`, believed at `base_pose`) on socket `to`;
+/// `nominal` is the planned approach.
+pub fn dock(
+    runner: &mut Runner<'_>,
+    base: Foot,
+    base_pose: &Isometry3<f64>,
+    to: usize,
+    nominal: &dyn JointTrajectory,
+) -> Result<Docking, WalkError> {
+    let cfg = runner.cfg().clone();
+    let (capture, step) = (&cfg.capture, &cfg.step);
+    let solver = cfg.solver();
+    let swing = base.other();
+    let chain = runner.sim.arm().chain(base).clone();
+    let line =
+        |from: &[f64], goal: &Isometry3<f64>| straight_line(&chain, &solver, step, from, goal);
+    let mut docking = Docking {
+        position_mm: f64::NAN,
+        orientation_deg: f64::NAN,
+        correction_mm: 0.0,
+        correction_deg: 0.0,
+        attempts: 0,
+        captured: false,
+    };
+    while docking.attempts <= capture.retries {
+        docking.attempts += 1;
+        runner.hold(capture.look_s)?;
+        // The socket as the foot sees it, against where it should be from here.
+        let seen = runner.sim.foot_pose(swing).inverse() * runner.sim.socket_pose(to);
+        let expected = Isometry3::translation(0.0, 0.0, -step.approach_m);
+        let (off_mm, off_deg) = landing_error(&seen, &expected);
+        let q_now = chain_order(base, &runner.sim.joint_positions());
+        let in_range = off_mm <= capture.correction_range_m * 1000.0
+            && off_deg <= capture.correction_range_rad.to_degrees();
+        let fk_now = chain
+            .fk(&q_now)
+            .map_err(|e| plan_failed(runner, "correction", e.to_string()))?;
+        let corrected = if in_range {
+            corrected_approach(
+                runner,
+                &chain,
+                &solver,
+                base,
+                base_pose,
+                &q_now,
+                &(fk_now * seen),
+            )?
+        } else {
+            None
+        };
+        if docking.attempts == 1 && corrected.is_some() {
+            (docking.correction_mm, docking.correction_deg) = (off_mm, off_deg);
+        }
+        match &corrected {
+            Some(line) => runner.play(base, line)?,
+            None if docking.attempts == 1 => runner.play(base, nominal)?,
+            None => {
+                // Nothing better to aim at than where the plan said.
+                if let Ok(straight) = line(&q_now, &(fk_now * expected)) {
+                    runner.play(base, &straight)?;
+                }
+            }
+        }
+        runner.hold(step.settle_s)?;
+        let (pos_mm, ang_deg) =
+            landing_error(&runner.sim.foot_pose(swing), &runner.sim.socket_pose(to));
+        (docking.position_mm, docking.orientation_deg) = (pos_mm, ang_deg);
+        let orientation_ok = match cfg.arm.task {
+            ArmTask::Pose => ang_deg <= capture.orientation_rad.to_degrees(),
+            ArmTask::PositionAxis => {
+                axis_angle(&runner.sim.foot_pose(swing), &runner.sim.socket_pose(to))
+                    <= capture.orientation_rad
+            }
+            ArmTask::Position => true,
+        };
+        if pos_mm <= capture.position_m * 1000.0 && orientation_ok {
+            docking.captured = true;
+            return Ok(docking);
+        }
+        if docking.attempts > capture.retries {
+            break;
+        }
+        back_off(runner, &chain, &solver, base)?;
+    }
+    Ok(docking)
+}
+
+/// The approach corrected to `goal` (the socket as seen, in the base frame), from `q_now`:
+/// straight from here when the line can be followed; otherwise after a joint-space move —
+/// clear of the station by the safety margins along its whole path — to an IK branch of the
+/// corrected pre-approach pose from which it can (closest branch first). `None`: no way found.
+fn corrected_approach(
+    runner: &mut Runner<'_>,
+    chain: &stationarm_kinematics::Chain,
+    solver: &stationarm_kinematics::IkSolver,
+    base: Foot,
+    base_pose: &Isometry3<f64>,
+    q_now: &[f64],
+    goal: &Isometry3<f64>,
+) -> Result<Option<stationarm_kinematics::trajectory::CartesianLine>, WalkError> {
+    let cfg = runner.cfg().clone();
+    let step = &cfg.step;
+    if let Ok(line) = straight_line(chain, solver, step, q_now, goal) {
+        return Ok(Some(line));
+    }
+    let pre = goal * Isometry3::translation(0.0, 0.0, step.approach_m);
+    let Ok(branches) = solver.solve_all(chain, &pre, q_now, 8) else {
+        return Ok(None);
+    };
+    let limits = joint_limits(step, chain.dof());
+    for branch in branches.iter().take(4) {
+        let Ok(line) = straight_line(chain, solver, step, &branch.q, goal) else {
+            continue;
+        };
+        let Ok(mv) = PointToPoint::new(q_now, &branch.q, &limits, Profile::Trapezoid) else {
+            continue;
+        };
+        if move_is_clear(runner, base, base_pose, &mv) {
+            runner.play(base, &mv)?;
+            return Ok(Some(line));
+        }
+    }
+    Ok(None)
+}
+
+/// Whether a joint move (chain order) keeps the safety margins at every sample.
+fn move_is_clear(
+    runner: &mut Runner<'_>,
+    base: Foot,
+    base_pose: &Isometry3<f64>,
+    mv: &dyn JointTrajectory,
+) -> bool {
+    let safety = runner.cfg().safety.clone();
+    let mut probe = ClearanceProbe::new(&mut runner.sim, base, *base_pose);
+    let n = (mv.duration() / safety.sample_dt_s).ceil().clamp(1.0, 1e6) as usize;
+    (0..=n).all(|k| {
+        let c = probe.at(&mv.position(mv.duration() * k as f64 / n as f64));
+        c.station >= safety.clearance_m && c.self_links >= safety.self_clearance_m
+    })
+}
+
+/// Missed: back off along the foot's own axis to the approach distance.
+fn back_off(
+    runner: &mut Runner<'_>,
+    chain: &stationarm_kinematics::Chain,
+    solver: &stationarm_kinematics::IkSolver,
+    base: Foot,
+) -> Result<(), WalkError> {
+    let step = runner.cfg().step.clone();
+    let q_now = chain_order(base, &runner.sim.joint_positions());
+    let here = chain
+        .fk(&q_now)
+        .map_err(|e| plan_failed(runner, "back-off", e.to_string()))?;
+    let back = here * Isometry3::translation(0.0, 0.0, step.approach_m);
+    let line =
+        straight_line(chain, solver, &step, &q_now, &back).map_err(|source| WalkError::Plan {
+            index: runner.status.step,
+            from: "the missed socket".into(),
+            to: "the back-off pose".into(),
+            source: Box::new(PlanError::Trajectory {
+                phase: "back-off",
+                source,
+            }),
+        })?;
+    runner.play(base, &line)
+}
+
+fn plan_failed(runner: &Runner<'_>, what: &str, reason: String) -> WalkError {
+    WalkError::Plan {
+        index: runner.status.step,
+        from: what.into(),
+        to: "the socket".into(),
+        source: Box::new(PlanError::Unusable { reason }),
+    }
+}

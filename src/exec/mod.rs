@@ -1,0 +1,22 @@
+//! Execution: the walk as a whole ([`run_walk`]), each step (re-planned, checked, played,
+//! docked, latched), the capture check and retries, the monitors, the outputs of a run.
+//!
+//! Owns: the order of events in a walk and every safety check at run time, whichever planner
+//! planned. Must not touch: `MjData` directly (only through `Sim`).
+
+mod dock;
+mod error;
+mod monitor;
+mod outputs;
+mod progress;
+mod route;
+mod runner;
+mod step_exec;
+mod walk;
+
+pub use dock::{landing_error, Docking};
+pub use error::{error_chain, WalkError, WalkFailure};
+pub use monitor::StepWatch;
+pub use outputs::{FRAMES, PAGE, PLOTS, REPORT, TELEMETRY};
+pub use progress::{Progress, ProgressEvent};
+pub use walk::{plan_walk, run_walk, run_walk_with, WalkPlan};

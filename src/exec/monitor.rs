@@ -1,0 +1,80 @@
+//! What is watched during a step, every physics step: the base foot's drift from its socket,
+//! unexpected contacts, the latch loads; every `1 / clearance_hz`: the clearance to the station
+//! and between the arm's links (a self-penetration counts as a contact).
+
+use std::collections::BTreeSet;
+
+use crate::model::Foot;
+use crate::planner::CLEARANCE_REACH;
+use crate::sim::Sim;
+
+/// The smallest and largest values seen during one step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepWatch {
+    /// Base foot and socket.
+    pub base: Option<(Foot, usize)>,
+    /// Largest base drift, mm.
+    pub drift_mm: f64,
+    /// Smallest arm–station distance, m.
+    pub station_m: f64,
+    /// Smallest distance between the arm's links, m.
+    pub self_m: f64,
+    /// Distinct geom pairs (arm, other) that touched.
+    pub contacts: BTreeSet<(usize, usize)>,
+    /// Largest latch force, N.
+    pub force_n: f64,
+    /// Largest latch torque, N·m.
+    pub torque_nm: f64,
+}
+
+impl Default for StepWatch {
+    fn default() -> Self {
+        Self {
+            base: None,
+            drift_mm: 0.0,
+            station_m: CLEARANCE_REACH,
+            self_m: CLEARANCE_REACH,
+            contacts: BTreeSet::new(),
+            force_n: 0.0,
+            torque_nm: 0.0,
+        }
+    }
+}
+
+impl StepWatch {
+    /// A watch of a step whose base foot is `foot` on `socket`.
+    pub fn on(foot: Foot, socket: usize) -> Self {
+        Self {
+            base: Some((foot, socket)),
+            ..Self::default()
+        }
+    }
+
+    /// Measures after a physics step; clearance too when `with_clearance`.
+    pub fn measure(&mut self, sim: &mut Sim, with_clearance: bool) {
+        let Some((foot, socket)) = self.base else {
+            return;
+        };
+        let (fp, sp) = (
+            sim.foot_pose(foot).translation.vector,
+            sim.socket_pose(socket).translation.vector,
+        );
+        self.drift_mm = self.drift_mm.max((fp - sp).norm() * 1000.0);
+        let contacts = &mut self.contacts;
+        sim.for_each_unexpected_contact(|a, b| {
+            contacts.insert((a, b));
+        });
+        for (force, torque) in sim.latch_loads().into_iter().flatten() {
+            self.force_n = self.force_n.max(force);
+            self.torque_nm = self.torque_nm.max(torque);
+        }
+        if with_clearance {
+            let c = sim.clearance_now(foot, CLEARANCE_REACH);
+            self.station_m = self.station_m.min(c.station);
+            self.self_m = self.self_m.min(c.self_links);
+            if c.self_links < 0.0 {
+                self.contacts.insert(c.self_pair);
+            }
+        }
+    }
+}

@@ -1,0 +1,271 @@
+//! The walk's outputs: the folder opened and declared (only once the route is known to be
+//! feasible, so bad input leaves no files behind), the telemetry writer, the frames pipeline and
+//! the video; at the end the animation fallback, the plots and `report.json`.
+
+use std::path::PathBuf;
+
+use super::WalkError;
+use crate::config::WalkConfig;
+use crate::media::{
+    find_ffmpeg, resolve_camera, write_apng, FfmpegPipe, FramePipeline, Framing, PipelineSettings,
+};
+use crate::model::Foot;
+use crate::output::{
+    plot_files, write_plots, OutputFolder, RunKind, RunState, Sample, Sequence, StepSpan,
+    TelemetryWriter, WalkReport,
+};
+use crate::planner::{PlannedRoute, Stance};
+use crate::sim::Sim;
+
+/// The report, the telemetry and the frames' folder, relative to the output folder.
+pub const REPORT: &str = "report.json";
+/// Telemetry file.
+pub const TELEMETRY: &str = "telemetry.csv";
+/// Frames folder.
+pub const FRAMES: &str = "frames";
+/// Plots folder.
+pub const PLOTS: &str = "plots";
+/// The report page.
+pub const PAGE: &str = "report.html";
+
+/// How the walk's video is written.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VideoChoice {
+    /// No video.
+    None,
+    /// `walk.mp4` through this ffmpeg.
+    Mp4(PathBuf),
+    /// `walk.apng`, from the PNG frames (no ffmpeg found).
+    Apng,
+}
+
+/// An open output folder and what goes into it.
+pub struct Outputs {
+    /// The folder.
+    pub folder: OutputFolder,
+    /// The video.
+    pub video: VideoChoice,
+    /// Notes for the report.
+    pub notes: Vec<String>,
+    /// The scenario file, for the report page.
+    pub scenario: Option<String>,
+}
+
+fn video_choice(cfg: &WalkConfig, notes: &mut Vec<String>) -> VideoChoice {
+    match (cfg.output.video, cfg.output.frames.is_some()) {
+        (false, _) => VideoChoice::None,
+        (true, false) => {
+            notes.push("--video needs rendering: no video written".into());
+            VideoChoice::None
+        }
+        (true, true) => match find_ffmpeg() {
+            Some(ffmpeg) => VideoChoice::Mp4(ffmpeg),
+            None => {
+                notes.push(
+                    "no ffmpeg found (on PATH or in $FFMPEG): wrote walk.apng, an animated PNG, instead of walk.mp4 \
+                     (install ffmpeg, e.g. `cargo xtask provision`, for an MP4)"
+                        .into(),
+                );
+                VideoChoice::Apng
+            }
+        },
+    }
+}
+
+/// Opens and declares the output folder for a walk of `steps` steps (`None` without one).
+pub fn open(cfg: &WalkConfig, steps: usize) -> Result<Option<Outputs>, WalkError> {
+    let Some(dir) = &cfg.output.dir else {
+        return Ok(None);
+    };
+    let mut folder = OutputFolder::open(
+        dir,
+        RunKind::Walk,
+        cfg.output.command_line.clone(),
+        cfg.output.force,
+    )?;
+    let mut notes: Vec<String> = folder.notes().to_vec();
+    let video = video_choice(cfg, &mut notes);
+    let mut files = vec![REPORT.to_string(), TELEMETRY.to_string()];
+    let (mut sequences, mut dirs) = (Vec::new(), Vec::new());
+    if cfg.output.frames.is_some() {
+        dirs.push(FRAMES.to_string());
+        sequences.push(Sequence {
+            dir: FRAMES.into(),
+            prefix: "frame_".into(),
+            digits: 6,
+            suffix: ".png".into(),
+        });
+    }
+    if cfg.output.plots {
+        dirs.push(PLOTS.to_string());
+        files.extend(
+            plot_files(steps)
+                .into_iter()
+                .map(|f| format!("{PLOTS}/{f}")),
+        );
+    }
+    if cfg.output.page {
+        files.push(PAGE.to_string());
+    }
+    match &video {
+        VideoChoice::Mp4(_) => files.push("walk.mp4".into()),
+        VideoChoice::Apng => files.push("walk.apng".into()),
+        VideoChoice::None => {}
+    }
+    folder.declare(files, sequences, dirs, &[])?;
+    Ok(Some(Outputs {
+        folder,
+        video,
+        notes,
+        scenario: cfg.output.scenario.clone(),
+    }))
+}
+
+/// The telemetry writer.
+pub fn telemetry(outputs: &Outputs, sim: &Sim) -> Result<TelemetryWriter, WalkError> {
+    Ok(TelemetryWriter::create(
+        &outputs.folder.path(TELEMETRY)?,
+        &sim.arm().joint_names(),
+    )?)
+}
+
+/// What the cameras must keep in view: every joint of the arm along every planned step
+/// (sampled), and every socket of the route.
+fn framing(sim: &Sim, start: &Stance, route: &PlannedRoute, aspect: f64) -> Framing {
+    let span = sim.arm().chain(Foot::A).reach_bound();
+    let mut points = vec![
+        sim.nominal_socket_pose(start.base_socket)
+            .translation
+            .vector,
+    ];
+    let mut base = (start.base, start.base_socket);
+    for step in route.iter() {
+        let chain = sim.arm().chain(base.0);
+        let base_pose = sim.nominal_socket_pose(base.1);
+        points.push(sim.nominal_socket_pose(step.target).translation.vector);
+        for phase in &step.planned.plan.phases {
+            let t = &phase.trajectory;
+            for k in 0..=8 {
+                let q = t.position(t.duration() * f64::from(k) / 8.0);
+                if let Ok(joints) = chain.joint_points(&base_pose, &q) {
+                    points.extend(joints.iter().map(|p| p.coords));
+                }
+            }
+        }
+        base = (step.next.base, step.next.base_socket);
+    }
+    Framing {
+        points,
+        feet_sites: [sim.arm().foot(Foot::A).site, sim.arm().foot(Foot::B).site],
+        span,
+        aspect,
+    }
+}
+
+/// The frames pipeline (with the video behind it), when the walk renders.
+pub fn pipeline(
+    outputs: &Outputs,
+    sim: &mut Sim,
+    cfg: &WalkConfig,
+    start: &Stance,
+    route: &PlannedRoute,
+) -> Result<Option<(FramePipeline, String)>, WalkError> {
+    let Some(f) = &cfg.output.frames else {
+        return Ok(None);
+    };
+    if let Some(q) = f.quality {
+        let (samples, shadow) = q.settings();
+        sim.set_visual_quality(samples, shadow);
+    }
+    let camera = resolve_camera(
+        &f.camera,
+        sim.model(),
+        &framing(sim, start, route, f64::from(f.width) / f64::from(f.height)),
+    )?;
+    let name = camera.name().to_string();
+    let video = match &outputs.video {
+        VideoChoice::Mp4(ffmpeg) => Some(FfmpegPipe::start(
+            ffmpeg,
+            &outputs.folder.path("walk.mp4")?,
+            f.width,
+            f.height,
+            f.fps,
+        )?),
+        _ => None,
+    };
+    let settings = PipelineSettings {
+        dir: outputs.folder.path(FRAMES)?,
+        width: f.width,
+        height: f.height,
+        camera,
+        compression: f.compression,
+        contexts: f.contexts,
+        reuse_unchanged: true,
+    };
+    Ok(Some((
+        FramePipeline::new(sim.model(), settings, video)?,
+        name,
+    )))
+}
+
+/// Writes the animation fallback and the plots; fills their names into `report`.
+pub fn write_media(
+    outputs: &Outputs,
+    cfg: &WalkConfig,
+    report: &mut WalkReport,
+    names: &[String],
+    samples: &[Sample],
+    spans: &[StepSpan],
+) -> Result<(), WalkError> {
+    match &outputs.video {
+        VideoChoice::Mp4(_) if report.frames > 0 => report.video = Some("walk.mp4".into()),
+        VideoChoice::Apng if report.frames > 0 => {
+            let fps = cfg.output.frames.as_ref().map_or(1.0, |f| f.fps);
+            write_apng(
+                &outputs.folder.path(FRAMES)?,
+                report.frames,
+                fps,
+                10.0,
+                &outputs.folder.path("walk.apng")?,
+            )?;
+            report.animation = Some("walk.apng".into());
+        }
+        _ => {}
+    }
+    if cfg.output.plots && !spans.is_empty() {
+        let dir = outputs.folder.path(PLOTS)?;
+        for path in write_plots(&dir, names, samples, spans)? {
+            let rel = path.strip_prefix(outputs.folder.root()).unwrap_or(&path);
+            report.plots.push(rel.display().to_string());
+        }
+    }
+    Ok(())
+}
+
+/// Writes `report.json` whole and closes the folder's manifest.
+pub fn write_report(outputs: &mut Outputs, report: &WalkReport) -> Result<(), WalkError> {
+    // Last but the report: telemetry, frames, plots and video are finished by now.
+    if let Some(page) = &report.page {
+        let html = crate::output::walk_folder_page(
+            outputs.folder.root(),
+            report,
+            outputs.scenario.as_deref(),
+        );
+        outputs.folder.write_atomic(page, html.as_bytes())?;
+    }
+    let text =
+        serde_json::to_string_pretty(report).map_err(|e| crate::output::OutputError::Encode {
+            file: REPORT.into(),
+            message: e.to_string(),
+        })?;
+    outputs
+        .folder
+        .write_atomic(REPORT, (text + "\n").as_bytes())?;
+    let state = if report.failure.is_some() {
+        RunState::Failed
+    } else {
+        RunState::Complete
+    };
+    outputs.folder.finish(state)?;
+    Ok(())
+}

@@ -1,0 +1,237 @@
+//! The step loop's engine: one physics step at a time through the servos, and at their rates the
+//! monitors, frames, telemetry rows, plot samples and progress reports.
+
+use stationarm_kinematics::trajectory::JointTrajectory;
+
+use super::monitor::StepWatch;
+use super::progress::{Progress, ProgressEvent};
+use super::WalkError;
+use crate::config::WalkConfig;
+use crate::media::FramePipeline;
+use crate::model::{chain_order, Foot};
+use crate::output::{Sample, TelemetryRow, TelemetryWriter};
+use crate::sim::Sim;
+
+/// Plot samples per simulated second (fewer than telemetry rows: plots need no more).
+const SAMPLE_HZ: f64 = 50.0;
+/// Progress reports per simulated second.
+const REPORT_HZ: f64 = 20.0;
+
+/// A periodic event: due when the simulated time reaches `next`.
+#[derive(Debug, Clone, Copy)]
+struct Every {
+    period: f64,
+    next: f64,
+}
+
+impl Every {
+    fn new(hz: f64) -> Self {
+        Self {
+            period: 1.0 / hz,
+            next: 0.0,
+        }
+    }
+
+    /// Whether it is due at `t`; moves on by one period if so.
+    fn due(&mut self, t: f64) -> bool {
+        if t + 1e-9 >= self.next {
+            self.next += self.period;
+            true
+        } else {
+            false
+        }
+    }
+}
+
+/// What the servos are following now, for the commanded rates in the plots.
+#[derive(Clone, Copy)]
+pub enum Command<'t> {
+    /// Holding still.
+    Hold,
+    /// Following a trajectory (chain order for `base`) at time `t` into it.
+    Trajectory {
+        /// The trajectory.
+        traj: &'t dyn JointTrajectory,
+        /// Time into it, s.
+        t: f64,
+        /// The base foot (sets the joint order).
+        base: Foot,
+    },
+}
+
+/// Steps the simulation and records what a walk records.
+pub struct Runner<'a> {
+    /// The simulation.
+    pub sim: Sim,
+    cfg: &'a WalkConfig,
+    frames: Option<(FramePipeline, Every)>,
+    telemetry: Option<(TelemetryWriter, Every)>,
+    samples: Option<(Vec<Sample>, Every)>,
+    clearance: Every,
+    report: Every,
+    progress: &'a mut dyn FnMut(&ProgressEvent),
+    /// Progress so far.
+    pub status: Progress,
+    /// The current step's monitors.
+    pub watch: StepWatch,
+}
+
+impl<'a> Runner<'a> {
+    /// A runner over `sim`, writing to what is given.
+    pub fn new(
+        sim: Sim,
+        cfg: &'a WalkConfig,
+        frames: Option<FramePipeline>,
+        telemetry: Option<TelemetryWriter>,
+        progress: &'a mut dyn FnMut(&ProgressEvent),
+        status: Progress,
+    ) -> Self {
+        let fps = cfg.output.frames.as_ref().map_or(1.0, |f| f.fps);
+        Self {
+            sim,
+            cfg,
+            frames: frames.map(|p| (p, Every::new(fps))),
+            telemetry: telemetry.map(|w| (w, Every::new(cfg.output.telemetry_hz))),
+            samples: (cfg.output.plots && cfg.output.dir.is_some())
+                .then(|| (Vec::new(), Every::new(SAMPLE_HZ))),
+            clearance: Every::new(cfg.output.clearance_hz),
+            report: Every::new(REPORT_HZ),
+            progress,
+            status,
+            watch: StepWatch::default(),
+        }
+    }
+
+    /// Records the state at t = 0 (the first frame and telemetry row).
+    pub fn start(&mut self) -> Result<(), WalkError> {
+        self.record(Command::Hold)
+    }
+
+    /// Resets the clearance timer at the start of a step (the first measurement is now).
+    pub fn start_step(&mut self, watch: StepWatch) {
+        self.watch = watch;
+        self.clearance.next = self.sim.time();
+    }
+
+    fn record(&mut self, cmd: Command<'_>) -> Result<(), WalkError> {
+        let t = self.sim.time();
+        if let Some((pipeline, every)) = &mut self.frames {
+            while every.due(t) {
+                pipeline.submit(self.sim.qpos())?;
+            }
+            self.status.frames = pipeline.submitted();
+        }
+        if let Some((writer, every)) = &mut self.telemetry {
+            while every.due(t) {
+                let (q, c) = (self.sim.joint_positions(), self.sim.command());
+                let latched = match (self.sim.latched(Foot::A), self.sim.latched(Foot::B)) {
+                    (Some(_), Some(_)) => "a+b",
+                    (Some(_), None) => "a",
+                    (None, Some(_)) => "b",
+                    (None, None) => "none",
+                };
+                writer.row(&TelemetryRow {
+                    time_s: t,
+                    q: &q,
+                    q_cmd: &c,
+                    latched,
+                    foot_a: self.sim.foot_pose(Foot::A).translation.vector.into(),
+                    foot_b: self.sim.foot_pose(Foot::B).translation.vector.into(),
+                })?;
+            }
+        }
+        if let Some((samples, every)) = &mut self.samples {
+            if every.due(t) {
+                samples.push(sample(&self.sim, cmd));
+            }
+        }
+        if self.report.due(t) {
+            self.status.sim_time = t;
+            (self.progress)(&ProgressEvent::Walking(self.status));
+        }
+        Ok(())
+    }
+
+    /// One physics step with set-point `q_model` (model order).
+    pub fn advance(&mut self, q_model: &[f64], cmd: Command<'_>) -> Result<(), WalkError> {
+        self.sim.set_command(q_model);
+        let index = self.status.step;
+        self.sim
+            .step()
+            .map_err(|source| WalkError::Stopped { index, source })?;
+        let with_clearance = self.clearance.due(self.sim.time());
+        let touched = self.watch.contacts.len();
+        self.watch.measure(&mut self.sim, with_clearance);
+        if self.watch.contacts.len() > touched {
+            // The walk stops at its first contact, so the watch holds just the new pairs.
+            let (a, b) = self.watch.contacts.iter().next().copied().unwrap_or((0, 0));
+            return Err(WalkError::Contact {
+                index,
+                time: self.sim.time(),
+                between: format!("{} and {}", self.sim.geom_name(a), self.sim.geom_name(b)),
+            });
+        }
+        self.record(cmd)
+    }
+
+    /// Holds the current command for `seconds`.
+    pub fn hold(&mut self, seconds: f64) -> Result<(), WalkError> {
+        let q = self.sim.command();
+        let n = (seconds / self.sim.timestep()).round() as usize;
+        for _ in 0..n {
+            self.advance(&q, Command::Hold)?;
+        }
+        Ok(())
+    }
+
+    /// Plays a joint trajectory (chain order for `base`).
+    pub fn play(&mut self, base: Foot, traj: &dyn JointTrajectory) -> Result<(), WalkError> {
+        let dt = self.sim.timestep();
+        let n = (traj.duration() / dt).ceil() as usize;
+        for k in 1..=n {
+            let t = k as f64 * dt;
+            let q = traj.position(t);
+            self.advance(
+                &chain_order(base, &q),
+                Command::Trajectory { traj, t, base },
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Ends the run: flushes telemetry, waits for every frame; returns the frames' counts and
+    /// the plot samples.
+    pub fn finish(&mut self) -> Result<(crate::media::PipelineStats, Vec<Sample>), WalkError> {
+        if let Some((w, _)) = &mut self.telemetry {
+            w.flush()?;
+        }
+        let stats = match self.frames.take() {
+            Some((mut p, _)) => p.finish()?,
+            None => Default::default(),
+        };
+        let samples = self.samples.take().map(|(s, _)| s).unwrap_or_default();
+        Ok((stats, samples))
+    }
+
+    /// The config.
+    pub fn cfg(&self) -> &WalkConfig {
+        self.cfg
+    }
+}
+
+fn sample(sim: &Sim, cmd: Command<'_>) -> Sample {
+    let n = sim.arm().dof();
+    let (qd_cmd, qdd_cmd) = match cmd {
+        Command::Hold => (vec![0.0; n], vec![0.0; n]),
+        Command::Trajectory { traj, t, base } => (
+            chain_order(base, &traj.velocity(t)),
+            chain_order(base, &traj.acceleration(t)),
+        ),
+    };
+    Sample {
+        t: sim.time(),
+        q: [sim.joint_positions(), sim.command()],
+        qd: [sim.joint_velocities(), qd_cmd],
+        qdd: [sim.joint_accelerations(), qdd_cmd],
+    }
+}

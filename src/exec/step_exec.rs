@@ -1,0 +1,221 @@
+//! One step executed: the latch invariant checked, the step re-planned from the measured state
+//! (through the executor's checks), the swing foot released, the trajectory played through the
+//! servos, the final approach and capture, the latch, the hold — and the step as measured.
+
+use nalgebra::Isometry3;
+
+use super::dock::{dock, landing_error, Docking};
+use super::monitor::StepWatch;
+use super::runner::Runner;
+use super::WalkError;
+use crate::output::{StepReport, StepSpan};
+use crate::planner::{plan_checked, CheckedStep, Stance, StepContext, StepPlanner};
+
+/// What one executed step gave.
+#[derive(Debug)]
+pub struct StepOutcome {
+    /// The step as measured.
+    pub report: StepReport,
+    /// Its time span, for the plots.
+    pub span: StepSpan,
+    /// Why it did not latch, if it did not.
+    pub failure: Option<WalkError>,
+    /// The stance after it (planned joint angles; the next step measures them).
+    pub next: Stance,
+}
+
+/// Whether the measured stance and base pose are close enough to the nominal ones for the
+/// nominal plan to stand: joints within 1e-4 rad, base foot within 0.1 mm and 0.01 deg.
+fn close_to(
+    measured: &Stance,
+    nominal: &Stance,
+    base: &Isometry3<f64>,
+    socket: &Isometry3<f64>,
+) -> bool {
+    let dq = measured
+        .q
+        .iter()
+        .zip(&nominal.q)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let (mm, deg) = landing_error(base, socket);
+    dq < 1e-4 && mm < 0.1 && deg < 0.01
+}
+
+/// The step to run: re-planned from the measured state, or the nominal one when re-planning
+/// finds nothing and the state is within micrometres of the nominal one.
+#[allow(clippy::too_many_arguments)]
+fn replan(
+    runner: &mut Runner<'_>,
+    planner: &dyn StepPlanner,
+    ctx: &StepContext<'_>,
+    index: usize,
+    stance: &Stance,
+    nominal: &CheckedStep,
+    nominal_stance: &Stance,
+    base_pose: &Isometry3<f64>,
+) -> Result<Option<CheckedStep>, WalkError> {
+    let nominal_base = runner.sim.nominal_socket_pose(stance.base_socket);
+    match plan_checked(
+        planner,
+        &mut runner.sim,
+        ctx,
+        stance,
+        base_pose,
+        nominal.target,
+        Some(&nominal.planned),
+    ) {
+        Ok(step) => Ok(Some(step)),
+        Err(_) if close_to(stance, nominal_stance, base_pose, &nominal_base) => Ok(None),
+        Err(source) => Err(WalkError::Plan {
+            index,
+            from: runner.sim.sockets()[stance.base_socket].name.clone(),
+            to: runner.sim.sockets()[nominal.target].name.clone(),
+            source: Box::new(source),
+        }),
+    }
+}
+
+/// Runs step `index` (from 1) from `stance` (joint angles measured now), the base foot believed
+/// at `base_pose`.
+#[allow(clippy::too_many_arguments)]
+pub fn execute_step(
+    runner: &mut Runner<'_>,
+    planner: &dyn StepPlanner,
+    ctx: &StepContext<'_>,
+    index: usize,
+    stance: &Stance,
+    nominal: &CheckedStep,
+    nominal_stance: &Stance,
+    base_pose: &Isometry3<f64>,
+) -> Result<StepOutcome, WalkError> {
+    let (base, from, to) = (stance.base, stance.base_socket, nominal.target);
+    let swing = base.other();
+    let name = |r: &Runner<'_>, s: usize| r.sim.sockets()[s].name.clone();
+    // The swing foot is free to go only while the base foot holds.
+    if runner.sim.latched(base) != Some(from) {
+        return Err(WalkError::BaseNotLatched {
+            index,
+            foot: base,
+            socket: name(runner, from),
+        });
+    }
+    let replanned = replan(
+        runner,
+        planner,
+        ctx,
+        index,
+        stance,
+        nominal,
+        nominal_stance,
+        base_pose,
+    )?;
+    let step = replanned.as_ref().unwrap_or(nominal);
+    let t0 = runner.sim.time();
+    runner.start_step(StepWatch::on(base, from));
+    runner
+        .sim
+        .release(swing)
+        .map_err(|source| WalkError::Stopped { index, source })?;
+    let (approach, before) =
+        step.planned
+            .plan
+            .phases
+            .split_last()
+            .ok_or_else(|| WalkError::Plan {
+                index,
+                from: name(runner, from),
+                to: name(runner, to),
+                source: Box::new(crate::planner::PlanError::Unusable {
+                    reason: "no phases".into(),
+                }),
+            })?;
+    for phase in before {
+        runner.play(base, phase.trajectory.as_ref())?;
+    }
+    let docking = dock(runner, base, base_pose, to, approach.trajectory.as_ref())?;
+    let mut jump_mm = 0.0;
+    if docking.captured {
+        let before = runner.sim.foot_pose(swing).translation.vector;
+        runner.sim.latch(swing, to);
+        runner.hold(runner.cfg().step.hold_s)?;
+        jump_mm = (runner.sim.foot_pose(swing).translation.vector - before).norm() * 1000.0;
+    }
+    let watch = std::mem::take(&mut runner.watch);
+    let report = step_report(
+        runner,
+        index,
+        stance,
+        step,
+        replanned.is_some(),
+        &docking,
+        &watch,
+        t0,
+        jump_mm,
+    );
+    let span = StepSpan {
+        index,
+        label: format!(
+            "{} -> {} (foot {swing})",
+            name(runner, from),
+            name(runner, to)
+        ),
+        t0,
+        t1: runner.sim.time(),
+        landing_mm: docking.position_mm,
+        landing_deg: docking.orientation_deg,
+    };
+    let failure = (!docking.captured).then(|| WalkError::NotCaptured {
+        index,
+        foot: swing,
+        socket: name(runner, to),
+        position_mm: docking.position_mm,
+        orientation_deg: docking.orientation_deg,
+    });
+    Ok(StepOutcome {
+        report,
+        span,
+        failure,
+        next: step.next.clone(),
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn step_report(
+    runner: &Runner<'_>,
+    index: usize,
+    stance: &Stance,
+    step: &CheckedStep,
+    replanned: bool,
+    docking: &Docking,
+    watch: &StepWatch,
+    t0: f64,
+    jump_mm: f64,
+) -> StepReport {
+    let name = |s: usize| runner.sim.sockets()[s].name.clone();
+    StepReport {
+        index,
+        from: name(stance.base_socket),
+        to: name(step.target),
+        swing_from: stance.swing_socket.map(name),
+        base_foot: stance.base,
+        swing_foot: stance.base.other(),
+        duration_s: runner.sim.time() - t0,
+        landing_position_error_mm: docking.position_mm,
+        landing_orientation_error_deg: docking.orientation_deg,
+        base_drift_mm: watch.drift_mm,
+        latch_jump_mm: jump_mm,
+        min_clearance_mm: 1000.0 * watch.station_m,
+        min_self_clearance_mm: 1000.0 * watch.self_m,
+        unexpected_contacts: watch.contacts.len(),
+        via_height_m: step.planned.via_height_m,
+        replanned,
+        correction_mm: docking.correction_mm,
+        correction_deg: docking.correction_deg,
+        capture_attempts: docking.attempts,
+        peak_latch_force_n: watch.force_n,
+        peak_latch_torque_nm: watch.torque_nm,
+        slowdown: step.slowdown,
+        latched: docking.captured,
+    }
+}

@@ -1,0 +1,372 @@
+//! A whole walk: checks the settings, loads the model, plans every step on nominal poses
+//! before any motion, opens the outputs, runs each step (re-planned from the measured state,
+//! checked, monitored), and writes the report — also when a step fails, saying what failed, at
+//! which step, and which foot held the arm.
+//!
+//! Architecture invariant: a foot is released only while the other foot is latched (checked
+//! before each step, and again by `Sim::release`); an unlatched landing stops the walk with the
+//! arm still held.
+
+use std::time::Instant;
+
+use nalgebra::{Isometry3, Vector3};
+
+use super::outputs::{self, Outputs};
+use super::progress::{Progress, ProgressEvent};
+use super::route::plan_route;
+use super::runner::Runner;
+use super::step_exec::execute_step;
+use super::{error_chain, WalkError, WalkFailure};
+use crate::config::{validate, WalkConfig};
+use crate::model::chain_order;
+use crate::output::{
+    check_estimate, estimate, ArmReport, FailureReport, SocketReport, StepReport, StepSpan,
+    WalkReport,
+};
+use crate::planner::{PlannedRoute, SearchPlanner, Stance, StepContext, StepPlanner};
+use crate::sim::Sim;
+
+/// Runs a walk with the shipped planner and writes its outputs (when `cfg.output.dir` is
+/// set).
+///
+/// ```no_run
+/// use stationarm::config::WalkConfig;
+/// let report = stationarm::exec::run_walk(&WalkConfig::new("models/stationarm.xml".into())).unwrap();
+/// assert!(report.steps.iter().all(|s| s.latched));
+/// ```
+pub fn run_walk(cfg: &WalkConfig) -> Result<WalkReport, WalkError> {
+    run_walk_with(cfg, &SearchPlanner, &mut |_| {}).map_err(|f| f.error)
+}
+
+/// [`run_walk`] with a planner of the caller's and a progress callback. A failure after the
+/// first step started carries the report of what was done (also written to the folder).
+pub fn run_walk_with(
+    cfg: &WalkConfig,
+    planner: &dyn StepPlanner,
+    progress: &mut dyn FnMut(&ProgressEvent),
+) -> Result<WalkReport, WalkFailure> {
+    let wall = Instant::now();
+    let (mut sim, start) = prepare(cfg)?;
+    let solver = cfg.solver();
+    let ctx = StepContext {
+        step: &cfg.step,
+        safety: &cfg.safety,
+        magnet: &cfg.magnet,
+        solver: &solver,
+        task: cfg.arm.task,
+    };
+    let t_plan = Instant::now();
+    let route = plan_route(&mut sim, cfg, planner, &ctx, &start, progress)?;
+    let planning_time_s = t_plan.elapsed().as_secs_f64();
+    let total_time = planned_time(cfg, &route);
+    check_estimate(
+        &cfg.output,
+        &estimate(&cfg.output, total_time, sim.arm().dof()),
+        total_time,
+    )
+    .map_err(WalkError::from)?;
+    let mut report = skeleton(cfg, &sim, planner, &start, &route, planning_time_s);
+    let mut outputs = outputs::open(cfg, route.len())?;
+    let result = walk_and_write(
+        cfg,
+        sim,
+        planner,
+        &ctx,
+        &start,
+        &route,
+        outputs.as_mut(),
+        progress,
+        &mut report,
+        total_time,
+    );
+    report.wall_time_s = wall.elapsed().as_secs_f64();
+    if let Some(e) = &result {
+        report.failure = Some(FailureReport {
+            step: e.0,
+            kind: e.1.kind().into(),
+            message: error_chain(&e.1),
+            holding_foot: e.2.map(|(f, _)| f),
+            holding_socket: e.2.map(|(_, s)| report.sockets[s].name.clone()),
+        });
+    }
+    if let Some(o) = outputs.as_mut() {
+        if let Err(e) = outputs::write_report(o, &report) {
+            return Err(WalkFailure {
+                error: e,
+                report: Some(Box::new(report)),
+            });
+        }
+    }
+    match result {
+        None => Ok(report),
+        Some((_, error, _)) => Err(WalkFailure {
+            error,
+            report: Some(Box::new(report)),
+        }),
+    }
+}
+
+/// A walk planned but not run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkPlan {
+    /// Sockets visited, the start first.
+    pub route: Vec<String>,
+    /// Each step's motion, s.
+    pub step_durations_s: Vec<f64>,
+    /// Wall-clock time planning took, s.
+    pub planning_time_s: f64,
+}
+
+/// Plans the walk of `cfg` on nominal poses, as [`run_walk`] does before it moves, and stops
+/// there: nothing is simulated or written.
+pub fn plan_walk(cfg: &WalkConfig, planner: &dyn StepPlanner) -> Result<WalkPlan, WalkError> {
+    let (mut sim, start) = prepare(cfg)?;
+    let solver = cfg.solver();
+    let ctx = StepContext {
+        step: &cfg.step,
+        safety: &cfg.safety,
+        magnet: &cfg.magnet,
+        solver: &solver,
+        task: cfg.arm.task,
+    };
+    let t = Instant::now();
+    let route = plan_route(&mut sim, cfg, planner, &ctx, &start, &mut |_| {})?;
+    let name = |s: usize| sim.sockets()[s].name.clone();
+    Ok(WalkPlan {
+        route: std::iter::once(start.base_socket)
+            .chain(route.iter().map(|s| s.target))
+            .map(name)
+            .collect(),
+        step_durations_s: route.iter().map(|s| s.planned.plan.duration()).collect(),
+        planning_time_s: t.elapsed().as_secs_f64(),
+    })
+}
+
+/// Checks, loads, perturbs, places the arm at home on the start socket.
+fn prepare(cfg: &WalkConfig) -> Result<(Sim, Stance), WalkError> {
+    validate(cfg)?;
+    let mut sim = Sim::load_with(&cfg.model, &cfg.arm)?;
+    let physics_hz = 1.0 / sim.timestep();
+    if cfg.output.telemetry_hz > physics_hz * (1.0 + 1e-9) {
+        return Err(WalkError::TelemetryRate {
+            hz: cfg.output.telemetry_hz,
+            physics_hz,
+        });
+    }
+    if let Some(list) = &cfg.sockets {
+        for n in list {
+            sim.socket_index(n)?;
+        }
+    }
+    if let Some(p) = &cfg.perturb {
+        sim.perturb(p);
+    }
+    let start_socket = sim.socket_index(&cfg.start)?;
+    sim.reset_home(cfg.start_foot, start_socket)?;
+    let start = Stance {
+        base: cfg.start_foot,
+        base_socket: start_socket,
+        swing_socket: None,
+        q: sim.joint_positions(),
+    };
+    Ok((sim, start))
+}
+
+/// Simulated time the planned walk takes (without capture retries), s.
+fn planned_time(cfg: &WalkConfig, route: &PlannedRoute) -> f64 {
+    let per_step = cfg.capture.look_s + cfg.step.settle_s + cfg.step.hold_s;
+    route
+        .iter()
+        .map(|s| s.planned.plan.duration() + per_step)
+        .sum()
+}
+
+/// The report before any step ran.
+fn skeleton(
+    cfg: &WalkConfig,
+    sim: &Sim,
+    planner: &dyn StepPlanner,
+    start: &Stance,
+    route: &PlannedRoute,
+    planning_time_s: f64,
+) -> WalkReport {
+    let name = |s: usize| sim.sockets()[s].name.clone();
+    let arm = sim.arm();
+    WalkReport {
+        model: cfg.model.display().to_string(),
+        arm: ArmReport {
+            joints: arm.joint_names(),
+            feet: [arm.feet_names().a.clone(), arm.feet_names().b.clone()],
+            reach_m: arm.chain(crate::model::Foot::A).reach_bound(),
+            planner: planner.name().to_string(),
+        },
+        sockets: (0..sim.sockets().len())
+            .map(|s| {
+                let p = sim.nominal_socket_pose(s);
+                SocketReport {
+                    name: name(s),
+                    position: p.translation.vector.into(),
+                    axis: (p.rotation * Vector3::z()).into(),
+                }
+            })
+            .collect(),
+        planned_route: std::iter::once(start.base_socket)
+            .chain(route.iter().map(|s| s.target))
+            .map(name)
+            .collect(),
+        route: vec![name(start.base_socket)],
+        planning_time_s,
+        steps: Vec::new(),
+        failure: None,
+        frames: 0,
+        frames_rendered: 0,
+        fps: 0.0,
+        camera: None,
+        video: None,
+        animation: None,
+        plots: Vec::new(),
+        page: (cfg.output.page && cfg.output.dir.is_some())
+            .then(|| super::outputs::PAGE.to_string()),
+        notes: Vec::new(),
+        sim_time_s: 0.0,
+        wall_time_s: 0.0,
+    }
+}
+
+/// A failure: the step under way, the error, and the foot and socket that held the arm.
+type Failure = (usize, WalkError, Option<(crate::model::Foot, usize)>);
+
+/// Runs the steps and writes the media; fills `report`. Returns the failure, if any.
+#[allow(clippy::too_many_arguments)]
+fn walk_and_write(
+    cfg: &WalkConfig,
+    mut sim: Sim,
+    planner: &dyn StepPlanner,
+    ctx: &StepContext<'_>,
+    start: &Stance,
+    route: &PlannedRoute,
+    outputs: Option<&mut Outputs>,
+    progress: &mut dyn FnMut(&ProgressEvent),
+    report: &mut WalkReport,
+    total_time: f64,
+) -> Option<Failure> {
+    let holding = |sim: &Sim| {
+        crate::model::Foot::BOTH
+            .into_iter()
+            .find_map(|f| sim.latched(f).map(|s| (f, s)))
+    };
+    let setup = |sim: &mut Sim| -> Result<_, WalkError> {
+        match outputs.as_deref() {
+            Some(o) => Ok((
+                Some(outputs::telemetry(o, sim)?),
+                outputs::pipeline(o, sim, cfg, start, route)?,
+            )),
+            None => Ok((None, None)),
+        }
+    };
+    let (telemetry, pipeline) = match setup(&mut sim) {
+        Ok(x) => x,
+        Err(e) => return Some((0, e, holding(&sim))),
+    };
+    let camera = pipeline.as_ref().map(|(_, name)| name.clone());
+    let status = Progress {
+        sim_time: 0.0,
+        total_time,
+        frames: 0,
+        step: 0,
+        steps: route.len(),
+    };
+    let mut runner = Runner::new(
+        sim,
+        cfg,
+        pipeline.map(|(p, _)| p),
+        telemetry,
+        progress,
+        status,
+    );
+    let (spans, mut failure) = run_steps(&mut runner, planner, ctx, start, route, report);
+    let names = runner.sim.arm().joint_names();
+    report.sim_time_s = runner.sim.time();
+    let held = holding(&runner.sim);
+    match runner.finish() {
+        Ok((stats, samples)) => {
+            report.frames = stats.frames;
+            report.frames_rendered = stats.rendered;
+            if let (Some(c), Some(f)) = (&camera, &cfg.output.frames) {
+                report.camera = Some(c.clone());
+                report.fps = f.fps;
+            }
+            if let Some(o) = outputs {
+                report.notes.extend(o.notes.iter().cloned());
+                if let Err(e) = outputs::write_media(o, cfg, report, &names, &samples, &spans) {
+                    failure = failure.or(Some((runner.status.step, e, held)));
+                }
+            }
+        }
+        Err(e) => failure = failure.or(Some((runner.status.step, e, held))),
+    }
+    failure.map(|(step, e, h)| (step, e, h.or(held)))
+}
+
+/// Runs every step in order; stops at the first failure.
+fn run_steps(
+    runner: &mut Runner<'_>,
+    planner: &dyn StepPlanner,
+    ctx: &StepContext<'_>,
+    start: &Stance,
+    route: &PlannedRoute,
+    report: &mut WalkReport,
+) -> (Vec<StepSpan>, Option<Failure>) {
+    let mut spans = Vec::new();
+    let holding = |r: &Runner<'_>| {
+        crate::model::Foot::BOTH
+            .into_iter()
+            .find_map(|f| r.sim.latched(f).map(|s| (f, s)))
+    };
+    if let Err(e) = runner.start() {
+        return (spans, Some((0, e, holding(runner))));
+    }
+    let mut stance = start.clone();
+    let mut nominal_stance = start.clone();
+    // Where the arm believes its base foot is: the start socket as drawn, then, after each step,
+    // the landed foot as its joints place it (the latch holds it where it landed).
+    let mut believed_base: Isometry3<f64> = runner.sim.nominal_socket_pose(start.base_socket);
+    for (k, nominal) in route.iter().enumerate() {
+        let index = k + 1;
+        runner.status.step = index;
+        stance.q = runner.sim.joint_positions();
+        let outcome = match execute_step(
+            runner,
+            planner,
+            ctx,
+            index,
+            &stance,
+            nominal,
+            &nominal_stance,
+            &believed_base,
+        ) {
+            Ok(o) => o,
+            Err(e) => return (spans, Some((index, e, holding(runner)))),
+        };
+        let base = stance.base;
+        push_step(report, outcome.report);
+        spans.push(outcome.span);
+        if let Some(e) = outcome.failure {
+            return (spans, Some((index, e, holding(runner))));
+        }
+        report
+            .route
+            .push(runner.sim.sockets()[nominal.target].name.clone());
+        let q_latched = chain_order(base, &runner.sim.joint_positions());
+        if let Ok(t) = runner.sim.arm().chain(base).fk(&q_latched) {
+            believed_base *= t;
+        }
+        stance = outcome.next;
+        nominal_stance = nominal.next.clone();
+    }
+    (spans, None)
+}
+
+fn push_step(report: &mut WalkReport, step: StepReport) {
+    report.steps.push(step);
+}

@@ -1,0 +1,90 @@
+//! What a user looks at: frames rendered off-screen (one GL context or several), PNG files,
+//! the video (MP4 through ffmpeg, or an animated PNG), the cameras.
+//!
+//! Owns: the GL contexts (each used only by the thread that created it). Must not touch: the
+//! simulation's `MjData` (renderers draw recorded states on data of their own), planning.
+
+mod camera;
+mod pipeline;
+mod png_file;
+mod quality;
+mod render;
+mod video;
+
+use std::path::PathBuf;
+
+pub use camera::{
+    camera_names, resolve_camera, CameraChoice, Framing, AUTO_CAMERA, FOLLOW_CAMERA,
+    PREFERRED_CAMERA, ROUTE_CAMERA,
+};
+pub use pipeline::{
+    default_contexts, frame_name, rounded_state, FramePipeline, PipelineSettings, PipelineStats,
+    STATE_RESOLUTION,
+};
+pub use png_file::{encode_png, read_png, write_png};
+pub use quality::{PngCompression, Quality};
+pub use render::{FrameState, Renderer};
+pub use video::{find_ffmpeg, write_apng, FfmpegPipe, VideoError};
+
+/// Errors of rendering and writing frames.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RenderError {
+    /// The camera is not in the model.
+    #[error("unknown camera `{name}`; the model has: {known}")]
+    UnknownCamera {
+        /// Name asked for.
+        name: String,
+        /// Comma-separated camera names.
+        known: String,
+    },
+    /// The requested size is zero or larger than the model's off-screen buffer.
+    #[error(
+        "frame size {width}x{height} is outside 1x1..{max_width}x{max_height} \
+         (the model's <visual><global offwidth/offheight>)"
+    )]
+    BadSize {
+        /// Width asked for, px.
+        width: u32,
+        /// Height asked for, px.
+        height: u32,
+        /// Off-screen buffer width, px.
+        max_width: u32,
+        /// Off-screen buffer height, px.
+        max_height: u32,
+    },
+    /// No GL context could be opened.
+    #[error("cannot open a GL context: {0} (headless rendering needs Mesa's EGL: run `cargo xtask provision`)")]
+    Context(String),
+    /// MuJoCo's renderer failed to draw a frame.
+    #[error("rendering a frame failed: {0}")]
+    Render(String),
+    /// A PNG could not be encoded.
+    #[error("PNG encoding failed: {0}")]
+    Encode(String),
+    /// A frame could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// File.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A PNG could not be read.
+    #[error("cannot read {path}: {message}")]
+    Read {
+        /// File.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// The video stopped taking frames.
+    #[error(transparent)]
+    Video(VideoError),
+    /// The pipeline's threads stopped (after an error reported elsewhere, or at the end).
+    #[error("the frame pipeline has stopped")]
+    WriterStopped,
+    /// A pipeline thread panicked.
+    #[error("a frame pipeline thread panicked")]
+    WorkerPanicked,
+}

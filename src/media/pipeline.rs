@@ -1,0 +1,369 @@
+//! The frames pipeline: recorded states in, numbered PNG files (and video frames) out.
+//!
+//! ```text
+//! simulation thread ──FrameState──> renderer(s) ──(index, RGB/PNG)──> collector ──> frames/, ffmpeg
+//! ```
+//!
+//! - One context renders on the calling thread and the collector encodes; N contexts render on
+//!   N threads of their own (each owning its GL context), each encoding what it rendered.
+//! - Frames show the state rounded to [`STATE_RESOLUTION`] (10 µm, 10 µrad: a hundredth of a
+//!   pixel at 640×480 on the shipped scenes). A frame whose rounded state equals the previous
+//!   frame's — the arm at rest during the look, settle and hold — is not rendered again: the
+//!   collector writes the previous frame's bytes under the new name. Since every frame is a
+//!   function of its rounded state, those are exactly the pixels a render would give.
+//! - The collector puts frames back in order: frame `k` is always `frames/frame_<k>.png`, and
+//!   the video gets them in order.
+//! - Memory stays flat: at most `4 · contexts` frames are in flight; the simulation blocks
+//!   when they are.
+//! - Nothing is lost: [`FramePipeline::finish`] (also run on drop) drains and joins every
+//!   thread, so every submitted frame is on disk when it returns; the first error of any
+//!   thread is returned there, and later submissions fail fast.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+
+use mujoco_rs::prelude::*;
+
+use super::camera::CameraChoice;
+use super::png_file::{encode_png, write_file};
+use super::render::{FrameState, Renderer};
+use super::video::FfmpegPipe;
+use super::{PngCompression, RenderError};
+
+/// The file name of frame `index`.
+pub fn frame_name(index: usize) -> String {
+    format!("frame_{index:06}.png")
+}
+
+/// Resolution of the state a frame shows, in `qpos` units (m, rad).
+pub const STATE_RESOLUTION: f64 = 1e-5;
+
+/// `qpos` rounded to [`STATE_RESOLUTION`].
+pub fn rounded_state(qpos: &[f64]) -> Vec<f64> {
+    qpos.iter()
+        .map(|v| (v / STATE_RESOLUTION).round() * STATE_RESOLUTION)
+        .collect()
+}
+
+/// GL contexts rendering in parallel by default: two where there are two cores or more.
+pub fn default_contexts() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().min(2))
+}
+
+/// What the pipeline renders and writes.
+#[derive(Debug, Clone)]
+pub struct PipelineSettings {
+    /// Folder the frames go into (it must exist).
+    pub dir: PathBuf,
+    /// Frame size, px.
+    pub width: u32,
+    /// Frame size, px.
+    pub height: u32,
+    /// The camera.
+    pub camera: CameraChoice,
+    /// PNG compression.
+    pub compression: PngCompression,
+    /// GL contexts (1: render on the calling thread).
+    pub contexts: usize,
+    /// Skip rendering a frame whose state equals the previous one's.
+    pub reuse_unchanged: bool,
+}
+
+/// A frame on its way to the collector.
+enum Done {
+    /// Rendered: RGB pixels and, when a render thread encoded it, the PNG bytes.
+    Image { rgb: Vec<u8>, png: Option<Vec<u8>> },
+    /// The same picture as the previous frame.
+    Repeat,
+}
+
+type ErrorSlot = Arc<Mutex<Option<RenderError>>>;
+
+fn store(slot: &ErrorSlot, e: RenderError) {
+    if let Ok(mut s) = slot.lock() {
+        s.get_or_insert(e);
+    }
+}
+
+/// Counts of what the pipeline did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PipelineStats {
+    /// Frames written.
+    pub frames: usize,
+    /// Of those, frames rendered (the rest repeat the previous picture).
+    pub rendered: usize,
+}
+
+/// Renders and writes numbered frames.
+pub struct FramePipeline {
+    inline: Option<Renderer>,
+    jobs: Option<SyncSender<FrameState>>,
+    results: Option<SyncSender<(usize, Done)>>,
+    permits: Option<SyncSender<()>>,
+    threads: Vec<JoinHandle<()>>,
+    collector: Option<JoinHandle<PipelineStats>>,
+    error: ErrorSlot,
+    last_qpos: Option<Vec<f64>>,
+    submitted: usize,
+    settings: PipelineSettings,
+}
+
+impl FramePipeline {
+    /// Opens the renderer(s) for `model` (its visual quality already set) and starts the
+    /// collector; `video` (if any) gets every frame in order. Fails when a GL context cannot
+    /// be opened, before any frame.
+    pub fn new(
+        model: &MjModel,
+        settings: PipelineSettings,
+        video: Option<FfmpegPipe>,
+    ) -> Result<Self, RenderError> {
+        let n = settings.contexts.max(1);
+        let error: ErrorSlot = Arc::new(Mutex::new(None));
+        let (results_tx, results_rx) = sync_channel::<(usize, Done)>(4 * n);
+        let (permit_tx, permit_rx) = sync_channel::<()>(4 * n);
+        let collector =
+            spawn_collector(&settings, results_rx, permit_rx, video, Arc::clone(&error));
+        let mut pipeline = FramePipeline {
+            inline: None,
+            jobs: None,
+            results: Some(results_tx),
+            permits: Some(permit_tx),
+            threads: Vec::new(),
+            collector: Some(collector),
+            error,
+            last_qpos: None,
+            submitted: 0,
+            settings,
+        };
+        let (w, h) = (pipeline.settings.width, pipeline.settings.height);
+        if n == 1 {
+            pipeline.inline = Some(Renderer::new(model, w, h, &pipeline.settings.camera)?);
+        } else {
+            pipeline.start_render_threads(model, n)?;
+        }
+        Ok(pipeline)
+    }
+
+    fn start_render_threads(&mut self, model: &MjModel, n: usize) -> Result<(), RenderError> {
+        let (jobs_tx, jobs_rx) = sync_channel::<FrameState>(2 * n);
+        let jobs_rx = Arc::new(Mutex::new(jobs_rx));
+        let (ready_tx, ready_rx) = sync_channel::<Result<(), RenderError>>(n);
+        let results = self.results.clone().ok_or(RenderError::WriterStopped)?;
+        for _ in 0..n {
+            let (model, jobs, results, ready, error) = (
+                model.clone(),
+                Arc::clone(&jobs_rx),
+                results.clone(),
+                ready_tx.clone(),
+                Arc::clone(&self.error),
+            );
+            let s = self.settings.clone();
+            self.threads.push(std::thread::spawn(move || {
+                render_thread(&model, &s, &jobs, &results, &ready, &error)
+            }));
+        }
+        self.jobs = Some(jobs_tx);
+        for _ in 0..n {
+            ready_rx.recv().map_err(|_| RenderError::WorkerPanicked)??;
+        }
+        Ok(())
+    }
+
+    fn take_error(&self) -> Option<RenderError> {
+        self.error.lock().ok().and_then(|mut s| s.take())
+    }
+
+    /// Frames submitted so far; the next one gets this index.
+    pub fn submitted(&self) -> usize {
+        self.submitted
+    }
+
+    /// Waits for room in the pipeline, failing when a thread has failed meanwhile.
+    fn acquire_permit(&self) -> Result<(), RenderError> {
+        use std::sync::mpsc::TrySendError;
+        let permits = self.permits.as_ref().ok_or(RenderError::WriterStopped)?;
+        loop {
+            match permits.try_send(()) {
+                Ok(()) => return Ok(()),
+                Err(TrySendError::Disconnected(_)) => return Err(RenderError::WriterStopped),
+                Err(TrySendError::Full(_)) => {
+                    if let Some(e) = self.take_error() {
+                        return Err(e);
+                    }
+                    std::thread::sleep(std::time::Duration::from_micros(200));
+                }
+            }
+        }
+    }
+
+    /// Submits the next frame: the simulation's whole `qpos` now.
+    pub fn submit(&mut self, qpos: &[f64]) -> Result<(), RenderError> {
+        if let Some(e) = self.take_error() {
+            return Err(e);
+        }
+        let index = self.submitted;
+        self.acquire_permit()?;
+        let qpos = rounded_state(qpos);
+        let unchanged =
+            self.settings.reuse_unchanged && self.last_qpos.as_deref() == Some(qpos.as_slice());
+        let results = self.results.as_ref().ok_or(RenderError::WriterStopped)?;
+        if unchanged && index > 0 {
+            results
+                .send((index, Done::Repeat))
+                .map_err(|_| RenderError::WriterStopped)?;
+        } else {
+            self.last_qpos = Some(qpos.clone());
+            let state = FrameState { index, qpos };
+            match (&mut self.inline, &self.jobs) {
+                (Some(r), _) => {
+                    let rgb = r.render(&state)?.to_vec();
+                    results
+                        .send((index, Done::Image { rgb, png: None }))
+                        .map_err(|_| RenderError::WriterStopped)?;
+                }
+                (None, Some(jobs)) => jobs.send(state).map_err(|_| RenderError::WriterStopped)?,
+                (None, None) => return Err(RenderError::WriterStopped),
+            }
+        }
+        self.submitted += 1;
+        Ok(())
+    }
+
+    /// Waits until every submitted frame is on disk; returns what was done, or the first error
+    /// any thread met.
+    pub fn finish(&mut self) -> Result<PipelineStats, RenderError> {
+        self.jobs = None;
+        let mut panicked = false;
+        for t in self.threads.drain(..) {
+            panicked |= t.join().is_err();
+        }
+        self.results = None;
+        self.permits = None;
+        let stats = match self.collector.take() {
+            Some(c) => c.join().map_err(|_| RenderError::WorkerPanicked)?,
+            None => PipelineStats::default(),
+        };
+        if let Some(e) = self.take_error() {
+            return Err(e);
+        }
+        if panicked {
+            return Err(RenderError::WorkerPanicked);
+        }
+        Ok(stats)
+    }
+}
+
+impl Drop for FramePipeline {
+    fn drop(&mut self) {
+        let _ = self.finish();
+    }
+}
+
+fn render_thread(
+    model: &MjModel,
+    s: &PipelineSettings,
+    jobs: &Mutex<Receiver<FrameState>>,
+    results: &SyncSender<(usize, Done)>,
+    ready: &SyncSender<Result<(), RenderError>>,
+    error: &ErrorSlot,
+) {
+    let mut renderer = match Renderer::new(model, s.width, s.height, &s.camera) {
+        Ok(r) => {
+            let _ = ready.send(Ok(()));
+            r
+        }
+        Err(e) => {
+            let _ = ready.send(Err(e));
+            return;
+        }
+    };
+    loop {
+        let job = match jobs.lock() {
+            Ok(rx) => rx.recv(),
+            Err(_) => return,
+        };
+        let Ok(state) = job else { return };
+        let done = renderer.render(&state).and_then(|rgb| {
+            let png = encode_png(rgb, s.width, s.height, s.compression.level())?;
+            Ok(Done::Image {
+                rgb: rgb.to_vec(),
+                png: Some(png),
+            })
+        });
+        match done {
+            Ok(d) => {
+                if results.send((state.index, d)).is_err() {
+                    return;
+                }
+            }
+            Err(e) => return store(error, e),
+        }
+    }
+}
+
+fn spawn_collector(
+    s: &PipelineSettings,
+    results: Receiver<(usize, Done)>,
+    permits: Receiver<()>,
+    mut video: Option<FfmpegPipe>,
+    error: ErrorSlot,
+) -> JoinHandle<PipelineStats> {
+    let s = s.clone();
+    std::thread::spawn(move || {
+        let mut pending = BTreeMap::new();
+        let mut next = 0usize;
+        let mut last: Option<(Vec<u8>, Vec<u8>)> = None;
+        let mut stats = PipelineStats::default();
+        for (index, done) in results {
+            pending.insert(index, done);
+            while let Some(done) = pending.remove(&next) {
+                let written = write_one(&s, next, done, &mut last, video.as_mut());
+                match written {
+                    Ok(rendered) => {
+                        stats.frames += 1;
+                        stats.rendered += usize::from(rendered);
+                    }
+                    Err(e) => {
+                        store(&error, e);
+                        return stats;
+                    }
+                }
+                let _ = permits.recv();
+                next += 1;
+            }
+        }
+        if let Some(v) = video.take() {
+            if let Err(e) = v.finish() {
+                store(&error, RenderError::Video(e));
+            }
+        }
+        stats
+    })
+}
+
+/// Writes frame `index`; returns whether it was rendered (not a repeat).
+fn write_one(
+    s: &PipelineSettings,
+    index: usize,
+    done: Done,
+    last: &mut Option<(Vec<u8>, Vec<u8>)>,
+    video: Option<&mut FfmpegPipe>,
+) -> Result<bool, RenderError> {
+    let rendered = matches!(done, Done::Image { .. });
+    if let Done::Image { rgb, png } = done {
+        let png = match png {
+            Some(p) => p,
+            None => encode_png(&rgb, s.width, s.height, s.compression.level())?,
+        };
+        *last = Some((rgb, png));
+    }
+    let (rgb, png) = last.as_ref().ok_or(RenderError::WriterStopped)?;
+    write_file(&s.dir.join(frame_name(index)), png)?;
+    if let Some(v) = video {
+        v.push(rgb).map_err(RenderError::Video)?;
+    }
+    Ok(rendered)
+}

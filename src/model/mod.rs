@@ -1,0 +1,29 @@
+//! The MJCF conventions: from a user's model to the arm (chain, joints, servos, feet, home
+//! posture), the sockets and their welds. Everything the harness knows about a robot comes
+//! from here, read from MuJoCo's compiled model; nothing is written into code for one arm.
+//!
+//! Owns: the naming conventions (the public interface for users' models), the derivation of
+//! the kinematic chain, the D-H cross-check. Must not touch: `MjData` (that is `sim`'s),
+//! files other than the model and a D-H table, the clock.
+
+mod actuators;
+mod arm;
+mod conventions;
+mod dh_check;
+mod error;
+mod foot;
+mod kinematic_path;
+mod mirror;
+mod sockets;
+mod station;
+
+pub use actuators::Servo;
+pub use arm::{chain_order, Arm, ArmJoint, ArmSpec, ArmTask, FootIds};
+pub use conventions::{socket_site, FeetNames, HOME_KEY, SOCKET_PREFIX};
+pub use error::ModelError;
+pub use foot::Foot;
+pub(crate) use kinematic_path::name_of as element_name;
+pub use kinematic_path::{derive as derive_path, KinematicPath};
+pub use mirror::symmetry_signs;
+pub use sockets::Socket;
+pub use station::{load_mjcf, load_mjcf_str, StationModel};

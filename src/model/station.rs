@@ -1,0 +1,79 @@
+//! A loaded MJCF file with its conventions resolved: the arm, the sockets and their welds.
+
+use std::path::{Path, PathBuf};
+
+use mujoco_rs::prelude::*;
+
+use super::conventions::HOME_KEY;
+use super::sockets::{id, sockets, Socket};
+use super::{Arm, ArmSpec, ModelError};
+
+/// The station and its arm, as the model defines them.
+#[derive(Debug, Clone)]
+pub struct StationModel {
+    /// The arm.
+    pub arm: Arm,
+    /// The sockets, in model order.
+    pub sockets: Vec<Socket>,
+    /// The `home` keyframe's id.
+    pub home_key: usize,
+}
+
+/// MuJoCo's multi-line messages folded into one line.
+fn one_line(text: &str) -> String {
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Compiles an MJCF file.
+pub fn load_mjcf(path: &Path) -> Result<MjModel, ModelError> {
+    crate::sim::install_log_handler();
+    if !path.is_file() {
+        return Err(ModelError::Missing {
+            path: path.to_path_buf(),
+        });
+    }
+    MjModel::from_xml(path).map_err(|e| ModelError::Load {
+        path: path.to_path_buf(),
+        message: one_line(&e.to_string()),
+    })
+}
+
+/// Compiles MJCF text (tests and fixtures).
+pub fn load_mjcf_str(xml: &str) -> Result<MjModel, ModelError> {
+    crate::sim::install_log_handler();
+    MjModel::from_xml_string(xml).map_err(|e| ModelError::Load {
+        path: PathBuf::from("<string>"),
+        message: one_line(&e.to_string()),
+    })
+}
+
+impl StationModel {
+    /// Resolves the conventions on a compiled model.
+    pub fn new(model: &MjModel, spec: &ArmSpec) -> Result<StationModel, ModelError> {
+        let home_key = id(model, "keyframe", MjtObjBase::mjOBJ_KEY, HOME_KEY)?;
+        let arm = Arm::from_model(model, spec, home_key)?;
+        let feet = [arm.foot(super::Foot::A).body, arm.foot(super::Foot::B).body];
+        let sockets = sockets(model, &spec.feet, feet)?;
+        Ok(StationModel {
+            arm,
+            sockets,
+            home_key,
+        })
+    }
+
+    /// Index of the socket called `name`.
+    pub fn socket_index(&self, name: &str) -> Result<usize, ModelError> {
+        self.sockets
+            .iter()
+            .position(|s| s.name == name)
+            .ok_or_else(|| ModelError::UnknownSocket {
+                name: name.to_string(),
+                known: self.socket_names().join(", "),
+            })
+    }
+
+    /// Socket names, model order.
+    pub fn socket_names(&self) -> Vec<String> {
+        self.sockets.iter().map(|s| s.name.clone()).collect()
+    }
+}

@@ -1,0 +1,332 @@
+//! Folders the run owns. A run records what it writes in `.stationarm/manifest.json` before it
+//! writes it; an earlier run is a folder whose manifest lists what is there, and replacing it
+//! removes exactly the files its manifest lists, nothing else. A folder holding anything a
+//! manifest does not list is refused, naming one such file; with `--force` the run writes next
+//! to such files and never deletes or overwrites one (a name clash is an error). An empty path
+//! and the file system's root are refused. The folder is locked for the run's life.
+//!
+//! Architecture invariant: no code path removes a path the project did not create: the only
+//! removals are of files and folders an earlier run's manifest lists.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Component, Path, PathBuf};
+
+use super::error::{io_at, OutputError};
+use super::lock::{acquire, FolderLock, Holder};
+use super::manifest::{Manifest, RunKind, RunState, Sequence};
+
+/// The folder of the tool's own bookkeeping inside an output folder.
+pub const META_DIR: &str = ".stationarm";
+
+/// An output folder this run holds.
+#[derive(Debug)]
+pub struct OutputFolder {
+    root: PathBuf,
+    _lock: FolderLock,
+    earlier: Option<Manifest>,
+    manifest: Manifest,
+    notes: Vec<String>,
+}
+
+fn now_rfc3339() -> String {
+    humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string()
+}
+
+fn check_path(dir: &Path) -> Result<(), OutputError> {
+    if dir.as_os_str().is_empty() {
+        return Err(OutputError::EmptyPath);
+    }
+    let only_root = dir
+        .components()
+        .all(|c| matches!(c, Component::RootDir | Component::Prefix(_)));
+    let resolves_to_root = fs::canonicalize(dir).is_ok_and(|p| p.parent().is_none());
+    if only_root || resolves_to_root {
+        return Err(OutputError::RootPath {
+            path: dir.to_path_buf(),
+        });
+    }
+    if dir.exists() && !dir.is_dir() {
+        return Err(OutputError::NotAFolder {
+            path: dir.to_path_buf(),
+        });
+    }
+    Ok(())
+}
+
+fn read_manifest(dir: &Path) -> Option<Manifest> {
+    let text = fs::read_to_string(dir.join(META_DIR).join("manifest.json")).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// The first entry under `dir` (relative, `/`-separated) that `earlier` does not list; folders
+/// the manifest lists are searched, others are foreign as a whole. Stops at the first found.
+fn first_foreign(
+    dir: &Path,
+    rel: &str,
+    earlier: Option<&Manifest>,
+) -> Result<Option<String>, OutputError> {
+    let entries = fs::read_dir(dir).map_err(io_at(dir))?;
+    let mut names: Vec<_> = entries
+        .map(|e| e.map(|e| e.file_name()))
+        .collect::<Result<_, _>>()
+        .map_err(io_at(dir))?;
+    names.sort();
+    for name in names {
+        let name = name.to_string_lossy().into_owned();
+        let path = if rel.is_empty() {
+            name.clone()
+        } else {
+            format!("{rel}/{name}")
+        };
+        if rel.is_empty() && name == META_DIR {
+            continue;
+        }
+        let full = dir.join(&name);
+        let is_dir = full.symlink_metadata().is_ok_and(|m| m.is_dir());
+        let ours = match (is_dir, earlier) {
+            (true, Some(m)) if m.lists_dir(&path) => match first_foreign(&full, &path, earlier)? {
+                Some(inner) => return Ok(Some(inner)),
+                None => true,
+            },
+            (false, Some(m)) => m.lists(&path),
+            _ => false,
+        };
+        if !ours {
+            return Ok(Some(if is_dir { format!("{path}/") } else { path }));
+        }
+    }
+    Ok(None)
+}
+
+impl OutputFolder {
+    /// Opens `dir` for a run of `kind`: checks the path, refuses a folder holding what no
+    /// earlier run wrote (unless `force`) or another kind of run's outputs (unless `force`),
+    /// creates it, and takes its lock (failing at once when another run holds it).
+    pub fn open(
+        dir: &Path,
+        kind: RunKind,
+        command: Vec<String>,
+        force: bool,
+    ) -> Result<OutputFolder, OutputError> {
+        check_path(dir)?;
+        let refuse = |earlier: Option<&Manifest>| -> Result<(), OutputError> {
+            if !dir.exists() {
+                return Ok(());
+            }
+            if let Some(example) = first_foreign(dir, "", earlier)? {
+                if !force {
+                    return Err(OutputError::Foreign {
+                        path: dir.to_path_buf(),
+                        example,
+                    });
+                }
+            }
+            match earlier {
+                Some(m) if m.kind != kind && !force => Err(OutputError::OtherRun {
+                    path: dir.to_path_buf(),
+                    kind: m.kind.command().into(),
+                    example: m.files.first().cloned().unwrap_or_else(|| META_DIR.into()),
+                }),
+                _ => Ok(()),
+            }
+        };
+        refuse(read_manifest(dir).as_ref())?;
+        let meta = dir.join(META_DIR);
+        fs::create_dir_all(&meta).map_err(io_at(&meta))?;
+        let me = Holder {
+            pid: std::process::id(),
+            started: now_rfc3339(),
+        };
+        let (lock, previous) = acquire(dir, &meta, &me)?;
+        // Under the lock: the folder as the last holder left it.
+        let earlier = read_manifest(dir);
+        refuse(earlier.as_ref())?;
+        let mut notes = Vec::new();
+        if let (Some(m), Some(p)) = (&earlier, previous) {
+            if m.state == RunState::Running {
+                notes.push(format!(
+                    "replacing the outputs of a run that was stopped before it finished (pid {}, started {})",
+                    p.pid, p.started
+                ));
+            }
+        }
+        let manifest = Manifest {
+            program: format!("stationarm {}", env!("CARGO_PKG_VERSION")),
+            kind,
+            command,
+            started: me.started,
+            pid: me.pid,
+            state: RunState::Running,
+            files: Vec::new(),
+            sequences: Vec::new(),
+            dirs: Vec::new(),
+        };
+        Ok(OutputFolder {
+            root: dir.to_path_buf(),
+            _lock: lock,
+            earlier,
+            manifest,
+            notes,
+        })
+    }
+
+    /// The folder.
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// Things the user should know (e.g. a killed run's outputs replaced).
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+
+    /// The earlier run's manifest, if the folder held one.
+    pub fn earlier(&self) -> Option<&Manifest> {
+        self.earlier.as_ref()
+    }
+
+    fn write_manifest(&self) -> Result<(), OutputError> {
+        let text =
+            serde_json::to_string_pretty(&self.manifest).map_err(|e| OutputError::Encode {
+                file: "manifest.json".into(),
+                message: e.to_string(),
+            })?;
+        write_atomically(
+            &self.root,
+            &self.root.join(META_DIR).join("manifest.json"),
+            text.as_bytes(),
+        )
+    }
+
+    /// Declares what this run writes — `files`, numbered `sequences`, the folders `dirs` — and
+    /// replaces the earlier run: its listed files are removed (except those in `keep`, which
+    /// a resumed run continues), then its emptied folders. A declared file that exists and is
+    /// not the earlier run's is a clash. Nothing is written before this.
+    pub fn declare(
+        &mut self,
+        files: Vec<String>,
+        sequences: Vec<Sequence>,
+        dirs: Vec<String>,
+        keep: &[&str],
+    ) -> Result<(), OutputError> {
+        let ours = |rel: &str| self.earlier.as_ref().is_some_and(|m| m.lists(rel));
+        for f in &files {
+            if self.root.join(f).exists() && !ours(f) {
+                return Err(OutputError::Clash {
+                    path: self.root.clone(),
+                    file: f.clone(),
+                });
+            }
+        }
+        // Write-ahead: the union of old and new, so a kill from here on leaves a folder whose
+        // manifest lists everything in it.
+        let earlier = self.earlier.clone();
+        let mut all_files = files.clone();
+        let mut all_sequences = sequences.clone();
+        let mut all_dirs = dirs.clone();
+        if let Some(m) = &earlier {
+            all_files.extend(m.files.iter().filter(|f| !files.contains(f)).cloned());
+            all_sequences.extend(
+                m.sequences
+                    .iter()
+                    .filter(|s| !sequences.contains(s))
+                    .cloned(),
+            );
+            all_dirs.extend(m.dirs.iter().filter(|d| !dirs.contains(d)).cloned());
+        }
+        self.manifest.files = all_files;
+        self.manifest.sequences = all_sequences;
+        self.manifest.dirs = all_dirs;
+        self.write_manifest()?;
+        if let Some(m) = &earlier {
+            self.remove_earlier(m, keep)?;
+        }
+        self.manifest.files = files;
+        self.manifest.sequences = sequences;
+        self.manifest.dirs = dirs;
+        self.write_manifest()?;
+        for d in &self.manifest.dirs {
+            let p = self.root.join(d);
+            fs::create_dir_all(&p).map_err(io_at(&p))?;
+        }
+        Ok(())
+    }
+
+    /// Removes exactly the earlier run's files (and its folders, once empty).
+    fn remove_earlier(&self, m: &Manifest, keep: &[&str]) -> Result<(), OutputError> {
+        for f in m.files.iter().filter(|f| !keep.contains(&f.as_str())) {
+            remove_file_if_there(&self.root.join(f))?;
+        }
+        for s in &m.sequences {
+            let dir = self.root.join(&s.dir);
+            let Ok(entries) = fs::read_dir(&dir) else {
+                continue;
+            };
+            for e in entries.flatten() {
+                let rel = format!("{}/{}", s.dir, e.file_name().to_string_lossy());
+                if s.matches(&rel) && e.file_type().is_ok_and(|t| t.is_file()) {
+                    remove_file_if_there(&e.path())?;
+                }
+            }
+        }
+        let mut dirs = m.dirs.clone();
+        dirs.sort_by_key(|d| std::cmp::Reverse(d.matches('/').count()));
+        for d in dirs {
+            let p = self.root.join(&d);
+            if fs::read_dir(&p).is_ok_and(|mut e| e.next().is_none()) {
+                fs::remove_dir(&p).map_err(io_at(&p))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The path of a declared file.
+    pub fn path(&self, rel: &str) -> Result<PathBuf, OutputError> {
+        if self.manifest.lists(rel) || self.manifest.lists_dir(rel) {
+            Ok(self.root.join(rel))
+        } else {
+            Err(OutputError::Undeclared { file: rel.into() })
+        }
+    }
+
+    /// Writes a declared file whole, through a temporary file and a rename: it is complete or
+    /// absent, never truncated.
+    pub fn write_atomic(&self, rel: &str, bytes: &[u8]) -> Result<(), OutputError> {
+        let path = self.path(rel)?;
+        write_atomically(&self.root, &path, bytes)
+    }
+
+    /// Records the end of the run: the manifest lists the declared files that exist, and says
+    /// whether the run completed. The lock is released when `self` drops.
+    pub fn finish(&mut self, state: RunState) -> Result<(), OutputError> {
+        let root = self.root.clone();
+        self.manifest.files.retain(|f| root.join(f).exists());
+        self.manifest.state = state;
+        self.write_manifest()
+    }
+}
+
+fn remove_file_if_there(path: &Path) -> Result<(), OutputError> {
+    match fs::remove_file(path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(io_at(path)(e)),
+    }
+}
+
+/// Writes `bytes` to `path` (inside `root`) through a temporary file in `root/.stationarm`
+/// and a rename (tempfile's persist).
+pub fn write_atomically(root: &Path, path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let meta = root.join(META_DIR);
+    let mut tmp = tempfile::NamedTempFile::new_in(&meta).map_err(io_at(&meta))?;
+    tmp.write_all(bytes).map_err(io_at(path))?;
+    tmp.as_file().sync_data().map_err(io_at(path))?;
+    // tempfile creates 0600; outputs are as readable as any other file the run writes.
+    use std::os::unix::fs::PermissionsExt;
+    tmp.as_file()
+        .set_permissions(fs::Permissions::from_mode(0o644))
+        .map_err(io_at(path))?;
+    tmp.persist(path).map_err(|e| io_at(path)(e.error))?;
+    Ok(())
+}

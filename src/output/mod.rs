@@ -1,0 +1,25 @@
+//! What a run leaves behind: the output folder it owns (manifest, lock), `report.json`,
+//! `telemetry.csv`, the plots, the report page; and the estimate of all that before it starts.
+//!
+//! Owns: every file a run writes, and the rule that no file this tool did not write is ever
+//! deleted or overwritten. Must not touch: MuJoCo, planning.
+
+mod error;
+mod estimate;
+mod folder;
+mod lock;
+mod manifest;
+pub mod page;
+mod plots;
+mod report;
+mod telemetry;
+
+pub use error::OutputError;
+pub use estimate::{check as check_estimate, estimate, OutputEstimate, TooMuchOutput};
+pub use folder::{write_atomically, OutputFolder, META_DIR};
+pub use lock::Holder;
+pub use manifest::{Manifest, RunKind, RunState, Sequence};
+pub use page::{walk_folder_page, walk_page, WalkPageInput};
+pub use plots::{plot_files, write_plots, PlotError, Sample, StepSpan};
+pub use report::{ArmReport, FailureReport, SocketReport, StepReport, WalkReport};
+pub use telemetry::{TelemetryRow, TelemetryWriter};

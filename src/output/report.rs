@@ -1,0 +1,145 @@
+//! `report.json`: the walk as measured — route, every step's landing, drift, clearance,
+//! contacts, loads — and, when it failed, what failed, at which step, and which foot held the
+//! arm. Written whole (through a temporary file and a rename), also when the walk fails.
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::Foot;
+
+/// A socket as reported.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SocketReport {
+    /// Name.
+    pub name: String,
+    /// Latch frame origin as drawn, world, m.
+    pub position: [f64; 3],
+    /// Socket axis (latch z) as drawn, world, unit vector.
+    pub axis: [f64; 3],
+}
+
+/// The arm as read from the model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ArmReport {
+    /// Joint names, foot A to foot B.
+    pub joints: Vec<String>,
+    /// The feet's names in the model (`foot_<name>`).
+    pub feet: [String; 2],
+    /// Straight-line reach bound from a foot, m.
+    pub reach_m: f64,
+    /// The planner that planned the steps.
+    pub planner: String,
+}
+
+/// One step as measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepReport {
+    /// Step number, from 1.
+    pub index: usize,
+    /// Socket the arm steps from (where the base foot is latched).
+    pub from: String,
+    /// Socket the swing foot goes to.
+    pub to: String,
+    /// Socket the swing foot left (`null` when it started free).
+    pub swing_from: Option<String>,
+    /// Latched foot during the step.
+    pub base_foot: Foot,
+    /// Moving foot.
+    pub swing_foot: Foot,
+    /// Simulated time from release to the end of the hold after latching, s.
+    pub duration_s: f64,
+    /// Distance between the swing foot's and the socket's latch origins before latching, mm.
+    pub landing_position_error_mm: f64,
+    /// Angle between the two latch frames before latching, deg.
+    pub landing_orientation_error_deg: f64,
+    /// Largest distance of the base foot's latch origin from its socket's during the step, mm.
+    pub base_drift_mm: f64,
+    /// How far the swing foot moved while the weld switched on and during the hold, mm.
+    pub latch_jump_mm: f64,
+    /// Smallest distance between the arm and the station during the step, measured in MuJoCo
+    /// (latched foot excluded, feet to sockets not counted), mm.
+    pub min_clearance_mm: f64,
+    /// Smallest distance between non-neighbouring links of the arm during the step, mm.
+    pub min_self_clearance_mm: f64,
+    /// Distinct pairs of geoms that touched other than a foot on a socket (must be 0).
+    pub unexpected_contacts: usize,
+    /// Height of the transfer's via point chosen by the planner, m.
+    pub via_height_m: f64,
+    /// Whether the step ran on a plan made from the measured state (`false`: on the nominal
+    /// plan made before any motion).
+    pub replanned: bool,
+    /// How far the socket was, as the foot saw it before the final approach, from where the
+    /// plan expected it, mm (0 when the approach ran uncorrected).
+    pub correction_mm: f64,
+    /// The same, as an angle, deg.
+    pub correction_deg: f64,
+    /// Approaches made (1 + retries after a missed capture).
+    pub capture_attempts: usize,
+    /// Largest constraint force on any active latch during the step, N.
+    pub peak_latch_force_n: f64,
+    /// Largest constraint torque on any active latch during the step, N·m.
+    pub peak_latch_torque_nm: f64,
+    /// How much the step was slowed to stay within the magnet's capacity (1: not at all).
+    pub slowdown: f64,
+    /// Whether the foot was latched at the end of the step.
+    pub latched: bool,
+}
+
+/// What stopped a walk.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailureReport {
+    /// The step under way (0: before the first step moved).
+    pub step: usize,
+    /// A short kind: `not_captured`, `simulation`, `planning`, `latch_invariant`, `output`,
+    /// `render`.
+    pub kind: String,
+    /// The error, with its causes.
+    pub message: String,
+    /// The foot that held the arm when it stopped (`null`: none, which never happens in a
+    /// walk: the simulation refuses to step unheld).
+    pub holding_foot: Option<Foot>,
+    /// Its socket.
+    pub holding_socket: Option<String>,
+}
+
+/// The whole walk as measured.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WalkReport {
+    /// Model file.
+    pub model: String,
+    /// The arm.
+    pub arm: ArmReport,
+    /// All sockets of the model.
+    pub sockets: Vec<SocketReport>,
+    /// Sockets planned, the start first.
+    pub planned_route: Vec<String>,
+    /// Sockets visited, the start first.
+    pub route: Vec<String>,
+    /// Wall-clock time spent planning the route before any motion, s.
+    pub planning_time_s: f64,
+    /// Steps in order.
+    pub steps: Vec<StepReport>,
+    /// What stopped the walk, when it did not finish.
+    pub failure: Option<FailureReport>,
+    /// PNG files written.
+    pub frames: usize,
+    /// Of those, rendered (the rest repeat an unchanged previous frame).
+    pub frames_rendered: usize,
+    /// Frame rate, frames per simulated second (0 without rendering).
+    pub fps: f64,
+    /// Camera used (`null` without rendering).
+    pub camera: Option<String>,
+    /// The MP4 written (`--video` with an ffmpeg), relative to the output folder.
+    pub video: Option<String>,
+    /// The animated PNG written instead (`--video` without an ffmpeg).
+    pub animation: Option<String>,
+    /// Plot files, relative to the output folder.
+    pub plots: Vec<String>,
+    /// The report page, relative to the output folder.
+    pub page: Option<String>,
+    /// Things the user should know about this run (e.g. a fallback taken).
+    pub notes: Vec<String>,
+    /// Simulated time, s.
+    pub sim_time_s: f64,
+    /// Wall-clock time of the run, s.
+    pub wall_time_s: f64,
+}

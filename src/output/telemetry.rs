@@ -1,0 +1,91 @@
+//! `telemetry.csv`: one row per telemetry period — time, each joint's measured and commanded
+//! angle (columns named after the model's joints), which feet are latched, both feet's
+//! positions. Written with the `csv` crate (quoting, if a joint's name needs it).
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use super::error::OutputError;
+
+/// One row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TelemetryRow<'a> {
+    /// Simulated time, s.
+    pub time_s: f64,
+    /// Measured joint angles, rad, model order.
+    pub q: &'a [f64],
+    /// Commanded joint angles, rad.
+    pub q_cmd: &'a [f64],
+    /// `a`, `b`, `a+b` or `none`.
+    pub latched: &'a str,
+    /// Foot A's latch origin, world, m.
+    pub foot_a: [f64; 3],
+    /// Foot B's latch origin, world, m.
+    pub foot_b: [f64; 3],
+}
+
+/// Writes telemetry rows.
+pub struct TelemetryWriter {
+    csv: csv::Writer<BufWriter<File>>,
+    path: PathBuf,
+    field: String,
+}
+
+fn fail(path: &Path) -> impl Fn(csv::Error) -> OutputError + '_ {
+    move |e| OutputError::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e.to_string()),
+    }
+}
+
+impl TelemetryWriter {
+    /// Creates `path` and writes the header for joints `names`.
+    pub fn create(path: &Path, names: &[String]) -> Result<Self, OutputError> {
+        let file = File::create(path).map_err(super::error::io_at(path))?;
+        let mut csv = csv::WriterBuilder::new()
+            .terminator(csv::Terminator::Any(b'\n'))
+            .from_writer(BufWriter::new(file));
+        let mut header = vec!["time_s".to_string()];
+        for kind in ["q", "q_cmd"] {
+            header.extend(names.iter().map(|n| format!("{kind}_{n}")));
+        }
+        header.push("latched".into());
+        for f in ["a", "b"] {
+            header.extend(["x", "y", "z"].iter().map(|c| format!("foot_{f}_{c}")));
+        }
+        csv.write_record(&header).map_err(fail(path))?;
+        Ok(Self {
+            csv,
+            path: path.to_path_buf(),
+            field: String::new(),
+        })
+    }
+
+    fn number(&mut self, v: f64, decimals: usize) -> Result<(), OutputError> {
+        use std::fmt::Write;
+        self.field.clear();
+        let _ = write!(self.field, "{v:.decimals$}");
+        self.csv.write_field(&self.field).map_err(fail(&self.path))
+    }
+
+    /// Writes one row.
+    pub fn row(&mut self, r: &TelemetryRow<'_>) -> Result<(), OutputError> {
+        self.number(r.time_s, 4)?;
+        for v in r.q.iter().chain(r.q_cmd) {
+            self.number(*v, 6)?;
+        }
+        self.csv.write_field(r.latched).map_err(fail(&self.path))?;
+        for v in r.foot_a.iter().chain(&r.foot_b) {
+            self.number(*v, 6)?;
+        }
+        self.csv
+            .write_record(None::<&[u8]>)
+            .map_err(fail(&self.path))
+    }
+
+    /// Flushes what is buffered.
+    pub fn flush(&mut self) -> Result<(), OutputError> {
+        self.csv.flush().map_err(super::error::io_at(&self.path))
+    }
+}

@@ -1,0 +1,197 @@
+//! The executor's side of planning: whatever planner proposed a step, it is run only after
+//! this check — the right number of joints, finite, continuous from the arm's configuration,
+//! within joint limits, docked on the target at its end, clear of the station (and of the
+//! arm's own links) by the margins at every sample of its path, measured in MuJoCo — and, with a
+//! magnet capacity, after its latch load was predicted on the nominal model and the step slowed
+//! to fit (or refused).
+//!
+//! Architecture invariant: every step that moves the arm went through [`plan_checked`].
+
+use nalgebra::Isometry3;
+use stationarm_kinematics::IkSolver;
+
+use super::clearance_probe::ClearanceProbe;
+use super::magnet::fit_to_magnet;
+use super::stance::Stance;
+use super::step_geometry::limit_violation;
+use super::step_planner::{PlannedStep, StepPlanner, StepQuery};
+use super::PlanError;
+use crate::config::{MagnetSettings, SafetySettings, StepSettings};
+use crate::model::{chain_order, ArmTask};
+use crate::sim::{Clearance, Sim};
+
+/// A step that passed the executor's checks.
+#[derive(Debug)]
+pub struct CheckedStep {
+    /// The step as planned.
+    pub planned: PlannedStep,
+    /// Smallest distances along its path.
+    pub clearance: Clearance,
+    /// Joint travel along the path, rad (sum over joints of |Δq|).
+    pub travel: f64,
+    /// The stance after the step (roles swapped).
+    pub next: Stance,
+    /// How much it was slowed for the magnet (1: not at all).
+    pub slowdown: f64,
+    /// The socket it docks on.
+    pub target: usize,
+}
+
+/// What planning one step needs besides the planner.
+#[derive(Debug, Clone, Copy)]
+pub struct StepContext<'a> {
+    /// Step geometry and timing.
+    pub step: &'a StepSettings,
+    /// Clearance requirements.
+    pub safety: &'a SafetySettings,
+    /// Latch capacity.
+    pub magnet: &'a MagnetSettings,
+    /// The IK solver.
+    pub solver: &'a IkSolver,
+    /// Full pose or position-only docking.
+    pub task: ArmTask,
+}
+
+/// Plans the step from `stance` to socket `target` (the base foot believed at `base_pose`),
+/// checks it, fits it to the magnet.
+pub fn plan_checked(
+    planner: &dyn StepPlanner,
+    sim: &mut Sim,
+    ctx: &StepContext<'_>,
+    stance: &Stance,
+    base_pose: &Isometry3<f64>,
+    target: usize,
+    hint: Option<&PlannedStep>,
+) -> Result<CheckedStep, PlanError> {
+    let plan_with =
+        |sim: &mut Sim, step: &StepSettings| -> Result<(PlannedStep, Clearance, f64), PlanError> {
+            let chain = sim.arm().chain(stance.base).clone();
+            let query = StepQuery {
+                chain: &chain,
+                base_pose: *base_pose,
+                q: chain_order(stance.base, &stance.q),
+                swing_docked: stance.swing_socket.is_some(),
+                target: sim.nominal_socket_pose(target),
+                step,
+                safety: ctx.safety,
+                solver: ctx.solver,
+                hint,
+            };
+            let mut probe = ClearanceProbe::new(sim, stance.base, *base_pose);
+            let planned = planner.plan_step(&query, &mut probe)?;
+            verify(&query, &planned, ctx.task)?;
+            let (clearance, travel) = probe.along(&planned.plan, &query.q, ctx.safety.sample_dt_s);
+            check_clearance(&clearance, ctx.safety, &probe)?;
+            Ok((planned, clearance, travel))
+        };
+    let (planned, clearance, travel, slowdown) =
+        fit_to_magnet(sim, ctx, stance, base_pose, plan_with)?;
+    let next = Stance {
+        base: stance.base.other(),
+        base_socket: target,
+        swing_socket: Some(stance.base_socket),
+        q: chain_order(stance.base, &planned.plan.q_goal),
+    };
+    Ok(CheckedStep {
+        planned,
+        clearance,
+        travel,
+        next,
+        slowdown,
+        target,
+    })
+}
+
+fn check_clearance(
+    c: &Clearance,
+    safety: &SafetySettings,
+    probe: &ClearanceProbe<'_>,
+) -> Result<(), PlanError> {
+    let station_short = c.station < safety.clearance_m;
+    let self_short = c.self_links < safety.self_clearance_m;
+    if !station_short && !self_short {
+        return Ok(());
+    }
+    let (pair, margin, d) = if station_short {
+        (c.station_pair, safety.clearance_m, c.station)
+    } else {
+        (c.self_pair, safety.self_clearance_m, c.self_links)
+    };
+    Err(PlanError::NoClearPath {
+        clearance_mm: 1000.0 * d,
+        margin_mm: 1000.0 * margin,
+        between: format!(
+            "{} and {}",
+            probe.geom_name(pair.0),
+            probe.geom_name(pair.1)
+        ),
+    })
+}
+
+/// Largest gap accepted between phases, and between the arm and the plan's start, rad.
+const CONTINUITY: f64 = 1e-6;
+/// The plan's end must dock within this of the target, m and rad.
+const DOCKING: (f64, f64) = (1e-4, 1e-3);
+
+/// The structural checks of a proposed step.
+fn verify(query: &StepQuery<'_>, step: &PlannedStep, task: ArmTask) -> Result<(), PlanError> {
+    let unusable = |reason: String| Err(PlanError::Unusable { reason });
+    let n = query.chain.dof();
+    let phases = &step.plan.phases;
+    if phases.is_empty() {
+        return unusable("it has no phases".into());
+    }
+    let mut at = query.q.clone();
+    for phase in phases {
+        let t = &phase.trajectory;
+        if !(t.duration().is_finite() && t.duration() >= 0.0) {
+            return unusable(format!("the {} phase lasts {} s", phase.name, t.duration()));
+        }
+        let start = t.position(0.0);
+        if start.len() != n {
+            return unusable(format!(
+                "the {} phase has {} joints, the arm {n}",
+                phase.name,
+                start.len()
+            ));
+        }
+        let gap = start
+            .iter()
+            .zip(&at)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        if gap.is_nan() || gap > CONTINUITY {
+            return unusable(format!(
+                "the {} phase starts {gap:.2e} rad away from where the arm is",
+                phase.name
+            ));
+        }
+        at = t.position(t.duration());
+    }
+    if let Some((phase, joint, t)) =
+        limit_violation(&step.plan, query.chain, query.safety.sample_dt_s)
+    {
+        return unusable(format!(
+            "joint `{joint}` leaves its limits {t:.2} s into the {phase} phase"
+        ));
+    }
+    let end = query.chain.fk(&at).map_err(|e| PlanError::Unusable {
+        reason: e.to_string(),
+    })?;
+    let target = query.base_pose.inverse() * query.target;
+    let dp = (end.translation.vector - target.translation.vector).norm();
+    let dr = match task {
+        ArmTask::Pose => (end.rotation.inverse() * target.rotation).angle(),
+        ArmTask::PositionAxis => (end.rotation * nalgebra::Vector3::z())
+            .angle(&(target.rotation * nalgebra::Vector3::z())),
+        ArmTask::Position => 0.0,
+    };
+    if dp.is_nan() || dr.is_nan() || dp > DOCKING.0 || dr > DOCKING.1 {
+        return unusable(format!(
+            "it ends {:.3} mm / {:.3} deg from the target socket",
+            dp * 1e3,
+            dr.to_degrees()
+        ));
+    }
+    Ok(())
+}

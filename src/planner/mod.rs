@@ -1,0 +1,33 @@
+//! Planning: one step's geometry (pure), the [`StepPlanner`] trait and the shipped search
+//! planner, the executor's checks every planned step must pass, the magnet slow-down, and
+//! routes over the socket network (explicit lists, or the shortest route to a goal).
+//!
+//! Owns: the decision of what the arm will do. Must not touch: the simulation's `MjData`
+//! (clearance and loads are measured on the probe through `Sim`), files.
+
+mod checked;
+mod clearance_probe;
+mod error;
+mod magnet;
+pub mod route_search;
+mod routes;
+mod search_planner;
+mod stance;
+mod step_geometry;
+mod step_planner;
+
+pub use checked::{plan_checked, CheckedStep, StepContext};
+pub use clearance_probe::{ClearanceProbe, CLEARANCE_REACH};
+pub use error::PlanError;
+pub use magnet::MAX_SLOWDOWN;
+pub use routes::{
+    plan_explicit, plan_to_goal, Budget, PlannedRoute, PlanningProgress, RouteFailure, RouteGoal,
+    StepFailure,
+};
+pub use search_planner::SearchPlanner;
+pub use stance::Stance;
+pub use step_geometry::{
+    along_axis, joint_limits, plan_geometry, pre_approach_pose, straight_line, Phase, StepPlan,
+    StepRequest,
+};
+pub use step_planner::{PlannedStep, StepPlanner, StepQuery};

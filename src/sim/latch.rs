@@ -1,0 +1,134 @@
+//! The latches: each is a weld from a socket (body1) to a foot (body2), switched on where the
+//! foot is (its relative pose set to the measured one, so latching moves nothing) and off only
+//! while the other foot's latch is confirmed.
+//!
+//! Architecture invariant: only this module writes `eq_active` / `eq_data` (besides
+//! [`Sim::reset_home`], which starts from one latch); a foot is released only while the other
+//! foot is latched and holding ([`Sim::release`]).
+
+use mujoco_rs::prelude::*;
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+
+use super::simulation::{body_pose_of, quat_wxyz};
+use super::{Sim, SimError};
+use crate::model::Foot;
+
+/// A latch holds when the foot is within this of where it latched, m.
+pub const HOLD_POSITION: f64 = 1e-3;
+/// And within this, rad (1 deg).
+pub const HOLD_ANGLE: f64 = 0.017_453_292_519_943_295;
+
+/// Latch loads of the last step per foot: `(force N, torque N·m)`, `None` when unlatched.
+pub type LatchLoads = [Option<(f64, f64)>; 2];
+
+impl Sim {
+    /// The socket each foot is latched to.
+    pub fn latched(&self, foot: Foot) -> Option<usize> {
+        self.latched[foot.index()]
+    }
+
+    /// Latches `foot` to `socket` where it is now.
+    pub fn latch(&mut self, foot: Foot, socket: usize) {
+        let weld = self.station.sockets[socket].welds[foot.index()];
+        let foot_body = self.station.arm.foot(foot).body;
+        weld_in_place(
+            &mut self.data,
+            weld,
+            self.station.sockets[socket].body,
+            foot_body,
+        );
+        self.latched[foot.index()] = Some(socket);
+    }
+
+    /// Whether `foot`'s latch is on and holds the foot within 1 mm and 1 deg of where it
+    /// latched.
+    pub fn latch_confirmed(&self, foot: Foot) -> bool {
+        let Some(s) = self.latched[foot.index()] else {
+            return false;
+        };
+        let weld = self.station.sockets[s].welds[foot.index()];
+        let d = self.data.model().eq_data()[weld];
+        let relpose = Isometry3::from_parts(
+            Translation3::new(d[3], d[4], d[5]),
+            UnitQuaternion::from_quaternion(Quaternion::new(d[6], d[7], d[8], d[9])),
+        );
+        let socket_body = self.station.sockets[s].body;
+        let foot_body = self.station.arm.foot(foot).body;
+        let now =
+            body_pose_of(&self.data, socket_body).inverse() * body_pose_of(&self.data, foot_body);
+        let off = relpose.inverse() * now;
+        self.data.eq_active()[weld]
+            && off.translation.vector.norm() <= HOLD_POSITION
+            && off.rotation.angle() <= HOLD_ANGLE
+    }
+
+    /// Releases `foot`. Refused unless the other foot's latch is confirmed.
+    pub fn release(&mut self, foot: Foot) -> Result<(), SimError> {
+        let other = foot.other();
+        if self.latched[other.index()].is_none() {
+            return Err(SimError::UnsafeRelease { foot });
+        }
+        if !self.latch_confirmed(other) {
+            return Err(SimError::UnconfirmedLatch { foot: other });
+        }
+        if let Some(s) = self.latched[foot.index()].take() {
+            let weld = self.station.sockets[s].welds[foot.index()];
+            self.data.eq_active_mut()[weld] = false;
+        }
+        Ok(())
+    }
+
+    /// Load on each active latch in the last step, from the weld's constraint forces (its three
+    /// translational rows, and its three rotational rows, which MuJoCo scales like torques).
+    pub fn latch_loads(&self) -> LatchLoads {
+        let active = self.data.eq_active();
+        let mut out = [None, None];
+        for foot in Foot::BOTH {
+            let Some(s) = self.latched[foot.index()] else {
+                continue;
+            };
+            let weld = self.station.sockets[s].welds[foot.index()];
+            if active[weld] {
+                out[foot.index()] = Some(weld_load(&self.data, weld));
+            }
+        }
+        out
+    }
+}
+
+/// Force (N) and torque (N·m) magnitudes of weld `weld`'s constraint rows in `data`.
+pub(crate) fn weld_load(data: &MjData<Box<MjModel>>, weld: usize) -> (f64, f64) {
+    let types = data.efc_type();
+    let ids = data.efc_id();
+    // SAFETY: efc_force holds nefc values once a step has run; it is only read here.
+    let forces = unsafe { data.efc_force() };
+    let mut rows = [0.0f64; 6];
+    let mut n = 0;
+    for ((t, id), f) in types.iter().zip(ids).zip(forces) {
+        if *t == MjtConstraint::mjCNSTR_EQUALITY && *id as usize == weld && n < 6 {
+            rows[n] = *f;
+            n += 1;
+        }
+    }
+    if n < 6 {
+        return (0.0, 0.0);
+    }
+    let norm = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
+    (norm(&rows[0..3]), norm(&rows[3..6]))
+}
+
+/// Switches weld `weld` on, holding `foot_body` where it is now relative to `socket_body`.
+pub(crate) fn weld_in_place(
+    data: &mut MjData<Box<MjModel>>,
+    weld: usize,
+    socket_body: usize,
+    foot_body: usize,
+) {
+    let rel = body_pose_of(data, socket_body).inverse() * body_pose_of(data, foot_body);
+    // SAFETY: eq_data is a plain array of numbers owned by the model; writing the relpose
+    // entries of a weld ([3..6] position, [6..10] quaternion) changes no sizes or indices.
+    let eq_data = unsafe { data.model_mut().eq_data_mut() };
+    eq_data[weld][3..6].copy_from_slice(rel.translation.vector.as_slice());
+    eq_data[weld][6..10].copy_from_slice(&quat_wxyz(&rel.rotation));
+    data.eq_active_mut()[weld] = true;
+}

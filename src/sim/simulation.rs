@@ -1,0 +1,453 @@
+//! `Sim`: owns the model's `MjData`, places and steps the arm, measures poses. Latching lives
+//! in [`super::latch`], planned-configuration probes in [`super::probe`].
+//!
+//! Architecture invariant: nothing outside this module holds `MjData`; the renderer borrows it
+//! for drawing only (crate-private [`Sim::data_mut`]).
+
+use std::path::Path;
+
+use mujoco_rs::prelude::*;
+use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use super::clearance::{Clearance, GeomPairs};
+use super::perturb::{rotate_quat, Perturbation};
+use super::probe::Probe;
+use super::{log, SimError};
+use crate::model::{load_mjcf, load_mjcf_str, Arm, ArmSpec, Foot, Socket, StationModel};
+
+/// MuJoCo 3.17's warning kinds, in `mjtWarning` order (mjtype.h).
+pub(crate) const WARNING_NAMES: [&str; 7] = [
+    "inertia matrix too close to singular",
+    "too many contacts",
+    "too many constraints",
+    "bad qpos",
+    "bad qvel",
+    "bad qacc",
+    "bad ctrl",
+];
+
+/// The simulation: model, data, the conventions resolved, and the latch state.
+pub struct Sim {
+    pub(super) data: MjData<Box<MjModel>>,
+    pub(super) station: StationModel,
+    /// Socket index each foot is latched to.
+    pub(super) latched: [Option<usize>; 2],
+    pub(super) pairs: GeomPairs,
+    pub(super) probe: Probe,
+    /// Socket latch poses as drawn (before any perturbation), world.
+    nominal_sockets: Vec<Isometry3<f64>>,
+    /// Encoder bias: measured = true + bias, rad, model order.
+    bias: Vec<f64>,
+    /// MuJoCo's warning counters after the last step.
+    warnings: [i32; WARNING_NAMES.len()],
+}
+
+pub(crate) fn iso_from(pos: &[f64; 3], mat: &[f64; 9]) -> Isometry3<f64> {
+    let m = Matrix3::from_row_slice(mat);
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
+    Isometry3::from_parts(Translation3::new(pos[0], pos[1], pos[2]), rot)
+}
+
+pub(crate) fn quat_wxyz(q: &UnitQuaternion<f64>) -> [f64; 4] {
+    [q.w, q.i, q.j, q.k]
+}
+
+pub(crate) fn body_pose_of(data: &MjData<Box<MjModel>>, body: usize) -> Isometry3<f64> {
+    let p = data.xpos()[body];
+    let q = data.xquat()[body];
+    Isometry3::from_parts(
+        Translation3::new(p[0], p[1], p[2]),
+        UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])),
+    )
+}
+
+/// Writes the root pose and the arm's joint values (model order, true angles) into `qpos`.
+pub(crate) fn place(data: &mut MjData<Box<MjModel>>, arm: &Arm, root: &Isometry3<f64>, q: &[f64]) {
+    let adr = arm.root_qpos();
+    let quat = quat_wxyz(&root.rotation);
+    let qpos = data.qpos_mut();
+    qpos[adr..adr + 3].copy_from_slice(root.translation.vector.as_slice());
+    qpos[adr + 3..adr + 7].copy_from_slice(&quat);
+    for (j, v) in arm.joints().iter().zip(q) {
+        qpos[j.qpos_adr] = *v;
+    }
+}
+
+/// Places the arm kinematically with `base`'s latch site at `base_pose` (world), joints at `q`.
+pub(crate) fn place_on(
+    data: &mut MjData<Box<MjModel>>,
+    arm: &Arm,
+    base: Foot,
+    base_pose: &Isometry3<f64>,
+    q: &[f64],
+) {
+    place(data, arm, &Isometry3::identity(), q);
+    data.forward_kinematics();
+    let site = arm.foot(base).site;
+    let root_to_base = iso_from(&data.site_xpos()[site], &data.site_xmat()[site]);
+    place(data, arm, &(base_pose * root_to_base.inverse()), q);
+    data.forward_kinematics();
+}
+
+impl Sim {
+    /// Loads an MJCF file with the default conventions (feet `a` and `b`, full-pose targets).
+    pub fn load(path: &Path) -> Result<Sim, SimError> {
+        Sim::load_with(path, &ArmSpec::default())
+    }
+
+    /// Loads an MJCF file, the arm read as `spec` says.
+    pub fn load_with(path: &Path, spec: &ArmSpec) -> Result<Sim, SimError> {
+        Sim::from_model(load_mjcf(path)?, spec)
+    }
+
+    /// Loads MJCF text (tests and fixtures).
+    pub fn from_xml_str(xml: &str, spec: &ArmSpec) -> Result<Sim, SimError> {
+        Sim::from_model(load_mjcf_str(xml)?, spec)
+    }
+
+    fn from_model(model: MjModel, spec: &ArmSpec) -> Result<Sim, SimError> {
+        let station = StationModel::new(&model, spec)?;
+        let socket_bodies: Vec<usize> = station.sockets.iter().map(|s| s.body).collect();
+        let pairs = GeomPairs::new(&model, &station.arm, &socket_bodies);
+        let probe = Probe::new(model.clone());
+        let data = MjData::new(Box::new(model));
+        let bias = vec![0.0; station.arm.dof()];
+        let mut sim = Sim {
+            data,
+            station,
+            latched: [None, None],
+            pairs,
+            probe,
+            nominal_sockets: Vec::new(),
+            bias,
+            warnings: [0; WARNING_NAMES.len()],
+        };
+        sim.data.forward();
+        sim.nominal_sockets = (0..sim.station.sockets.len())
+            .map(|s| sim.socket_pose(s))
+            .collect();
+        sim.latched = sim.active_latches();
+        sim.warnings = sim.warning_counts();
+        Ok(sim)
+    }
+
+    fn warning_counts(&self) -> [i32; WARNING_NAMES.len()] {
+        let w = self.data.warning();
+        std::array::from_fn(|i| w.get(i).map_or(0, |x| x.number))
+    }
+
+    fn active_latches(&self) -> [Option<usize>; 2] {
+        let active = self.data.eq_active();
+        let mut out = [None, None];
+        for (s, socket) in self.station.sockets.iter().enumerate() {
+            for f in Foot::BOTH {
+                if active[socket.welds[f.index()]] {
+                    out[f.index()] = Some(s);
+                }
+            }
+        }
+        out
+    }
+
+    /// The model's conventions resolved: arm, sockets.
+    pub fn station(&self) -> &StationModel {
+        &self.station
+    }
+
+    /// The arm.
+    pub fn arm(&self) -> &Arm {
+        &self.station.arm
+    }
+
+    /// The sockets, in model order.
+    pub fn sockets(&self) -> &[Socket] {
+        &self.station.sockets
+    }
+
+    /// Index of the socket called `name`.
+    pub fn socket_index(&self, name: &str) -> Result<usize, SimError> {
+        Ok(self.station.socket_index(name)?)
+    }
+
+    /// Puts the arm in its `home` posture for `foot` as base, docked and latched on `socket`:
+    /// the root is placed so the two latch frames coincide, only that weld is active, the arm
+    /// is at rest and the servos hold the home angles. The rest of the model starts as the
+    /// `home` keyframe says (a free body may drift, as debris).
+    pub fn reset_home(&mut self, foot: Foot, socket: usize) -> Result<(), SimError> {
+        self.data
+            .reset_keyframe(self.station.home_key)
+            .map_err(|_| crate::model::ModelError::MissingElement {
+                kind: "keyframe",
+                name: crate::model::HOME_KEY.into(),
+            })?;
+        let q_home = self.station.arm.home(foot).to_vec();
+        self.data.forward_kinematics(); // the reset cleared every pose
+        let target = self.socket_pose(socket);
+        place_on(&mut self.data, &self.station.arm, foot, &target, &q_home);
+        // The arm at rest; anything else (free debris) moves as the keyframe says.
+        let dofs: Vec<usize> = self.station.arm.dofs().collect();
+        let qvel = self.data.qvel_mut();
+        for d in dofs {
+            qvel[d] = 0.0;
+        }
+        self.command_true(&q_home);
+        self.data
+            .eq_active_mut()
+            .iter_mut()
+            .for_each(|a| *a = false);
+        self.latched = [None, None];
+        self.data.forward();
+        self.latch(foot, socket);
+        self.data.forward();
+        self.warnings = self.warning_counts();
+        Ok(())
+    }
+
+    /// Places the arm kinematically (no dynamics): root pose and joint angles (model order),
+    /// then updates every pose. For cross-checks against the kinematics core.
+    pub fn set_configuration(&mut self, root: &Isometry3<f64>, q: &[f64]) {
+        place(&mut self.data, &self.station.arm, root, q);
+        self.data.forward_kinematics();
+    }
+
+    /// Pose of the arm's root body (its free joint), world.
+    pub fn root_pose(&self) -> Isometry3<f64> {
+        let adr = self.station.arm.root_qpos();
+        let q = &self.data.qpos()[adr..adr + 7];
+        Isometry3::from_parts(
+            Translation3::new(q[0], q[1], q[2]),
+            UnitQuaternion::from_quaternion(Quaternion::new(q[3], q[4], q[5], q[6])),
+        )
+    }
+
+    fn site_pose(&self, site: usize) -> Isometry3<f64> {
+        iso_from(&self.data.site_xpos()[site], &self.data.site_xmat()[site])
+    }
+
+    /// World pose of a foot's latch frame (as of the last step).
+    pub fn foot_pose(&self, foot: Foot) -> Isometry3<f64> {
+        self.site_pose(self.station.arm.foot(foot).site)
+    }
+
+    /// World pose of a socket's latch frame (where it really is).
+    pub fn socket_pose(&self, socket: usize) -> Isometry3<f64> {
+        self.site_pose(self.station.sockets[socket].site)
+    }
+
+    /// A socket's latch pose as drawn in the model, before any perturbation: what a planner
+    /// knows. [`Sim::socket_pose`] is where the socket really is.
+    pub fn nominal_socket_pose(&self, socket: usize) -> Isometry3<f64> {
+        self.nominal_sockets[socket]
+    }
+
+    /// Socket axis (latch z) in world coordinates, unit vector.
+    pub fn socket_axis(&self, socket: usize) -> Vector3<f64> {
+        self.socket_pose(socket).rotation * Vector3::z()
+    }
+
+    /// Moves the sockets off their drawn poses, biases the joint encoders and changes the
+    /// servo gains, all drawn from `p.seed`. Call before [`Sim::reset_home`].
+    pub fn perturb(&mut self, p: &Perturbation) {
+        let draw = p.draw(self.station.sockets.len(), self.station.arm.dof());
+        self.bias = draw.bias;
+        let bodies: Vec<usize> = self.station.sockets.iter().map(|s| s.body).collect();
+        let actuators: Vec<usize> = self
+            .station
+            .arm
+            .joints()
+            .iter()
+            .map(|j| j.servo.actuator)
+            .collect();
+        // SAFETY: body_pos/body_quat of the sockets (static bodies) and the gain and bias
+        // parameters of position actuators are plain numbers: writing them changes no sizes or
+        // indices, and the next forward pass recomputes everything derived from them.
+        let model = unsafe { self.data.model_mut() };
+        for (b, (d, r)) in bodies.iter().zip(&draw.sockets) {
+            let pos = &mut model.body_pos_mut()[*b];
+            for i in 0..3 {
+                pos[i] += d[i];
+            }
+            let q0 = model.body_quat()[*b];
+            model.body_quat_mut()[*b] = rotate_quat(r, q0);
+        }
+        for (a, g) in actuators.iter().zip(&draw.gains) {
+            // SAFETY: see above.
+            let gain = unsafe { model.actuator_gainprm_mut() };
+            gain[*a][0] *= g;
+            let kp = gain[*a][0];
+            model.actuator_biasprm_mut()[*a][1] = -kp;
+        }
+        self.data.forward();
+    }
+
+    /// Measured joint angles (encoder readings, bias included), radians, model order.
+    pub fn joint_positions(&self) -> Vec<f64> {
+        let qpos = self.data.qpos();
+        self.station
+            .arm
+            .joints()
+            .iter()
+            .zip(&self.bias)
+            .map(|(j, b)| qpos[j.qpos_adr] + b)
+            .collect()
+    }
+
+    /// Measured joint rates, rad/s, model order.
+    pub fn joint_velocities(&self) -> Vec<f64> {
+        let qvel = self.data.qvel();
+        self.station
+            .arm
+            .joints()
+            .iter()
+            .map(|j| qvel[j.dof_adr])
+            .collect()
+    }
+
+    /// Joint accelerations of the last step, rad/s², model order.
+    pub fn joint_accelerations(&self) -> Vec<f64> {
+        let qacc = self.data.qacc();
+        self.station
+            .arm
+            .joints()
+            .iter()
+            .map(|j| qacc[j.dof_adr])
+            .collect()
+    }
+
+    /// Commanded joint angles, in encoder terms like [`Sim::joint_positions`], radians.
+    pub fn command(&self) -> Vec<f64> {
+        let ctrl = self.data.ctrl();
+        self.station
+            .arm
+            .joints()
+            .iter()
+            .zip(&self.bias)
+            .map(|(j, b)| ctrl[j.servo.actuator] / j.servo.gear + b)
+            .collect()
+    }
+
+    /// Sets the servos' set-points, in encoder terms, radians (model order): the servo brings
+    /// the encoder reading (not the true angle) to `q`.
+    pub fn set_command(&mut self, q: &[f64]) {
+        let ctrl = self.data.ctrl_mut();
+        for ((j, v), b) in self.station.arm.joints().iter().zip(q).zip(&self.bias) {
+            ctrl[j.servo.actuator] = (v - b) * j.servo.gear;
+        }
+    }
+
+    /// Sets the set-points in true joint angles (no encoder bias).
+    fn command_true(&mut self, q: &[f64]) {
+        let ctrl = self.data.ctrl_mut();
+        for (j, v) in self.station.arm.joints().iter().zip(q) {
+            ctrl[j.servo.actuator] = v * j.servo.gear;
+        }
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.data.time()
+    }
+
+    /// Physics time step, s.
+    pub fn timestep(&self) -> f64 {
+        self.data.model().opt().timestep
+    }
+
+    /// Advances one physics step. Fails when no foot is latched (the arm would drift away),
+    /// when the state stops being finite, or when MuJoCo raises a warning; the error's time is
+    /// the simulated time the step reached (MuJoCo may reset its data after a warning).
+    pub fn step(&mut self) -> Result<(), SimError> {
+        if self.latched.iter().all(Option::is_none) {
+            return Err(SimError::Unheld { time: self.time() });
+        }
+        let time = self.time() + self.timestep();
+        self.data.step();
+        let counts = self.warning_counts();
+        if let Some(i) = (0..counts.len()).find(|&i| counts[i] > self.warnings[i]) {
+            self.warnings = counts;
+            return Err(SimError::Warning {
+                time,
+                kind: WARNING_NAMES[i],
+                message: log::take_warning(),
+            });
+        }
+        let finite = self
+            .data
+            .qpos()
+            .iter()
+            .chain(self.data.qvel())
+            .all(|v| v.is_finite());
+        if !finite {
+            return Err(SimError::NonFinite { time });
+        }
+        Ok(())
+    }
+
+    /// Clearance of the arm now: smallest distance from the arm to the station (the geoms of
+    /// `base`, the latched foot, excluded; feet to sockets never counted) and between
+    /// non-neighbouring links of the arm. Distances beyond `reach` (m) read as `reach`.
+    pub fn clearance_now(&mut self, base: Foot, reach: f64) -> Clearance {
+        let base_body = self.station.arm.foot(base).body;
+        self.pairs.measure(&mut self.data, base_body, reach)
+    }
+
+    /// Calls `f(arm geom, other geom)` for every contact of the last step between the arm and
+    /// anything else that is not a foot on a socket: touches of the station, which a correct
+    /// walk never makes. No allocation.
+    pub fn for_each_unexpected_contact(&self, mut f: impl FnMut(usize, usize)) {
+        let geom_body = self.data.model().geom_bodyid();
+        let arm = &self.station.arm;
+        for c in self.data.contact() {
+            let (g0, g1) = (c.geom[0] as usize, c.geom[1] as usize);
+            let a = arm.is_arm_body(geom_body[g0] as usize);
+            let b = arm.is_arm_body(geom_body[g1] as usize);
+            if a != b {
+                if a {
+                    f(g0, g1)
+                } else {
+                    f(g1, g0)
+                }
+            }
+        }
+    }
+
+    /// Name of geom `id` (or `geom<id>`).
+    pub fn geom_name(&self, id: usize) -> String {
+        crate::model::element_name(self.data.model(), MjtObjBase::mjOBJ_GEOM, id, "geom")
+    }
+
+    /// The model.
+    pub fn model(&self) -> &MjModel {
+        self.data.model()
+    }
+
+    /// The whole `qpos` (for recording a frame's state).
+    pub fn qpos(&self) -> &[f64] {
+        self.data.qpos()
+    }
+
+    /// Sets the model's off-screen multisampling and shadow map size (`<visual><quality>`),
+    /// read when a renderer is created. Changes no physics.
+    pub fn set_visual_quality(&mut self, offsamples: i32, shadowsize: i32) {
+        let quality = &mut self.data.model_vis_mut().quality;
+        quality.offsamples = offsamples;
+        quality.shadowsize = shadowsize;
+    }
+
+    /// Camera names in the model.
+    pub fn cameras(&self) -> Vec<String> {
+        let model = self.data.model();
+        (0..model.ffi().ncam as usize)
+            .filter_map(|i| {
+                model
+                    .id_to_name(MjtObjBase::mjOBJ_CAMERA, i)
+                    .map(str::to_string)
+            })
+            .collect()
+    }
+
+    /// The probe: a second data on the nominal model for planned configurations.
+    pub(super) fn probe_parts(&mut self) -> (&mut Probe, &StationModel, &GeomPairs) {
+        (&mut self.probe, &self.station, &self.pairs)
+    }
+}

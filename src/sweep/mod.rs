@@ -1,0 +1,28 @@
+//! Monte Carlo sweeps: many walks of one scenario on perturbed stations (socket poses, encoder
+//! biases, servo gains drawn per run from a seed), in parallel, without rendering; shards for a
+//! batch scheduler, merging, resuming, replaying one run.
+//!
+//! Owns: `sweep.json`, `runs.jsonl`, `summary.json`. Must not touch: rendering.
+
+mod error;
+mod merge;
+mod page;
+mod provenance;
+pub mod quantile;
+mod record;
+mod replay;
+mod run;
+mod seed;
+mod shard;
+mod summary;
+
+pub use error::SweepError;
+pub use merge::{merge, MergeConfig, MergeOutcome};
+pub use page::{sweep_page, SweepPageInput, LISTED_FAILURES};
+pub use provenance::{Bounds, Provenance, SWEEP_JSON};
+pub use record::{Judgement, RunRecord};
+pub use replay::{find_run, ReplayTarget};
+pub use run::{perturbation, run_one, run_sweep, SweepConfig, SweepOutcome, PAGE, RUNS, SUMMARY};
+pub use seed::run_seed;
+pub use shard::Shard;
+pub use summary::{for_each_record, summarize, Distribution, LowDistribution, Summary};

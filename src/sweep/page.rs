@@ -1,0 +1,539 @@
+//! A sweep's (or a merge's) `report.html`: the success rate, the provenance, histograms of the
+//! runs' worst landing errors, peak latch loads and smallest clearance, failures by cause, and
+//! the failed runs with the command that replays each. `runs.jsonl` is streamed twice (ranges,
+//! then fixed bins), so memory does not grow with the number of runs.
+
+use std::collections::BTreeMap;
+use std::fmt::Write;
+use std::path::Path;
+
+use super::{for_each_record, Judgement, RunRecord, Summary, SweepError};
+use crate::output::page::html::{document, escape, facts, fixed, num, plain, table, Cell};
+use crate::output::page::svg::{histogram, Histogram};
+
+/// Failed runs listed on the page (those with the smallest indices).
+pub const LISTED_FAILURES: usize = 20;
+/// Bins of each histogram.
+const BINS: usize = 20;
+
+/// What a sweep's page is made of.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepPageInput<'a> {
+    /// The sweep's summary (`summary.json`); runs are judged at its tolerances.
+    pub summary: &'a Summary,
+    /// Its `runs.jsonl`, read twice.
+    pub runs_jsonl: &'a Path,
+    /// The folder as the user named it, for the replay commands (`walk --replay
+    /// DIR/runs.jsonl:INDEX`).
+    pub replay_dir: &'a str,
+    /// Things the user should know (e.g. a merge's notes).
+    pub notes: &'a [String],
+    /// Whether the sweep was merged from shards (the title says so).
+    pub merged: bool,
+}
+
+/// A quantity of a run shown as a histogram.
+struct Metric {
+    title: &'static str,
+    unit: &'static str,
+    get: fn(&RunRecord) -> Option<f64>,
+    /// The threshold and whether a run fails above it (`true`) or below it.
+    limit: fn(&Judgement) -> Option<(f64, bool)>,
+}
+
+const METRICS: [Metric; 5] = [
+    Metric {
+        title: "worst landing position error",
+        unit: "mm",
+        get: |r| r.max_landing_position_mm,
+        limit: |j| Some((j.tolerance_mm, true)),
+    },
+    Metric {
+        title: "worst landing orientation error",
+        unit: "deg",
+        get: |r| r.max_landing_orientation_deg,
+        limit: |j| Some((j.tolerance_deg, true)),
+    },
+    Metric {
+        title: "peak latch force",
+        unit: "N",
+        get: |r| r.peak_latch_force_n,
+        limit: |_| None,
+    },
+    Metric {
+        title: "peak latch torque",
+        unit: "N·m",
+        get: |r| r.peak_latch_torque_nm,
+        limit: |_| None,
+    },
+    Metric {
+        title: "smallest clearance",
+        unit: "mm",
+        get: |r| r.min_clearance_mm,
+        limit: |j| Some((j.clearance_mm, false)),
+    },
+];
+
+/// The first pass: each metric's range, the failed runs with the smallest indices, and an
+/// example run of each cause.
+struct Scan {
+    ranges: [(f64, f64); 5],
+    failed: Vec<RunRecord>,
+    examples: BTreeMap<String, Vec<u64>>,
+}
+
+/// The second pass: each metric's bins (successful, failed runs) and the runs beyond its limit.
+struct Bins {
+    ok: [[u64; BINS]; 5],
+    failed: [[u64; BINS]; 5],
+    beyond: [u64; 5],
+}
+
+/// The page of a sweep, one self-contained HTML document (inline style and SVG, no script).
+pub fn sweep_page(input: &SweepPageInput<'_>) -> Result<String, SweepError> {
+    let s = input.summary;
+    let judge = judgement(s);
+    let scan = scan(input.runs_jsonl, &judge)?;
+    let bins = bin(input.runs_jsonl, &judge, &scan.ranges)?;
+    let mut body = header(input);
+    let sections = [
+        ("Provenance", provenance(s)),
+        ("Distributions", distributions(s, &scan, &bins, &judge)),
+        ("Failures by cause", causes(s, &scan)),
+        ("Failed runs", failed_runs(input, &scan)),
+        ("Notes", notes(input.notes)),
+    ];
+    let mut n = 0;
+    for (title, html) in sections.iter().filter(|(_, h)| !h.is_empty()) {
+        n += 1;
+        let id = title.to_lowercase().replace(' ', "-");
+        let _ = write!(body, "<section id=\"{id}\">\n<h2><span class=\"no\">{n}</span>{title}</h2>\n{html}</section>\n");
+    }
+    let _ = writeln!(body, "<footer>Written by stationarm {}. The numbers are those of <a href=\"summary.json\">summary.json</a>, from <a href=\"runs.jsonl\">runs.jsonl</a> and <a href=\"sweep.json\">sweep.json</a>.</footer>", env!("CARGO_PKG_VERSION"));
+    let kind = if input.merged {
+        "Merged sweep"
+    } else {
+        "Sweep"
+    };
+    Ok(document(
+        &format!("{kind}: {} runs of {}", s.runs, s.provenance.scenario),
+        &body,
+    ))
+}
+
+fn scan(path: &Path, judge: &Judgement) -> Result<Scan, SweepError> {
+    let mut scan = Scan {
+        ranges: [(f64::INFINITY, f64::NEG_INFINITY); 5],
+        failed: Vec::new(),
+        examples: BTreeMap::new(),
+    };
+    for_each_record(path, |r| {
+        for (range, m) in scan.ranges.iter_mut().zip(&METRICS) {
+            if let Some(v) = (m.get)(&r).filter(|v| v.is_finite()) {
+                *range = (range.0.min(v), range.1.max(v));
+            }
+        }
+        if r.judge(judge) {
+            return;
+        }
+        let examples = scan.examples.entry(cause(&r)).or_default();
+        examples.push(r.run);
+        examples.sort_unstable();
+        examples.truncate(3);
+        let at = scan.failed.partition_point(|f| f.run < r.run);
+        if at < LISTED_FAILURES {
+            scan.failed.insert(at, r);
+            scan.failed.truncate(LISTED_FAILURES);
+        }
+    })?;
+    Ok(scan)
+}
+
+/// How the summary judged its runs.
+fn judgement(s: &Summary) -> Judgement {
+    Judgement {
+        tolerance_mm: s.tolerance_mm,
+        tolerance_deg: s.tolerance_deg,
+        clearance_mm: s.clearance_mm,
+    }
+}
+
+/// Why a run failed, as the summary counts it.
+fn cause(r: &RunRecord) -> String {
+    r.failure
+        .clone()
+        .unwrap_or_else(|| "out_of_tolerance".into())
+}
+
+/// The bins' range for a metric whose values lie in `(lo, hi)`: that range, widened when all
+/// values are equal.
+fn bin_range((lo, hi): (f64, f64)) -> (f64, f64) {
+    if lo > hi {
+        (0.0, 1.0)
+    } else if hi - lo <= 1e-12 * hi.abs().max(1e-12) {
+        let pad = (hi.abs() * 0.05).max(1e-9);
+        (lo - pad, hi + pad)
+    } else {
+        (lo, hi)
+    }
+}
+
+fn bin(path: &Path, judge: &Judgement, ranges: &[(f64, f64); 5]) -> Result<Bins, SweepError> {
+    let mut bins = Bins {
+        ok: [[0; BINS]; 5],
+        failed: [[0; BINS]; 5],
+        beyond: [0; 5],
+    };
+    for_each_record(path, |r| {
+        let success = r.judge(judge);
+        for (i, m) in METRICS.iter().enumerate() {
+            let Some(v) = (m.get)(&r).filter(|v| v.is_finite()) else {
+                continue;
+            };
+            let (lo, hi) = bin_range(ranges[i]);
+            let k = (((v - lo) / (hi - lo) * BINS as f64) as usize).min(BINS - 1);
+            if success {
+                bins.ok[i][k] += 1;
+            } else {
+                bins.failed[i][k] += 1;
+            }
+            if let Some((limit, above)) = (m.limit)(judge) {
+                bins.beyond[i] += u64::from(if above { v > limit } else { v < limit });
+            }
+        }
+    })?;
+    Ok(bins)
+}
+
+fn header(input: &SweepPageInput<'_>) -> String {
+    let s = input.summary;
+    let failed = s.runs - s.successes;
+    let rate_class = if failed == 0 { "big ok" } else { "big bad" };
+    let kind = if input.merged {
+        "merged sweep"
+    } else {
+        "sweep"
+    };
+    let kpi = |label: &str, value: String, class: &str| {
+        format!("<div><div class=\"{class}\">{value}</div><div class=\"label\">{label}</div></div>")
+    };
+    format!(
+        "<header class=\"title\">\n<div class=\"kicker\">stationarm · {kind} report</div>\n<h1>Sweep of <span class=\"route\">{}</span></h1>\n<p class=\"lede\">{} runs on perturbed stations · model {}</p>\n</header>\n<div class=\"kpis\" id=\"success\">{}{}{}{}</div>\n<p>A run succeeds when every step latched within {} mm and {} deg, its clearance to the station never fell below {} mm, and nothing touched.</p>\n",
+        escape(Path::new(&s.provenance.scenario).file_name().map_or(s.provenance.scenario.as_str(), |f| f.to_str().unwrap_or_default())),
+        s.runs,
+        escape(&s.provenance.model),
+        kpi("success rate", format!("{} %", fixed(s.success_rate * 100.0, 1)), rate_class),
+        kpi("runs", s.runs.to_string(), "big"),
+        kpi("succeeded", s.successes.to_string(), "big"),
+        kpi("failed", failed.to_string(), if failed == 0 { "big" } else { "big bad" }),
+        plain(s.tolerance_mm),
+        plain(s.tolerance_deg),
+        plain(s.clearance_mm)
+    )
+}
+
+fn provenance(s: &Summary) -> String {
+    let p = &s.provenance;
+    let b = &p.bounds;
+    let mut judged = format!(
+        "landing ≤ {} mm and ≤ {} deg, clearance ≥ {} mm",
+        plain(s.tolerance_mm),
+        plain(s.tolerance_deg),
+        plain(s.clearance_mm)
+    );
+    if (s.tolerance_mm, s.tolerance_deg) != (p.tolerance_mm, p.tolerance_deg) {
+        let _ = write!(
+            judged,
+            " (the sweep itself used {} mm / {} deg)",
+            plain(p.tolerance_mm),
+            plain(p.tolerance_deg)
+        );
+    }
+    let shard = if p.shard.count == 1 {
+        "all (one shard)".to_string()
+    } else {
+        format!("{} ({} shards)", p.shard_text(), p.shard.count)
+    };
+    let items = [
+        ("Program", escape(&p.program)),
+        ("Scenario", format!("<code>{}</code>", escape(&p.scenario))),
+        (
+            "Scenario SHA-256",
+            format!("<code>{}</code>", escape(&p.scenario_sha256)),
+        ),
+        ("Model", format!("<code>{}</code>", escape(&p.model))),
+        ("Seed", p.seed.to_string()),
+        (
+            "Runs",
+            format!("{} recorded of {} in the sweep", s.runs, p.runs),
+        ),
+        ("Shard", shard),
+        (
+            "Perturbation bounds",
+            format!(
+                "sockets ±{} mm, ±{} deg · encoder bias ±{} deg · servo gain ±{} %",
+                plain(b.socket_mm),
+                plain(b.socket_deg),
+                plain(b.joint_deg),
+                plain(b.gain * 100.0)
+            ),
+        ),
+        ("Success judged at", judged),
+        (
+            "Completed",
+            format!("{} runs latched every step", s.completed),
+        ),
+    ];
+    facts("facts", &items)
+}
+
+fn distributions(s: &Summary, scan: &Scan, bins: &Bins, judge: &Judgement) -> String {
+    let mut out = String::from("<div class=\"hists\">\n");
+    for (i, m) in METRICS.iter().enumerate() {
+        if scan.ranges[i].0 > scan.ranges[i].1 {
+            continue;
+        }
+        let (lo, hi) = bin_range(scan.ranges[i]);
+        let limit = (m.limit)(judge);
+        let h = Histogram {
+            title: m.title,
+            unit: m.unit,
+            lo,
+            hi,
+            ok: &bins.ok[i],
+            failed: &bins.failed[i],
+            marker: limit.map(|(v, above)| {
+                (
+                    v,
+                    format!(
+                        "{} {} {}",
+                        if above { "tolerance" } else { "margin" },
+                        plain(v),
+                        m.unit
+                    ),
+                )
+            }),
+        };
+        let note = match limit {
+            Some((v, true)) => format!(
+                "{} runs above the tolerance of {} {}",
+                bins.beyond[i],
+                plain(v),
+                m.unit
+            ),
+            Some((v, false)) => format!(
+                "{} runs below the margin of {} {}",
+                bins.beyond[i],
+                plain(v),
+                m.unit
+            ),
+            None => "no limit judged".to_string(),
+        };
+        let _ = writeln!(
+            out,
+            "<figure class=\"histogram\" data-metric=\"{i}\">{}<figcaption>Per run, {} to {} {}; {note}. Blue: successful runs, red: failed.</figcaption></figure>",
+            histogram(&h),
+            num(scan.ranges[i].0),
+            num(scan.ranges[i].1),
+            escape(m.unit)
+        );
+    }
+    out.push_str("</div>\n");
+    out + &quantiles(s)
+}
+
+fn quantiles(s: &Summary) -> String {
+    let high = [
+        ("Worst landing position error", "mm", s.landing_position_mm),
+        (
+            "Worst landing orientation error",
+            "deg",
+            s.landing_orientation_deg,
+        ),
+        ("Peak latch force", "N", s.latch_force_n),
+        ("Peak latch torque", "N·m", s.latch_torque_nm),
+    ];
+    let mut rows: Vec<Vec<Cell>> = high
+        .iter()
+        .filter_map(|(name, unit, d)| {
+            d.map(|d| {
+                vec![
+                    Cell::text(format!("{name} ({unit})")),
+                    Cell::num(num(d.median)),
+                    Cell::num(format!("p95 {}", num(d.p95))),
+                    Cell::num(format!("max {}", num(d.max))),
+                ]
+            })
+        })
+        .collect();
+    if let Some(c) = s.min_clearance_mm {
+        rows.push(vec![
+            Cell::text("Smallest clearance (mm)".into()),
+            Cell::num(num(c.median)),
+            Cell::num(format!("p5 {}", num(c.p05))),
+            Cell::num(format!("min {}", num(c.min))),
+        ]);
+    }
+    if rows.is_empty() {
+        return String::new();
+    }
+    let head = [
+        ("Per run", ""),
+        ("Median", ""),
+        ("Tail", "95th percentile (5th for clearance)"),
+        ("Extreme", ""),
+    ];
+    format!(
+        "<h3>Quantiles (nearest rank, from summary.json)</h3>\n{}",
+        table("quantiles", &head, rows)
+    )
+}
+
+fn causes(s: &Summary, scan: &Scan) -> String {
+    if s.failures.is_empty() {
+        return "<p>No run failed.</p>\n".into();
+    }
+    let rows = s.failures.iter().map(|(kind, n)| {
+        let examples = scan.examples.get(kind).map_or_else(String::new, |v| {
+            v.iter().map(u64::to_string).collect::<Vec<_>>().join(", ")
+        });
+        vec![
+            Cell::text(format!("<code>{}</code>", escape(kind))),
+            Cell::num(n.to_string()),
+            Cell::num(format!(
+                "{} %",
+                fixed(*n as f64 / s.runs.max(1) as f64 * 100.0, 1)
+            )),
+            Cell::text(examples),
+        ]
+    });
+    table(
+        "causes",
+        &[
+            ("Cause", ""),
+            ("Runs", ""),
+            ("Share", "of all runs"),
+            ("e.g. runs", "the smallest run indices"),
+        ],
+        rows,
+    )
+}
+
+/// `text` quoted for a POSIX shell where it needs it.
+fn shell_quote(text: &str) -> String {
+    if !text.is_empty()
+        && text
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b"-_./:=+@,".contains(&b))
+    {
+        text.to_string()
+    } else {
+        format!("'{}'", text.replace('\'', "'\\''"))
+    }
+}
+
+/// Why a run failed: its error, or the limits it broke.
+fn why(r: &RunRecord, judge: &Judgement) -> String {
+    if let Some(e) = &r.error {
+        return e.clone();
+    }
+    let mut broke = Vec::new();
+    if !r.completed {
+        broke.push("not every step latched".to_string());
+    }
+    match r.max_landing_position_mm {
+        Some(v) if v > judge.tolerance_mm => broke.push(format!(
+            "landed {} mm off (tolerance {})",
+            num(v),
+            plain(judge.tolerance_mm)
+        )),
+        None => broke.push("no landing".into()),
+        _ => {}
+    }
+    if let Some(v) = r
+        .max_landing_orientation_deg
+        .filter(|v| *v > judge.tolerance_deg)
+    {
+        broke.push(format!(
+            "landed {} deg off (tolerance {})",
+            num(v),
+            plain(judge.tolerance_deg)
+        ));
+    }
+    if let Some(v) = r.min_clearance_mm.filter(|v| *v < judge.clearance_mm) {
+        broke.push(format!(
+            "came within {} mm of the station (margin {})",
+            num(v),
+            plain(judge.clearance_mm)
+        ));
+    }
+    if r.unexpected_contacts > 0 {
+        broke.push(format!("{} unexpected contacts", r.unexpected_contacts));
+    }
+    broke.join("; ")
+}
+
+fn failed_runs(input: &SweepPageInput<'_>, scan: &Scan) -> String {
+    if scan.failed.is_empty() {
+        return String::new();
+    }
+    let s = input.summary;
+    let judge = judgement(s);
+    let dir = input.replay_dir.trim_end_matches('/');
+    let runs = if dir.is_empty() {
+        "runs.jsonl".to_string()
+    } else {
+        format!("{dir}/runs.jsonl")
+    };
+    let rows = scan.failed.iter().map(|r| {
+        let error: String = why(r, &judge).chars().take(240).collect();
+        let opt = |v: Option<f64>| v.map_or_else(|| "–".into(), num);
+        vec![
+            Cell::num(r.run.to_string()),
+            Cell::num(r.seed.to_string()),
+            Cell::text(format!("<code>{}</code>", escape(&cause(r)))),
+            Cell::num(r.failed_step.map_or_else(|| "–".into(), |s| s.to_string())),
+            Cell::num(opt(r.max_landing_position_mm)),
+            Cell::num(opt(r.min_clearance_mm)),
+            Cell::text(escape(&error)),
+            Cell::text(format!(
+                "<code class=\"replay\">walk --replay {}</code>",
+                escape(&shell_quote(&format!("{runs}:{}", r.run)))
+            )),
+        ]
+    });
+    let head = [
+        ("Run", ""),
+        ("Seed", ""),
+        ("Cause", ""),
+        ("Step", "the step that failed"),
+        ("Landing<span class=\"u\">mm</span>", "worst"),
+        ("Clearance<span class=\"u\">mm</span>", "smallest"),
+        ("Why", ""),
+        ("Replay", "run it as a single walk"),
+    ];
+    let failed = input.summary.runs - input.summary.successes;
+    let shown = if failed as usize > scan.failed.len() {
+        format!(
+            "The {} failed runs with the smallest indices, of {failed}.",
+            scan.failed.len()
+        )
+    } else {
+        format!("All {failed} failed runs.")
+    };
+    format!(
+        "<p>{shown} Replay one as a single walk (with frames and plots) with its command.</p>\n{}",
+        table("failed", &head, rows)
+    )
+}
+
+fn notes(notes: &[String]) -> String {
+    if notes.is_empty() {
+        return String::new();
+    }
+    let items: String = notes
+        .iter()
+        .map(|n| format!("<li>{}</li>", escape(n)))
+        .collect();
+    format!("<ul class=\"notes\">{items}</ul>\n")
+}

@@ -1,0 +1,343 @@
+//! Running a sweep: many walks of one scenario on perturbed stations, on a pool of threads
+//! (rayon), one simulation per run. Each finished run's line is appended and flushed to
+//! `runs.jsonl` at once, so a killed sweep keeps what it finished and `--resume` continues it;
+//! nothing grows with the number of runs but the file.
+
+use std::collections::HashSet;
+use std::fs::OpenOptions;
+use std::io::{BufRead, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+
+use super::error::{io_at, SweepError};
+use super::provenance::{Bounds, Provenance, SWEEP_JSON};
+use super::record::{Judgement, RunRecord};
+use super::seed::run_seed;
+use super::summary::{summarize, Summary};
+use super::Shard;
+use crate::config::WalkConfig;
+use crate::exec::run_walk_with;
+use crate::output::{OutputFolder, RunKind, RunState};
+use crate::planner::SearchPlanner;
+use crate::sim::Perturbation;
+
+/// The runs' file.
+pub const RUNS: &str = "runs.jsonl";
+/// The summary's file.
+pub const SUMMARY: &str = "summary.json";
+/// The sweep's report page.
+pub const PAGE: &str = "report.html";
+
+/// A sweep.
+#[derive(Debug, Clone)]
+pub struct SweepConfig {
+    /// The walk every run makes (its outputs and rendering are ignored).
+    pub walk: WalkConfig,
+    /// The scenario file it came from, as given.
+    pub scenario: PathBuf,
+    /// SHA-256 of the scenario file.
+    pub scenario_sha256: String,
+    /// Runs in the whole sweep (all shards together).
+    pub runs: u64,
+    /// Seed of the sweep; run `i` draws its perturbation from [`run_seed`]`(seed, i)`.
+    pub seed: u64,
+    /// Largest perturbations.
+    pub bounds: Bounds,
+    /// This shard.
+    pub shard: Shard,
+    /// Worker threads.
+    pub threads: usize,
+    /// A run succeeds when every step latched within these, mm.
+    pub tolerance_mm: f64,
+    /// And deg.
+    pub tolerance_deg: f64,
+    /// Output folder.
+    pub out: PathBuf,
+    /// Write next to files this tool did not write.
+    pub force: bool,
+    /// Continue the sweep in `out`, skipping the runs it finished.
+    pub resume: bool,
+    /// The command line, for the folder's manifest.
+    pub command_line: Vec<String>,
+}
+
+/// What a sweep did.
+#[derive(Debug, Clone)]
+pub struct SweepOutcome {
+    /// Its summary (also in `summary.json`).
+    pub summary: Summary,
+    /// Runs run now.
+    pub ran: u64,
+    /// Runs a resumed sweep found finished.
+    pub skipped: u64,
+    /// Some of the failed runs (index, seed), for replaying.
+    pub failed: Vec<(u64, u64)>,
+}
+
+impl SweepConfig {
+    /// The sweep's provenance.
+    pub fn provenance(&self) -> Provenance {
+        Provenance {
+            program: format!("stationarm {}", env!("CARGO_PKG_VERSION")),
+            scenario: self.scenario.display().to_string(),
+            scenario_sha256: self.scenario_sha256.clone(),
+            model: self.walk.model.display().to_string(),
+            seed: self.seed,
+            runs: self.runs,
+            bounds: self.bounds,
+            tolerance_mm: self.tolerance_mm,
+            tolerance_deg: self.tolerance_deg,
+            clearance_mm: self.walk.safety.clearance_m * 1000.0,
+            shard: self.shard,
+        }
+    }
+
+    /// How runs are judged.
+    pub fn judgement(&self) -> Judgement {
+        Judgement {
+            tolerance_mm: self.tolerance_mm,
+            tolerance_deg: self.tolerance_deg,
+            clearance_mm: self.walk.safety.clearance_m * 1000.0,
+        }
+    }
+
+    /// The perturbation of run `run`.
+    pub fn perturbation(&self, run: u64) -> Perturbation {
+        perturbation(&self.bounds, run_seed(self.seed, run))
+    }
+}
+
+/// The perturbation with `seed` within `bounds`.
+pub fn perturbation(bounds: &Bounds, seed: u64) -> Perturbation {
+    Perturbation {
+        seed,
+        socket_position: bounds.socket_mm / 1000.0,
+        socket_angle: bounds.socket_deg.to_radians(),
+        joint_offset: bounds.joint_deg.to_radians(),
+        gain_error: bounds.gain,
+    }
+}
+
+/// One run, as a record.
+pub fn run_one(cfg: &SweepConfig, run: u64) -> RunRecord {
+    let mut walk = cfg.walk.clone();
+    walk.output = crate::config::OutputSettings::default();
+    walk.perturb = Some(cfg.perturbation(run));
+    let result = run_walk_with(&walk, &SearchPlanner, &mut |_| {});
+    RunRecord::from_walk(run, run_seed(cfg.seed, run), &result, &cfg.judgement())
+}
+
+/// Runs this shard's runs (those not finished yet when resuming), appending each record as it
+/// finishes; then writes the summary. `on_run(done, total)` is called after each run.
+pub fn run_sweep(
+    cfg: &SweepConfig,
+    on_run: &(dyn Fn(u64, u64) + Sync),
+) -> Result<SweepOutcome, SweepError> {
+    let provenance = cfg.provenance();
+    let mut folder = OutputFolder::open(
+        &cfg.out,
+        RunKind::Sweep,
+        cfg.command_line.clone(),
+        cfg.force,
+    )?;
+    let done = if cfg.resume {
+        resume_state(&folder, &provenance)?
+    } else {
+        HashSet::new()
+    };
+    let files = vec![
+        RUNS.to_string(),
+        SUMMARY.to_string(),
+        SWEEP_JSON.to_string(),
+        PAGE.to_string(),
+    ];
+    let keep: &[&str] = if cfg.resume { &[RUNS, SWEEP_JSON] } else { &[] };
+    folder.declare(files, Vec::new(), Vec::new(), keep)?;
+    let sweep_json =
+        serde_json::to_string_pretty(&provenance).map_err(|e| io_at(SWEEP_JSON)(e.into()))? + "\n";
+    folder.write_atomic(SWEEP_JSON, sweep_json.as_bytes())?;
+    let runs_path = folder.path(RUNS)?;
+    let outcome = run_pool(cfg, &runs_path, &done, on_run);
+    let (ran, failed) = match outcome {
+        Ok(x) => x,
+        Err(e) => {
+            folder.finish(RunState::Failed)?;
+            return Err(e);
+        }
+    };
+    let summary = summarize(&runs_path, provenance, &cfg.judgement())?;
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| io_at(SUMMARY)(e.into()))? + "\n";
+    folder.write_atomic(SUMMARY, text.as_bytes())?;
+    write_page(&mut folder, &summary, &runs_path, &cfg.out, &[], false)?;
+    folder.finish(RunState::Complete)?;
+    Ok(SweepOutcome {
+        summary,
+        ran,
+        skipped: done.len() as u64,
+        failed,
+    })
+}
+
+fn run_pool(
+    cfg: &SweepConfig,
+    runs_path: &Path,
+    done: &HashSet<u64>,
+    on_run: &(dyn Fn(u64, u64) + Sync),
+) -> Result<(u64, Vec<(u64, u64)>), SweepError> {
+    let file = OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(runs_path)
+        .map_err(io_at(runs_path))?;
+    let out = Mutex::new(BufWriter::new(file));
+    let error: Mutex<Option<SweepError>> = Mutex::new(None);
+    let failed = Mutex::new(Vec::new());
+    let counter = AtomicU64::new(0);
+    let todo = cfg.shard.size(cfg.runs) - done.len() as u64;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(cfg.threads.max(1))
+        .build()
+        .map_err(|e| io_at(runs_path)(std::io::Error::other(e.to_string())))?;
+    pool.install(|| {
+        (0..cfg.runs)
+            .into_par_iter()
+            .filter(|r| cfg.shard.contains(*r) && !done.contains(r))
+            .for_each(|run| {
+                if error.lock().map_or(true, |e| e.is_some()) {
+                    return;
+                }
+                let rec = run_one(cfg, run);
+                if !rec.success {
+                    if let Ok(mut f) = failed.lock() {
+                        if f.len() < 5 {
+                            f.push((rec.run, rec.seed));
+                        }
+                    }
+                }
+                let written = append(&out, &rec).map_err(io_at(runs_path));
+                if let Err(e) = written {
+                    if let Ok(mut slot) = error.lock() {
+                        slot.get_or_insert(e);
+                    }
+                }
+                on_run(counter.fetch_add(1, Ordering::Relaxed) + 1, todo);
+            });
+    });
+    if let Some(e) = error.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    let mut failed = failed.into_inner().unwrap_or_default();
+    failed.sort_unstable();
+    Ok((counter.load(Ordering::Relaxed), failed))
+}
+
+/// Appends one line and flushes it.
+fn append(out: &Mutex<BufWriter<std::fs::File>>, rec: &RunRecord) -> std::io::Result<()> {
+    let line = serde_json::to_string(rec).map_err(std::io::Error::other)? + "\n";
+    let mut w = out
+        .lock()
+        .map_err(|_| std::io::Error::other("runs.jsonl writer poisoned"))?;
+    w.write_all(line.as_bytes())?;
+    w.flush()
+}
+
+/// The runs a resumed sweep finished: its folder must hold a sweep with the same provenance.
+/// A last line cut short by a kill is dropped.
+fn resume_state(
+    folder: &OutputFolder,
+    provenance: &Provenance,
+) -> Result<HashSet<u64>, SweepError> {
+    let root = folder.root();
+    let is_sweep = folder.earlier().is_some_and(|m| m.kind == RunKind::Sweep);
+    if !is_sweep || !root.join(SWEEP_JSON).is_file() {
+        return Err(SweepError::NothingToResume {
+            path: root.to_path_buf(),
+        });
+    }
+    let theirs = Provenance::read(root)?;
+    let shard_differs = theirs.shard != provenance.shard;
+    if let Some((field, ours, theirs)) = provenance.difference(&theirs) {
+        return Err(SweepError::ResumeMismatch {
+            path: root.to_path_buf(),
+            field,
+            ours,
+            theirs,
+        });
+    }
+    if shard_differs {
+        return Err(SweepError::ResumeMismatch {
+            path: root.to_path_buf(),
+            field: "shard".into(),
+            ours: provenance.shard_text(),
+            theirs: theirs.shard_text(),
+        });
+    }
+    let runs = root.join(RUNS);
+    drop_partial_line(&runs)?;
+    let mut done = HashSet::new();
+    let file = std::fs::File::open(&runs).map_err(io_at(&runs))?;
+    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
+        let line = line.map_err(io_at(&runs))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let rec: RunRecord = serde_json::from_str(&line).map_err(|e| SweepError::BadRecord {
+            path: runs.clone(),
+            line: i + 1,
+            message: e.to_string(),
+        })?;
+        done.insert(rec.run);
+    }
+    Ok(done)
+}
+
+/// Truncates `path` after its last newline (a line cut short by a kill); reads only its tail.
+fn drop_partial_line(path: &Path) -> Result<(), SweepError> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut f = match OpenOptions::new().read(true).write(true).open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(io_at(path)(e)),
+    };
+    let len = f.metadata().map_err(io_at(path))?.len();
+    let tail = len.min(1 << 20);
+    f.seek(SeekFrom::Start(len - tail)).map_err(io_at(path))?;
+    let mut bytes = Vec::with_capacity(tail as usize);
+    f.read_to_end(&mut bytes).map_err(io_at(path))?;
+    let keep = match bytes.iter().rposition(|&b| b == b'\n') {
+        Some(i) => len - tail + i as u64 + 1,
+        None if tail == len => 0,
+        None => {
+            return Err(io_at(path)(std::io::Error::other(
+                "a line longer than 1 MiB",
+            )))
+        }
+    };
+    if keep < len {
+        f.set_len(keep).map_err(io_at(path))?;
+    }
+    Ok(())
+}
+
+/// Writes the sweep's `report.html` from its summary and runs.
+pub(super) fn write_page(
+    folder: &mut OutputFolder,
+    summary: &Summary,
+    runs: &Path,
+    out: &Path,
+    notes: &[String],
+    merged: bool,
+) -> Result<(), SweepError> {
+    let html = super::sweep_page(&super::SweepPageInput {
+        summary,
+        runs_jsonl: runs,
+        replay_dir: &out.display().to_string(),
+        notes,
+        merged,
+    })?;
+    folder.write_atomic(PAGE, html.as_bytes())?;
+    Ok(())
+}

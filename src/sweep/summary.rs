@@ -1,0 +1,171 @@
+//! A sweep in numbers, computed from its `runs.jsonl` in passes over the file (bounded memory,
+//! independent of the lines' order): success rate, failures by kind, and the median, 95th
+//! percentile and worst of each run's landing errors, latch loads and clearance.
+
+use std::collections::BTreeMap;
+use std::io::BufRead;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::error::{io_at, SweepError};
+use super::provenance::Provenance;
+use super::quantile::{nearest_rank, select};
+use super::record::{Judgement, RunRecord};
+
+/// Median, 95th percentile and maximum of a quantity over runs (nearest rank).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Distribution {
+    /// Median.
+    pub median: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+/// Median, 5th percentile and minimum of a quantity where small is bad (clearance).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LowDistribution {
+    /// Median.
+    pub median: f64,
+    /// 5th percentile.
+    pub p05: f64,
+    /// Minimum.
+    pub min: f64,
+}
+
+/// The sweep in numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// What the sweep is.
+    pub provenance: Provenance,
+    /// Runs recorded.
+    pub runs: u64,
+    /// Successful runs.
+    pub successes: u64,
+    /// `successes / runs`, 0 to 1.
+    pub success_rate: f64,
+    /// Runs in which every step latched.
+    pub completed: u64,
+    /// Failed runs by kind of failure.
+    pub failures: BTreeMap<String, u64>,
+    /// Success judged within this landing error, mm.
+    pub tolerance_mm: f64,
+    /// And this, deg.
+    pub tolerance_deg: f64,
+    /// And this clearance, mm.
+    pub clearance_mm: f64,
+    /// Worst landing position error per run, mm.
+    pub landing_position_mm: Option<Distribution>,
+    /// Worst landing orientation error per run, deg.
+    pub landing_orientation_deg: Option<Distribution>,
+    /// Peak latch force per run, N.
+    pub latch_force_n: Option<Distribution>,
+    /// Peak latch torque per run, N·m.
+    pub latch_torque_nm: Option<Distribution>,
+    /// Smallest clearance per run, mm.
+    pub min_clearance_mm: Option<LowDistribution>,
+}
+
+/// Calls `f` for every record in `path` (blank lines skipped).
+pub fn for_each_record(path: &Path, mut f: impl FnMut(RunRecord)) -> Result<(), SweepError> {
+    let file = std::fs::File::open(path).map_err(io_at(path))?;
+    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
+        let line = line.map_err(io_at(path))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let rec: RunRecord = serde_json::from_str(&line).map_err(|e| SweepError::BadRecord {
+            path: path.to_path_buf(),
+            line: i + 1,
+            message: e.to_string(),
+        })?;
+        f(rec);
+    }
+    Ok(())
+}
+
+type Metric = fn(&RunRecord) -> Option<f64>;
+
+const METRICS: [Metric; 5] = [
+    |r| r.max_landing_position_mm,
+    |r| r.max_landing_orientation_deg,
+    |r| r.peak_latch_force_n,
+    |r| r.peak_latch_torque_nm,
+    |r| r.min_clearance_mm,
+];
+
+/// Summarises the records of `path`, judged by `judge`.
+pub fn summarize(
+    path: &Path,
+    provenance: Provenance,
+    judge: &Judgement,
+) -> Result<Summary, SweepError> {
+    let (mut runs, mut successes, mut completed) = (0u64, 0u64, 0u64);
+    let mut failures = BTreeMap::new();
+    let mut counts = [0u64; METRICS.len()];
+    for_each_record(path, |r| {
+        runs += 1;
+        successes += u64::from(r.judge(judge));
+        completed += u64::from(r.completed);
+        if !r.judge(judge) {
+            let kind = r
+                .failure
+                .clone()
+                .unwrap_or_else(|| "out_of_tolerance".into());
+            *failures.entry(kind).or_insert(0) += 1;
+        }
+        for (c, m) in counts.iter_mut().zip(METRICS) {
+            *c += u64::from(m(&r).is_some());
+        }
+    })?;
+    let mut dists: Vec<Option<[f64; 3]>> = Vec::new();
+    for (i, &n) in counts.iter().enumerate() {
+        if n == 0 {
+            dists.push(None);
+            continue;
+        }
+        let low = i == 4;
+        let ranks = if low {
+            [nearest_rank(0.5, n), nearest_rank(0.05, n), 0]
+        } else {
+            [nearest_rank(0.5, n), nearest_rank(0.95, n), n - 1]
+        };
+        let mut err = None;
+        let got = select(&ranks, |f| {
+            if let Err(e) = for_each_record(path, |r| {
+                if let Some(v) = METRICS[i](&r) {
+                    f(v)
+                }
+            }) {
+                err = Some(e);
+            }
+        });
+        if let Some(e) = err {
+            return Err(e);
+        }
+        dists.push(Some([got[0], got[1], got[2]]));
+    }
+    let high = |d: Option<[f64; 3]>| d.map(|[median, p95, max]| Distribution { median, p95, max });
+    Ok(Summary {
+        provenance,
+        runs,
+        successes,
+        success_rate: if runs == 0 {
+            0.0
+        } else {
+            successes as f64 / runs as f64
+        },
+        completed,
+        failures,
+        tolerance_mm: judge.tolerance_mm,
+        tolerance_deg: judge.tolerance_deg,
+        clearance_mm: judge.clearance_mm,
+        landing_position_mm: high(dists[0]),
+        landing_orientation_deg: high(dists[1]),
+        latch_force_n: high(dists[2]),
+        latch_torque_nm: high(dists[3]),
+        min_clearance_mm: dists[4].map(|[median, p05, min]| LowDistribution { median, p05, min }),
+    })
+}
