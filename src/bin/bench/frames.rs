@@ -1,0 +1,149 @@
+//! Frames: the one-context render rate (rendering alone, llvmpipe on every core) against the
+//! default walk written end to end — frames rendered, encoded and on disk — with one GL
+//! context and with N contexts on their own threads, per quality preset. Each figure comes
+//! from a child process, since llvmpipe reads `LP_NUM_THREADS` once per process.
+
+use std::process::Command;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use stationarm::config::{FrameSettings, WalkConfig};
+use stationarm::exec::run_walk;
+use stationarm::media::{CameraChoice, FrameState, Quality, Renderer};
+use stationarm::model::Foot;
+use stationarm::sim::Sim;
+
+use crate::{goal, model};
+
+/// Frames per second of rendering alone: `n` frames of the arm moving, one context.
+fn render_only(quality: Quality, n: usize) -> Result<f64> {
+    let mut sim = Sim::load(&model())?;
+    sim.reset_home(Foot::A, 0)?;
+    let (s, shadow) = quality.settings();
+    sim.set_visual_quality(s, shadow);
+    let mut r = Renderer::new(
+        sim.model(),
+        640,
+        480,
+        &CameraChoice::Fixed {
+            id: 0,
+            name: "overview".into(),
+        },
+    )?;
+    let base = sim.qpos().to_vec();
+    let states: Vec<FrameState> = (0..n)
+        .map(|k| {
+            let mut q = base.clone();
+            q[7] += 0.02 * k as f64;
+            q[10] -= 0.01 * k as f64;
+            FrameState { index: k, qpos: q }
+        })
+        .collect();
+    r.render(&states[0])?;
+    let t = Instant::now();
+    for s in &states {
+        r.render(s)?;
+    }
+    Ok(n as f64 / t.elapsed().as_secs_f64())
+}
+
+/// `(frames, rendered, wall s)` of the default walk written with `contexts` contexts.
+fn walk(quality: Quality, contexts: usize) -> Result<(usize, usize, f64)> {
+    let dir = tempfile::tempdir()?;
+    let mut cfg = WalkConfig::new(model());
+    cfg.output.dir = Some(dir.path().join("w"));
+    cfg.output.plots = false;
+    cfg.output.page = false;
+    cfg.output.frames = Some(FrameSettings {
+        quality: Some(quality),
+        contexts,
+        camera: "overview".into(),
+        ..FrameSettings::default()
+    });
+    let t = Instant::now();
+    let r = run_walk(&cfg)?;
+    Ok((r.frames, r.frames_rendered, t.elapsed().as_secs_f64()))
+}
+
+/// The child's side: `bench frames-child render|walk PRESET [CONTEXTS]`; prints numbers.
+pub fn child(args: &[String]) -> Result<()> {
+    let quality = match args.get(1).map(String::as_str) {
+        Some("draft") => Quality::Draft,
+        Some("high") => Quality::High,
+        _ => Quality::Default,
+    };
+    match args.first().map(String::as_str) {
+        Some("render") => println!("{}", render_only(quality, 120)?),
+        Some("walk") => {
+            let contexts: usize = args.get(2).and_then(|c| c.parse().ok()).unwrap_or(1);
+            let (frames, rendered, wall) = walk(quality, contexts)?;
+            println!("{frames} {rendered} {wall}");
+        }
+        _ => bail!("frames-child render|walk PRESET [CONTEXTS]"),
+    }
+    Ok(())
+}
+
+fn run_child(args: &[&str], lp_threads: Option<usize>) -> Result<Vec<f64>> {
+    let mut cmd = Command::new(std::env::current_exe()?);
+    cmd.arg("frames-child").args(args);
+    match lp_threads {
+        Some(n) => cmd.env("LP_NUM_THREADS", n.to_string()),
+        None => cmd.env_remove("LP_NUM_THREADS"),
+    };
+    let out = cmd.output().context("bench child")?;
+    if !out.status.success() {
+        bail!(
+            "bench child {args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    Ok(String::from_utf8_lossy(&out.stdout)
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect())
+}
+
+/// Prints the frame figures.
+pub fn report(quick: bool) -> Result<()> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let n = stationarm::media::default_contexts().max(2);
+    println!("\n5. frames at 640x480: the default walk end to end (540 frames) against the one-context render rate");
+    println!("   preset    render-only 1 ctx   walk 1 ctx        walk {n} ctx (LP_NUM_THREADS={})   rendered/written", (cores / n).max(1));
+    let presets: &[(&str, Quality)] = if quick {
+        &[("default", Quality::Default)]
+    } else {
+        &[
+            ("draft", Quality::Draft),
+            ("default", Quality::Default),
+            ("high", Quality::High),
+        ]
+    };
+    let mut default_ratio = None;
+    for (name, _) in presets {
+        let render = run_child(&["render", name], None)?[0];
+        let one = run_child(&["walk", name, "1"], None)?;
+        let many = run_child(&["walk", name, &n.to_string()], Some((cores / n).max(1)))?;
+        let fps = |v: &[f64]| v[0] / v[2];
+        println!(
+            "   {name:<9} {render:>10.1} frames/s  {:>8.1} frames/s  {:>8.1} frames/s                  {}/{}",
+            fps(&one),
+            fps(&many),
+            many[1],
+            many[0]
+        );
+        if *name == "default" {
+            default_ratio = Some(fps(&many) / render);
+        }
+    }
+    if let Some(r) = default_ratio {
+        goal(
+            &format!("walk with {n} contexts / one-context render rate (default preset)"),
+            r,
+            1.3,
+            true,
+            "x",
+        );
+    }
+    Ok(())
+}

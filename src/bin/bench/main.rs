@@ -1,0 +1,135 @@
+//! `bench`: the figures of issue 11, each measured now and printed beside its goal as a ratio
+//! measured in the same run (run it with `cargo xtask bench`; `--quick` for a shorter run).
+//! Timings are wall-clock and noisy on shared machines: compare the ratios within one run.
+
+mod frames;
+mod ik;
+mod planning;
+mod stepping;
+mod sweeps;
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+
+/// The shipped model.
+pub fn model() -> PathBuf {
+    PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/stationarm.xml"
+    ))
+}
+
+/// The median of `v`.
+pub fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// One goal line: `name: value (goal), ratio, met/missed`.
+pub fn goal(name: &str, measured: f64, goal: f64, at_least: bool, unit: &str) {
+    let met = if at_least {
+        measured >= goal
+    } else {
+        measured <= goal
+    };
+    let sign = if at_least { ">=" } else { "<=" };
+    println!(
+        "   GOAL {name}: {measured:.3}{unit} (goal {sign} {goal}{unit}) {}",
+        if met { "met" } else { "MISSED" }
+    );
+}
+
+const HELP: &str = "\
+bench: the figures of issue 11, each beside its goal (run it with `cargo xtask bench`)
+
+Usage: bench [--quick] [--only SECTION]...
+
+Options:
+  --quick           fewer repetitions (a rougher, shorter run)
+  --only SECTION    run only this section (repeatable): stepping, ik, planning, sweeps, frames
+  -h, --help        print this help
+";
+
+const SECTIONS: [&str; 5] = ["stepping", "ik", "planning", "sweeps", "frames"];
+
+/// What to run.
+struct Options {
+    quick: bool,
+    only: Vec<String>,
+}
+
+impl Options {
+    fn parse(args: &[String]) -> Result<Option<Options>> {
+        let mut o = Options {
+            quick: false,
+            only: Vec::new(),
+        };
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            match a.as_str() {
+                "--quick" => o.quick = true,
+                "--only" => {
+                    let s = it.next().ok_or_else(|| anyhow::anyhow!("--only needs a section: {}", SECTIONS.join(", ")))?;
+                    if !SECTIONS.contains(&s.as_str()) {
+                        anyhow::bail!("unknown section `{s}` (sections: {})", SECTIONS.join(", "));
+                    }
+                    o.only.push(s.clone());
+                }
+                "-h" | "--help" => return Ok(None),
+                other => anyhow::bail!("unknown option `{other}` (see bench --help)"),
+            }
+        }
+        Ok(Some(o))
+    }
+
+    fn runs(&self, section: &str) -> bool {
+        self.only.is_empty() || self.only.iter().any(|s| s == section)
+    }
+}
+
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("Error: {e:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("frames-child") {
+        return frames::child(&args[1..]);
+    }
+    let Some(opts) = Options::parse(&args)? else {
+        print!("{HELP}");
+        return Ok(());
+    };
+    let quick = opts.quick;
+    println!(
+        "stationarm benchmark (wall-clock; {} cores; LP_NUM_THREADS={})",
+        std::thread::available_parallelism()?.get(),
+        std::env::var("LP_NUM_THREADS").unwrap_or_else(|_| "unset".into())
+    );
+    // Planning's ratio is to stepping's bare loop: measured whenever planning runs.
+    let bare = if opts.runs("stepping") || opts.runs("planning") {
+        Some(stepping::report(quick)?)
+    } else {
+        None
+    };
+    if opts.runs("ik") {
+        ik::report(quick)?;
+    }
+    if let (true, Some(bare)) = (opts.runs("planning"), bare) {
+        planning::report(bare)?;
+    }
+    if opts.runs("sweeps") {
+        sweeps::report(quick)?;
+    }
+    if opts.runs("frames") {
+        frames::report(quick)?;
+    }
+    Ok(())
+}

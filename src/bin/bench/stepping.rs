@@ -1,0 +1,88 @@
+//! Stepping: the `--no-render` default walk against a bare loop of the same number of
+//! `mj_step` calls on the same model, in-process and as a whole process with start-up.
+
+use std::time::Instant;
+
+use anyhow::Result;
+use mujoco_rs::prelude::*;
+use stationarm::config::WalkConfig;
+use stationarm::exec::run_walk;
+
+use crate::{goal, median, model};
+
+/// Seconds of a bare loop of `steps` `mj_step` calls from the `home` keyframe.
+pub fn bare_loop(steps: usize) -> Result<f64> {
+    let m = MjModel::from_xml(model()).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let mut d = MjData::new(&m);
+    let key = m.name_to_id(MjtObjBase::mjOBJ_KEY, "home").unwrap_or(0);
+    d.reset_keyframe(key)
+        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    let t = Instant::now();
+    for _ in 0..steps {
+        d.step();
+    }
+    Ok(t.elapsed().as_secs_f64())
+}
+
+/// Prints the stepping figures; returns the bare loop's seconds for the walk's step count.
+pub fn report(quick: bool) -> Result<f64> {
+    let cfg = WalkConfig::new(model());
+    let first = run_walk(&cfg)?;
+    let steps = (first.sim_time_s / 0.001).round() as usize;
+    let reps = if quick { 3 } else { 7 };
+    let mut walk = Vec::new();
+    let mut planning = Vec::new();
+    let mut bare = Vec::new();
+    for _ in 0..reps {
+        let t = Instant::now();
+        let r = run_walk(&cfg)?;
+        walk.push(t.elapsed().as_secs_f64());
+        planning.push(r.planning_time_s);
+        bare.push(bare_loop(steps)?);
+    }
+    let (walk, planning, bare) = (median(walk), median(planning), median(bare));
+    println!(
+        "\n1. stepping: the default walk, --no-render, {steps} physics steps (median of {reps})"
+    );
+    println!(
+        "   bare mj_step loop          {:>8.3} s  ({:.0} steps/s)",
+        bare,
+        steps as f64 / bare
+    );
+    println!(
+        "   run_walk in-process        {:>8.3} s  (planning {:.3} s, {:.0}x real time)",
+        walk,
+        planning,
+        first.sim_time_s / walk
+    );
+    let bin = std::env::current_exe()?.with_file_name("walk");
+    let mut process = Vec::new();
+    if bin.exists() {
+        for _ in 0..reps {
+            let dir = tempfile::tempdir()?;
+            let t = Instant::now();
+            let out = std::process::Command::new(&bin)
+                .args(["--no-render", "--no-plots", "--no-page", "-o"])
+                .arg(dir.path().join("o"))
+                .output()?;
+            anyhow::ensure!(
+                out.status.success(),
+                "walk failed: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            process.push(t.elapsed().as_secs_f64());
+        }
+        println!(
+            "   walk --no-render process   {:>8.3} s  (start-up, planning, outputs included)",
+            median(process.clone())
+        );
+    }
+    goal("in-process walk / bare loop", walk / bare, 1.2, false, "x");
+    if !process.is_empty() {
+        println!(
+            "   (whole process / bare loop: {:.2}x)",
+            median(process) / bare
+        );
+    }
+    Ok(bare)
+}

@@ -1,0 +1,54 @@
+//! Sweeps: runs per second on 2 threads against 1.
+
+use std::time::Instant;
+
+use anyhow::Result;
+use stationarm::config::Scenario;
+use stationarm::sweep::{run_sweep, Bounds, Shard, SweepConfig};
+
+use crate::goal;
+
+fn rate(runs: u64, threads: usize) -> Result<f64> {
+    let path = std::path::PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/default.toml"
+    ));
+    let scenario = Scenario::load(&path)?;
+    let dir = tempfile::tempdir()?;
+    let cfg = SweepConfig {
+        walk: scenario.walk,
+        scenario: path,
+        scenario_sha256: scenario.sha256,
+        runs,
+        seed: 1,
+        bounds: Bounds {
+            socket_mm: 3.0,
+            socket_deg: 2.0,
+            joint_deg: 0.0,
+            gain: 0.0,
+        },
+        shard: Shard::ALL,
+        threads,
+        tolerance_mm: 0.5,
+        tolerance_deg: 0.2,
+        out: dir.path().join("s"),
+        force: false,
+        resume: false,
+        command_line: vec![],
+    };
+    let t = Instant::now();
+    run_sweep(&cfg, &|_, _| {})?;
+    Ok(runs as f64 / t.elapsed().as_secs_f64())
+}
+
+/// Prints the sweep figures.
+pub fn report(quick: bool) -> Result<()> {
+    let runs = if quick { 8 } else { 24 };
+    let one = rate(runs, 1)?;
+    let two = rate(runs, 2)?;
+    println!("\n4. sweeps: {runs} runs of the default walk, sockets ±3 mm / 2 deg");
+    println!("   1 thread  {one:>6.2} runs/s");
+    println!("   2 threads {two:>6.2} runs/s");
+    goal("sweep 2 threads / 1 thread", two / one, 1.8, true, "x");
+    Ok(())
+}

@@ -1,0 +1,206 @@
+//! The command line (clap): `walk`, `walk sweep`, `walk merge`. Numbers are parsed here and
+//! checked against the documented ranges by the caller, so every error has one form.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+use stationarm::config::Transfer;
+use stationarm::media::{PngCompression, Quality};
+use stationarm::model::Foot;
+use stationarm::trajectory::Profile;
+
+/// The scenario `walk` runs with no arguments.
+pub const DEFAULT_SCENARIO: &str = "scenarios/default.toml";
+
+/// Walk a station arm inchworm-style over a station module, in headless MuJoCo.
+///
+/// Runs a scenario (default: scenarios/default.toml, two steps s0 -> s1 -> s2); options given
+/// here override the scenario's values. Writes OUT/report.json, OUT/report.html,
+/// OUT/telemetry.csv, OUT/frames/frame_NNNNNN.png and OUT/plots/, and prints the landing error
+/// and clearance of every step. The output folder is the run's: an earlier run's outputs in it
+/// are replaced, anything else is never deleted or overwritten.
+#[derive(Debug, Parser)]
+#[command(version, about, long_about, args_conflicts_with_subcommands = true)]
+pub struct Cli {
+    /// Subcommands.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// Options of a walk.
+    #[command(flatten)]
+    pub walk: WalkArgs,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run many walks of a scenario on perturbed stations (no rendering) and summarise them.
+    Sweep(SweepArgs),
+    /// Combine the shards of a sweep into one runs.jsonl and summary.json.
+    Merge(MergeArgs),
+}
+
+/// Monte Carlo sweep: writes OUT/runs.jsonl (one line per run, appended as each finishes),
+/// OUT/sweep.json (its provenance) and OUT/summary.json.
+#[derive(Debug, clap::Args)]
+pub struct SweepArgs {
+    /// Scenario every run walks; its `[perturb]` bounds are the sweep's unless the options below
+    /// override them.
+    #[arg(long, default_value = DEFAULT_SCENARIO)]
+    pub scenario: PathBuf,
+    /// Runs in the whole sweep (all shards together), 1 to 1e8.
+    #[arg(long, default_value_t = 100)]
+    pub runs: u64,
+    /// Seed of the sweep (below 2^53): run i is perturbed from a seed derived from it and i.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Run only shard I of N (0-based); default from SLURM_ARRAY_TASK_ID (minus
+    /// SLURM_ARRAY_TASK_MIN) of SLURM_ARRAY_TASK_COUNT, or JOB_COMPLETION_INDEX (with --shards).
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Number of shards when the index comes from JOB_COMPLETION_INDEX.
+    #[arg(long)]
+    pub shards: Option<usize>,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Largest socket displacement, mm (default: the scenario's, else 3).
+    #[arg(long, allow_negative_numbers = true)]
+    pub socket_mm: Option<f64>,
+    /// Largest socket tilt, deg (default: the scenario's, else 2).
+    #[arg(long, allow_negative_numbers = true)]
+    pub socket_deg: Option<f64>,
+    /// Largest encoder bias per joint, deg (default: the scenario's, else 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub joint_deg: Option<f64>,
+    /// Largest relative servo gain error (default: the scenario's, else 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub gain: Option<f64>,
+    /// A run succeeds when every landing is within this, mm.
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    pub tolerance_mm: f64,
+    /// And within this, deg.
+    #[arg(long, default_value_t = 0.2, allow_negative_numbers = true)]
+    pub tolerance_deg: f64,
+    /// Output folder.
+    #[arg(short, long, default_value = "out/sweep")]
+    pub out: PathBuf,
+    /// Write next to files in the output folder that this tool did not write (never replacing
+    /// them), or replace another kind of run's outputs.
+    #[arg(long)]
+    pub force: bool,
+    /// Continue the interrupted sweep in the output folder (same settings), skipping the runs
+    /// it finished.
+    #[arg(long)]
+    pub resume: bool,
+}
+
+/// Merge sweep shards.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// Shard output folders (each with a sweep.json and a runs.jsonl).
+    #[arg(required = true)]
+    pub shards: Vec<PathBuf>,
+    /// Output folder.
+    #[arg(short, long, default_value = "out/sweep")]
+    pub out: PathBuf,
+    /// Judge success at this landing tolerance instead of the sweep's, mm (said so in the
+    /// output).
+    #[arg(long, allow_negative_numbers = true)]
+    pub tolerance_mm: Option<f64>,
+    /// And this, deg.
+    #[arg(long, allow_negative_numbers = true)]
+    pub tolerance_deg: Option<f64>,
+    /// Merge even when some of the sweep's runs are in no shard (they are listed).
+    #[arg(long)]
+    pub allow_partial: bool,
+    /// Write next to files this tool did not write, or replace another kind of run's outputs.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Options of a walk.
+#[derive(Debug, clap::Args)]
+pub struct WalkArgs {
+    /// Scenario file (TOML).
+    #[arg(long, default_value = DEFAULT_SCENARIO)]
+    pub scenario: PathBuf,
+    /// Replay one run of a sweep as a walk: DIR/runs.jsonl:INDEX (the sweep's scenario, with
+    /// that run's perturbation).
+    #[arg(long, conflicts_with = "scenario")]
+    pub replay: Option<String>,
+    /// MJCF model of the station and the arm (overrides the scenario's `model`).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Sockets to visit, comma-separated, the start socket first (overrides start and goal).
+    #[arg(long, value_delimiter = ',', conflicts_with_all = ["goal", "start"])]
+    pub route: Option<Vec<String>>,
+    /// Socket where the start foot is latched.
+    #[arg(long)]
+    pub start: Option<String>,
+    /// Plan the shortest route to this socket.
+    #[arg(long)]
+    pub goal: Option<String>,
+    /// Foot latched on the start socket.
+    #[arg(long, value_enum)]
+    pub start_foot: Option<Foot>,
+    /// Output folder.
+    #[arg(short, long)]
+    pub out: Option<PathBuf>,
+    /// Write next to files in the output folder that this tool did not write (never replacing
+    /// them), or replace another kind of run's outputs.
+    #[arg(long)]
+    pub force: bool,
+    /// Frames per second of simulated time, in (0, 1000].
+    #[arg(long, allow_negative_numbers = true)]
+    pub fps: Option<f64>,
+    /// Frame width, pixels.
+    #[arg(long, allow_negative_numbers = true)]
+    pub width: Option<i64>,
+    /// Frame height, pixels.
+    #[arg(long, allow_negative_numbers = true)]
+    pub height: Option<i64>,
+    /// Camera: a camera of the model (overview, side, top in the shipped one), `follow`,
+    /// `route`, or `auto` (overview when it sees the whole route, else route).
+    #[arg(long)]
+    pub camera: Option<String>,
+    /// Simulate and report without rendering frames.
+    #[arg(long)]
+    pub no_render: bool,
+    /// Time law of the straight lift-off and approach lines.
+    #[arg(long, value_enum)]
+    pub profile: Option<Profile>,
+    /// How the transfer passes its via points.
+    #[arg(long, value_enum)]
+    pub transfer: Option<Transfer>,
+    /// Rendering quality preset (default: the scenario's, else `default`).
+    #[arg(long, value_enum)]
+    pub quality: Option<Quality>,
+    /// PNG compression of the frames.
+    #[arg(long, value_enum)]
+    pub png_compression: Option<PngCompression>,
+    /// GL contexts rendering in parallel (1 to 16; default: 2 on 2 cores or more).
+    #[arg(long, allow_negative_numbers = true)]
+    pub render_contexts: Option<i64>,
+    /// Also write the walk as walk.mp4 (ffmpeg on PATH or in $FFMPEG; without one, an animated
+    /// PNG walk.apng and a note).
+    #[arg(long)]
+    pub video: bool,
+    /// Do not write the plots.
+    #[arg(long)]
+    pub no_plots: bool,
+    /// Do not write report.html.
+    #[arg(long)]
+    pub no_page: bool,
+    /// Most frames the run may write (default 100000).
+    #[arg(long, allow_negative_numbers = true)]
+    pub max_frames: Option<i64>,
+    /// Most output the run may write, MiB (default 1024).
+    #[arg(long, allow_negative_numbers = true)]
+    pub max_output_mib: Option<f64>,
+    /// Wall-clock budget of planning, s (default 60).
+    #[arg(long, allow_negative_numbers = true)]
+    pub planning_budget: Option<f64>,
+    /// List the model's cameras and the virtual ones, and exit.
+    #[arg(long)]
+    pub list_cameras: bool,
+}

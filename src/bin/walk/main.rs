@@ -1,0 +1,45 @@
+//! `walk`: runs a stationarm scenario headless and writes its outputs; `walk sweep` and
+//! `walk merge` run and combine Monte Carlo sweeps. A thin binary over the library: every
+//! failure is one line, `Error: ...`, and exit code 1; a closed standard output ends it
+//! quietly with exit code 1.
+
+mod cli;
+mod out;
+mod sweep_cmd;
+mod table;
+mod walk_cmd;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use cli::{Cli, Command};
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version.
+            return match out::print(&e.render().to_string()) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => out::fail(&e.into()),
+            };
+        }
+        Err(e) => {
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("bad arguments");
+            let message = first.strip_prefix("error: ").unwrap_or(first);
+            out::error_line(&format!("Error: {message} (see walk --help)"));
+            return ExitCode::FAILURE;
+        }
+    };
+    let result = match cli.command {
+        Some(Command::Sweep(args)) => sweep_cmd::sweep(args),
+        Some(Command::Merge(args)) => sweep_cmd::merge(args),
+        None => walk_cmd::walk(cli.walk),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => out::fail(&e),
+    }
+}

@@ -1,0 +1,51 @@
+//! Writing to the terminal without panicking: a closed pipe ends the program quietly (exit 1,
+//! as command-line tools do), a full disk or another write error is reported once.
+
+use std::io::Write;
+use std::process::ExitCode;
+
+/// Writes `text` to standard output (a newline added when missing).
+pub fn print(text: &str) -> std::io::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())?;
+    if !text.ends_with('\n') {
+        out.write_all(b"\n")?;
+    }
+    out.flush()
+}
+
+/// `println!` that returns the write error instead of panicking.
+#[macro_export]
+macro_rules! say {
+    ($($arg:tt)*) => {
+        $crate::out::print(&format!($($arg)*))
+    };
+}
+
+/// Writes one line to standard error; errors are ignored (there is nowhere left to report).
+pub fn error_line(text: &str) {
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(err, "{text}");
+    let _ = err.flush();
+}
+
+/// Whether the error chain holds a closed pipe.
+fn broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// Reports `e` (unless stdout was closed) and gives exit code 1.
+pub fn fail(e: &anyhow::Error) -> ExitCode {
+    if !broken_pipe(e) {
+        let is_io = e.downcast_ref::<std::io::Error>().is_some();
+        if is_io {
+            error_line(&format!("Error: cannot write to standard output: {e}"));
+        } else {
+            error_line(&format!("Error: {e:#}"));
+        }
+    }
+    ExitCode::FAILURE
+}

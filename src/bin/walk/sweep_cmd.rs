@@ -1,0 +1,142 @@
+//! `walk sweep` and `walk merge`.
+
+use std::io::IsTerminal;
+
+use anyhow::{bail, Result};
+use stationarm::config::{bounds, Scenario};
+use stationarm::sweep::{
+    merge as merge_shards, run_sweep, Bounds, MergeConfig, Shard, SweepConfig,
+};
+
+use crate::cli::{MergeArgs, SweepArgs};
+use crate::walk_cmd::resolve_scenario;
+use crate::{say, table};
+
+fn flag(flag: &str, key: &str, v: f64) -> Result<f64> {
+    bounds::check(key, v).map_err(|e| anyhow::anyhow!("{flag} {e}"))
+}
+
+/// The sweep's bounds: the options, else the scenario's `[perturb]`, else 3 mm / 2 deg.
+fn sweep_bounds(args: &SweepArgs, scenario: &Scenario) -> Result<Bounds> {
+    let p = scenario.walk.perturb;
+    let or = |v: Option<f64>, from: Option<f64>, default: f64| v.or(from).unwrap_or(default);
+    Ok(Bounds {
+        socket_mm: flag(
+            "--socket-mm",
+            "perturb.socket_position_mm",
+            or(args.socket_mm, p.map(|p| p.socket_position * 1000.0), 3.0),
+        )?,
+        socket_deg: flag(
+            "--socket-deg",
+            "perturb.socket_angle_deg",
+            or(args.socket_deg, p.map(|p| p.socket_angle.to_degrees()), 2.0),
+        )?,
+        joint_deg: flag(
+            "--joint-deg",
+            "perturb.joint_offset_deg",
+            or(args.joint_deg, p.map(|p| p.joint_offset.to_degrees()), 0.0),
+        )?,
+        gain: flag(
+            "--gain",
+            "perturb.gain_error",
+            or(args.gain, p.map(|p| p.gain_error), 0.0),
+        )?,
+    })
+}
+
+/// Runs `walk sweep`.
+pub fn sweep(args: SweepArgs) -> Result<()> {
+    let path = resolve_scenario(args.scenario.clone());
+    let scenario = Scenario::load(&path)?;
+    let shard = match &args.shard {
+        Some(text) => Shard::parse(text).map_err(anyhow::Error::msg)?,
+        None => Shard::from_env(args.shards)
+            .map_err(anyhow::Error::msg)?
+            .unwrap_or(Shard::ALL),
+    };
+    flag("--runs", "--runs", args.runs as f64)?;
+    flag("--tolerance-mm", "--tolerance-mm", args.tolerance_mm)?;
+    flag("--tolerance-deg", "--tolerance-deg", args.tolerance_deg)?;
+    if args.seed > bounds::MAX_SEED {
+        bail!("--seed must be below 2^53, got {}", args.seed);
+    }
+    let threads = match args.threads {
+        Some(t) => flag("--threads", "--threads", t as f64)? as usize,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let cfg = SweepConfig {
+        bounds: sweep_bounds(&args, &scenario)?,
+        walk: scenario.walk,
+        scenario: std::fs::canonicalize(&path).unwrap_or(path),
+        scenario_sha256: scenario.sha256,
+        runs: args.runs,
+        seed: args.seed,
+        shard,
+        threads,
+        tolerance_mm: args.tolerance_mm,
+        tolerance_deg: args.tolerance_deg,
+        out: args.out.clone(),
+        force: args.force,
+        resume: args.resume,
+        command_line: std::env::args().collect(),
+    };
+    let started = std::time::Instant::now();
+    let terminal = std::io::stderr().is_terminal();
+    let outcome = run_sweep(&cfg, &|done, total| {
+        if terminal && (done % 10 == 0 || done == total) {
+            eprint!("\r{done}/{total} runs");
+        }
+    })?;
+    if terminal {
+        eprintln!();
+    }
+    say!(
+        "shard {}/{}: {} runs in {:.1} s on {threads} threads{}",
+        shard.index,
+        shard.count,
+        outcome.ran,
+        started.elapsed().as_secs_f64(),
+        if outcome.skipped > 0 {
+            format!(" ({} finished before, skipped)", outcome.skipped)
+        } else {
+            String::new()
+        }
+    )?;
+    table::summary(&outcome.summary)?;
+    let out = args.out.display();
+    for (run, seed) in &outcome.failed {
+        say!("  replay failed run {run} (seed {seed}): walk --replay {out}/runs.jsonl:{run}")?;
+    }
+    say!("runs: {out}/runs.jsonl, summary: {out}/summary.json, page: {out}/report.html")?;
+    Ok(())
+}
+
+/// Runs `walk merge`.
+pub fn merge(args: MergeArgs) -> Result<()> {
+    let tolerance_mm = args
+        .tolerance_mm
+        .map(|v| flag("--tolerance-mm", "--tolerance-mm", v))
+        .transpose()?;
+    let tolerance_deg = args
+        .tolerance_deg
+        .map(|v| flag("--tolerance-deg", "--tolerance-deg", v))
+        .transpose()?;
+    let outcome = merge_shards(&MergeConfig {
+        shards: args.shards,
+        out: args.out.clone(),
+        force: args.force,
+        allow_partial: args.allow_partial,
+        tolerance_mm,
+        tolerance_deg,
+        command_line: std::env::args().collect(),
+    })?;
+    for note in &outcome.notes {
+        say!("note: {note}")?;
+    }
+    table::summary(&outcome.summary)?;
+    say!(
+        "runs: {0}/runs.jsonl, summary: {0}/summary.json, page: {0}/report.html",
+        args.out.display()
+    )?;
+    Ok(())
+}

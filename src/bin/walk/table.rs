@@ -1,0 +1,65 @@
+//! The tables a run prints: every step's landing, drift and clearance; a sweep's summary.
+
+use stationarm::output::WalkReport;
+use stationarm::sweep::{Distribution, Summary};
+
+use crate::out::print;
+
+/// Prints the route and the per-step table.
+pub fn steps(report: &WalkReport) -> std::io::Result<()> {
+    let mut text = format!(
+        "route {} ({} steps, planned in {:.2} s)\n",
+        report.route.join(" -> "),
+        report.steps.len(),
+        report.planning_time_s
+    );
+    text.push_str("step  from -> to   base swing  time_s  landing_mm  landing_deg   drift_mm  clearance_mm  contacts  latched\n");
+    for s in &report.steps {
+        text.push_str(&format!(
+            "{:>4}  {:>4} -> {:<4} {:>4} {:>5}  {:>6.2}  {:>10.6}  {:>11.6}  {:>9.6}  {:>12.1}  {:>8}  {}\n",
+            s.index,
+            s.from,
+            s.to,
+            s.base_foot.to_string(),
+            s.swing_foot.to_string(),
+            s.duration_s,
+            s.landing_position_error_mm,
+            s.landing_orientation_error_deg,
+            s.base_drift_mm,
+            s.min_clearance_mm,
+            s.unexpected_contacts,
+            if s.latched { "yes" } else { "no" },
+        ));
+    }
+    print(&text)
+}
+
+/// Prints a sweep's summary.
+pub fn summary(s: &Summary) -> std::io::Result<()> {
+    let mut text = format!(
+        "{} runs: success rate {:.3} ({} succeeded, {} completed; success = every step latched within {} mm and {} deg, clearance >= {} mm, no contact)\n",
+        s.runs, s.success_rate, s.successes, s.completed, s.tolerance_mm, s.tolerance_deg, s.clearance_mm
+    );
+    let mut show = |name: &str, d: &Option<Distribution>| {
+        if let Some(d) = d {
+            text.push_str(&format!(
+                "  {name:<28} median {:.4}  p95 {:.4}  max {:.4}\n",
+                d.median, d.p95, d.max
+            ));
+        }
+    };
+    show("worst landing error (mm)", &s.landing_position_mm);
+    show("worst landing error (deg)", &s.landing_orientation_deg);
+    show("peak latch force (N)", &s.latch_force_n);
+    show("peak latch torque (N m)", &s.latch_torque_nm);
+    if let Some(c) = &s.min_clearance_mm {
+        text.push_str(&format!(
+            "  {:<28} median {:.2}  p05 {:.2}  min {:.2}\n",
+            "smallest clearance (mm)", c.median, c.p05, c.min
+        ));
+    }
+    for (kind, n) in &s.failures {
+        text.push_str(&format!("  failed: {n} {kind}\n"));
+    }
+    print(&text)
+}

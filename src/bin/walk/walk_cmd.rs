@@ -1,0 +1,233 @@
+//! `walk`: one walk, from a scenario (or a sweep's run to replay) and the options.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use stationarm::config::{bounds, Goal, Scenario, WalkConfig};
+use stationarm::exec::{run_walk_with, ProgressEvent};
+use stationarm::media::{camera_names, AUTO_CAMERA, FOLLOW_CAMERA, ROUTE_CAMERA};
+use stationarm::planner::SearchPlanner;
+use stationarm::sim::Sim;
+use stationarm::sweep::{find_run, perturbation};
+
+use crate::cli::{WalkArgs, DEFAULT_SCENARIO};
+use crate::{say, table};
+
+/// The default scenario: in the working folder, else the one shipped with the source.
+pub fn resolve_scenario(path: PathBuf) -> PathBuf {
+    if path == Path::new(DEFAULT_SCENARIO) && !path.exists() {
+        let shipped = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_SCENARIO);
+        if shipped.exists() {
+            return shipped;
+        }
+    }
+    path
+}
+
+/// A flag's value checked against its scenario key's range, the error naming the flag.
+fn flag(flag: &str, key: &str, v: f64) -> Result<f64> {
+    bounds::check(key, v).map_err(|e| anyhow::anyhow!("{flag} {e}"))
+}
+
+fn load(args: &WalkArgs) -> Result<Scenario> {
+    let Some(spec) = &args.replay else {
+        return Ok(Scenario::load(&resolve_scenario(args.scenario.clone()))?);
+    };
+    let target = find_run(spec)?;
+    let p = &target.provenance;
+    let mut scenario = Scenario::load(Path::new(&p.scenario))?;
+    if scenario.sha256 != p.scenario_sha256 {
+        bail!("cannot replay {spec}: the scenario {} changed since the sweep ran (SHA-256 {} now, {} then)", p.scenario, scenario.sha256, p.scenario_sha256);
+    }
+    scenario.walk.perturb = Some(perturbation(&p.bounds, target.record.seed));
+    scenario.walk.output.dir = Some(PathBuf::from(format!("out/replay_{}", target.record.run)));
+    Ok(scenario)
+}
+
+/// The scenario's config with the options applied.
+fn config(args: &WalkArgs, scenario: Scenario) -> Result<WalkConfig> {
+    let mut cfg = scenario.walk;
+    cfg.output.scenario = Some(scenario.path.display().to_string());
+    let mut frames = scenario.frames;
+    if let Some(m) = &args.model {
+        cfg.model = m.clone();
+    }
+    if let Some(route) = &args.route {
+        let Some((start, rest)) = route.split_first() else {
+            bail!("--route names no socket")
+        };
+        if rest.is_empty() {
+            bail!("--route needs the start socket and at least one socket to step to");
+        }
+        cfg.start = start.clone();
+        cfg.goal = Goal::Route(rest.to_vec());
+    }
+    if let Some(s) = &args.start {
+        cfg.start = s.clone();
+    }
+    if let Some(g) = &args.goal {
+        cfg.goal = Goal::Socket(g.clone());
+    }
+    cfg.start_foot = args.start_foot.unwrap_or(cfg.start_foot);
+    cfg.step.profile = args.profile.unwrap_or(cfg.step.profile);
+    cfg.step.transfer = args.transfer.unwrap_or(cfg.step.transfer);
+    if let Some(v) = args.planning_budget {
+        cfg.planning_budget_s = flag("--planning-budget", "planning.budget_s", v)?;
+    }
+    if let Some(o) = &args.out {
+        cfg.output.dir = Some(o.clone());
+    }
+    cfg.output.force = args.force;
+    if let Some(v) = args.fps {
+        frames.fps = flag("--fps", "output.fps", v)?;
+    }
+    if let Some(v) = args.width {
+        frames.width = flag("--width", "output.width", v as f64)? as u32;
+    }
+    if let Some(v) = args.height {
+        frames.height = flag("--height", "output.height", v as f64)? as u32;
+    }
+    if let Some(v) = args.render_contexts {
+        frames.contexts = flag("--render-contexts", "output.render_contexts", v as f64)? as usize;
+    }
+    if let Some(c) = &args.camera {
+        frames.camera = c.clone();
+    }
+    if args.quality.is_some() {
+        frames.quality = args.quality;
+    }
+    frames.compression = args.png_compression.unwrap_or(frames.compression);
+    if let Some(v) = args.max_frames {
+        cfg.output.max_frames = flag("--max-frames", "output.max_frames", v as f64)? as u64;
+    }
+    if let Some(v) = args.max_output_mib {
+        cfg.output.max_output_bytes =
+            (flag("--max-output-mib", "output.max_output_mib", v)? * 1048576.0) as u64;
+    }
+    cfg.output.video |= args.video;
+    cfg.output.plots &= !args.no_plots;
+    cfg.output.page &= !args.no_page;
+    cfg.output.frames = (scenario.render && !args.no_render).then_some(frames);
+    cfg.output.command_line = std::env::args().collect();
+    Ok(cfg)
+}
+
+fn list_cameras(cfg: &WalkConfig) -> Result<()> {
+    let sim = Sim::load_with(&cfg.model, &cfg.arm)?;
+    let mut text = camera_names(sim.model()).join("\n");
+    text.push_str(&format!(
+        "\n{FOLLOW_CAMERA}  (virtual: follows the midpoint of the feet)\n{ROUTE_CAMERA}  (virtual: frames every socket of the route)\n{AUTO_CAMERA}  (the default: overview when it sees the whole route, else route)"
+    ));
+    Ok(say!("{text}")?)
+}
+
+/// Runs `walk`.
+pub fn walk(args: WalkArgs) -> Result<()> {
+    let scenario = load(&args)?;
+    let cfg = config(&args, scenario)?;
+    if args.list_cameras {
+        return list_cameras(&cfg);
+    }
+    let started = Instant::now();
+    let result = with_progress(|progress| run_walk_with(&cfg, &SearchPlanner, progress));
+    let report = match &result {
+        Ok(r) => Some(r),
+        Err(f) => f.report.as_deref(),
+    };
+    if let Some(r) = report {
+        crate::out::error_line(&format!(
+            "walked {} steps ({:.1} s simulated) in {:.1} s, {} frames",
+            r.steps.len(),
+            r.sim_time_s,
+            started.elapsed().as_secs_f64(),
+            r.frames
+        ));
+        print_report(r, cfg.output.dir.as_deref())?;
+    }
+    result.map(|_| ()).map_err(anyhow::Error::new)
+}
+
+fn print_report(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> Result<()> {
+    table::steps(r)?;
+    let Some(dir) = dir else { return Ok(()) };
+    let out = dir.display();
+    if r.frames > 0 {
+        say!(
+            "{} frames in {out}/frames/ ({} fps, camera {}; {} rendered, {} unchanged)",
+            r.frames,
+            r.fps,
+            r.camera.as_deref().unwrap_or("?"),
+            r.frames_rendered,
+            r.frames - r.frames_rendered
+        )?;
+    }
+    if let Some(v) = &r.video {
+        say!("video: {out}/{v}")?;
+    }
+    if let Some(a) = &r.animation {
+        say!("animation: {out}/{a}")?;
+    }
+    if !r.plots.is_empty() {
+        say!("plots: {out}/plots/ ({} files)", r.plots.len())?;
+    }
+    if let Some(p) = &r.page {
+        say!("page: {out}/{p}")?;
+    }
+    for note in &r.notes {
+        say!("note: {note}")?;
+    }
+    say!(
+        "report: {out}/report.json, telemetry: {out}/telemetry.csv ({:.1} s simulated in {:.1} s)",
+        r.sim_time_s,
+        r.wall_time_s
+    )?;
+    Ok(())
+}
+
+/// Runs `f` with a progress display on stderr: a bar on a terminal; otherwise nothing while
+/// walking, and a line every 2 s while planning takes longer than 2 s.
+fn with_progress<T>(f: impl FnOnce(&mut dyn FnMut(&ProgressEvent)) -> T) -> T {
+    let terminal = std::io::stderr().is_terminal();
+    let bar = terminal.then(|| {
+        let bar = ProgressBar::new(1000);
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} [{bar:30}] {msg} {elapsed_precise} ETA {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        bar
+    });
+    let mut next_line = 2.0;
+    let result = f(&mut |event| match (event, &bar) {
+        (ProgressEvent::Planning(p), Some(bar)) if p.elapsed_s > 2.0 => {
+            bar.set_message(format!("planning: {} steps evaluated", p.evaluated));
+        }
+        (ProgressEvent::Planning(p), None) if p.elapsed_s > next_line => {
+            next_line = p.elapsed_s + 2.0;
+            crate::out::error_line(&format!(
+                "planning: {} steps evaluated in {:.0} s",
+                p.evaluated, p.elapsed_s
+            ));
+        }
+        (ProgressEvent::Walking(p), Some(bar)) => {
+            let done = if p.total_time > 0.0 {
+                p.sim_time / p.total_time
+            } else {
+                0.0
+            };
+            bar.set_position((done.clamp(0.0, 1.0) * 1000.0) as u64);
+            bar.set_message(format!(
+                "step {}/{}, {:.1}/{:.1} s simulated, {} frames",
+                p.step, p.steps, p.sim_time, p.total_time, p.frames
+            ));
+        }
+        _ => {}
+    });
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    result
+}
