@@ -1,26 +1,34 @@
 //! Never drop the arm: a socket displaced beyond the correction range is retried and then
-//! aborted with the arm still held; a magnet too weak for a step is refused before any motion;
-//! random routes keep a foot latched at every step and land within tolerance.
+//! aborted with the arm still held (and the report says so); a magnet too weak for a step is
+//! refused before any motion; one close to the load slows the step and holds; random routes
+//! keep a foot latched at every physics step; a MuJoCo warning stops the simulation with one
+//! consistent time and MuJoCo's own message.
 
 mod common;
 
+use stationarm::config::{Goal, WalkConfig};
+use stationarm::exec::{run_walk, WalkError};
 use stationarm::sim::Perturbation;
-use stationarm::walk::{run_walk, Goal, WalkConfig, WalkError};
+
+fn latched_column(telemetry: &str) -> Option<usize> {
+    telemetry
+        .lines()
+        .next()
+        .map(|h| h.split(',').position(|c| c == "latched").unwrap())
+}
 
 #[test]
 fn a_socket_beyond_the_correction_range_is_retried_then_aborted_with_the_arm_held() {
     let dir = tempfile::tempdir().unwrap();
     let mut cfg = WalkConfig::new(common::model_path());
     cfg.goal = Goal::Route(vec!["s1".into()]);
-    // Every socket 40 mm off its drawn pose: far outside the 25 mm the camera corrects.
     cfg.perturb = Some(Perturbation {
         seed: 3,
         socket_position: 0.04,
         ..Perturbation::default()
     });
-    cfg.correction_range_mm = 25.0;
-    cfg.out_dir = Some(dir.path().to_path_buf());
-    cfg.plots = false;
+    cfg.output.dir = Some(dir.path().join("run"));
+    cfg.output.plots = false;
     let err = run_walk(&cfg).unwrap_err();
     let WalkError::NotCaptured { index: 1, .. } = err else {
         panic!("expected NotCaptured, got {err}")
@@ -29,25 +37,21 @@ fn a_socket_beyond_the_correction_range_is_retried_then_aborted_with_the_arm_hel
         err.to_string().contains("still held by the base foot"),
         "{err}"
     );
-    // The report is written and tells the story: three tries, not latched.
     let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap())
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("run/report.json")).unwrap())
             .unwrap();
     let step = &report["steps"][0];
     assert_eq!(step["latched"], serde_json::Value::Bool(false));
     assert_eq!(
         step["capture_attempts"].as_u64(),
-        Some(1 + cfg.capture_retries as u64)
+        Some(1 + cfg.capture.retries as u64)
     );
-    // Foot A stayed latched to the very end.
-    let telemetry = std::fs::read_to_string(dir.path().join("telemetry.csv")).unwrap();
-    let col = telemetry
-        .lines()
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|c| c == "latched")
-        .unwrap();
+    assert_eq!(report["failure"]["step"].as_u64(), Some(1));
+    assert_eq!(report["failure"]["kind"], "not_captured");
+    assert_eq!(report["failure"]["holding_foot"], "a");
+    assert_eq!(report["failure"]["holding_socket"], "s0");
+    let telemetry = std::fs::read_to_string(dir.path().join("run/telemetry.csv")).unwrap();
+    let col = latched_column(&telemetry).unwrap();
     assert!(telemetry
         .lines()
         .skip(1)
@@ -59,15 +63,15 @@ fn a_magnet_too_weak_for_the_step_is_refused_before_motion() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     let mut cfg = WalkConfig::new(common::model_path());
-    cfg.magnet_force_n = Some(0.001);
-    cfg.out_dir = Some(out.clone());
+    cfg.magnet.force_n = Some(0.001);
+    cfg.output.dir = Some(out.clone());
     let err = run_walk(&cfg).unwrap_err();
     let text = err.to_string();
     assert!(
         text.contains("step 1 (s0 -> s1) cannot be planned"),
         "{text}"
     );
-    assert!(format!("{:?}", err).contains("MagnetOverload"), "{err:?}");
+    assert!(format!("{err:?}").contains("MagnetOverload"), "{err:?}");
     assert!(!out.exists(), "nothing ran, nothing was written");
 }
 
@@ -80,7 +84,7 @@ fn a_magnet_close_to_the_load_slows_the_step_and_holds() {
         .iter()
         .map(|s| s.peak_latch_force_n)
         .fold(0.0, f64::max);
-    cfg.magnet_force_n = Some(0.7 * peak);
+    cfg.magnet.force_n = Some(0.7 * peak);
     let slowed = run_walk(&cfg).unwrap();
     for s in &slowed.steps {
         assert!(s.latched);
@@ -113,9 +117,9 @@ fn random_routes_keep_a_foot_latched_at_every_step() {
             socket_angle: 1f64.to_radians(),
             ..Perturbation::default()
         });
-        cfg.out_dir = Some(dir.path().to_path_buf());
-        cfg.plots = false;
-        cfg.telemetry_hz = 1000.0; // a row per physics step
+        cfg.output.dir = Some(dir.path().join("run"));
+        cfg.output.plots = false;
+        cfg.output.telemetry_hz = 1000.0; // a row per physics step
         match run_walk(&cfg) {
             Ok(report) => {
                 walked += report.steps.len();
@@ -127,15 +131,12 @@ fn random_routes_keep_a_foot_latched_at_every_step() {
                     );
                 }
             }
-            // An unreachable goal is a planning error before motion, not a drop.
             Err(e @ WalkError::NoRoute { .. }) => eprintln!("{goal}: {e}"),
             Err(e) => panic!("{goal}: {e}"),
         }
-        let text = std::fs::read_to_string(dir.path().join("telemetry.csv")).unwrap_or_default();
-        let col = text
-            .lines()
-            .next()
-            .map(|h| h.split(',').position(|c| c == "latched").unwrap());
+        let text =
+            std::fs::read_to_string(dir.path().join("run/telemetry.csv")).unwrap_or_default();
+        let col = latched_column(&text);
         for line in text.lines().skip(1) {
             assert_ne!(
                 line.split(',').nth(col.unwrap()),
@@ -148,18 +149,32 @@ fn random_routes_keep_a_foot_latched_at_every_step() {
 }
 
 #[test]
-fn a_mujoco_warning_stops_the_simulation() {
-    use stationarm::sim::{Foot, Sim, SimError};
+fn a_mujoco_warning_stops_the_simulation_with_one_time_and_its_message() {
+    use stationarm::model::Foot;
+    use stationarm::sim::{Sim, SimError};
     let mut sim = Sim::load(&common::model_path()).unwrap();
     sim.reset_home(Foot::A, 0).unwrap();
-    sim.step().unwrap();
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
     let mut q = sim.command();
     q[3] = f64::NAN;
     sim.set_command(&q);
+    let expected = sim.time() + sim.timestep();
     match sim.step() {
-        Err(SimError::Diverged { what, .. }) => {
-            assert_eq!(what, "MuJoCo warning: bad ctrl")
+        Err(SimError::Warning {
+            kind,
+            time,
+            message,
+        }) => {
+            assert_eq!(kind, "bad ctrl");
+            assert!(
+                (time - expected).abs() < 1e-12,
+                "error time {time}, step reached {expected}"
+            );
+            let m = message.expect("MuJoCo's own message reaches the error");
+            assert!(m.to_lowercase().contains("ctrl"), "{m}");
         }
-        other => panic!("expected Diverged, got {other:?}"),
+        other => panic!("expected a warning, got {other:?}"),
     }
 }

@@ -1,37 +1,37 @@
-//! The default walk (s0 → s1 → s2, foot A starting on s0), run without rendering, lands every
-//! step within 0.5 mm and 0.2 deg, latches every step, keeps the base foot within 0.2 mm of its
-//! socket, and never touches the station with anything but the feet on their sockets.
+//! Every shipped model's own scenario — the stationarm's default walk (s0 → s1 → s2) and the
+//! long-reach arm's — run without rendering, lands every step within 0.5 mm and 0.2 deg,
+//! latches every step, keeps the base foot within 0.2 mm of its socket, and never touches the
+//! station with anything but the feet on their sockets.
 
 mod common;
 
-use stationarm::sim::Foot;
-use stationarm::walk::{run_walk, WalkConfig};
+use stationarm::config::{Scenario, WalkConfig};
+use stationarm::exec::run_walk;
+use stationarm::model::Foot;
 
-#[test]
-fn default_walk_lands_within_tolerance() {
-    // The default scenario is the built-in default walk.
-    let scenario =
-        stationarm::scenario::Scenario::load(&common::root().join("scenarios/default.toml"))
-            .unwrap();
-    let mut cfg = scenario.walk.clone();
-    cfg.out_dir = None;
-    cfg.render = None;
-    assert_eq!(cfg.goal, WalkConfig::new(common::model_path()).goal);
-    let report = run_walk(&cfg).expect("default walk runs");
-    assert_eq!(report.steps.len(), 2, "the default walk takes two steps");
-    assert_eq!(report.frames, 0, "no frames without rendering");
-    let bases: Vec<Foot> = report.steps.iter().map(|s| s.base_foot).collect();
-    assert_eq!(bases, [Foot::A, Foot::B], "roles swap at each step");
+fn check(scenario: &std::path::Path) -> stationarm::output::WalkReport {
+    let mut cfg = Scenario::load(scenario).unwrap().walk;
+    cfg.output.dir = None;
+    cfg.output.frames = None;
+    let report = run_walk(&cfg).unwrap_or_else(|e| panic!("{}: {e}", scenario.display()));
+    assert!(
+        report.steps.len() >= 2,
+        "{}: {} steps",
+        scenario.display(),
+        report.steps.len()
+    );
     for s in &report.steps {
         eprintln!(
-            "step {} {} -> {}: {:.6} mm, {:.6} deg, drift {:.6} mm, jump {:.2e} mm",
+            "{} step {} {} -> {}: {:.6} mm, {:.6} deg, drift {:.6} mm, jump {:.2e} mm, clearance {:.1} mm",
+            scenario.display(),
             s.index,
             s.from,
             s.to,
             s.landing_position_error_mm,
             s.landing_orientation_error_deg,
             s.base_drift_mm,
-            s.latch_jump_mm
+            s.latch_jump_mm,
+            s.min_clearance_mm
         );
         assert!(s.latched, "step {} did not latch", s.index);
         assert!(
@@ -70,7 +70,30 @@ fn default_walk_lands_within_tolerance() {
             s.min_clearance_mm
         );
     }
-    // The first two sockets of the default walk have orthogonal axes.
+    let bases: Vec<Foot> = report.steps.iter().map(|s| s.base_foot).collect();
+    assert!(
+        bases.windows(2).all(|w| w[0] != w[1]),
+        "roles swap at each step: {bases:?}"
+    );
+    report
+}
+
+#[test]
+fn every_model_walks_its_scenario_within_tolerance() {
+    for scenario in common::model_scenarios() {
+        check(&scenario);
+    }
+}
+
+#[test]
+fn the_default_scenario_is_the_default_walk_between_orthogonal_sockets() {
+    let scenario = Scenario::load(&common::root().join("scenarios/default.toml")).unwrap();
+    assert_eq!(
+        scenario.walk.goal,
+        WalkConfig::new(common::model_path()).goal
+    );
+    let report = check(&common::root().join("scenarios/default.toml"));
+    assert_eq!(report.steps.len(), 2, "the default walk takes two steps");
     let axis = |name: &str| report.sockets.iter().find(|s| s.name == name).unwrap().axis;
     let (a, b) = (axis("s0"), axis("s1"));
     let dot: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();

@@ -1,24 +1,26 @@
 //! Latches: at start exactly one weld is active; a foot is released only while the other foot
-//! is latched; latching where the foot is does not move it.
+//! is latched AND holding (confirmed); the simulation refuses to step with no foot latched;
+//! latching where the foot is does not move it.
 
 mod common;
 
-use stationarm::sim::{Foot, Sim, SimError};
+use stationarm::model::Foot;
+use stationarm::sim::{Sim, SimError};
 
 #[test]
 fn a_foot_is_released_only_while_the_other_holds() {
     let mut sim = Sim::load(&common::model_path()).unwrap();
     let s0 = sim.socket_index("s0").unwrap();
     sim.reset_home(Foot::A, s0).unwrap();
-    assert_eq!(sim.latched(Foot::A), Some(s0));
-    assert_eq!(sim.latched(Foot::B), None);
-    // Releasing the only latched foot is refused and changes nothing.
+    assert_eq!(
+        (sim.latched(Foot::A), sim.latched(Foot::B)),
+        (Some(s0), None)
+    );
     match sim.release(Foot::A) {
         Err(SimError::UnsafeRelease { foot: Foot::A }) => {}
         other => panic!("expected UnsafeRelease, got {other:?}"),
     }
     assert_eq!(sim.latched(Foot::A), Some(s0));
-    // With foot B latched too, foot A may go.
     let s1 = sim.socket_index("s1").unwrap();
     sim.latch(Foot::B, s1);
     sim.release(Foot::A).unwrap();
@@ -27,23 +29,63 @@ fn a_foot_is_released_only_while_the_other_holds() {
 }
 
 #[test]
+fn stepping_with_no_foot_latched_is_refused() {
+    // The shipped model with every weld off: nothing holds the arm.
+    let xml = std::fs::read_to_string(common::model_path())
+        .unwrap()
+        .replace("active=\"true\"", "active=\"false\"");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("unheld.xml");
+    std::fs::write(&path, xml).unwrap();
+    let mut sim = Sim::load(&path).unwrap();
+    assert_eq!((sim.latched(Foot::A), sim.latched(Foot::B)), (None, None));
+    let t = sim.time();
+    match sim.step() {
+        Err(SimError::Unheld { time }) => assert_eq!(time, t),
+        other => panic!("expected Unheld, got {other:?}"),
+    }
+    assert_eq!(sim.time(), t, "the refused step did not run");
+}
+
+#[test]
+fn releasing_without_a_confirmed_latch_is_refused() {
+    let mut sim = Sim::load(&common::model_path()).unwrap();
+    sim.reset_home(Foot::A, 0).unwrap();
+    // Foot B latched where it hangs, then the weld broken by moving the arm kinematically:
+    // the latch is on but does not hold the foot where it latched.
+    sim.latch(Foot::B, 1);
+    assert!(sim.latch_confirmed(Foot::B));
+    let root = sim.root_pose();
+    let mut q = sim.joint_positions();
+    q[3] += 0.3;
+    sim.set_configuration(&root, &q);
+    assert!(
+        !sim.latch_confirmed(Foot::B),
+        "a latch 10 cm off is not confirmed"
+    );
+    match sim.release(Foot::A) {
+        Err(SimError::UnconfirmedLatch { foot: Foot::B }) => {}
+        other => panic!("expected UnconfirmedLatch, got {other:?}"),
+    }
+    assert!(sim.latched(Foot::A).is_some(), "foot A is still latched");
+}
+
+#[test]
 fn the_held_arm_stays_put_and_latching_in_place_moves_nothing() {
     let mut sim = Sim::load(&common::model_path()).unwrap();
     sim.reset_home(Foot::B, 0).unwrap();
-    let before_b = sim.foot_pose(Foot::B);
-    let before_a = sim.foot_pose(Foot::A);
-    // Docked exactly on the socket at the start.
+    let (before_b, before_a) = (sim.foot_pose(Foot::B), sim.foot_pose(Foot::A));
     let d = (before_b.translation.vector - sim.socket_pose(0).translation.vector).norm();
     assert!(d < 1e-12, "foot B starts {d} m off its socket");
-    // Held by foot B alone, then also by foot A latched where it hangs (on no socket's
-    // pose): nothing moves, nothing touches the station.
+    let mut touched = 0;
     for k in 0..1000 {
         if k == 500 {
             sim.latch(Foot::A, 1);
         }
         sim.step().unwrap();
-        assert!(sim.unexpected_contact_pairs().is_empty());
+        sim.for_each_unexpected_contact(|_, _| touched += 1);
     }
+    assert_eq!(touched, 0);
     let moved_a = (sim.foot_pose(Foot::A).translation.vector - before_a.translation.vector).norm();
     let moved_b = (sim.foot_pose(Foot::B).translation.vector - before_b.translation.vector).norm();
     assert!(

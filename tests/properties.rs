@@ -1,14 +1,17 @@
-//! Property tests: random socket layouts and routes fed to the planner give a plan or a typed
-//! error, never a panic; plans that come back start where the arm is and end docked.
+//! Property tests: random socket poses near the arm feed the step planner, which gives a plan
+//! or a typed error, never a panic; at least half the cases plan (the poses are drawn where a
+//! reachable docking exists), and each plan starts where the arm is, ends docked, within
+//! limits, with continuous phases; random graphs give the route search a route or the
+//! reachable set.
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Translation3};
 use proptest::prelude::*;
-use stationarm::kinematics::{stationarm_chain, IkOptions, IkSolver};
-use stationarm::plan::{plan_step, StepRequest, StepSettings};
-use stationarm::route::shortest_route;
+use stationarm::config::StepSettings;
+use stationarm::kinematics::{fixtures, IkOptions, IkSolver};
+use stationarm::planner::route_search::shortest_route;
+use stationarm::planner::{plan_geometry, StepRequest};
 
 fn solver() -> IkSolver {
-    // Fewer restarts keep unreachable targets cheap; the properties do not depend on them.
     IkSolver::new(IkOptions {
         max_attempts: 8,
         ..IkOptions::default()
@@ -19,15 +22,18 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
 
     #[test]
-    fn any_socket_pose_gives_a_plan_or_a_typed_error(
-        x in -0.8f64..0.8, y in -0.8f64..0.8, z in -0.8f64..0.8,
-        rx in -3.2f64..3.2, ry in -3.2f64..3.2, rz in -3.2f64..3.2,
+    fn reachable_socket_poses_plan_and_the_rest_are_typed_errors(
+        q_target in proptest::collection::vec(-1.2f64..1.2, 7),
+        dq in proptest::collection::vec(-0.3f64..0.3, 7),
         docked in any::<bool>(),
-        q in proptest::collection::vec(-2.5f64..2.5, 7),
     ) {
-        let chain = stationarm_chain();
-        let target = Isometry3::new(Vector3::new(x, y, z), Vector3::new(rx, ry, rz));
-        let q_start: Vec<f64> = q.iter().zip(&chain.joints).map(|(v, j)| v.clamp(j.limits.0, j.limits.1)).collect();
+        let chain = fixtures::stationarm();
+        // The target: where a configuration puts the tip, with the socket's axis out of it.
+        let mut q_t = q_target.clone();
+        q_t[3] = q_t[3].abs().max(0.6); // the elbow bent: the foot away from the base
+        let tip = chain.fk(&q_t).unwrap();
+        let target = tip * Translation3::new(0.0, 0.0, 0.0);
+        let q_start: Vec<f64> = q_t.iter().zip(&dq).map(|(a, d)| a + d).collect();
         let req = StepRequest {
             chain: &chain,
             base: Isometry3::identity(),
@@ -35,15 +41,29 @@ proptest! {
             swing_docked: docked,
             target,
             pre_approach: None,
+            via_height_m: 0.06,
         };
-        if let Ok(plan) = plan_step(&req, &StepSettings::default(), &solver()) {
-            let first = plan.phases.first().unwrap().trajectory.position(0.0);
-            for (a, b) in first.iter().zip(&q_start) {
-                prop_assert!((a - b).abs() < 1e-9);
+        match plan_geometry(&req, &StepSettings::default(), &solver()) {
+            Ok(plan) => {
+                let first = plan.phases[0].trajectory.position(0.0);
+                for (a, b) in first.iter().zip(&q_start) {
+                    prop_assert!((a - b).abs() < 1e-9);
+                }
+                let mut at = first;
+                for phase in &plan.phases {
+                    let start = phase.trajectory.position(0.0);
+                    prop_assert!(start.iter().zip(&at).all(|(a, b)| (a - b).abs() < 1e-6), "phases join");
+                    at = phase.trajectory.position(phase.trajectory.duration());
+                }
+                let end = chain.fk(&plan.q_goal).unwrap();
+                prop_assert!((end.translation.vector - target.translation.vector).norm() < 1e-6);
+                prop_assert!(chain.within_limits(&plan.q_goal, 1e-9));
             }
-            let end = chain.fk(&plan.q_goal);
-            prop_assert!((end.translation.vector - target.translation.vector).norm() < 1e-5);
-            prop_assert!(chain.within_limits(&plan.q_goal, 1e-9));
+            Err(e) => {
+                // Typed, and saying what failed.
+                let text = e.to_string();
+                prop_assert!(text.contains("unreachable") || text.contains("trajectory"), "{}", text);
+            }
         }
     }
 
@@ -70,4 +90,34 @@ proptest! {
             }
         }
     }
+}
+
+#[test]
+fn at_least_half_of_the_drawn_poses_plan() {
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let chain = fixtures::stationarm();
+    let (mut ok, n) = (0, 48);
+    for _ in 0..n {
+        let q: Vec<f64> = proptest::collection::vec(-1.2f64..1.2, 7)
+            .new_tree(&mut runner)
+            .unwrap()
+            .current();
+        let mut q_t = q.clone();
+        q_t[3] = q_t[3].abs().max(0.6);
+        let target = chain.fk(&q_t).unwrap();
+        let q_start: Vec<f64> = q_t.iter().map(|a| a + 0.1).collect();
+        let req = StepRequest {
+            chain: &chain,
+            base: Isometry3::identity(),
+            q_start,
+            swing_docked: true,
+            target,
+            pre_approach: None,
+            via_height_m: 0.06,
+        };
+        ok += usize::from(plan_geometry(&req, &StepSettings::default(), &solver()).is_ok());
+    }
+    eprintln!("{ok}/{n} planned");
+    assert!(2 * ok >= n, "only {ok} of {n} reachable poses planned");
 }
