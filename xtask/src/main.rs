@@ -1,26 +1,35 @@
 //! Project automation that plain `cargo` cannot do (see matklad/cargo-xtask).
 //!
-//! - `cargo xtask provision`: fetch MuJoCo 3.17.0 and the headless GL packages.
-//! - `cargo xtask walk [ARGS]`: provision, then run the `walk` binary (release).
-//! - `cargo xtask test [ARGS]`: provision, then run every test of the workspace.
-//! - `cargo xtask bench`: provision, then print the benchmark figures (release build).
+//! - `cargo xtask provision`: fetch MuJoCo 3.17.0 and the Debian packages a walk needs.
+//! - `cargo xtask walk [--] [ARGS]`: provision, then run the `walk` binary (release).
+//! - `cargo xtask test [ARGS]`: provision (with the tests' packages), check formatting,
+//!   clippy, the docs and the pure crate's dependencies, then run every test.
+//! - `cargo xtask bench [ARGS]`: provision, then print the benchmark figures (release build).
+//! - `cargo xtask mutants [ARGS]`: mutation testing of the safety-critical files.
 
+mod checks;
+mod mutants;
 mod provision;
 
 use std::process::{Command, ExitCode};
 
 use anyhow::{bail, Context, Result};
+use provision::Purpose;
 
 const HELP: &str = "\
 cargo xtask <TASK> [ARGS...]
 
 Tasks:
-  provision       install what the build needs (MuJoCo 3.17.0, Mesa EGL); idempotent
-  walk [ARGS]     provision, then `cargo run --release --bin walk -- ARGS`
-  test [ARGS]     provision, then `cargo test --workspace ARGS`
-  bench           provision, then `cargo run --release --bin bench`: real-time factor,
-                  frames/s and bytes/frame per quality preset, PNG levels, pipelined vs
-                  sequential frame writing, IK solves/s
+  provision       install what a walk needs (MuJoCo 3.17.0, Mesa EGL, fonts, ffmpeg); idempotent
+  walk [ARGS]     provision, then `cargo run --release --bin walk -- ARGS` (a leading `--` is
+                  dropped, so `cargo xtask walk -- --video` and `cargo xtask walk --video` agree)
+  test [ARGS]     provision (also Chromium and Slurm for the tests), then cargo fmt --check,
+                  cargo clippy --workspace --all-targets -D warnings, cargo doc --no-deps with
+                  warnings denied, the check that stationarm-kinematics does not depend on
+                  mujoco-rs, and `cargo test --workspace ARGS`
+  bench [ARGS]    provision, then `cargo run --release --bin bench -- ARGS` (--quick: shorter):
+                  each goal of issue 11 as a ratio measured in the same run
+  mutants [ARGS]  cargo-mutants (installed if missing) on the safety-critical files
 ";
 
 fn main() -> ExitCode {
@@ -33,23 +42,36 @@ fn main() -> ExitCode {
     }
 }
 
+/// The arguments after the task, without a leading `--` (the `cargo run -- ARGS` habit).
+fn task_args(rest: Vec<String>) -> Vec<String> {
+    match rest.first().map(String::as_str) {
+        Some("--") => rest.into_iter().skip(1).collect(),
+        _ => rest,
+    }
+}
+
 fn run() -> Result<()> {
     let mut args = std::env::args().skip(1);
     let task = args.next();
-    let rest: Vec<String> = args.collect();
+    let rest = task_args(args.collect());
     match task.as_deref() {
-        Some("provision") => provision::provision(),
+        Some("provision") => provision::provision(Purpose::Run),
         Some("walk") => {
-            provision::provision()?;
+            provision::provision(Purpose::Run)?;
             cargo(&["run", "--release", "--bin", "walk", "--"], &rest)
         }
         Some("test") => {
-            provision::provision()?;
+            provision::provision(Purpose::Test)?;
+            checks::all()?;
             cargo(&["test", "--workspace"], &rest)
         }
         Some("bench") => {
-            provision::provision()?;
+            provision::provision(Purpose::Run)?;
             cargo(&["run", "--release", "--bin", "bench", "--"], &rest)
+        }
+        Some("mutants") => {
+            provision::provision(Purpose::Test)?;
+            mutants::run(&rest)
         }
         Some("-h" | "--help" | "help") | None => {
             print!("{HELP}");
@@ -60,7 +82,7 @@ fn run() -> Result<()> {
 }
 
 /// Runs `cargo FIXED... EXTRA...` from the workspace root and fails when it fails.
-fn cargo(fixed: &[&str], extra: &[String]) -> Result<()> {
+pub fn cargo(fixed: &[&str], extra: &[String]) -> Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(&cargo)
         .current_dir(provision::project_root())
@@ -72,4 +94,20 @@ fn cargo(fixed: &[&str], extra: &[String]) -> Result<()> {
         bail!("`cargo {}` failed ({status})", fixed.join(" "));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::task_args;
+
+    #[test]
+    fn a_leading_double_dash_is_dropped() {
+        let v = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(task_args(v(&["--", "--video"])), v(&["--video"]));
+        assert_eq!(task_args(v(&["--video"])), v(&["--video"]));
+        assert_eq!(
+            task_args(v(&["--video", "--", "x"])),
+            v(&["--video", "--", "x"])
+        );
+    }
 }

@@ -20,15 +20,21 @@ const WHEEL_SHA256: &str = "d66928d86a2d1b601bbaa4dc11db50214d17d5301bb8afd84721
 const LIB_IN_WHEEL: &str = "mujoco/libmujoco.so.3.17.0";
 const LIB_NAME: &str = "libmujoco.so.3.17.0";
 const LIB_SHA256: &str = "23496b023ee80fb61ab71167e94bc649f9941710fde96b18bb8204fb332523ad";
-/// Debian packages: EGL on Mesa's software rasteriser (llvmpipe) for the frames; fontconfig's
-/// headers (the plots' font lookup builds against them) and a font for the plots' text.
-const GL_PACKAGES: &[&str] = &[
+/// Debian packages the build and a walk need: EGL on Mesa's software rasteriser (llvmpipe)
+/// for the frames; fontconfig's headers (the plots' font lookup builds against them) and a
+/// font for the plots' text; ffmpeg for `--video` (walk.mp4; without it, walk.apng).
+const RUN_PACKAGES: &[&str] = &[
     "libegl1",
     "libegl-mesa0",
     "libgl1-mesa-dri",
     "libfontconfig1-dev",
     "fonts-dejavu-core",
+    "ffmpeg",
 ];
+
+/// What the tests need besides: headless Chromium (the report page is loaded in a real
+/// browser) and Slurm with munge (a single-node cluster runs a sharded sweep).
+const TEST_PACKAGES: &[&str] = &["chromium", "slurm-wlm", "munge"];
 
 /// The workspace root (the folder above `xtask/`).
 pub fn project_root() -> PathBuf {
@@ -38,8 +44,17 @@ pub fn project_root() -> PathBuf {
         .to_path_buf()
 }
 
+/// What to provision.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Purpose {
+    /// Building and running walks.
+    Run,
+    /// Running the tests too.
+    Test,
+}
+
 /// Installs whatever is missing; quick when everything is already there.
-pub fn provision() -> Result<()> {
+pub fn provision(purpose: Purpose) -> Result<()> {
     if !(cfg!(target_os = "linux") && cfg!(target_arch = "x86_64")) {
         bail!(
             "provisioning supports Linux x86_64 only; elsewhere point MUJOCO_DYNAMIC_LINK_DIR at \
@@ -47,7 +62,11 @@ pub fn provision() -> Result<()> {
         );
     }
     provision_mujoco()?;
-    provision_gl()
+    let mut packages = RUN_PACKAGES.to_vec();
+    if purpose == Purpose::Test {
+        packages.extend(TEST_PACKAGES);
+    }
+    provision_debian(&packages)
 }
 
 fn provision_mujoco() -> Result<()> {
@@ -124,8 +143,8 @@ fn provision_mujoco() -> Result<()> {
     Ok(())
 }
 
-fn provision_gl() -> Result<()> {
-    let missing: Vec<&str> = GL_PACKAGES
+fn provision_debian(packages: &[&str]) -> Result<()> {
+    let missing: Vec<&str> = packages
         .iter()
         .copied()
         .filter(|p| !deb_installed(p))
@@ -136,8 +155,9 @@ fn provision_gl() -> Result<()> {
     let list = missing.join(" ");
     if !is_root() {
         bail!(
-            "headless rendering and plots need the Debian packages {list}; install them with:\n  \
-             sudo apt-get update && sudo apt-get install -y {list}"
+            "the Debian packages {list} are missing (headless rendering, plots, video, and for \
+             the tests a browser and Slurm); install them with:\n  \
+             sudo apt-get update && sudo apt-get install -y --no-install-recommends {list}"
         );
     }
     eprintln!("xtask: installing {list} ...");
