@@ -13,7 +13,7 @@ use stationarm::config::WalkConfig;
 use stationarm::exec::run_walk;
 use stationarm::sim::Perturbation;
 
-const GOLDEN: &str = "1c1b559dd4b4fa8b8ed28af9c82cbc1852e2bad366e1d7933d726a34c0b77dab";
+const GOLDEN: &str = "b43509eeaaa3de3b3bbd9a0ac6b05bbd481265650e64591ba2516588abaad2e0";
 
 fn telemetry_hash() -> String {
     let dir = tempfile::tempdir().unwrap();

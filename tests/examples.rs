@@ -3,23 +3,24 @@
 
 use std::process::Command;
 
-/// The built example `name`: `cargo test` builds examples with the tests; a run of this file
-/// alone (`cargo test --test examples`) builds it here.
+/// The example `name`, built now with the profile of this test (a no-op when it is up to
+/// date, so a stale binary of an older source is never run).
 fn example(name: &str) -> std::path::PathBuf {
     let exe = std::env::current_exe().unwrap();
-    let target = exe.parent().unwrap().parent().unwrap();
-    let path = target.join("examples").join(name);
-    if !path.exists() {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let status = Command::new(cargo)
-            .args(["build", "--quiet", "--example", name])
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .status()
-            .unwrap();
-        assert!(status.success(), "cargo build --example {name}");
-        return target.parent().unwrap().join("debug/examples").join(name);
+    let profile_dir = exe.parent().unwrap().parent().unwrap();
+    let release = profile_dir.file_name().is_some_and(|n| n == "release");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.args(["build", "--quiet", "--example", name])
+        .current_dir(env!("CARGO_MANIFEST_DIR"));
+    if release {
+        cmd.arg("--release");
     }
-    path
+    assert!(
+        cmd.status().unwrap().success(),
+        "cargo build --example {name}"
+    );
+    profile_dir.join("examples").join(name)
 }
 
 fn run(name: &str) -> String {

@@ -132,7 +132,18 @@ fn random_routes_keep_a_foot_latched_at_every_step() {
                 }
             }
             Err(e @ WalkError::NoRoute { .. }) => eprintln!("{goal}: {e}"),
-            Err(e) => panic!("{goal}: {e}"),
+            // On a perturbed station a step planned on the nominal one may not clear its
+            // margins from where the arm really is: refused before it moves, the arm held.
+            Err(e @ WalkError::Plan { .. }) => {
+                eprintln!("{goal}: {}", stationarm::exec::error_chain(&e));
+                let report: serde_json::Value = serde_json::from_str(
+                    &std::fs::read_to_string(dir.path().join("run/report.json")).unwrap(),
+                )
+                .unwrap();
+                assert_eq!(report["failure"]["kind"], "planning");
+                walked += report["steps"].as_array().map_or(0, Vec::len);
+            }
+            Err(e) => panic!("{goal}: {}", stationarm::exec::error_chain(&e)),
         }
         let text =
             std::fs::read_to_string(dir.path().join("run/telemetry.csv")).unwrap_or_default();

@@ -82,7 +82,7 @@ impl Default for StepSettings {
             profile: Profile::Trapezoid,
             joint_velocity_rad_s: 0.5,
             joint_acceleration_rad_s2: 0.8,
-            grid_m: 0.0005,
+            grid_m: 0.002,
             transfer: Transfer::Spline,
             blend_acceleration_rad_s2: 0.8,
             settle_s: 0.5,

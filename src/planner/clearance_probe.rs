@@ -65,10 +65,10 @@ impl<'s> ClearanceProbe<'s> {
         self.sim
     }
 
-    /// The smallest clearance along `plan` and its joint travel (rad, sum of |Δq|), starting
-    /// from `q_start`: every phase sampled every `dt` seconds (at least once), its end included.
-    pub fn along(&mut self, plan: &StepPlan, q_start: &[f64], dt: f64) -> (Clearance, f64) {
-        let mut worst: Option<Clearance> = None;
+    /// The configurations along `plan` from `q_start`: every phase sampled every `dt` seconds
+    /// (at least once), its end included, and the joint travel (rad, sum of |Δq|).
+    fn samples(plan: &StepPlan, q_start: &[f64], dt: f64) -> (Vec<Vec<f64>>, f64) {
+        let mut out = Vec::new();
         let mut travel = 0.0;
         let mut prev = q_start.to_vec();
         for phase in &plan.phases {
@@ -77,19 +77,81 @@ impl<'s> ClearanceProbe<'s> {
             for k in 1..=n {
                 let q = traj.position(traj.duration() * k as f64 / n as f64);
                 travel += q.iter().zip(&prev).map(|(a, b)| (a - b).abs()).sum::<f64>();
-                let c = self.at(&q);
-                if worst.is_none_or(|w| c.min() < w.min()) {
-                    worst = Some(c);
-                }
-                prev = q;
+                prev.clone_from(&q);
+                out.push(q);
             }
         }
-        let none = Clearance {
-            station: CLEARANCE_REACH,
-            self_links: CLEARANCE_REACH,
-            station_pair: (0, 0),
-            self_pair: (0, 0),
-        };
-        (worst.unwrap_or(none), travel)
+        (out, travel)
+    }
+
+    /// The smallest clearances along `plan` (to the station and between links, each the
+    /// minimum over the samples, with its pair) and its joint travel (rad, sum of |Δq|),
+    /// starting from `q_start`: every phase sampled every `dt` seconds (at least once), its end
+    /// included.
+    pub fn along(&mut self, plan: &StepPlan, q_start: &[f64], dt: f64) -> (Clearance, f64) {
+        let (samples, travel) = Self::samples(plan, q_start, dt);
+        let worst = samples.iter().fold(NONE, |w, q| w.min_each(&self.at(q)));
+        (worst, travel)
+    }
+
+    /// Whether `plan` keeps `margins` (station, own links; m) at every sample of
+    /// [`ClearanceProbe::along`]: `Ok((smallest clearance, travel))` when it does, `Err` with
+    /// the first sample found below a margin when it does not. Samples are looked at coarse to
+    /// fine (every 8th, then the 4th, 2nd and the rest), so a blocked path is usually found
+    /// after a few measurements.
+    pub fn clears(
+        &mut self,
+        plan: &StepPlan,
+        q_start: &[f64],
+        dt: f64,
+        margins: (f64, f64),
+    ) -> Result<(Clearance, f64), Clearance> {
+        let (samples, travel) = Self::samples(plan, q_start, dt);
+        let mut worst = NONE;
+        for i in coarse_to_fine(samples.len()) {
+            let c = self.at(&samples[i]);
+            if c.station < margins.0 || c.self_links < margins.1 {
+                return Err(c);
+            }
+            worst = worst.min_each(&c);
+        }
+        Ok((worst, travel))
+    }
+}
+
+/// Nothing within reach.
+const NONE: Clearance = Clearance {
+    station: CLEARANCE_REACH,
+    self_links: CLEARANCE_REACH,
+    station_pair: (0, 0),
+    self_pair: (0, 0),
+};
+
+/// The indices `0..n`, each once: multiples of 8 first, then of 4, of 2, then the rest.
+fn coarse_to_fine(n: usize) -> impl Iterator<Item = usize> {
+    [8usize, 4, 2, 1]
+        .into_iter()
+        .enumerate()
+        .flat_map(move |(level, stride)| {
+            (0..n)
+                .step_by(stride)
+                .filter(move |i| level == 0 || i % (2 * stride) != 0)
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::coarse_to_fine;
+
+    #[test]
+    fn coarse_to_fine_visits_every_index_once_coarse_first() {
+        for n in [0, 1, 7, 8, 9, 33] {
+            let order: Vec<usize> = coarse_to_fine(n).collect();
+            let mut sorted = order.clone();
+            sorted.sort_unstable();
+            assert_eq!(sorted, (0..n).collect::<Vec<_>>(), "n = {n}");
+            let first: Vec<usize> = (0..n).step_by(8).collect();
+            assert_eq!(order[..first.len()], first[..], "n = {n}");
+        }
     }
 }

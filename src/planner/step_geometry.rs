@@ -144,39 +144,135 @@ pub fn limit_violation(
     None
 }
 
+/// The lift-off of a step: its straight line (when the swing foot starts docked) and where
+/// it ends. The same for every candidate of a step, so planners compute it once.
+#[derive(Debug, Clone)]
+pub struct Lift {
+    line: Option<CartesianLine>,
+    q: Vec<f64>,
+    pose: Isometry3<f64>,
+    axis: Vector3<f64>,
+}
+
+/// The lift-off of `req`: straight out along the swing foot's axis when it starts docked.
+pub fn plan_lift(
+    req: &StepRequest<'_>,
+    settings: &StepSettings,
+    solver: &IkSolver,
+) -> Result<Lift, PlanError> {
+    let chain = req.chain;
+    let start_pose = chain.fk(&req.q_start).map_err(|e| PlanError::Unusable {
+        reason: e.to_string(),
+    })?;
+    let axis = start_pose.rotation * Vector3::z();
+    if !(req.swing_docked && settings.lift_m > 0.0) {
+        return Ok(Lift {
+            line: None,
+            q: req.q_start.clone(),
+            pose: start_pose,
+            axis,
+        });
+    }
+    let lifted = along_axis(&start_pose, settings.lift_m);
+    let line = straight_line(chain, solver, settings, &req.q_start, &lifted).map_err(|source| {
+        PlanError::Trajectory {
+            phase: "lift-off",
+            source,
+        }
+    })?;
+    Ok(Lift {
+        q: line.end().to_vec(),
+        line: Some(line),
+        pose: lifted,
+        axis,
+    })
+}
+
+/// The target socket's latch frame in the base foot's.
+fn target_in_base(req: &StepRequest<'_>) -> Isometry3<f64> {
+    req.base.inverse() * req.target
+}
+
+/// The approach of `req` from the pre-approach configuration `q_pre`: straight down the
+/// target socket's axis to the docked pose. The same for every via height of a branch.
+pub fn plan_approach(
+    req: &StepRequest<'_>,
+    settings: &StepSettings,
+    solver: &IkSolver,
+    q_pre: &[f64],
+) -> Result<CartesianLine, PlanError> {
+    let target = target_in_base(req);
+    straight_line(req.chain, solver, settings, q_pre, &target).map_err(|e| match e {
+        TrajectoryError::LineNotTrackable { source, .. } => PlanError::Unreachable {
+            waypoint: "docked",
+            source,
+        },
+        other => PlanError::Trajectory {
+            phase: "approach",
+            source: other,
+        },
+    })
+}
+
+/// The step of `req` through its lift-off, a transfer over the guide arc of
+/// `req.via_height_m` to `q_pre`, and its approach.
+pub fn assemble(
+    req: &StepRequest<'_>,
+    settings: &StepSettings,
+    solver: &IkSolver,
+    lift: &Lift,
+    q_pre: &[f64],
+    approach: &CartesianLine,
+) -> Result<StepPlan, PlanError> {
+    let chain = req.chain;
+    let target = target_in_base(req);
+    let guide = Guide {
+        from: lift.pose,
+        to: along_axis(&target, settings.approach_m),
+        from_axis: lift.axis,
+        to_axis: target.rotation * Vector3::z(),
+        height: req.via_height_m,
+    };
+    let waypoints = via_waypoints(chain, solver, settings, &guide, &lift.q, q_pre)?;
+    let transfer =
+        transfer(settings, chain.dof(), &waypoints).map_err(|source| PlanError::Trajectory {
+            phase: "transfer",
+            source,
+        })?;
+    let mut phases = Vec::with_capacity(3);
+    if let Some(line) = &lift.line {
+        phases.push(Phase {
+            name: "lift-off",
+            trajectory: Box::new(line.clone()),
+        });
+    }
+    phases.push(Phase {
+        name: "transfer",
+        trajectory: transfer,
+    });
+    phases.push(Phase {
+        name: "approach",
+        trajectory: Box::new(approach.clone()),
+    });
+    Ok(StepPlan {
+        phases,
+        q_goal: approach.end().to_vec(),
+    })
+}
+
 /// Plans one step. All IK is solved here, before any motion.
 pub fn plan_geometry(
     req: &StepRequest<'_>,
     settings: &StepSettings,
     solver: &IkSolver,
 ) -> Result<StepPlan, PlanError> {
-    let chain = req.chain;
-    let target = req.base.inverse() * req.target;
-    let traj_err = |phase: &'static str| move |source| PlanError::Trajectory { phase, source };
-    let mut phases = Vec::new();
-    let start_pose = chain.fk(&req.q_start).map_err(|e| PlanError::Unusable {
-        reason: e.to_string(),
-    })?;
-    let lift_axis = start_pose.rotation * Vector3::z();
-    let (q_lifted, lifted_pose) = if req.swing_docked && settings.lift_m > 0.0 {
-        let lifted = along_axis(&start_pose, settings.lift_m);
-        let lift = straight_line(chain, solver, settings, &req.q_start, &lifted)
-            .map_err(traj_err("lift-off"))?;
-        let q = lift.end().to_vec();
-        phases.push(Phase {
-            name: "lift-off",
-            trajectory: Box::new(lift),
-        });
-        (q, lifted)
-    } else {
-        (req.q_start.clone(), start_pose)
-    };
-    let pre_approach = along_axis(&target, settings.approach_m);
+    let lift = plan_lift(req, settings, solver)?;
+    let pre_approach = along_axis(&target_in_base(req), settings.approach_m);
     let q_pre = match &req.pre_approach {
         Some(q) => q.clone(),
         None => {
             solver
-                .solve(chain, &pre_approach, &q_lifted)
+                .solve(req.chain, &pre_approach, &lift.q)
                 .map_err(|source| PlanError::Unreachable {
                     waypoint: "pre-approach",
                     source,
@@ -184,35 +280,8 @@ pub fn plan_geometry(
                 .q
         }
     };
-    let guide = Guide {
-        from: lifted_pose,
-        to: pre_approach,
-        from_axis: lift_axis,
-        to_axis: target.rotation * Vector3::z(),
-        height: req.via_height_m,
-    };
-    let waypoints = via_waypoints(chain, solver, settings, &guide, &q_lifted, &q_pre)?;
-    phases.push(Phase {
-        name: "transfer",
-        trajectory: transfer(settings, chain.dof(), &waypoints).map_err(traj_err("transfer"))?,
-    });
-    let approach =
-        straight_line(chain, solver, settings, &q_pre, &target).map_err(|e| match e {
-            TrajectoryError::LineNotTrackable { source, .. } => PlanError::Unreachable {
-                waypoint: "docked",
-                source,
-            },
-            other => PlanError::Trajectory {
-                phase: "approach",
-                source: other,
-            },
-        })?;
-    let q_goal = approach.end().to_vec();
-    phases.push(Phase {
-        name: "approach",
-        trajectory: Box::new(approach),
-    });
-    Ok(StepPlan { phases, q_goal })
+    let approach = plan_approach(req, settings, solver, &q_pre)?;
+    assemble(req, settings, solver, &lift, &q_pre, &approach)
 }
 
 /// The transfer's guide arc: the chord from the lift-off end to the pre-approach pose, pushed

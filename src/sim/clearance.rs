@@ -23,6 +23,27 @@ impl Clearance {
     pub fn min(&self) -> f64 {
         self.station.min(self.self_links)
     }
+
+    /// The smaller distance of each kind, with its pair, of `self` and `other` (e.g. the
+    /// minima along a path: the station's and the links' may come from different samples).
+    pub fn min_each(&self, other: &Clearance) -> Clearance {
+        let (station, station_pair) = if other.station < self.station {
+            (other.station, other.station_pair)
+        } else {
+            (self.station, self.station_pair)
+        };
+        let (self_links, self_pair) = if other.self_links < self.self_links {
+            (other.self_links, other.self_pair)
+        } else {
+            (self.self_links, self.self_pair)
+        };
+        Clearance {
+            station,
+            self_links,
+            station_pair,
+            self_pair,
+        }
+    }
 }
 
 /// The pairs of geoms watched, fixed at load.
@@ -127,5 +148,41 @@ impl GeomPairs {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Clearance;
+
+    fn c(station: f64, self_links: f64, pairs: usize) -> Clearance {
+        Clearance {
+            station,
+            self_links,
+            station_pair: (pairs, pairs),
+            self_pair: (pairs + 1, pairs + 1),
+        }
+    }
+
+    #[test]
+    fn minima_of_each_kind_come_from_the_sample_that_has_them() {
+        // The station comes closest in the first sample, the links in the second: a path's
+        // clearance is both, not the sample with the smaller of the two.
+        let m = c(0.004, 0.010, 10).min_each(&c(0.008, 0.002, 20));
+        assert_eq!(m, c(0.004, 0.002, 0).with_pairs((10, 10), (21, 21)));
+        assert_eq!(
+            c(0.004, 0.010, 10)
+                .min_each(&c(0.004, 0.010, 20))
+                .station_pair,
+            (10, 10)
+        );
+    }
+
+    impl Clearance {
+        fn with_pairs(mut self, station: (usize, usize), links: (usize, usize)) -> Self {
+            self.station_pair = station;
+            self.self_pair = links;
+            self
+        }
     }
 }

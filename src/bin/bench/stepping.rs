@@ -12,11 +12,22 @@ use crate::{goal, median, model};
 
 /// Seconds of a bare loop of `steps` `mj_step` calls from the `home` keyframe.
 pub fn bare_loop(steps: usize) -> Result<f64> {
+    bare_loop_with(steps, None)
+}
+
+/// Seconds of a bare loop of `steps` `mj_step` calls from the `home` keyframe, with the
+/// equality constraint `weld` (if any) switched on: the physics of an arm standing latched.
+fn bare_loop_with(steps: usize, weld: Option<&str>) -> Result<f64> {
     let m = MjModel::from_xml(model()).map_err(|e| anyhow::anyhow!("{e}"))?;
     let mut d = MjData::new(&m);
     let key = m.name_to_id(MjtObjBase::mjOBJ_KEY, "home").unwrap_or(0);
     d.reset_keyframe(key)
         .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    if let Some(name) = weld {
+        let id = m.name_to_id(MjtObjBase::mjOBJ_EQUALITY, name);
+        let id = id.ok_or_else(|| anyhow::anyhow!("no equality `{name}` in the model"))?;
+        d.eq_active_mut()[id] = true;
+    }
     let t = Instant::now();
     for _ in 0..steps {
         d.step();
@@ -33,14 +44,21 @@ pub fn report(quick: bool) -> Result<f64> {
     let mut walk = Vec::new();
     let mut planning = Vec::new();
     let mut bare = Vec::new();
+    let mut latched = Vec::new();
     for _ in 0..reps {
         let t = Instant::now();
         let r = run_walk(&cfg)?;
         walk.push(t.elapsed().as_secs_f64());
         planning.push(r.planning_time_s);
         bare.push(bare_loop(steps)?);
+        latched.push(bare_loop_with(steps, Some("weld_a_s0"))?);
     }
-    let (walk, planning, bare) = (median(walk), median(planning), median(bare));
+    let (walk, planning, bare, latched) = (
+        median(walk),
+        median(planning),
+        median(bare),
+        median(latched),
+    );
     println!(
         "\n1. stepping: the default walk, --no-render, {steps} physics steps (median of {reps})"
     );
@@ -48,6 +66,11 @@ pub fn report(quick: bool) -> Result<f64> {
         "   bare mj_step loop          {:>8.3} s  ({:.0} steps/s)",
         bare,
         steps as f64 / bare
+    );
+    println!(
+        "   bare loop, foot A welded   {:>8.3} s  (the physics of a latched arm: {:.2}x the bare loop)",
+        latched,
+        latched / bare
     );
     println!(
         "   run_walk in-process        {:>8.3} s  (planning {:.3} s, {:.0}x real time)",

@@ -98,6 +98,9 @@ pub struct IkOptions {
     pub task: Task,
 }
 
+/// Starts of the numeric fallback after the closed form found no solution.
+pub const CLOSED_FORM_FALLBACK_STARTS: usize = 4;
+
 impl Default for IkOptions {
     fn default() -> Self {
         Self {
@@ -239,8 +242,9 @@ impl IkSolver {
         if let Some(sol) = self.closed_form_solution(chain, target, task, q_current) {
             return Ok(sol);
         }
-        let extra = self.options.extra_starts;
-        let mut all = Search::new(chain, &self.options, target, task, q_current)?
+        let options = self.fallback_options(chain, task);
+        let extra = options.extra_starts;
+        let mut all = Search::new(chain, &options, target, task, q_current)?
             .run(|converged, attempts| converged > 0 && attempts > extra)?;
         Ok(all.swap_remove(0))
     }
@@ -283,8 +287,26 @@ impl IkSolver {
                     .collect());
             }
         }
-        Search::new(chain, &self.options, target, task, q_current)?
+        let options = self.fallback_options(chain, task);
+        let starts = starts.min(options.max_attempts);
+        Search::new(chain, &options, target, task, q_current)?
             .run(|converged, attempts| attempts > starts && converged > 0)
+    }
+
+    /// The numeric solver's options for a call: these options, or — after the closed form
+    /// found no solution — a short search of [`CLOSED_FORM_FALLBACK_STARTS`] starts, since the
+    /// closed form finds every solution the sampled redundancy parameter reaches, and a pose it
+    /// misses is almost always out of reach (where the full search would spend its whole
+    /// budget in vain).
+    fn fallback_options(&self, chain: &Chain, task: Task) -> IkOptions {
+        match self.closed_form_for(chain, task) {
+            Some(_) => IkOptions {
+                max_attempts: self.options.max_attempts.min(CLOSED_FORM_FALLBACK_STARTS),
+                extra_starts: 0,
+                ..self.options.clone()
+            },
+            None => self.options.clone(),
+        }
     }
 
     /// The chain's closed-form solver, when this call may use it: a full-pose task with the
