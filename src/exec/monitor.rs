@@ -1,12 +1,15 @@
 //! What is watched during a step, every physics step: the base foot's drift from its socket,
 //! unexpected contacts, the latch loads; every `1 / clearance_hz`: the clearance to the station
-//! and between the arm's links (a self-penetration counts as a contact).
+//! and between the arm's links (a self-penetration counts as a contact). A clearance
+//! measurement is skipped when the arm has moved too little since the last one to come closer
+//! than the smallest distances already seen ([`Sim::motion_since`]): the minima are those of
+//! measuring every time.
 
 use std::collections::BTreeSet;
 
 use crate::model::Foot;
 use crate::planner::CLEARANCE_REACH;
-use crate::sim::Sim;
+use crate::sim::{ArmPose, Clearance, Sim};
 
 /// The smallest and largest values seen during one step.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,6 +28,10 @@ pub struct StepWatch {
     pub force_n: f64,
     /// Largest latch torque, N·m.
     pub torque_nm: f64,
+    /// The last clearance measured and the arm's configuration then.
+    last: Option<(Clearance, ArmPose)>,
+    /// Clearance measurements made (the rest were skipped as unable to set a new minimum).
+    pub clearance_measurements: usize,
 }
 
 impl Default for StepWatch {
@@ -37,6 +44,8 @@ impl Default for StepWatch {
             contacts: BTreeSet::new(),
             force_n: 0.0,
             torque_nm: 0.0,
+            last: None,
+            clearance_measurements: 0,
         }
     }
 }
@@ -68,13 +77,25 @@ impl StepWatch {
             self.force_n = self.force_n.max(force);
             self.torque_nm = self.torque_nm.max(torque);
         }
-        if with_clearance {
+        if with_clearance && !self.cannot_come_closer(sim) {
             let c = sim.clearance_now(foot, CLEARANCE_REACH);
+            self.clearance_measurements += 1;
             self.station_m = self.station_m.min(c.station);
             self.self_m = self.self_m.min(c.self_links);
             if c.self_links < 0.0 {
                 self.contacts.insert(c.self_pair);
             }
+            self.last = Some((c, sim.arm_pose()));
         }
+    }
+
+    /// Whether the arm moved too little since the last measurement for either distance to
+    /// drop below its minimum so far (or the links' below zero).
+    fn cannot_come_closer(&self, sim: &Sim) -> bool {
+        self.last.as_ref().is_some_and(|(c, pose)| {
+            let moved = sim.motion_since(pose);
+            c.station - moved.world >= self.station_m
+                && c.self_links - moved.links >= self.self_m.max(0.0)
+        })
     }
 }

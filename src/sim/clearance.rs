@@ -120,28 +120,30 @@ impl GeomPairs {
             station_pair: (0, 0),
             self_pair: (0, 0),
         };
-        // Bounding spheres first: pairs farther apart than `reach` need no exact distance.
-        let far = |data: &MjData<Box<MjModel>>, a: usize, b: usize| {
+        // Bounding spheres first: a pair whose spheres are farther apart than the smallest
+        // distance found so far cannot be closer, and needs no exact distance (nor does the
+        // exact one need to look farther).
+        let far = |data: &MjData<Box<MjModel>>, a: usize, b: usize, best: f64| {
             let (pa, pb) = (data.geom_xpos()[a], data.geom_xpos()[b]);
             let rb = data.model().geom_rbound();
             let d2 = (0..3).map(|i| (pa[i] - pb[i]).powi(2)).sum::<f64>();
-            d2.sqrt() - rb[a] - rb[b] > reach
+            d2.sqrt() - rb[a] - rb[b] > best
         };
         for &(a, body, o) in &self.station {
-            if body == excluded || far(data, a, o) {
+            if body == excluded || far(data, a, o, out.station) {
                 continue;
             }
-            let d = data.geom_distance(a, o, reach, None);
+            let d = data.geom_distance(a, o, out.station, None);
             if d < out.station {
                 out.station = d;
                 out.station_pair = (a, o);
             }
         }
         for &(a, b) in &self.self_links {
-            if far(data, a, b) {
+            if far(data, a, b, out.self_links) {
                 continue;
             }
-            let d = data.geom_distance(a, b, reach, None);
+            let d = data.geom_distance(a, b, out.self_links, None);
             if d < out.self_links {
                 out.self_links = d;
                 out.self_pair = (a, b);

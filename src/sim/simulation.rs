@@ -40,6 +40,8 @@ pub struct Sim {
     bias: Vec<f64>,
     /// MuJoCo's warning counters after the last step.
     warnings: [i32; WARNING_NAMES.len()],
+    /// Largest distance from a joint axis to a point of the arm's geoms, m.
+    pub(super) arm_extent: f64,
 }
 
 pub(crate) fn iso_from(pos: &[f64; 3], mat: &[f64; 9]) -> Isometry3<f64> {
@@ -109,6 +111,7 @@ impl Sim {
         let station = StationModel::new(&model, spec)?;
         let socket_bodies: Vec<usize> = station.sockets.iter().map(|s| s.body).collect();
         let pairs = GeomPairs::new(&model, &station.arm, &socket_bodies);
+        let arm_extent = super::motion::arm_extent(&model, &station.arm);
         let probe = Probe::new(model.clone());
         let data = MjData::new(Box::new(model));
         let bias = vec![0.0; station.arm.dof()];
@@ -121,6 +124,7 @@ impl Sim {
             nominal_sockets: Vec::new(),
             bias,
             warnings: [0; WARNING_NAMES.len()],
+            arm_extent,
         };
         sim.data.forward();
         sim.nominal_sockets = (0..sim.station.sockets.len())
