@@ -10,6 +10,7 @@ use stationarm_kinematics::trajectory::{JointTrajectory, PointToPoint, Profile};
 
 use super::runner::Runner;
 use super::WalkError;
+use crate::config::WalkConfig;
 use crate::model::{chain_order, ArmTask, Foot};
 use crate::planner::{joint_limits, straight_line, ClearanceProbe, PlanError};
 
@@ -112,18 +113,9 @@ pub fn dock(
             }
         }
         runner.hold(step.settle_s)?;
-        let (pos_mm, ang_deg) =
-            landing_error(&runner.sim.foot_pose(swing), &runner.sim.socket_pose(to));
+        let (pos_mm, ang_deg, captured) = capture_check(runner, &cfg, swing, to);
         (docking.position_mm, docking.orientation_deg) = (pos_mm, ang_deg);
-        let orientation_ok = match cfg.arm.task {
-            ArmTask::Pose => ang_deg <= capture.orientation_rad.to_degrees(),
-            ArmTask::PositionAxis => {
-                axis_angle(&runner.sim.foot_pose(swing), &runner.sim.socket_pose(to))
-                    <= capture.orientation_rad
-            }
-            ArmTask::Position => true,
-        };
-        if pos_mm <= capture.position_m * 1000.0 && orientation_ok {
+        if captured {
             docking.captured = true;
             return Ok(docking);
         }
@@ -133,6 +125,29 @@ pub fn dock(
         back_off(runner, &chain, &solver, base)?;
     }
     Ok(docking)
+}
+
+/// The landing error of foot `swing` on socket `to` (mm, deg) and whether it is within the
+/// capture tolerance for the arm's task (the orientation judged on what the task controls).
+fn capture_check(
+    runner: &Runner<'_>,
+    cfg: &WalkConfig,
+    swing: Foot,
+    to: usize,
+) -> (f64, f64, bool) {
+    let capture = &cfg.capture;
+    let (foot, socket) = (runner.sim.foot_pose(swing), runner.sim.socket_pose(to));
+    let (pos_mm, ang_deg) = landing_error(&foot, &socket);
+    let orientation_ok = match cfg.arm.task {
+        ArmTask::Pose => ang_deg <= capture.orientation_rad.to_degrees(),
+        ArmTask::PositionAxis => axis_angle(&foot, &socket) <= capture.orientation_rad,
+        ArmTask::Position => true,
+    };
+    (
+        pos_mm,
+        ang_deg,
+        pos_mm <= capture.position_m * 1000.0 && orientation_ok,
+    )
 }
 
 /// The approach corrected to `goal` (the socket as seen, in the base frame), from `q_now`:

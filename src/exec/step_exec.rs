@@ -112,35 +112,7 @@ pub fn execute_step(
     )?;
     let step = replanned.as_ref().unwrap_or(nominal);
     let t0 = runner.sim.time();
-    runner.start_step(StepWatch::on(base, from));
-    runner
-        .sim
-        .release(swing)
-        .map_err(|source| WalkError::Stopped { index, source })?;
-    let (approach, before) =
-        step.planned
-            .plan
-            .phases
-            .split_last()
-            .ok_or_else(|| WalkError::Plan {
-                index,
-                from: name(runner, from),
-                to: name(runner, to),
-                source: Box::new(crate::planner::PlanError::Unusable {
-                    reason: "no phases".into(),
-                }),
-            })?;
-    for phase in before {
-        runner.play(base, phase.trajectory.as_ref())?;
-    }
-    let docking = dock(runner, base, base_pose, to, approach.trajectory.as_ref())?;
-    let mut jump_mm = 0.0;
-    if docking.captured {
-        let before = runner.sim.foot_pose(swing).translation.vector;
-        runner.sim.latch(swing, to);
-        runner.hold(runner.cfg().step.hold_s)?;
-        jump_mm = (runner.sim.foot_pose(swing).translation.vector - before).norm() * 1000.0;
-    }
+    let (docking, jump_mm) = move_and_dock(runner, index, stance, base_pose, step)?;
     let watch = std::mem::take(&mut runner.watch);
     let report = step_report(
         runner,
@@ -178,6 +150,45 @@ pub fn execute_step(
         failure,
         next: step.next.clone(),
     })
+}
+
+/// Releases the swing foot, plays the step's phases up to the approach, docks, and latches
+/// a captured foot and holds; returns the docking and how far latching moved the foot, mm.
+fn move_and_dock(
+    runner: &mut Runner<'_>,
+    index: usize,
+    stance: &Stance,
+    base_pose: &Isometry3<f64>,
+    step: &CheckedStep,
+) -> Result<(Docking, f64), WalkError> {
+    let (base, swing, to) = (stance.base, stance.base.other(), step.target);
+    runner.start_step(StepWatch::on(base, stance.base_socket));
+    runner
+        .sim
+        .release(swing)
+        .map_err(|source| WalkError::Stopped { index, source })?;
+    let Some((approach, before)) = step.planned.plan.phases.split_last() else {
+        return Err(WalkError::Plan {
+            index,
+            from: runner.sim.sockets()[stance.base_socket].name.clone(),
+            to: runner.sim.sockets()[to].name.clone(),
+            source: Box::new(crate::planner::PlanError::Unusable {
+                reason: "no phases".into(),
+            }),
+        });
+    };
+    for phase in before {
+        runner.play(base, phase.trajectory.as_ref())?;
+    }
+    let docking = dock(runner, base, base_pose, to, approach.trajectory.as_ref())?;
+    let mut jump_mm = 0.0;
+    if docking.captured {
+        let before = runner.sim.foot_pose(swing).translation.vector;
+        runner.sim.latch(swing, to);
+        runner.hold(runner.cfg().step.hold_s)?;
+        jump_mm = (runner.sim.foot_pose(swing).translation.vector - before).norm() * 1000.0;
+    }
+    Ok((docking, jump_mm))
 }
 
 #[allow(clippy::too_many_arguments)]
