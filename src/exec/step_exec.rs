@@ -42,19 +42,38 @@ fn close_to(
     dq < 1e-4 && mm < 0.1 && deg < 0.01
 }
 
+/// One step to run: its number, where the arm stands now (joint angles measured), the step
+/// planned for it on the nominal station with the stance it was planned from, and where the
+/// base foot is believed to be.
+#[derive(Debug, Clone, Copy)]
+pub struct StepJob<'a> {
+    /// Step number, from 1.
+    pub index: usize,
+    /// The stance now.
+    pub stance: &'a Stance,
+    /// The step as planned on the nominal station.
+    pub nominal: &'a CheckedStep,
+    /// The stance it was planned from.
+    pub nominal_stance: &'a Stance,
+    /// The base foot's latch frame as believed, world.
+    pub base_pose: &'a Isometry3<f64>,
+}
+
 /// The step to run: re-planned from the measured state, or the nominal one when re-planning
 /// finds nothing and the state is within micrometres of the nominal one.
-#[allow(clippy::too_many_arguments)]
 fn replan(
     runner: &mut Runner<'_>,
     planner: &dyn StepPlanner,
     ctx: &StepContext<'_>,
-    index: usize,
-    stance: &Stance,
-    nominal: &CheckedStep,
-    nominal_stance: &Stance,
-    base_pose: &Isometry3<f64>,
+    job: &StepJob<'_>,
 ) -> Result<Option<CheckedStep>, WalkError> {
+    let StepJob {
+        index,
+        stance,
+        nominal,
+        nominal_stance,
+        base_pose,
+    } = *job;
     let nominal_base = runner.sim.nominal_socket_pose(stance.base_socket);
     match plan_checked(
         planner,
@@ -76,19 +95,20 @@ fn replan(
     }
 }
 
-/// Runs step `index` (from 1) from `stance` (joint angles measured now), the base foot believed
-/// at `base_pose`.
-#[allow(clippy::too_many_arguments)]
+/// Runs `job`'s step from where the arm stands.
 pub fn execute_step(
     runner: &mut Runner<'_>,
     planner: &dyn StepPlanner,
     ctx: &StepContext<'_>,
-    index: usize,
-    stance: &Stance,
-    nominal: &CheckedStep,
-    nominal_stance: &Stance,
-    base_pose: &Isometry3<f64>,
+    job: &StepJob<'_>,
 ) -> Result<StepOutcome, WalkError> {
+    let StepJob {
+        index,
+        stance,
+        nominal,
+        base_pose,
+        ..
+    } = *job;
     let (base, from, to) = (stance.base, stance.base_socket, nominal.target);
     let swing = base.other();
     let name = |r: &Runner<'_>, s: usize| r.sim.sockets()[s].name.clone();
@@ -100,16 +120,7 @@ pub fn execute_step(
             socket: name(runner, from),
         });
     }
-    let replanned = replan(
-        runner,
-        planner,
-        ctx,
-        index,
-        stance,
-        nominal,
-        nominal_stance,
-        base_pose,
-    )?;
+    let replanned = replan(runner, planner, ctx, job)?;
     let step = replanned.as_ref().unwrap_or(nominal);
     let t0 = runner.sim.time();
     let (docking, jump_mm) = move_and_dock(runner, index, stance, base_pose, step)?;

@@ -15,7 +15,7 @@ use super::outputs::{self, Outputs};
 use super::progress::{Progress, ProgressEvent};
 use super::route::plan_route;
 use super::runner::Runner;
-use super::step_exec::execute_step;
+use super::step_exec::{execute_step, StepJob};
 use super::{error_chain, WalkError, WalkFailure};
 use crate::config::{validate, WalkConfig};
 use crate::model::chain_order;
@@ -25,6 +25,7 @@ use crate::output::{
 };
 use crate::planner::{PlannedRoute, SearchPlanner, Stance, StepContext, StepPlanner};
 use crate::sim::Sim;
+use stationarm_kinematics::IkSolver;
 
 /// Runs a walk with the shipped planner and writes its outputs (when `cfg.output.dir` is
 /// set).
@@ -48,13 +49,7 @@ pub fn run_walk_with(
     let wall = Instant::now();
     let (mut sim, start) = prepare(cfg)?;
     let solver = cfg.solver();
-    let ctx = StepContext {
-        step: &cfg.step,
-        safety: &cfg.safety,
-        magnet: &cfg.magnet,
-        solver: &solver,
-        task: cfg.arm.task,
-    };
+    let ctx = step_context(cfg, &solver);
     let t_plan = Instant::now();
     let route = plan_route(&mut sim, cfg, planner, &ctx, &start, progress)?;
     let planning_time_s = t_plan.elapsed().as_secs_f64();
@@ -117,18 +112,23 @@ pub struct WalkPlan {
     pub planning_time_s: f64,
 }
 
+/// What planning a step of `cfg` needs, with `solver` (`cfg.solver()`).
+fn step_context<'a>(cfg: &'a WalkConfig, solver: &'a IkSolver) -> StepContext<'a> {
+    StepContext {
+        step: &cfg.step,
+        safety: &cfg.safety,
+        magnet: &cfg.magnet,
+        solver,
+        task: cfg.arm.task,
+    }
+}
+
 /// Plans the walk of `cfg` on nominal poses, as [`run_walk`] does before it moves, and stops
 /// there: nothing is simulated or written.
 pub fn plan_walk(cfg: &WalkConfig, planner: &dyn StepPlanner) -> Result<WalkPlan, WalkError> {
     let (mut sim, start) = prepare(cfg)?;
     let solver = cfg.solver();
-    let ctx = StepContext {
-        step: &cfg.step,
-        safety: &cfg.safety,
-        magnet: &cfg.magnet,
-        solver: &solver,
-        task: cfg.arm.task,
-    };
+    let ctx = step_context(cfg, &solver);
     let t = Instant::now();
     let route = plan_route(&mut sim, cfg, planner, &ctx, &start, &mut |_| {})?;
     let name = |s: usize| sim.sockets()[s].name.clone();
@@ -335,16 +335,14 @@ fn run_steps(
         let index = k + 1;
         runner.status.step = index;
         stance.q = runner.sim.joint_positions();
-        let outcome = match execute_step(
-            runner,
-            planner,
-            ctx,
+        let job = StepJob {
             index,
-            &stance,
+            stance: &stance,
             nominal,
-            &nominal_stance,
-            &believed_base,
-        ) {
+            nominal_stance: &nominal_stance,
+            base_pose: &believed_base,
+        };
+        let outcome = match execute_step(runner, planner, ctx, &job) {
             Ok(o) => o,
             Err(e) => return (spans, Some((index, e, holding(runner)))),
         };
