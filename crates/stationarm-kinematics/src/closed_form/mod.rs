@@ -20,10 +20,13 @@
 //! next to the chain ([`crate::Chain::closed_form`] does). The numeric solver
 //! ([`crate::IkSolver`]) remains the fallback for every chain that is not detected.
 
+mod family;
+mod frame;
 mod geom;
 mod layout;
 mod minimize;
 mod polyline;
+mod queue;
 mod redundant;
 mod resolve;
 mod search;

@@ -2,8 +2,6 @@
 //! chord between two samples of a branch bounds from below the distance from the reference to
 //! that stretch of the curve.
 
-use std::cmp::Ordering;
-
 use super::geom::wrap_pi;
 use super::redundant::Q7;
 use super::search::{Cand, PerBranch};
@@ -48,24 +46,6 @@ pub(super) struct Node {
     pub(super) predicted: bool,
     /// The chord between the ends, where the branch exists at both.
     pub(super) chord: Option<Chord>,
-}
-
-impl PartialEq for Node {
-    fn eq(&self, other: &Self) -> bool {
-        self.lb == other.lb
-    }
-}
-impl Eq for Node {}
-impl PartialOrd for Node {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Node {
-    /// Smallest bound first out of a max-heap.
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.lb.total_cmp(&self.lb)
-    }
 }
 
 /// The chord between two samples of a branch, seen from the reference.
@@ -150,9 +130,10 @@ pub(super) enum Step {
 }
 
 /// Samples per branch (sorted by `r`) and the best configuration per branch, while a search
-/// runs.
+/// runs. The samples are kept once, in the order taken; each branch keeps their indices.
 pub(super) struct State {
-    pub(super) samples: [Vec<Sample>; 8],
+    arena: Vec<Sample>,
+    order: [Vec<u32>; 8],
     pub(super) best: PerBranch,
     /// Prune against the best of all branches (`solve`) or of each branch (`branches`).
     pub(super) global: bool,
@@ -160,15 +141,62 @@ pub(super) struct State {
     pub(super) seed: f64,
 }
 
+/// The samples of one branch, sorted by `r`.
+#[derive(Clone, Copy)]
+pub(super) struct Samples<'a> {
+    arena: &'a [Sample],
+    order: &'a [u32],
+}
+
+impl Samples<'_> {
+    pub(super) fn len(&self) -> usize {
+        self.order.len()
+    }
+
+    /// The `i`-th sample (by `r`); panics past the end.
+    pub(super) fn at(&self, i: usize) -> Sample {
+        self.arena[self.order[i] as usize]
+    }
+
+    pub(super) fn get(&self, i: usize) -> Option<Sample> {
+        self.order.get(i).map(|&k| self.arena[k as usize])
+    }
+
+    /// Index of the first sample at or above `r`.
+    pub(super) fn first_from(&self, r: f64) -> usize {
+        self.order
+            .partition_point(|&k| self.arena[k as usize].r < r)
+    }
+}
+
 impl State {
+    pub(super) fn new(global: bool, seed: f64) -> State {
+        State {
+            arena: Vec::with_capacity(256),
+            order: std::array::from_fn(|_| Vec::with_capacity(32)),
+            best: [None; 8],
+            global,
+            seed,
+        }
+    }
+
+    /// The samples of branch `b`.
+    pub(super) fn samples(&self, b: usize) -> Samples<'_> {
+        Samples {
+            arena: &self.arena,
+            order: &self.order[b],
+        }
+    }
+
     /// Inserts `s` into branch `b`'s samples; returns its neighbours (itself where none).
     pub(super) fn record(&mut self, b: usize, s: Sample) -> (Sample, Sample) {
         self.offer(s.c);
-        let list = &mut self.samples[b];
-        let i = list.partition_point(|x| x.r < s.r);
-        list.insert(i, s);
-        let prev = if i > 0 { list[i - 1] } else { s };
-        (prev, list.get(i + 1).copied().unwrap_or(s))
+        let i = self.samples(b).first_from(s.r);
+        self.order[b].insert(i, self.arena.len() as u32);
+        self.arena.push(s);
+        let list = self.samples(b);
+        let prev = if i > 0 { list.at(i - 1) } else { s };
+        (prev, list.get(i + 1).unwrap_or(s))
     }
 
     pub(super) fn offer(&mut self, c: Option<Cand>) {
@@ -192,8 +220,7 @@ impl State {
 
     /// The sample of branch `b` at exactly `r`, if any.
     pub(super) fn at(&self, b: usize, r: f64) -> Option<Sample> {
-        let list = &self.samples[b];
-        let i = list.partition_point(|x| x.r < r);
-        list.get(i).filter(|s| s.r == r).copied()
+        let list = self.samples(b);
+        list.get(list.first_from(r)).filter(|s| s.r == r)
     }
 }

@@ -13,6 +13,7 @@
 
 use nalgebra::Isometry3;
 
+use super::family::Family;
 use super::geom::{wrap_pi, Line};
 use super::search::{Cand, Search};
 use super::ur::{Oriented, UrParams};
@@ -252,6 +253,11 @@ impl Param {
         } else {
             tg * undo
         }
+    }
+
+    /// The targets of the closed form as the redundant joint turns, for `tg = T·T(0)⁻¹`.
+    pub(crate) fn family(&self, tg: &Isometry3<f64>) -> Family {
+        Family::new(|r| self.solver.canonical(&self.h(tg, r)))
     }
 
     pub(crate) fn insert(&self, r: f64, q6: &[f64; 6]) -> Q7 {

@@ -2,11 +2,10 @@
 //! between samples, the location of limit crossings, branch ends and islands of existence,
 //! and Brent's method around the sampled minima.
 
-use std::collections::BinaryHeap;
-
 use super::geom::wrap_pi;
 use super::minimize::{brent, zero};
 use super::polyline::{chord, gone_alike, Chord, Node, Sample, State, Step, FAST};
+use super::queue::Queue;
 use super::search::{Cand, Search};
 
 /// A chord this short (rad, joint space) stands for its stretch of the curve.
@@ -67,12 +66,12 @@ impl Search<'_> {
     /// and while that sample is not known.
     fn end_bound(&self, st: &State, b: usize, lo: Sample, hi: Sample) -> f64 {
         let (end, gone) = if lo.c.is_some() { (lo, hi) } else { (hi, lo) };
-        let list = &st.samples[b];
-        let i = list.partition_point(|x| x.r < end.r);
+        let list = st.samples(b);
+        let i = list.first_from(end.r);
         let other = if gone.r > end.r {
-            i.checked_sub(1).map(|j| list[j])
+            i.checked_sub(1).map(|j| list.at(j))
         } else {
-            list.get(i + 1).copied()
+            list.get(i + 1)
         };
         let calm = other.and_then(|o| self.chord(&o, &end)).is_some_and(|ch| {
             !ch.jumpy && ch.len <= FAST * (end.r - other.map_or(end.r, |o| o.r)).abs()
@@ -210,11 +209,11 @@ impl Search<'_> {
     }
 
     /// Records `s` on branch `b` and queues the stretches on either side of it.
-    fn insert(&self, st: &mut State, heap: &mut BinaryHeap<Node>, b: usize, s: Sample, p: bool) {
+    fn insert(&self, st: &mut State, heap: &mut Queue, b: usize, s: Sample, p: bool) {
         let (prev, next) = st.record(b, s);
         for (lo, hi) in [(prev, s), (s, next)] {
             if lo.r < hi.r {
-                heap.extend(self.node(st, b, lo, hi, p));
+                heap.push(self.node(st, b, lo, hi, p));
             }
         }
     }
@@ -225,9 +224,9 @@ impl Search<'_> {
     /// `ISLAND_SLOPE · width` of zero (it could rise above zero in between).
     pub(super) fn probe_islands(&self, st: &mut State) {
         for b in 0..8 {
-            let list = &st.samples[b];
+            let list = st.samples(b);
             let mut stack: Vec<(Sample, Sample)> = (1..list.len())
-                .map(|i| (list[i - 1], list[i]))
+                .map(|i| (list.at(i - 1), list.at(i)))
                 .filter(|(x, y)| gone_alike(x, y))
                 .collect();
             while let Some((lo, hi)) = stack.pop() {
@@ -253,11 +252,12 @@ impl Search<'_> {
 
     /// Step 2: branch and bound over the stretches between samples.
     pub(super) fn resolve(&self, st: &mut State) {
-        let mut heap = BinaryHeap::new();
+        let mut heap = Queue::new();
         for b in 0..8 {
-            for i in 1..st.samples[b].len() {
-                let (lo, hi) = (st.samples[b][i - 1], st.samples[b][i]);
-                heap.extend(self.node(st, b, lo, hi, false));
+            let list = st.samples(b);
+            for i in 1..list.len() {
+                let (lo, hi) = (list.at(i - 1), list.at(i));
+                heap.push(self.node(st, b, lo, hi, false));
             }
         }
         while let Some(n) = heap.pop() {
@@ -287,7 +287,7 @@ impl Search<'_> {
 
     /// A stretch of branch `n.b` that ends inside: first the partner's sample at the existing
     /// end (for the bound), then the end itself, with the partner sampled there.
-    fn follow_merge(&self, st: &mut State, heap: &mut BinaryHeap<Node>, n: &Node) {
+    fn follow_merge(&self, st: &mut State, heap: &mut Queue, n: &Node) {
         let (end, gone) = if n.lo.c.is_some() {
             (n.lo, n.hi)
         } else {
@@ -297,7 +297,7 @@ impl Search<'_> {
         if st.at(partner, end.r).is_none() {
             let p = self.sample(end.r, partner);
             self.insert(st, heap, partner, p, false);
-            heap.extend(self.node(st, n.b, n.lo, n.hi, n.predicted));
+            heap.push(self.node(st, n.b, n.lo, n.hi, n.predicted));
             return;
         }
         let samples = self.crossing(n, |s| s.exist);
@@ -343,11 +343,11 @@ impl Search<'_> {
     fn sampled_minima(&self, st: &State) -> Vec<(f64, usize, Sample, Sample, Sample)> {
         let mut minima = Vec::new();
         for b in 0..8 {
-            let s = &st.samples[b];
+            let s = st.samples(b);
             for i in 0..s.len() {
-                let here = s[i];
-                let prev = if i > 0 { s[i - 1] } else { here };
-                let next = s.get(i + 1).copied().unwrap_or(here);
+                let here = s.at(i);
+                let prev = if i > 0 { s.at(i - 1) } else { here };
+                let next = s.get(i + 1).unwrap_or(here);
                 let d = here.d2();
                 let edge =
                     |o: &Sample| o.feasible().is_none() && (o.r - here.r).abs() < 2.0 * EDGE_WIDTH;

@@ -29,6 +29,7 @@ use std::cell::Cell;
 
 use nalgebra::Isometry3;
 
+use super::family::Family;
 use super::geom::wrap_pi;
 use super::polyline::{Sample, State};
 use super::redundant::{Param, RedundantUr, Q7};
@@ -67,8 +68,8 @@ pub(crate) struct Search<'a> {
     pub(super) p: &'a Param,
     chain: &'a Chain,
     target: &'a Isometry3<f64>,
-    /// `T·T(0)⁻¹` of the target.
-    tg: Isometry3<f64>,
+    /// The closed form's targets as the redundant joint turns.
+    family: Family,
     pub(super) q_ref: Q7,
     /// Range searched of the redundant joint.
     pub(super) range: (f64, f64),
@@ -110,7 +111,7 @@ impl<'a> Search<'a> {
             p,
             chain,
             target,
-            tg: target * ur.home_inv,
+            family: p.family(&(target * ur.home_inv)),
             q_ref,
             range,
             evals: Cell::new(0),
@@ -134,12 +135,7 @@ impl<'a> Search<'a> {
     /// against the best of all branches (else of each branch); `seed`: a squared distance
     /// already achieved (by another parametrisation), pruning too.
     pub(crate) fn closest(&self, global: bool, seed: f64) -> PerBranch {
-        let mut st = State {
-            samples: Default::default(),
-            best: [None; 8],
-            global,
-            seed,
-        };
+        let mut st = State::new(global, seed);
         for step in [GRID_STEP, GRID_STEP / FINE_FACTOR] {
             self.scan(step, &mut st);
             if st.best.iter().any(Option::is_some) || st.seed.is_finite() {
@@ -155,14 +151,14 @@ impl<'a> Search<'a> {
     /// The samples of all branches at `r`, placed within limits near the reference.
     fn at(&self, r: f64) -> [Sample; 8] {
         self.evals.set(self.evals.get() + 1);
-        let sols = self.p.solver.solve(&self.p.h(&self.tg, r), None);
+        let sols = self.p.solver.solve_canonical(&self.family.at(r), None);
         std::array::from_fn(|b| self.make_sample(r, b, &sols))
     }
 
     /// The sample of branch `b` at `r` (only that branch solved).
     pub(super) fn sample(&self, r: f64, b: usize) -> Sample {
         self.evals.set(self.evals.get() + 1);
-        let sols = self.p.solver.solve(&self.p.h(&self.tg, r), Some(b));
+        let sols = self.p.solver.solve_canonical(&self.family.at(r), Some(b));
         self.make_sample(r, b, &sols)
     }
 

@@ -29,8 +29,9 @@
 //! step. Each step costs a square root and no trigonometric call (angles are carried as cosine
 //! and sine); six `atan2` give the angles.
 
-use nalgebra::{Isometry3, Point3, Vector2, Vector3};
+use nalgebra::{Isometry3, Vector2, Vector3};
 
+use super::frame::Frame;
 use super::geom::{atan2, rotate, trig_roots_with_margin, wrap_pi, Cs, Line};
 use super::{nearest_in_limits, polish, PolishTarget, POSE_TOLERANCE};
 use crate::chain::Chain;
@@ -139,18 +140,18 @@ impl UrCore {
     }
 
     /// All branches for `h = T·T(0)⁻¹` (only branch `only` when given), canonical order.
-    pub(crate) fn solve(&self, h: &Isometry3<f64>, only: Option<usize>) -> Branches {
+    pub(crate) fn solve(&self, h: &Frame, only: Option<usize>) -> Branches {
         let mut out = Branches::none();
         let want = |label: usize, shift: u32| only.is_none_or(|o| o >> shift == label);
         // Step 1: shoulder q0 from the wrist centre's u-offset.
-        let d = (h * Point3::from(self.cw)).coords - self.l[0].p;
+        let d = h.apply(&self.cw) - self.l[0].p;
         let rhs = self.k0 - self.w0u * self.l[0].w.dot(&d);
         let (m0, roots0) = trig_roots_with_margin(self.u_perp.dot(&d), self.w0xu.dot(&d), rhs);
         out.step_margin(0, 8, m0, 4);
         let Some(roots0) = roots0 else {
             return out;
         };
-        let rw5 = h.rotation * self.l[5].w;
+        let rw5 = h.rotate(&self.l[5].w);
         for (i0, cs0) in roots0.into_iter().enumerate() {
             if want(i0, 2) {
                 self.solve_wrist(h, i0, (cs0, cs0.angle()), &rw5, only, &mut out);
@@ -162,7 +163,7 @@ impl UrCore {
     /// Steps 2 and 3 for one shoulder root: wrist `q4`, then wrist roll `q5`.
     fn solve_wrist(
         &self,
-        h: &Isometry3<f64>,
+        h: &Frame,
         i0: usize,
         (cs0, q0): (Cs, f64),
         rw5: &Vector3<f64>,
@@ -175,7 +176,7 @@ impl UrCore {
         let Some(roots4) = roots4 else {
             return;
         };
-        let b = h.rotation.inverse_transform_vector(&r0u);
+        let b = h.unrotate(&r0u);
         let w5 = self.l[5].w;
         let b_perp = b - w5 * w5.dot(&b);
         for (i4, cs4) in roots4.into_iter().enumerate() {
@@ -197,7 +198,7 @@ impl UrCore {
     /// Step 4: the planar triple for given `q0, q4, q5` (as cosine–sine pairs).
     fn solve_planar(
         &self,
-        h: &Isometry3<f64>,
+        h: &Frame,
         [cs0, cs4, cs5]: [Cs; 3],
         [q0, q4, q5]: [f64; 3],
         label: usize,
@@ -207,9 +208,9 @@ impl UrCore {
         let l = &self.l;
         // H' = e^{−ξ0q0} H e^{−ξ5q5} e^{−ξ4q4}, applied to p3 and to e1.
         let p = l[5].turn_point(cs5.inv(), &l[4].turn_point(cs4.inv(), &l[3].p));
-        let t = l[0].turn_point(cs0.inv(), &(h * Point3::from(p)).coords);
+        let t = l[0].turn_point(cs0.inv(), &h.apply(&p));
         let v = rotate(&l[5].w, cs5.inv(), &rotate(&l[4].w, cs4.inv(), &self.e1));
-        let m = rotate(&l[0].w, cs0.inv(), &(h.rotation * v));
+        let m = rotate(&l[0].w, cs0.inv(), &h.rotate(&v));
         let phi = atan2(self.e2.dot(&m), self.e1.dot(&m));
         let dt = t - l[1].p;
         let dv = Vector2::new(self.e1.dot(&dt), self.e2.dot(&dt));
@@ -252,13 +253,26 @@ impl Oriented {
     /// All branches for `h = e^{ξ₀q₀}⋯e^{ξ₅q₅}` (lines in chain order), joint values in chain
     /// order.
     pub(crate) fn solve(&self, h: &Isometry3<f64>, only: Option<usize>) -> Branches {
-        if !self.flipped {
-            return self.core.solve(h, only);
+        self.solve_canonical(&Frame::from_isometry(&self.canonical(h)), only)
+    }
+
+    /// What the core solves for `h`: `h` itself, or `h⁻¹` when flipped
+    /// (`H⁻¹ = e^{−ξ₅q₅}⋯e^{−ξ₀q₀}`: the same lines, reversed and negated, same angles).
+    pub(crate) fn canonical(&self, h: &Isometry3<f64>) -> Isometry3<f64> {
+        if self.flipped {
+            h.inverse()
+        } else {
+            *h
         }
-        // H⁻¹ = e^{−ξ₅q₅}⋯e^{−ξ₀q₀}: the same lines, reversed and negated, same angles.
-        let mut out = self.core.solve(&h.inverse(), only);
-        for q in out.q.iter_mut().flatten() {
-            q.reverse();
+    }
+
+    /// [`Oriented::solve`] for `hc`, the pose [`Oriented::canonical`] gives.
+    pub(crate) fn solve_canonical(&self, hc: &Frame, only: Option<usize>) -> Branches {
+        let mut out = self.core.solve(hc, only);
+        if self.flipped {
+            for q in out.q.iter_mut().flatten() {
+                q.reverse();
+            }
         }
         out
     }
