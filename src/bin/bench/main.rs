@@ -70,7 +70,9 @@ impl Options {
             match a.as_str() {
                 "--quick" => o.quick = true,
                 "--only" => {
-                    let s = it.next().ok_or_else(|| anyhow::anyhow!("--only needs a section: {}", SECTIONS.join(", ")))?;
+                    let s = it.next().ok_or_else(|| {
+                        anyhow::anyhow!("--only needs a section: {}", SECTIONS.join(", "))
+                    })?;
                     if !SECTIONS.contains(&s.as_str()) {
                         anyhow::bail!("unknown section `{s}` (sections: {})", SECTIONS.join(", "));
                     }
