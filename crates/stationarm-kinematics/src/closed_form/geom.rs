@@ -84,7 +84,13 @@ impl Cs {
     #[inline]
     pub fn from_unnormalised(c: f64, s: f64) -> Option<Cs> {
         let n = (c * c + s * s).sqrt();
-        (n > 1e-14).then(|| Cs { c: c / n, s: s / n })
+        (n > 1e-14).then(|| {
+            let inv = 1.0 / n;
+            Cs {
+                c: c * inv,
+                s: s * inv,
+            }
+        })
     }
 }
 
@@ -116,13 +122,14 @@ pub(crate) fn trig_roots_with_margin(a: f64, b: f64, c: f64) -> (f64, Option<[Cs
     if rho < 1e-14 {
         return (-1.0, None);
     }
-    let k = c / rho;
+    let inv = 1.0 / rho;
+    let k = c * inv;
     let margin = 1.0 - k.abs();
     if margin < -TANGENT_SLACK {
         return (margin, None);
     }
     let k = k.clamp(-1.0, 1.0);
-    let (ca, sa) = (a / rho, b / rho);
+    let (ca, sa) = (a * inv, b * inv);
     let sb = (1.0 - k * k).max(0.0).sqrt();
     let roots = [
         Cs {

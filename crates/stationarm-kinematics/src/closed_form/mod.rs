@@ -70,6 +70,11 @@ pub(crate) fn nearest_in_limits(x: f64, reference: f64, (lo, hi): (f64, f64)) ->
     let lo_s = lo - LIMIT_SLACK;
     let hi_s = hi + LIMIT_SLACK;
     let k = ((reference - x) / TAU).round();
+    // The whole-turn shift nearest the reference wins when it fits.
+    let nearest = x + k * TAU;
+    if nearest >= lo && nearest <= hi {
+        return Some(nearest);
+    }
     // The in-limit shifts nearest the reference bracket it; when the reference lies outside
     // the limits, the shifts nearest the limits are the candidates.
     let mut cands = [

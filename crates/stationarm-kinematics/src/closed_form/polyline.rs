@@ -60,25 +60,25 @@ pub(super) struct Chord {
     pub(super) jumpy: bool,
     /// Lower bound on the distance from the reference to the curve along the chord.
     pub(super) lb: f64,
+    /// How far (rad) the curve may stray from the chord, as the bound allows.
+    pub(super) slack: f64,
 }
 
 /// Nearest point of the segment `a + t·d`, `t ∈ [0, 1]`, to the origin, over the coordinates
-/// `use_i`: `(distance, t, segment length)`.
-fn segment(a: &Q7, d: &Q7, use_i: impl Fn(usize) -> bool) -> (f64, f64, f64) {
-    let (mut ad, mut dd) = (0.0, 0.0);
-    for i in (0..7).filter(|&i| use_i(i)) {
-        ad += a[i] * d[i];
-        dd += d[i] * d[i];
-    }
+/// marked in `mask`, from the sums `ad = Σ aᵢdᵢ` and `dd = Σ dᵢ²` over them:
+/// `(distance, t, segment length)`.
+fn segment(a: &Q7, d: &Q7, mask: &[bool; 7], (ad, dd): (f64, f64)) -> (f64, f64, f64) {
     let t = if dd > 0.0 {
         (-ad / dd).clamp(0.0, 1.0)
     } else {
         0.0
     };
-    let near2: f64 = (0..7)
-        .filter(|&i| use_i(i))
-        .map(|i| (a[i] + t * d[i]).powi(2))
-        .sum();
+    let mut near2 = 0.0;
+    for i in 0..7 {
+        if mask[i] {
+            near2 += (a[i] + t * d[i]).powi(2);
+        }
+    }
     (near2.sqrt(), t, dd.sqrt())
 }
 
@@ -90,15 +90,28 @@ fn segment(a: &Q7, d: &Q7, use_i: impl Fn(usize) -> bool) -> (f64, f64, f64) {
 /// curve of curvature up to `8·SAGITTA` rad⁻¹ stays that close to its chord), or `len/2` where
 /// the branch moves faster than [`FAST`].
 pub(super) fn chord(a: (&Q7, f64), b: (&Q7, f64), q_ref: &Q7, fixed: usize) -> Chord {
-    let turn = |i: usize, x: f64| if i == fixed { x } else { wrap_pi(x) };
-    let delta: Q7 = std::array::from_fn(|i| turn(i, b.0[i] - a.0[i]));
-    let v: Q7 = std::array::from_fn(|i| turn(i, a.0[i] - q_ref[i]));
-    let (dist, t, len) = segment(&v, &delta, |_| true);
-    let jumpy = delta.iter().any(|d| d.abs() > JUMP);
-    let (rest, _, rest_len) = segment(&v, &delta, |i| i != fixed && delta[i].abs() <= JUMP);
+    let (mut delta, mut v, mut calm) = ([0.0; 7], [0.0; 7], [false; 7]);
+    let (mut all, mut rest_sums, mut jumpy) = ((0.0, 0.0), (0.0, 0.0), false);
+    for i in 0..7 {
+        let (d, x) = if i == fixed {
+            (b.0[i] - a.0[i], a.0[i] - q_ref[i])
+        } else {
+            (wrap_pi(b.0[i] - a.0[i]), wrap_pi(a.0[i] - q_ref[i]))
+        };
+        (delta[i], v[i]) = (d, x);
+        all = (all.0 + x * d, all.1 + d * d);
+        jumpy |= d.abs() > JUMP;
+        calm[i] = i != fixed && d.abs() <= JUMP;
+        if calm[i] {
+            rest_sums = (rest_sums.0 + x * d, rest_sums.1 + d * d);
+        }
+    }
+    let (dist, t, len) = segment(&v, &delta, &[true; 7], all);
+    let (rest, _, rest_len) = segment(&v, &delta, &calm, rest_sums);
     let fast = rest_len > FAST * (b.1 - a.1).abs();
     let sag = if fast { 0.5 } else { SAGITTA * rest_len }.min(0.5);
-    let rest = (rest - sag * rest_len).max(0.0);
+    let slack = sag * rest_len;
+    let rest = (rest - slack).max(0.0);
     let r_ref = q_ref[fixed];
     let gap = (a.1.min(b.1) - r_ref).max(r_ref - a.1.max(b.1)).max(0.0);
     Chord {
@@ -107,6 +120,7 @@ pub(super) fn chord(a: (&Q7, f64), b: (&Q7, f64), q_ref: &Q7, fixed: usize) -> C
         len,
         jumpy,
         lb: (gap * gap + rest * rest).sqrt(),
+        slack,
     }
 }
 
@@ -133,8 +147,11 @@ pub(super) enum Step {
 /// runs. The samples are kept once, in the order taken; each branch keeps their indices.
 pub(super) struct State {
     arena: Vec<Sample>,
-    order: [Vec<u32>; 8],
+    /// Per branch: `r` and arena index of each sample, sorted by `r`.
+    order: [Vec<(f64, u32)>; 8],
     pub(super) best: PerBranch,
+    /// The smallest squared distance in `best` and `seed`.
+    least: f64,
     /// Prune against the best of all branches (`solve`) or of each branch (`branches`).
     pub(super) global: bool,
     /// A squared distance achieved elsewhere, pruning as well.
@@ -145,7 +162,7 @@ pub(super) struct State {
 #[derive(Clone, Copy)]
 pub(super) struct Samples<'a> {
     arena: &'a [Sample],
-    order: &'a [u32],
+    order: &'a [(f64, u32)],
 }
 
 impl Samples<'_> {
@@ -155,17 +172,16 @@ impl Samples<'_> {
 
     /// The `i`-th sample (by `r`); panics past the end.
     pub(super) fn at(&self, i: usize) -> Sample {
-        self.arena[self.order[i] as usize]
+        self.arena[self.order[i].1 as usize]
     }
 
     pub(super) fn get(&self, i: usize) -> Option<Sample> {
-        self.order.get(i).map(|&k| self.arena[k as usize])
+        self.order.get(i).map(|&(_, k)| self.arena[k as usize])
     }
 
     /// Index of the first sample at or above `r`.
     pub(super) fn first_from(&self, r: f64) -> usize {
-        self.order
-            .partition_point(|&k| self.arena[k as usize].r < r)
+        self.order.partition_point(|&(x, _)| x < r)
     }
 }
 
@@ -175,6 +191,7 @@ impl State {
             arena: Vec::with_capacity(256),
             order: std::array::from_fn(|_| Vec::with_capacity(32)),
             best: [None; 8],
+            least: seed,
             global,
             seed,
         }
@@ -192,7 +209,7 @@ impl State {
     pub(super) fn record(&mut self, b: usize, s: Sample) -> (Sample, Sample) {
         self.offer(s.c);
         let i = self.samples(b).first_from(s.r);
-        self.order[b].insert(i, self.arena.len() as u32);
+        self.order[b].insert(i, (s.r, self.arena.len() as u32));
         self.arena.push(s);
         let list = self.samples(b);
         let prev = if i > 0 { list.at(i - 1) } else { s };
@@ -204,6 +221,7 @@ impl State {
             let slot = &mut self.best[c.branch];
             if slot.is_none_or(|s| c.d2 < s.d2) {
                 *slot = Some(c);
+                self.least = self.least.min(c.d2);
             }
         }
     }
@@ -212,7 +230,7 @@ impl State {
     pub(super) fn bound(&self, b: usize) -> f64 {
         let d2 = |c: &Option<Cand>| c.map_or(f64::INFINITY, |c| c.d2);
         if self.global {
-            self.best.iter().map(d2).fold(self.seed, f64::min)
+            self.least
         } else {
             d2(&self.best[b]).min(self.seed)
         }

@@ -22,10 +22,8 @@ const EDGE_ITERATIONS: usize = 40;
 /// [`Search::probe_islands`]), and the narrowest stretch probed.
 const ISLAND_SLOPE: f64 = 0.3;
 const ISLAND_MIN_WIDTH: f64 = 1e-4;
-/// Golden-section steps looking for a feasible point between two infeasible samples, and the
-/// joint speed (rad per rad of `r`) by which a violated limit may be regained in between.
+/// Golden-section steps looking for a feasible point between two infeasible samples.
 const REACH_ITERATIONS: usize = 12;
-const REACH_SLOPE: f64 = 1.0;
 /// Abscissa tolerance (rad) of Brent's refinement, and its evaluation budget.
 const REFINE_TOLERANCE: f64 = 1e-8;
 const REFINE_EVALS: usize = 60;
@@ -90,6 +88,11 @@ impl Search<'_> {
         let Some(ch) = n.chord else {
             return if located { Step::Done } else { Step::End };
         };
+        let outside = !(n.lo.d2().is_finite() || n.hi.d2().is_finite());
+        // Outside the limits at both ends and unable to come inside them: done, however long.
+        if outside && !ch.jumpy && !self.may_enter_limits(n, &ch) {
+            return Step::Done;
+        }
         if (ch.jumpy || ch.len > RESOLVED) && width > MIN_WIDTH {
             return Step::Split(0.5 * (n.lo.r + n.hi.r), false);
         }
@@ -98,11 +101,8 @@ impl Search<'_> {
                 return if located { Step::Done } else { Step::Limit };
             }
             (false, false) => {
-                // Only where a limit is violated by little for the joint speed (it may be
-                // inside the limits in between).
-                let m = self.limit_margin(&n.lo).max(self.limit_margin(&n.hi));
-                let near = m > -REACH_SLOPE * width.max(0.0);
-                return if located || !near {
+                // It may come inside the limits in between: look for a feasible point.
+                return if located || !self.may_enter_limits(n, &ch) {
                     Step::Done
                 } else {
                     Step::Reach
@@ -117,6 +117,26 @@ impl Search<'_> {
         } else {
             Step::Done
         }
+    }
+
+    /// Whether the curve between the ends of `n` (both outside the limits, a calm chord `ch`)
+    /// could come within every limit: along the chord a joint's margin (as in
+    /// [`Search::limit_margin`]) rises at most to the mean of its end margins plus half its
+    /// turn, and the curve strays from the chord by at most the chord's slack.
+    fn may_enter_limits(&self, n: &Node, ch: &Chord) -> bool {
+        let (Some(a), Some(b)) = (n.lo.c, n.hi.c) else {
+            return true;
+        };
+        (0..7).filter(|&i| i != self.p.fixed).all(|i| {
+            let (lo, hi) = self.ur.limits[i];
+            if !(lo.is_finite() && hi.is_finite()) {
+                return true;
+            }
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+            let margin = |x: f64| half - wrap_pi(x - mid).abs();
+            let turn = wrap_pi(b.q[i] - a.q[i]).abs();
+            0.5 * (margin(a.q[i]) + margin(b.q[i]) + turn) + ch.slack >= 0.0
+        })
     }
 
     /// Signed distance (rad) to the tightest joint limit, each joint taken at its whole-turn
@@ -271,7 +291,8 @@ impl Search<'_> {
                     self.insert(st, &mut heap, n.b, s, predicted);
                 }
                 Step::Limit => {
-                    for s in self.crossing(&n, |s| self.limit_margin(s)) {
+                    let found = self.crossing(&n, |s| self.limit_margin(s));
+                    for s in found {
                         self.insert(st, &mut heap, n.b, s, true);
                     }
                 }
@@ -396,5 +417,74 @@ impl Search<'_> {
         let x0 = (start.r, start.d2());
         brent(&mut cost, bracket, x0, REFINE_TOLERANCE, REFINE_EVALS);
         best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::closed_form::RedundantUr;
+    use crate::fixtures;
+
+    /// Whenever a calm stretch outside the limits at both ends is dropped as unable to come
+    /// inside them, no point of it is inside them: sampled densely on random poses, both
+    /// parametrisations, short and long stretches.
+    #[test]
+    fn dropped_stretches_have_no_feasible_point() {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let (mut dropped, mut kept) = (0usize, 0usize);
+        for chain in [fixtures::stationarm(), fixtures::stationarm().reversed()] {
+            let ur = RedundantUr::detect(&chain).unwrap();
+            let limits = chain.limits();
+            let mut random_q = || -> Vec<f64> {
+                limits
+                    .iter()
+                    .map(|&(lo, hi)| rng.gen_range(lo.max(-3.1)..hi.min(3.1)))
+                    .collect()
+            };
+            for _ in 0..12 {
+                let target = chain.fk(&random_q()).unwrap();
+                let start = random_q();
+                for which in 0..2 {
+                    let s = Search::new(&ur, &chain, &target, &start, which).unwrap();
+                    let st = State::new(true, f64::INFINITY);
+                    for step in [0.1, 0.8] {
+                        for b in 0..8 {
+                            let mut r = s.range.0;
+                            while r + step <= s.range.1 {
+                                let (lo, hi) = (s.sample(r, b), s.sample(r + step, b));
+                                r += step;
+                                let Some(n) = s.node(&st, b, lo, hi, false) else {
+                                    continue;
+                                };
+                                let Some(ch) = n.chord else { continue };
+                                let outside = !(lo.d2().is_finite() || hi.d2().is_finite());
+                                if !outside || ch.jumpy {
+                                    continue;
+                                }
+                                if s.may_enter_limits(&n, &ch) {
+                                    kept += 1;
+                                    continue;
+                                }
+                                dropped += 1;
+                                for k in 1..100 {
+                                    let x = lo.r + step * k as f64 / 100.0;
+                                    let m = s.sample(x, b);
+                                    assert!(
+                                        m.feasible().is_none(),
+                                        "feasible at r = {x} on branch {b} of a dropped stretch"
+                                    );
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        println!("dropped {dropped}, kept {kept}");
+        assert!(dropped > 100 && kept > 10, "dropped {dropped}, kept {kept}");
     }
 }

@@ -17,7 +17,10 @@
 //!    more than a quarter turn), so they are split down to where it happens. Where a stretch
 //!    crosses a joint limit, or the branch ends (it merges with its partner branch, e.g. where
 //!    the elbow straightens), that point is located by Brent's root finder, and at a branch end
-//!    the partner is sampled too, so that the curve is followed through the merge;
+//!    the partner is sampled too, so that the curve is followed through the merge. A stretch
+//!    outside the limits at both ends is dropped when no joint can come inside its limits
+//!    along it (its margin rises at most by half its turn, plus the chord's sagitta
+//!    allowance), else searched for a feasible point;
 //! 4. minima: each sample closer than its two neighbours on its branch is refined by Brent's
 //!    method between them, the best one then settled by a Newton step on `D²′(r) = 0`.
 //!

@@ -98,6 +98,9 @@ pub(crate) struct UrCore {
     /// Planar triple: `x` = axis 1 → axis 2, `y0` = axis 2 → `p₃` at `q = 0`, in the plane.
     x: Vector2<f64>,
     y0: Vector2<f64>,
+    /// Law of cosines of step 4: `x·Rot(θ2)y0 = lc[0] cos θ2 + lc[1] sin θ2`, and
+    /// `lc[2] = (|x|² + |y0|²)/2`.
+    lc: [f64; 3],
 }
 
 fn perp2(v: &Vector2<f64>) -> Vector2<f64> {
@@ -136,6 +139,14 @@ impl UrCore {
             e2,
             x: plane(d12),
             y0: plane(l[3].p - l[2].p),
+            lc: {
+                let (x, y0) = (plane(d12), plane(l[3].p - l[2].p));
+                [
+                    x.dot(&y0),
+                    x.dot(&perp2(&y0)),
+                    0.5 * (x.norm_squared() + y0.norm_squared()),
+                ]
+            },
         }
     }
 
@@ -215,9 +226,8 @@ impl UrCore {
         let dt = t - l[1].p;
         let dv = Vector2::new(self.e1.dot(&dt), self.e2.dot(&dt));
         // Law of cosines: |x + Rot(θ2) y0| = |dv|, i.e. x·Rot(θ2)y0 = (|dv|² − |x|² − |y0|²)/2.
-        let rhs = 0.5 * (dv.norm_squared() - self.x.norm_squared() - self.y0.norm_squared());
-        let (a, b) = (self.x.dot(&self.y0), self.x.dot(&perp2(&self.y0)));
-        let (m2, roots2) = trig_roots_with_margin(a, b, rhs);
+        let rhs = 0.5 * dv.norm_squared() - self.lc[2];
+        let (m2, roots2) = trig_roots_with_margin(self.lc[0], self.lc[1], rhs);
         out.step_margin(label, 2, m2, 1);
         let Some(roots2) = roots2 else {
             return;
