@@ -479,3 +479,26 @@ fn compare_at_length() {
         }
     }
 }
+
+/// The search for one answer prunes against the best distance found on any branch; the search
+/// for every branch's closest point prunes each branch against its own best only. On random
+/// poses from random starts, the first answer of the second is never closer than the first:
+/// the pruning against other branches never drops the closest point.
+#[test]
+fn pruning_across_branches_keeps_the_closest_point() {
+    let mut rng = rng(22);
+    for chain in [fixtures::stationarm(), fixtures::stationarm().reversed()] {
+        let ur = RedundantUr::detect(&chain).unwrap();
+        for _ in 0..60 {
+            let target = chain.fk(&random_q(&chain, &mut rng)).unwrap();
+            let q_start = random_q(&chain, &mut rng);
+            let best = ur.solve(&chain, &target, &q_start).expect("reachable");
+            let all = ur.branches(&chain, &target, &q_start);
+            let (d_best, d_all) = (dist(&best, &q_start), dist(&all[0], &q_start));
+            assert!(
+                d_best <= d_all + 1e-6,
+                "pruned {d_best} vs per-branch {d_all}"
+            );
+        }
+    }
+}

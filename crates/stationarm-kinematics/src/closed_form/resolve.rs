@@ -57,6 +57,12 @@ impl Search<'_> {
         })
     }
 
+    /// `n` when it could still beat the bound (the bound only falls: a stretch that cannot beat
+    /// it now never will).
+    fn live(&self, st: &State, n: Option<Node>) -> Option<Node> {
+        n.filter(|n| n.lb * n.lb < st.bound(n.b))
+    }
+
     /// Bound of a stretch where branch `b` ends inside: the curve goes on, through the merge,
     /// into the partner branch back to the same `r`, so the chord from the existing end to the
     /// partner's sample there bounds both, provided the branch runs calmly into that end (the
@@ -233,7 +239,7 @@ impl Search<'_> {
         let (prev, next) = st.record(b, s);
         for (lo, hi) in [(prev, s), (s, next)] {
             if lo.r < hi.r {
-                heap.push(self.node(st, b, lo, hi, p));
+                heap.push(self.live(st, self.node(st, b, lo, hi, p)));
             }
         }
     }
@@ -277,7 +283,7 @@ impl Search<'_> {
             let list = st.samples(b);
             for i in 1..list.len() {
                 let (lo, hi) = (list.at(i - 1), list.at(i));
-                heap.push(self.node(st, b, lo, hi, false));
+                heap.push(self.live(st, self.node(st, b, lo, hi, false)));
             }
         }
         while let Some(n) = heap.pop() {
@@ -318,7 +324,7 @@ impl Search<'_> {
         if st.at(partner, end.r).is_none() {
             let p = self.sample(end.r, partner);
             self.insert(st, heap, partner, p, false);
-            heap.push(self.node(st, n.b, n.lo, n.hi, n.predicted));
+            heap.push(self.live(st, self.node(st, n.b, n.lo, n.hi, n.predicted)));
             return;
         }
         let samples = self.crossing(n, |s| s.exist);
