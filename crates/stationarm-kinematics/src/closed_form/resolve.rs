@@ -267,6 +267,11 @@ impl Search<'_> {
                 }
                 let mid = self.sample(0.5 * (lo.r + hi.r), b);
                 st.record(b, mid);
+                // Failing there, the branch's partner at that step fails alike.
+                let partner = b ^ usize::from(mid.partner_bit);
+                if mid.c.is_none() && st.at(partner, mid.r).is_none() {
+                    st.record(partner, mid);
+                }
                 stack.extend(
                     [(lo, mid), (mid, hi)]
                         .into_iter()
@@ -338,6 +343,10 @@ impl Search<'_> {
             self.insert(st, heap, partner, p, false);
         }
         for s in samples {
+            // Where the branch fails at the merging step, so does its partner, alike.
+            if s.c.is_none() && s.partner_bit == gone.partner_bit && st.at(partner, s.r).is_none() {
+                self.insert(st, heap, partner, s, true);
+            }
             self.insert(st, heap, n.b, s, true);
         }
     }
