@@ -51,11 +51,12 @@ pub(super) struct Node {
 /// The chord between two samples of a branch, seen from the reference.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Chord {
-    /// Distance from the reference to the chord's nearest point, and that point's parameter.
-    pub(super) dist: f64,
+    /// Squared distance from the reference to the chord's nearest point, and that point's
+    /// parameter.
+    pub(super) dist2: f64,
     pub(super) t: f64,
-    /// Length of the chord (rad, joint space).
-    pub(super) len: f64,
+    /// Squared length of the chord (rad², joint space).
+    pub(super) len2: f64,
     /// Whether a joint turns by more than [`JUMP`] along it.
     pub(super) jumpy: bool,
     /// Lower bound on the distance from the reference to the curve along the chord.
@@ -66,7 +67,7 @@ pub(super) struct Chord {
 
 /// Nearest point of the segment `a + t·d`, `t ∈ [0, 1]`, to the origin, over the coordinates
 /// marked in `mask`, from the sums `ad = Σ aᵢdᵢ` and `dd = Σ dᵢ²` over them:
-/// `(distance, t, segment length)`.
+/// `(squared distance, t, squared segment length)`.
 fn segment(a: &Q7, d: &Q7, mask: &[bool; 7], (ad, dd): (f64, f64)) -> (f64, f64, f64) {
     let t = if dd > 0.0 {
         (-ad / dd).clamp(0.0, 1.0)
@@ -79,7 +80,7 @@ fn segment(a: &Q7, d: &Q7, mask: &[bool; 7], (ad, dd): (f64, f64)) -> (f64, f64,
             near2 += (a[i] + t * d[i]).powi(2);
         }
     }
-    (near2.sqrt(), t, dd.sqrt())
+    (near2, t, dd)
 }
 
 /// The chord from `a` (at `r_a`) to `b` (at `r_b`), joint turns taken the short way and
@@ -106,8 +107,9 @@ pub(super) fn chord(a: (&Q7, f64), b: (&Q7, f64), q_ref: &Q7, fixed: usize) -> C
             rest_sums = (rest_sums.0 + x * d, rest_sums.1 + d * d);
         }
     }
-    let (dist, t, len) = segment(&v, &delta, &[true; 7], all);
-    let (rest, _, rest_len) = segment(&v, &delta, &calm, rest_sums);
+    let (dist2, t, len2) = segment(&v, &delta, &[true; 7], all);
+    let (rest2, _, rest_len2) = segment(&v, &delta, &calm, rest_sums);
+    let (rest, rest_len) = (rest2.sqrt(), rest_len2.sqrt());
     let fast = rest_len > FAST * (b.1 - a.1).abs();
     let sag = if fast { 0.5 } else { SAGITTA * rest_len }.min(0.5);
     let slack = sag * rest_len;
@@ -115,9 +117,9 @@ pub(super) fn chord(a: (&Q7, f64), b: (&Q7, f64), q_ref: &Q7, fixed: usize) -> C
     let r_ref = q_ref[fixed];
     let gap = (a.1.min(b.1) - r_ref).max(r_ref - a.1.max(b.1)).max(0.0);
     Chord {
-        dist,
+        dist2,
         t,
-        len,
+        len2,
         jumpy,
         lb: (gap * gap + rest * rest).sqrt(),
         slack,

@@ -78,7 +78,7 @@ impl Search<'_> {
             list.get(i + 1)
         };
         let calm = other.and_then(|o| self.chord(&o, &end)).is_some_and(|ch| {
-            !ch.jumpy && ch.len <= FAST * (end.r - other.map_or(end.r, |o| o.r)).abs()
+            !ch.jumpy && ch.len2 <= (FAST * (end.r - other.map_or(end.r, |o| o.r))).powi(2)
         });
         let partner = b ^ usize::from(gone.partner_bit);
         match st.at(partner, end.r).and_then(|p| self.chord(&end, &p)) {
@@ -99,7 +99,7 @@ impl Search<'_> {
         if outside && !ch.jumpy && !self.may_enter_limits(n, &ch) {
             return Step::Done;
         }
-        if (ch.jumpy || ch.len > RESOLVED) && width > MIN_WIDTH {
+        if (ch.jumpy || ch.len2 > RESOLVED * RESOLVED) && width > MIN_WIDTH {
             return Step::Split(0.5 * (n.lo.r + n.hi.r), false);
         }
         match (n.lo.d2().is_finite(), n.hi.d2().is_finite()) {
@@ -117,7 +117,7 @@ impl Search<'_> {
             (true, true) => {}
         }
         let inside = ch.t > 1e-3 && ch.t < 1.0 - 1e-3;
-        let promising = ch.dist * ch.dist < n.lo.d2().min(n.hi.d2());
+        let promising = ch.dist2 < n.lo.d2().min(n.hi.d2());
         if !n.predicted && inside && promising {
             Step::Split(n.lo.r + ch.t * width, true)
         } else {
