@@ -2,11 +2,10 @@
 //! between samples, the location of limit crossings, branch ends and islands of existence,
 //! and Brent's method around the sampled minima.
 
-use std::collections::BinaryHeap;
-
 use super::geom::wrap_pi;
 use super::minimize::{brent, zero};
 use super::polyline::{chord, gone_alike, Chord, Node, Sample, State, Step, FAST};
+use super::queue::Queue;
 use super::search::{Cand, Search};
 
 /// A chord this short (rad, joint space) stands for its stretch of the curve.
@@ -23,10 +22,8 @@ const EDGE_ITERATIONS: usize = 40;
 /// [`Search::probe_islands`]), and the narrowest stretch probed.
 const ISLAND_SLOPE: f64 = 0.3;
 const ISLAND_MIN_WIDTH: f64 = 1e-4;
-/// Golden-section steps looking for a feasible point between two infeasible samples, and the
-/// joint speed (rad per rad of `r`) by which a violated limit may be regained in between.
+/// Golden-section steps looking for a feasible point between two infeasible samples.
 const REACH_ITERATIONS: usize = 12;
-const REACH_SLOPE: f64 = 1.0;
 /// Abscissa tolerance (rad) of Brent's refinement, and its evaluation budget.
 const REFINE_TOLERANCE: f64 = 1e-8;
 const REFINE_EVALS: usize = 60;
@@ -60,6 +57,12 @@ impl Search<'_> {
         })
     }
 
+    /// `n` when it could still beat the bound (the bound only falls: a stretch that cannot beat
+    /// it now never will).
+    fn live(&self, st: &State, n: Option<Node>) -> Option<Node> {
+        n.filter(|n| n.lb * n.lb < st.bound(n.b))
+    }
+
     /// Bound of a stretch where branch `b` ends inside: the curve goes on, through the merge,
     /// into the partner branch back to the same `r`, so the chord from the existing end to the
     /// partner's sample there bounds both, provided the branch runs calmly into that end (the
@@ -67,15 +70,15 @@ impl Search<'_> {
     /// and while that sample is not known.
     fn end_bound(&self, st: &State, b: usize, lo: Sample, hi: Sample) -> f64 {
         let (end, gone) = if lo.c.is_some() { (lo, hi) } else { (hi, lo) };
-        let list = &st.samples[b];
-        let i = list.partition_point(|x| x.r < end.r);
+        let list = st.samples(b);
+        let i = list.first_from(end.r);
         let other = if gone.r > end.r {
-            i.checked_sub(1).map(|j| list[j])
+            i.checked_sub(1).map(|j| list.at(j))
         } else {
-            list.get(i + 1).copied()
+            list.get(i + 1)
         };
         let calm = other.and_then(|o| self.chord(&o, &end)).is_some_and(|ch| {
-            !ch.jumpy && ch.len <= FAST * (end.r - other.map_or(end.r, |o| o.r)).abs()
+            !ch.jumpy && ch.len2 <= (FAST * (end.r - other.map_or(end.r, |o| o.r))).powi(2)
         });
         let partner = b ^ usize::from(gone.partner_bit);
         match st.at(partner, end.r).and_then(|p| self.chord(&end, &p)) {
@@ -91,7 +94,12 @@ impl Search<'_> {
         let Some(ch) = n.chord else {
             return if located { Step::Done } else { Step::End };
         };
-        if (ch.jumpy || ch.len > RESOLVED) && width > MIN_WIDTH {
+        let outside = !(n.lo.d2().is_finite() || n.hi.d2().is_finite());
+        // Outside the limits at both ends and unable to come inside them: done, however long.
+        if outside && !ch.jumpy && !self.may_enter_limits(n, &ch) {
+            return Step::Done;
+        }
+        if (ch.jumpy || ch.len2 > RESOLVED * RESOLVED) && width > MIN_WIDTH {
             return Step::Split(0.5 * (n.lo.r + n.hi.r), false);
         }
         match (n.lo.d2().is_finite(), n.hi.d2().is_finite()) {
@@ -99,11 +107,8 @@ impl Search<'_> {
                 return if located { Step::Done } else { Step::Limit };
             }
             (false, false) => {
-                // Only where a limit is violated by little for the joint speed (it may be
-                // inside the limits in between).
-                let m = self.limit_margin(&n.lo).max(self.limit_margin(&n.hi));
-                let near = m > -REACH_SLOPE * width.max(0.0);
-                return if located || !near {
+                // It may come inside the limits in between: look for a feasible point.
+                return if located || !self.may_enter_limits(n, &ch) {
                     Step::Done
                 } else {
                     Step::Reach
@@ -112,12 +117,32 @@ impl Search<'_> {
             (true, true) => {}
         }
         let inside = ch.t > 1e-3 && ch.t < 1.0 - 1e-3;
-        let promising = ch.dist * ch.dist < n.lo.d2().min(n.hi.d2());
+        let promising = ch.dist2 < n.lo.d2().min(n.hi.d2());
         if !n.predicted && inside && promising {
             Step::Split(n.lo.r + ch.t * width, true)
         } else {
             Step::Done
         }
+    }
+
+    /// Whether the curve between the ends of `n` (both outside the limits, a calm chord `ch`)
+    /// could come within every limit: along the chord a joint's margin (as in
+    /// [`Search::limit_margin`]) rises at most to the mean of its end margins plus half its
+    /// turn, and the curve strays from the chord by at most the chord's slack.
+    fn may_enter_limits(&self, n: &Node, ch: &Chord) -> bool {
+        let (Some(a), Some(b)) = (n.lo.c, n.hi.c) else {
+            return true;
+        };
+        (0..7).filter(|&i| i != self.p.fixed).all(|i| {
+            let (lo, hi) = self.ur.limits[i];
+            if !(lo.is_finite() && hi.is_finite()) {
+                return true;
+            }
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+            let margin = |x: f64| half - wrap_pi(x - mid).abs();
+            let turn = wrap_pi(b.q[i] - a.q[i]).abs();
+            0.5 * (margin(a.q[i]) + margin(b.q[i]) + turn) + ch.slack >= 0.0
+        })
     }
 
     /// Signed distance (rad) to the tightest joint limit, each joint taken at its whole-turn
@@ -210,11 +235,11 @@ impl Search<'_> {
     }
 
     /// Records `s` on branch `b` and queues the stretches on either side of it.
-    fn insert(&self, st: &mut State, heap: &mut BinaryHeap<Node>, b: usize, s: Sample, p: bool) {
+    fn insert(&self, st: &mut State, heap: &mut Queue, b: usize, s: Sample, p: bool) {
         let (prev, next) = st.record(b, s);
         for (lo, hi) in [(prev, s), (s, next)] {
             if lo.r < hi.r {
-                heap.extend(self.node(st, b, lo, hi, p));
+                heap.push(self.live(st, self.node(st, b, lo, hi, p)));
             }
         }
     }
@@ -225,9 +250,9 @@ impl Search<'_> {
     /// `ISLAND_SLOPE · width` of zero (it could rise above zero in between).
     pub(super) fn probe_islands(&self, st: &mut State) {
         for b in 0..8 {
-            let list = &st.samples[b];
+            let list = st.samples(b);
             let mut stack: Vec<(Sample, Sample)> = (1..list.len())
-                .map(|i| (list[i - 1], list[i]))
+                .map(|i| (list.at(i - 1), list.at(i)))
                 .filter(|(x, y)| gone_alike(x, y))
                 .collect();
             while let Some((lo, hi)) = stack.pop() {
@@ -242,6 +267,11 @@ impl Search<'_> {
                 }
                 let mid = self.sample(0.5 * (lo.r + hi.r), b);
                 st.record(b, mid);
+                // Failing there, the branch's partner at that step fails alike.
+                let partner = b ^ usize::from(mid.partner_bit);
+                if mid.c.is_none() && st.at(partner, mid.r).is_none() {
+                    st.record(partner, mid);
+                }
                 stack.extend(
                     [(lo, mid), (mid, hi)]
                         .into_iter()
@@ -253,11 +283,12 @@ impl Search<'_> {
 
     /// Step 2: branch and bound over the stretches between samples.
     pub(super) fn resolve(&self, st: &mut State) {
-        let mut heap = BinaryHeap::new();
+        let mut heap = Queue::new();
         for b in 0..8 {
-            for i in 1..st.samples[b].len() {
-                let (lo, hi) = (st.samples[b][i - 1], st.samples[b][i]);
-                heap.extend(self.node(st, b, lo, hi, false));
+            let list = st.samples(b);
+            for i in 1..list.len() {
+                let (lo, hi) = (list.at(i - 1), list.at(i));
+                heap.push(self.live(st, self.node(st, b, lo, hi, false)));
             }
         }
         while let Some(n) = heap.pop() {
@@ -271,7 +302,8 @@ impl Search<'_> {
                     self.insert(st, &mut heap, n.b, s, predicted);
                 }
                 Step::Limit => {
-                    for s in self.crossing(&n, |s| self.limit_margin(s)) {
+                    let found = self.crossing(&n, |s| self.limit_margin(s));
+                    for s in found {
                         self.insert(st, &mut heap, n.b, s, true);
                     }
                 }
@@ -287,7 +319,7 @@ impl Search<'_> {
 
     /// A stretch of branch `n.b` that ends inside: first the partner's sample at the existing
     /// end (for the bound), then the end itself, with the partner sampled there.
-    fn follow_merge(&self, st: &mut State, heap: &mut BinaryHeap<Node>, n: &Node) {
+    fn follow_merge(&self, st: &mut State, heap: &mut Queue, n: &Node) {
         let (end, gone) = if n.lo.c.is_some() {
             (n.lo, n.hi)
         } else {
@@ -297,7 +329,7 @@ impl Search<'_> {
         if st.at(partner, end.r).is_none() {
             let p = self.sample(end.r, partner);
             self.insert(st, heap, partner, p, false);
-            heap.extend(self.node(st, n.b, n.lo, n.hi, n.predicted));
+            heap.push(self.live(st, self.node(st, n.b, n.lo, n.hi, n.predicted)));
             return;
         }
         let samples = self.crossing(n, |s| s.exist);
@@ -311,6 +343,10 @@ impl Search<'_> {
             self.insert(st, heap, partner, p, false);
         }
         for s in samples {
+            // Where the branch fails at the merging step, so does its partner, alike.
+            if s.c.is_none() && s.partner_bit == gone.partner_bit && st.at(partner, s.r).is_none() {
+                self.insert(st, heap, partner, s, true);
+            }
             self.insert(st, heap, n.b, s, true);
         }
     }
@@ -343,11 +379,11 @@ impl Search<'_> {
     fn sampled_minima(&self, st: &State) -> Vec<(f64, usize, Sample, Sample, Sample)> {
         let mut minima = Vec::new();
         for b in 0..8 {
-            let s = &st.samples[b];
+            let s = st.samples(b);
             for i in 0..s.len() {
-                let here = s[i];
-                let prev = if i > 0 { s[i - 1] } else { here };
-                let next = s.get(i + 1).copied().unwrap_or(here);
+                let here = s.at(i);
+                let prev = if i > 0 { s.at(i - 1) } else { here };
+                let next = s.get(i + 1).unwrap_or(here);
                 let d = here.d2();
                 let edge =
                     |o: &Sample| o.feasible().is_none() && (o.r - here.r).abs() < 2.0 * EDGE_WIDTH;
@@ -396,5 +432,74 @@ impl Search<'_> {
         let x0 = (start.r, start.d2());
         brent(&mut cost, bracket, x0, REFINE_TOLERANCE, REFINE_EVALS);
         best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::closed_form::RedundantUr;
+    use crate::fixtures;
+
+    /// Whenever a calm stretch outside the limits at both ends is dropped as unable to come
+    /// inside them, no point of it is inside them: sampled densely on random poses, both
+    /// parametrisations, short and long stretches.
+    #[test]
+    fn dropped_stretches_have_no_feasible_point() {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let (mut dropped, mut kept) = (0usize, 0usize);
+        for chain in [fixtures::stationarm(), fixtures::stationarm().reversed()] {
+            let ur = RedundantUr::detect(&chain).unwrap();
+            let limits = chain.limits();
+            let mut random_q = || -> Vec<f64> {
+                limits
+                    .iter()
+                    .map(|&(lo, hi)| rng.gen_range(lo.max(-3.1)..hi.min(3.1)))
+                    .collect()
+            };
+            for _ in 0..12 {
+                let target = chain.fk(&random_q()).unwrap();
+                let start = random_q();
+                for which in 0..2 {
+                    let s = Search::new(&ur, &chain, &target, &start, which).unwrap();
+                    let st = State::new(true, f64::INFINITY);
+                    for step in [0.1, 0.8] {
+                        for b in 0..8 {
+                            let mut r = s.range.0;
+                            while r + step <= s.range.1 {
+                                let (lo, hi) = (s.sample(r, b), s.sample(r + step, b));
+                                r += step;
+                                let Some(n) = s.node(&st, b, lo, hi, false) else {
+                                    continue;
+                                };
+                                let Some(ch) = n.chord else { continue };
+                                let outside = !(lo.d2().is_finite() || hi.d2().is_finite());
+                                if !outside || ch.jumpy {
+                                    continue;
+                                }
+                                if s.may_enter_limits(&n, &ch) {
+                                    kept += 1;
+                                    continue;
+                                }
+                                dropped += 1;
+                                for k in 1..100 {
+                                    let x = lo.r + step * k as f64 / 100.0;
+                                    let m = s.sample(x, b);
+                                    assert!(
+                                        m.feasible().is_none(),
+                                        "feasible at r = {x} on branch {b} of a dropped stretch"
+                                    );
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        println!("dropped {dropped}, kept {kept}");
+        assert!(dropped > 100 && kept > 10, "dropped {dropped}, kept {kept}");
     }
 }
