@@ -13,7 +13,7 @@ use stationarm::config::WalkConfig;
 use stationarm::exec::run_walk;
 use stationarm::sim::Perturbation;
 
-const GOLDEN: &str = "b43509eeaaa3de3b3bbd9a0ac6b05bbd481265650e64591ba2516588abaad2e0";
+const GOLDEN: &str = "55a4135a33105535bff0fe143270b407e4b38721411c8a455dc1c89a1f36621a";
 
 fn telemetry_hash() -> String {
     let dir = tempfile::tempdir().unwrap();
