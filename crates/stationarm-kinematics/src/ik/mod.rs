@@ -99,7 +99,7 @@ pub struct IkOptions {
 }
 
 /// Starts of the numeric fallback after the closed form found no solution.
-pub const CLOSED_FORM_FALLBACK_STARTS: usize = 4;
+pub const CLOSED_FORM_FALLBACK_STARTS: usize = 1;
 
 impl Default for IkOptions {
     fn default() -> Self {
