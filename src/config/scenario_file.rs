@@ -198,7 +198,7 @@ section!(
         quality: Quality,
         /// PNG compression.
         png_compression: PngCompression,
-        /// GL contexts rendering in parallel.
+        /// Renderers drawing in parallel (worker processes on llvmpipe, threads on a GPU).
         render_contexts: usize,
         /// Telemetry rows per simulated second.
         telemetry_hz: f64,

@@ -183,7 +183,8 @@ pub struct FrameSettings {
     pub quality: Option<Quality>,
     /// PNG compression.
     pub compression: PngCompression,
-    /// GL contexts rendering in parallel (1: on the simulation thread).
+    /// Renderers drawing in parallel (1: on the simulation thread; several: worker processes
+    /// or threads, see [`crate::media::FramePipeline::new`]).
     pub contexts: usize,
 }
 

@@ -220,6 +220,7 @@ fn skeleton(
         failure: None,
         frames: 0,
         frames_rendered: 0,
+        frames_rendered_by: None,
         fps: 0.0,
         camera: None,
         video: None,
@@ -292,6 +293,9 @@ fn walk_and_write(
         Ok((stats, samples)) => {
             report.frames = stats.frames;
             report.frames_rendered = stats.rendered;
+            if !stats.rendered_by.is_empty() {
+                report.frames_rendered_by = Some(stats.rendered_by);
+            }
             if let (Some(c), Some(f)) = (&camera, &cfg.output.frames) {
                 report.camera = Some(c.clone());
                 report.fps = f.fps;

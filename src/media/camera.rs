@@ -5,6 +5,7 @@
 
 use mujoco_rs::prelude::*;
 use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
 
 use super::RenderError;
 
@@ -18,7 +19,7 @@ pub const AUTO_CAMERA: &str = "auto";
 pub const PREFERRED_CAMERA: &str = "overview";
 
 /// A camera, resolved against a model and a walk.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum CameraChoice {
     /// A camera of the model.
     Fixed {

@@ -1,8 +1,9 @@
 //! What a user looks at: frames rendered off-screen (one GL context or several), PNG files,
 //! the video (MP4 through ffmpeg, or an animated PNG), the cameras.
 //!
-//! Owns: the GL contexts (each used only by the thread that created it). Must not touch: the
-//! simulation's `MjData` (renderers draw recorded states on data of their own), planning.
+//! Owns: the GL contexts (each used only by the thread that created it) and the render worker
+//! processes. Must not touch: the simulation's `MjData` (renderers draw recorded states on
+//! data of their own), planning.
 
 mod camera;
 mod pipeline;
@@ -10,6 +11,7 @@ mod png_file;
 mod quality;
 mod render;
 mod video;
+mod worker;
 
 use std::path::PathBuf;
 
@@ -25,6 +27,9 @@ pub use png_file::{encode_png, read_png, write_png};
 pub use quality::{PngCompression, Quality};
 pub use render::{FrameState, Renderer};
 pub use video::{find_ffmpeg, write_apng, FfmpegPipe, VideoError};
+pub use worker::{
+    enable_worker_processes, run_worker_if_asked, worker_processes_enabled, MAGIC, WORKER_ARG,
+};
 
 /// Errors of rendering and writing frames.
 #[derive(Debug, thiserror::Error)]
@@ -87,4 +92,12 @@ pub enum RenderError {
     /// A pipeline thread panicked.
     #[error("a frame pipeline thread panicked")]
     WorkerPanicked,
+    /// A render worker process could not start, failed, or stopped before answering.
+    #[error("{who}: {message}")]
+    Worker {
+        /// The worker, e.g. `render worker 2 (process 4242)`.
+        who: String,
+        /// What happened.
+        message: String,
+    },
 }

@@ -4,8 +4,11 @@
 //! simulation thread ──FrameState──> renderer(s) ──(index, RGB/PNG)──> collector ──> frames/, ffmpeg
 //! ```
 //!
-//! - One context renders on the calling thread and the collector encodes; N contexts render on
-//!   N threads of their own (each owning its GL context), each encoding what it rendered.
+//! - One context renders on the calling thread and the collector encodes. N contexts render
+//!   where they run in parallel, each encoding what it rendered: on a software rasteriser
+//!   (llvmpipe, which serialises the contexts of one process) in N worker processes
+//!   ([`super::worker`]) when the program enabled them, otherwise on N threads of this process,
+//!   each owning its GL context (a GPU's contexts do run in parallel).
 //! - Frames show the state rounded to [`STATE_RESOLUTION`] (10 µm, 10 µrad: a hundredth of a
 //!   pixel at 640×480 on the shipped scenes). A frame whose rounded state equals the previous
 //!   frame's — the arm at rest during the look, settle and hold — is not rendered again: the
@@ -16,8 +19,8 @@
 //! - Memory stays flat: at most `4 · contexts` frames are in flight; the simulation blocks
 //!   when they are.
 //! - Nothing is lost: [`FramePipeline::finish`] (also run on drop) drains and joins every
-//!   thread, so every submitted frame is on disk when it returns; the first error of any
-//!   thread is returned there, and later submissions fail fast.
+//!   thread and worker, so every submitted frame is on disk when it returns; the first error
+//!   of any of them is returned there, and later submissions fail fast.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -31,6 +34,7 @@ use super::camera::CameraChoice;
 use super::png_file::{encode_png, write_file};
 use super::render::{FrameState, Renderer};
 use super::video::FfmpegPipe;
+use super::worker::{worker_processes_enabled, WorkerPool};
 use super::{PngCompression, RenderError};
 
 /// The file name of frame `index`.
@@ -48,7 +52,8 @@ pub fn rounded_state(qpos: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// GL contexts rendering in parallel by default: two where there are two cores or more.
+/// Renderers drawing in parallel by default: two where there are two cores or more (worker
+/// processes on a software rasteriser, threads on a GPU: [`FramePipeline::new`]).
 pub fn default_contexts() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get().min(2))
 }
@@ -66,35 +71,40 @@ pub struct PipelineSettings {
     pub camera: CameraChoice,
     /// PNG compression.
     pub compression: PngCompression,
-    /// GL contexts (1: render on the calling thread).
+    /// Renderers, each with its GL context (1: render on the calling thread).
     pub contexts: usize,
     /// Skip rendering a frame whose state equals the previous one's.
     pub reuse_unchanged: bool,
 }
 
 /// A frame on its way to the collector.
-enum Done {
+pub(super) enum Done {
     /// Rendered: RGB pixels and, when a render thread encoded it, the PNG bytes.
     Image { rgb: Vec<u8>, png: Option<Vec<u8>> },
     /// The same picture as the previous frame.
     Repeat,
 }
 
-type ErrorSlot = Arc<Mutex<Option<RenderError>>>;
+/// The first error of any thread or worker.
+pub(super) type ErrorSlot = Arc<Mutex<Option<RenderError>>>;
 
-fn store(slot: &ErrorSlot, e: RenderError) {
+/// Keeps `e` unless an error is there already.
+pub(super) fn store(slot: &ErrorSlot, e: RenderError) {
     if let Ok(mut s) = slot.lock() {
         s.get_or_insert(e);
     }
 }
 
 /// Counts of what the pipeline did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct PipelineStats {
     /// Frames written.
     pub frames: usize,
     /// Of those, frames rendered (the rest repeat the previous picture).
     pub rendered: usize,
+    /// How they were rendered: the renderers, where they ran and the GL implementation, e.g.
+    /// `2 worker processes, llvmpipe (LLVM 15.0.6, 256 bits)`.
+    pub rendered_by: String,
 }
 
 /// Renders and writes numbered frames.
@@ -104,7 +114,9 @@ pub struct FramePipeline {
     results: Option<SyncSender<(usize, Done)>>,
     permits: Option<SyncSender<()>>,
     threads: Vec<JoinHandle<()>>,
+    workers: Option<WorkerPool>,
     collector: Option<JoinHandle<PipelineStats>>,
+    rendered_by: String,
     error: ErrorSlot,
     last_qpos: Option<Vec<f64>>,
     submitted: usize,
@@ -114,13 +126,19 @@ pub struct FramePipeline {
 impl FramePipeline {
     /// Opens the renderer(s) for `model` (its visual quality already set) and starts the
     /// collector; `video` (if any) gets every frame in order. Fails when a GL context cannot
-    /// be opened, before any frame.
+    /// be opened (or a worker process cannot start), before any frame.
+    ///
+    /// Several contexts render in worker processes when [`super::enable_worker_processes`]
+    /// was called and the GL implementation is not known to be a GPU's (read from a first
+    /// context opened here: llvmpipe, or a `GL_RENDERER` that could not be read), otherwise on
+    /// threads.
     pub fn new(
         model: &MjModel,
         settings: PipelineSettings,
         video: Option<FfmpegPipe>,
     ) -> Result<Self, RenderError> {
         let n = settings.contexts.max(1);
+        let rgb = video.is_some();
         let error: ErrorSlot = Arc::new(Mutex::new(None));
         let (results_tx, results_rx) = sync_channel::<(usize, Done)>(4 * n);
         let (permit_tx, permit_rx) = sync_channel::<()>(4 * n);
@@ -132,19 +150,43 @@ impl FramePipeline {
             results: Some(results_tx),
             permits: Some(permit_tx),
             threads: Vec::new(),
+            workers: None,
             collector: Some(collector),
+            rendered_by: String::new(),
             error,
             last_qpos: None,
             submitted: 0,
             settings,
         };
         let (w, h) = (pipeline.settings.width, pipeline.settings.height);
+        // One context opened here either way: its errors are typed, and it tells the GL
+        // implementation apart.
+        let first = Renderer::new(model, w, h, &pipeline.settings.camera)?;
+        let gl = first
+            .gl_renderer()
+            .unwrap_or("GL renderer unknown")
+            .to_string();
         if n == 1 {
-            pipeline.inline = Some(Renderer::new(model, w, h, &pipeline.settings.camera)?);
+            pipeline.rendered_by = format!("1 context, {gl}");
+            pipeline.inline = Some(first);
+        } else if worker_processes_enabled() && !first.is_hardware() {
+            drop(first);
+            pipeline.rendered_by = format!("{n} worker processes, {gl}");
+            let results = pipeline.results.clone().ok_or(RenderError::WriterStopped)?;
+            let pool =
+                WorkerPool::start(model, &pipeline.settings, n, rgb, &results, &pipeline.error)?;
+            pipeline.workers = Some(pool);
         } else {
+            drop(first);
+            pipeline.rendered_by = format!("{n} threads, {gl}");
             pipeline.start_render_threads(model, n)?;
         }
         Ok(pipeline)
+    }
+
+    /// How the frames are rendered: the renderers, where they run and the GL implementation.
+    pub fn rendered_by(&self) -> &str {
+        &self.rendered_by
     }
 
     fn start_render_threads(&mut self, model: &MjModel, n: usize) -> Result<(), RenderError> {
@@ -217,15 +259,18 @@ impl FramePipeline {
         } else {
             self.last_qpos = Some(qpos.clone());
             let state = FrameState { index, qpos };
-            match (&mut self.inline, &self.jobs) {
-                (Some(r), _) => {
+            match (&mut self.inline, &self.jobs, &mut self.workers) {
+                (Some(r), _, _) => {
                     let rgb = r.render(&state)?.to_vec();
                     results
                         .send((index, Done::Image { rgb, png: None }))
                         .map_err(|_| RenderError::WriterStopped)?;
                 }
-                (None, Some(jobs)) => jobs.send(state).map_err(|_| RenderError::WriterStopped)?,
-                (None, None) => return Err(RenderError::WriterStopped),
+                (None, Some(jobs), _) => {
+                    jobs.send(state).map_err(|_| RenderError::WriterStopped)?
+                }
+                (None, None, Some(workers)) => workers.send(&state)?,
+                (None, None, None) => return Err(RenderError::WriterStopped),
             }
         }
         self.submitted += 1;
@@ -240,11 +285,20 @@ impl FramePipeline {
         for t in self.threads.drain(..) {
             panicked |= t.join().is_err();
         }
+        if let Some(mut workers) = self.workers.take() {
+            if let Err(e) = workers.finish() {
+                store(&self.error, e);
+            }
+        }
         self.results = None;
         self.permits = None;
         let stats = match self.collector.take() {
             Some(c) => c.join().map_err(|_| RenderError::WorkerPanicked)?,
             None => PipelineStats::default(),
+        };
+        let stats = PipelineStats {
+            rendered_by: std::mem::take(&mut self.rendered_by),
+            ..stats
         };
         if let Some(e) = self.take_error() {
             return Err(e);

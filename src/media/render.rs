@@ -6,6 +6,10 @@
 //!
 //! Architecture invariant: a renderer's GL context is used only by the thread that created
 //! it; the simulation's data is never touched here.
+//!
+//! A renderer knows which GL implementation drew its context (`GL_RENDERER`, read once when
+//! the context opens): the frames pipeline renders in worker processes on a software
+//! rasteriser and on threads on a GPU.
 
 use mujoco_rs::prelude::*;
 use mujoco_rs::renderer::MjRenderer;
@@ -29,6 +33,7 @@ pub struct Renderer {
     camera: CameraChoice,
     width: u32,
     height: u32,
+    gl_renderer: Option<String>,
 }
 
 impl Renderer {
@@ -62,12 +67,15 @@ impl Renderer {
             .camera(cam)
             .build(model)
             .map_err(|e| RenderError::Context(e.to_string()))?;
+        // The builder leaves its context current on this thread.
+        let gl_renderer = current_gl_renderer();
         let mut renderer = Self {
             inner,
             data: MjData::new(Box::new(model.clone())),
             camera: camera.clone(),
             width,
             height,
+            gl_renderer,
         };
         let vis = &model.vis().global;
         let cam = renderer.inner.camera_mut();
@@ -96,6 +104,24 @@ impl Renderer {
         (self.width, self.height)
     }
 
+    /// The GL implementation drawing this renderer's frames (`GL_RENDERER`, e.g.
+    /// `llvmpipe (LLVM 15.0.6, 256 bits)` or an NVIDIA GPU's name), when it could be read.
+    pub fn gl_renderer(&self) -> Option<&str> {
+        self.gl_renderer.as_deref()
+    }
+
+    /// Whether the frames are drawn on the GPU: a `GL_RENDERER` that was read and names none of
+    /// Mesa's software rasterisers (llvmpipe, softpipe, swrast). `false` when it could not be
+    /// read.
+    pub fn is_hardware(&self) -> bool {
+        self.gl_renderer.as_deref().is_some_and(|r| {
+            let r = r.to_ascii_lowercase();
+            !["llvmpipe", "softpipe", "swrast", "software"]
+                .iter()
+                .any(|s| r.contains(s))
+        })
+    }
+
     /// Renders `state` and returns the RGB pixels, row-major from the top.
     pub fn render(&mut self, state: &FrameState) -> Result<&[u8], RenderError> {
         self.data.qpos_mut().copy_from_slice(&state.qpos);
@@ -117,4 +143,54 @@ impl Renderer {
             .rgb_flat()
             .ok_or_else(|| RenderError::Render("no RGB buffer".into()))
     }
+}
+
+/// `GL_RENDERER` of the GL context current on this thread, through the EGL library already
+/// loaded (mujoco-rs opens its contexts with EGL; `eglGetProcAddress` hands out core GL
+/// functions too, as EGL 1.5, glvnd, Mesa and NVIDIA do). `None` when EGL is not loaded or
+/// gives no `glGetString`.
+#[cfg(target_os = "linux")]
+fn current_gl_renderer() -> Option<String> {
+    use std::ffi::{c_char, c_void, CStr};
+    const GL_RENDERER: u32 = 0x1F01;
+    type GetProcAddress = unsafe extern "C" fn(*const c_char) -> *mut c_void;
+    type GetString = unsafe extern "C" fn(u32) -> *const c_char;
+    for name in [c"libEGL.so.1", c"libEGL.so"] {
+        // SAFETY: RTLD_NOLOAD only finds a library this process already loaded (it loads
+        // nothing); the handle is closed below, which only drops the reference this took.
+        let lib = unsafe { libc::dlopen(name.as_ptr(), libc::RTLD_NOW | libc::RTLD_NOLOAD) };
+        if lib.is_null() {
+            continue;
+        }
+        // SAFETY: `lib` is a live handle; the symbol, when found, is EGL's
+        // `eglGetProcAddress`, whose C signature `GetProcAddress` is.
+        let found = unsafe { libc::dlsym(lib, c"eglGetProcAddress".as_ptr()) };
+        let text = (!found.is_null())
+            .then(|| {
+                // SAFETY: see above: `found` is `eglGetProcAddress`.
+                let get_proc: GetProcAddress = unsafe { std::mem::transmute(found) };
+                // SAFETY: a NUL-terminated name; the result is null or `glGetString`.
+                let gs = unsafe { get_proc(c"glGetString".as_ptr()) };
+                if gs.is_null() {
+                    return None;
+                }
+                // SAFETY: `gs` is `glGetString`, of that C signature; the caller's context is
+                // current on this thread; it returns null or a static NUL-terminated string.
+                let s = unsafe { std::mem::transmute::<*mut c_void, GetString>(gs)(GL_RENDERER) };
+                // SAFETY: non-null: a NUL-terminated string owned by the GL implementation.
+                (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
+            })
+            .flatten();
+        // SAFETY: the handle from dlopen above, closed once.
+        unsafe { libc::dlclose(lib) };
+        if text.is_some() {
+            return text;
+        }
+    }
+    None
+}
+
+#[cfg(not(target_os = "linux"))]
+fn current_gl_renderer() -> Option<String> {
+    None
 }

@@ -124,6 +124,11 @@ pub struct WalkReport {
     pub frames: usize,
     /// Of those, rendered (the rest repeat an unchanged previous frame).
     pub frames_rendered: usize,
+    /// How the frames were rendered: the renderers, where they ran (worker processes or
+    /// threads) and the GL implementation, e.g. `2 worker processes, llvmpipe (LLVM 15.0.6,
+    /// 256 bits)` (`null` without rendering; absent in reports of earlier versions).
+    #[serde(default)]
+    pub frames_rendered_by: Option<String>,
     /// Frame rate, frames per simulated second (0 without rendering).
     pub fps: f64,
     /// Camera used (`null` without rendering).

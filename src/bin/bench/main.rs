@@ -70,7 +70,9 @@ impl Options {
             match a.as_str() {
                 "--quick" => o.quick = true,
                 "--only" => {
-                    let s = it.next().ok_or_else(|| anyhow::anyhow!("--only needs a section: {}", SECTIONS.join(", ")))?;
+                    let s = it.next().ok_or_else(|| {
+                        anyhow::anyhow!("--only needs a section: {}", SECTIONS.join(", "))
+                    })?;
                     if !SECTIONS.contains(&s.as_str()) {
                         anyhow::bail!("unknown section `{s}` (sections: {})", SECTIONS.join(", "));
                     }
@@ -89,6 +91,11 @@ impl Options {
 }
 
 fn main() -> std::process::ExitCode {
+    // The frames section's walks render in worker processes running this binary.
+    if let Some(code) = stationarm::media::run_worker_if_asked() {
+        return code;
+    }
+    stationarm::media::enable_worker_processes();
     match run() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {

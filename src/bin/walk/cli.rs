@@ -178,7 +178,10 @@ pub struct WalkArgs {
     /// PNG compression of the frames.
     #[arg(long, value_enum)]
     pub png_compression: Option<PngCompression>,
-    /// GL contexts rendering in parallel (1 to 16; default: 2 on 2 cores or more).
+    /// Renderers (GL contexts) drawing frames in parallel, 1 to 16 (default: 2 on 2 cores or
+    /// more). With 1 the frames are drawn in the walk's process; several run as worker
+    /// processes of this program on a software rasteriser (llvmpipe, whose contexts in one
+    /// process take turns; LP_NUM_THREADS=cores/N each unless set) and as threads on a GPU.
     #[arg(long, allow_negative_numbers = true)]
     pub render_contexts: Option<i64>,
     /// Also write the walk as walk.mp4 (ffmpeg on PATH or in $FFMPEG; without one, an animated

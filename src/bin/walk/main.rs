@@ -16,6 +16,11 @@ use clap::Parser;
 use cli::{Cli, Command};
 
 fn main() -> ExitCode {
+    // A render worker started by this binary's frames pipeline never gets to the CLI.
+    if let Some(code) = stationarm::media::run_worker_if_asked() {
+        return code;
+    }
+    stationarm::media::enable_worker_processes();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {

@@ -156,12 +156,15 @@ fn print_report(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> Resul
     let out = dir.display();
     if r.frames > 0 {
         say!(
-            "{} frames in {out}/frames/ ({} fps, camera {}; {} rendered, {} unchanged)",
+            "{} frames in {out}/frames/ ({} fps, camera {}; {} rendered, {} unchanged; {})",
             r.frames,
             r.fps,
             r.camera.as_deref().unwrap_or("?"),
             r.frames_rendered,
-            r.frames - r.frames_rendered
+            r.frames - r.frames_rendered,
+            r.frames_rendered_by
+                .as_deref()
+                .unwrap_or("renderer unknown")
         )?;
     }
     if let Some(v) = &r.video {

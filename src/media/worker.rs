@@ -1,0 +1,559 @@
+//! Render worker processes: the frames pipeline's renderers in processes of their own.
+//!
+//! Mesa's llvmpipe rasterises every GL context of a process with the one rasteriser of its
+//! screen (scenes are queued to it under the screen's `rast_mutex`), so contexts on threads of
+//! one process take turns; contexts in separate processes rasterise in parallel. On a
+//! software rasteriser the pipeline therefore renders in N worker processes, each with
+//! `LP_NUM_THREADS` = cores / N (unless the user set it), fed recorded states; their PNG bytes
+//! come back to the pipeline's collector, which keeps the order and writes the files.
+//!
+//! A binary opts in: it calls [`run_worker_if_asked`] first thing in `main` (a worker never
+//! returns to the normal main), then [`enable_worker_processes`]. The pipeline then starts its
+//! workers as that same executable (`/proc/self/exe`: the very file running, even if rebuilt
+//! meanwhile) with the hidden first argument [`WORKER_ARG`]. A program that did not opt in —
+//! the tests, the examples, a library user's — renders on threads: the library never starts an
+//! executable it was not told it may.
+//!
+//! The model a worker renders is exactly the parent's (visual quality set, perturbations
+//! applied): it travels in MuJoCo's binary format (`mj_saveModel` to memory) over the worker's
+//! standard input; no file is written. Protocol, little-endian, every variable part
+//! length-prefixed and bounded:
+//!
+//! - parent → worker: [`MAGIC`], the setup as JSON (u32 length), the model (u64 length); then
+//!   per frame its index (u64), `nq` (u32) and the rounded `qpos` (`nq` f64). End of input ends
+//!   the worker, after it has answered every frame.
+//! - worker → parent: `R` (ready) or `E` + a message (u32 length), after which it exits; per
+//!   frame `F`, the index (u64), the PNG (u64 length) and the RGB pixels (u64 length; empty
+//!   unless a video takes them).
+//!
+//! A worker that dies is an error naming it and how it ended, never a hang: its standard output
+//! closes, and the pipeline stops waiting for it. Workers are waited for at the end and killed
+//! if the pipeline is dropped early; each inherits the parent's standard error.
+
+use std::ffi::OsStr;
+use std::io::{BufReader, BufWriter, Read, Write};
+use std::os::fd::AsFd;
+use std::process::{Child, ChildStdin, ChildStdout, Command, ExitCode, Stdio};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc::SyncSender;
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+
+use mujoco_rs::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::camera::CameraChoice;
+use super::pipeline::{store, Done, ErrorSlot, PipelineSettings};
+use super::png_file::encode_png;
+use super::render::{FrameState, Renderer};
+use super::{PngCompression, RenderError};
+
+/// The hidden first argument that makes a binary a render worker.
+pub const WORKER_ARG: &str = "__stationarm-render-worker";
+
+/// First bytes the parent sends: the protocol and its version.
+pub const MAGIC: &[u8; 20] = b"stationarm-render-1\n";
+
+static ENABLED: AtomicBool = AtomicBool::new(false);
+
+/// Runs this process as a render worker when its first argument is [`WORKER_ARG`]: reads the
+/// setup and frames on standard input, answers on standard output, and returns the exit code
+/// `main` must return. `None` for any other command line. Call it first thing in `main`.
+pub fn run_worker_if_asked() -> Option<ExitCode> {
+    if std::env::args_os().nth(1).as_deref() != Some(OsStr::new(WORKER_ARG)) {
+        return None;
+    }
+    crate::sim::install_log_handler();
+    // Standard output as a plain file: Rust's `Stdout` flushes at every newline byte.
+    let out = std::io::stdout().as_fd().try_clone_to_owned();
+    let Ok(out) = out.map(std::fs::File::from) else {
+        return Some(ExitCode::FAILURE);
+    };
+    let mut out = BufWriter::with_capacity(1 << 20, out);
+    let mut input = std::io::stdin().lock();
+    Some(match serve(&mut input, &mut out) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            // The parent names this worker in its error; a closed pipe means it is gone.
+            let _ = write_message(&mut out, b'E', &message(e)).and_then(|()| out.flush());
+            ExitCode::FAILURE
+        }
+    })
+}
+
+/// Lets the frames pipeline of this process render in worker processes that run this
+/// executable; call it in `main` after [`run_worker_if_asked`]. Without it, several renderers
+/// run on threads.
+pub fn enable_worker_processes() {
+    ENABLED.store(true, Ordering::SeqCst);
+}
+
+/// Whether [`enable_worker_processes`] was called.
+pub fn worker_processes_enabled() -> bool {
+    ENABLED.load(Ordering::SeqCst)
+}
+
+/// What a worker is told before the first frame.
+#[derive(Debug, Serialize, Deserialize)]
+struct Setup {
+    /// The library's version: a worker of another build refuses.
+    version: String,
+    width: u32,
+    height: u32,
+    camera: CameraChoice,
+    compression: PngCompression,
+    /// Send the RGB pixels back too (a video takes them).
+    rgb: bool,
+}
+
+fn protocol(message: impl std::fmt::Display) -> RenderError {
+    RenderError::Worker {
+        who: "render worker".into(),
+        message: message.to_string(),
+    }
+}
+
+/// An error's text without the `render worker:` of this module's own errors (the pipeline's
+/// error names the worker).
+fn message(e: RenderError) -> String {
+    match e {
+        RenderError::Worker { message, .. } => message,
+        other => other.to_string(),
+    }
+}
+
+fn io_error(e: std::io::Error) -> RenderError {
+    protocol(format!("input/output: {e}"))
+}
+
+/// The worker's side: setup, ready, then one answer per frame until the input ends.
+fn serve(input: &mut impl Read, out: &mut impl Write) -> Result<(), RenderError> {
+    let mut magic = [0u8; MAGIC.len()];
+    input.read_exact(&mut magic).map_err(io_error)?;
+    if &magic != MAGIC {
+        return Err(protocol("not a stationarm render setup"));
+    }
+    let len = read_u32(input)? as usize;
+    let header = read_bytes(input, len, 1 << 20)?;
+    let setup: Setup = serde_json::from_slice(&header).map_err(protocol)?;
+    if setup.version != env!("CARGO_PKG_VERSION") {
+        return Err(protocol(format!(
+            "stationarm {} cannot render for stationarm {}",
+            env!("CARGO_PKG_VERSION"),
+            setup.version
+        )));
+    }
+    let len = read_u64(input)?;
+    let bytes = read_bytes(input, usize::try_from(len).map_err(protocol)?, 1 << 34)?;
+    let model = MjModel::from_buffer(&bytes)
+        .map_err(|e| protocol(format!("cannot load the model sent: {e}")))?;
+    drop(bytes);
+    let mut renderer = Renderer::new(&model, setup.width, setup.height, &setup.camera)?;
+    out.write_all(b"R").map_err(io_error)?;
+    out.flush().map_err(io_error)?;
+    let nq = model.ffi().nq as usize;
+    while let Some(state) = read_job(input, nq)? {
+        let rgb = renderer.render(&state)?;
+        let png = encode_png(rgb, setup.width, setup.height, setup.compression.level())?;
+        out.write_all(b"F").map_err(io_error)?;
+        out.write_all(&(state.index as u64).to_le_bytes())
+            .map_err(io_error)?;
+        out.write_all(&(png.len() as u64).to_le_bytes())
+            .map_err(io_error)?;
+        out.write_all(&png).map_err(io_error)?;
+        let rgb: &[u8] = if setup.rgb { rgb } else { &[] };
+        out.write_all(&(rgb.len() as u64).to_le_bytes())
+            .map_err(io_error)?;
+        out.write_all(rgb).map_err(io_error)?;
+        out.flush().map_err(io_error)?;
+    }
+    Ok(())
+}
+
+/// The next frame, or `None` at the end of the input.
+fn read_job(input: &mut impl Read, nq: usize) -> Result<Option<FrameState>, RenderError> {
+    let mut index = [0u8; 8];
+    if !read_first(input, &mut index[0])? {
+        return Ok(None);
+    }
+    input.read_exact(&mut index[1..]).map_err(io_error)?;
+    let index = usize::try_from(u64::from_le_bytes(index)).map_err(protocol)?;
+    let n = read_u32(input)? as usize;
+    if n != nq {
+        return Err(protocol(format!(
+            "frame {index} has {n} joint positions, the model {nq}"
+        )));
+    }
+    let raw = read_bytes(input, 8 * n, 8 * nq)?;
+    let qpos = raw
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8])))
+        .collect();
+    Ok(Some(FrameState { index, qpos }))
+}
+
+/// One byte into `b`; `false` at the end of the input.
+fn read_first(input: &mut impl Read, b: &mut u8) -> Result<bool, RenderError> {
+    loop {
+        match input.read(std::slice::from_mut(b)) {
+            Ok(n) => return Ok(n == 1),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(io_error(e)),
+        }
+    }
+}
+
+fn read_u32(input: &mut impl Read) -> Result<u32, RenderError> {
+    let mut b = [0u8; 4];
+    input.read_exact(&mut b).map_err(io_error)?;
+    Ok(u32::from_le_bytes(b))
+}
+
+fn read_u64(input: &mut impl Read) -> Result<u64, RenderError> {
+    let mut b = [0u8; 8];
+    input.read_exact(&mut b).map_err(io_error)?;
+    Ok(u64::from_le_bytes(b))
+}
+
+/// `len` bytes, refusing more than `max`.
+fn read_bytes(input: &mut impl Read, len: usize, max: usize) -> Result<Vec<u8>, RenderError> {
+    if len > max {
+        return Err(protocol(format!(
+            "{len} bytes announced, at most {max} expected"
+        )));
+    }
+    let mut buf = vec![0u8; len];
+    input.read_exact(&mut buf).map_err(io_error)?;
+    Ok(buf)
+}
+
+fn write_message(out: &mut impl Write, tag: u8, message: &str) -> std::io::Result<()> {
+    let bytes = &message.as_bytes()[..message.len().min(1 << 16)];
+    out.write_all(&[tag])?;
+    out.write_all(&(bytes.len() as u32).to_le_bytes())?;
+    out.write_all(bytes)
+}
+
+/// One worker process, seen from the pipeline.
+struct Worker {
+    who: String,
+    child: Arc<Mutex<Child>>,
+    stdin: Option<BufWriter<ChildStdin>>,
+    /// Frames sent and not answered yet.
+    outstanding: Arc<AtomicUsize>,
+    reader: Option<JoinHandle<()>>,
+}
+
+/// How a worker ended, for an error message: its exit status once it has exited, waiting at
+/// most two seconds for that (its output closed or broke, so it is on its way out).
+fn ended(child: &Mutex<Child>) -> String {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(2);
+    loop {
+        match child.lock().map(|mut c| c.try_wait()) {
+            Ok(Ok(Some(status))) => return format!("it exited ({status})"),
+            Ok(Ok(None)) if std::time::Instant::now() < deadline => {
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+            Ok(Ok(None)) => return "it is still running".into(),
+            Ok(Err(e)) => return format!("waiting for it failed: {e}"),
+            Err(_) => return "its state is unknown".into(),
+        }
+    }
+}
+
+/// The pipeline's worker processes.
+pub(crate) struct WorkerPool {
+    workers: Vec<Worker>,
+}
+
+impl WorkerPool {
+    /// Starts `n` workers rendering `model` as `settings` say, each sending its frames (with
+    /// the RGB pixels when `rgb`) to `results`; waits until every one is ready.
+    pub(crate) fn start(
+        model: &MjModel,
+        settings: &PipelineSettings,
+        n: usize,
+        rgb: bool,
+        results: &SyncSender<(usize, Done)>,
+        error: &ErrorSlot,
+    ) -> Result<Self, RenderError> {
+        let exe = worker_exe()?;
+        let cores = std::thread::available_parallelism().map_or(1, |c| c.get());
+        let lp_threads = (cores / n).max(1).to_string();
+        let mut pool = WorkerPool {
+            workers: Vec::with_capacity(n),
+        };
+        let mut outputs = Vec::with_capacity(n);
+        for k in 1..=n {
+            let mut cmd = Command::new(&exe);
+            cmd.arg(WORKER_ARG)
+                .stdin(Stdio::piped())
+                .stdout(Stdio::piped())
+                .stderr(Stdio::inherit());
+            if std::env::var_os("LP_NUM_THREADS").is_none() {
+                cmd.env("LP_NUM_THREADS", &lp_threads);
+            }
+            let mut child = cmd.spawn().map_err(|e| RenderError::Worker {
+                who: format!("render worker {k}"),
+                message: format!(
+                    "cannot start {}: {e} (--render-contexts 1 renders without one)",
+                    exe.display()
+                ),
+            })?;
+            let who = format!("render worker {k} (process {})", child.id());
+            let (stdin, stdout) = (child.stdin.take(), child.stdout.take());
+            pool.workers.push(Worker {
+                who,
+                child: Arc::new(Mutex::new(child)),
+                stdin: stdin.map(|s| BufWriter::with_capacity(1 << 16, s)),
+                outstanding: Arc::new(AtomicUsize::new(0)),
+                reader: None,
+            });
+            outputs.push(stdout);
+        }
+        let setup = setup_bytes(model, settings, rgb)?;
+        for w in &mut pool.workers {
+            let sent = match &mut w.stdin {
+                Some(s) => s.write_all(&setup).and_then(|()| s.flush()),
+                None => Err(std::io::ErrorKind::BrokenPipe.into()),
+            };
+            if let Err(e) = sent {
+                return Err(w.failed(format!("took no setup ({e})")));
+            }
+        }
+        for (w, out) in pool.workers.iter_mut().zip(outputs) {
+            let Some(out) = out else {
+                return Err(w.failed("has no output".into()));
+            };
+            let mut out = BufReader::with_capacity(1 << 20, out);
+            match read_reply(&mut out, settings) {
+                Ok(Some(Reply::Ready)) => {}
+                Ok(Some(Reply::Error(message))) => return Err(w.failed(message)),
+                Ok(Some(Reply::Frame { .. })) => {
+                    return Err(w.failed("answered out of turn".into()))
+                }
+                Ok(None) => {
+                    let how = ended(&w.child);
+                    return Err(w.failed(format!("stopped before it was ready: {how}")));
+                }
+                Err(e) => {
+                    let how = ended(&w.child);
+                    let e = message(e);
+                    return Err(w.failed(format!("{e}, before it was ready: {how}")));
+                }
+            }
+            let (who, child, outstanding) = (
+                w.who.clone(),
+                Arc::clone(&w.child),
+                Arc::clone(&w.outstanding),
+            );
+            let (s, results, error) = (settings.clone(), results.clone(), Arc::clone(error));
+            w.reader = Some(std::thread::spawn(move || {
+                read_results(&who, out, &child, &outstanding, &s, &results, &error)
+            }));
+        }
+        Ok(pool)
+    }
+
+    /// Sends a frame to the worker with the fewest frames outstanding.
+    pub(crate) fn send(&mut self, state: &FrameState) -> Result<(), RenderError> {
+        let w = self
+            .workers
+            .iter_mut()
+            .min_by_key(|w| w.outstanding.load(Ordering::SeqCst))
+            .ok_or(RenderError::WriterStopped)?;
+        w.outstanding.fetch_add(1, Ordering::SeqCst);
+        let mut job = Vec::with_capacity(12 + 8 * state.qpos.len());
+        job.extend_from_slice(&(state.index as u64).to_le_bytes());
+        job.extend_from_slice(&(state.qpos.len() as u32).to_le_bytes());
+        for v in &state.qpos {
+            job.extend_from_slice(&v.to_le_bytes());
+        }
+        let sent = match &mut w.stdin {
+            Some(s) => s.write_all(&job).and_then(|()| s.flush()),
+            None => Err(std::io::ErrorKind::BrokenPipe.into()),
+        };
+        sent.map_err(|e| {
+            let how = ended(&w.child);
+            w.failed(format!("stopped taking frames ({e}): {how}"))
+        })
+    }
+
+    /// Ends the input of every worker, waits until each has answered its frames and exited.
+    pub(crate) fn finish(&mut self) -> Result<(), RenderError> {
+        for w in &mut self.workers {
+            w.stdin = None;
+        }
+        let mut result = Ok(());
+        for w in &mut self.workers {
+            if let Some(r) = w.reader.take() {
+                if r.join().is_err() && result.is_ok() {
+                    result = Err(RenderError::WorkerPanicked);
+                }
+            }
+            let status = w.child.lock().map(|mut c| c.wait());
+            let failed = match status {
+                Ok(Ok(s)) if s.success() => None,
+                Ok(Ok(s)) => Some(format!("exited ({s})")),
+                Ok(Err(e)) => Some(format!("could not be waited for: {e}")),
+                Err(_) => Some("its state is unknown".into()),
+            };
+            if let (Some(m), true) = (failed, result.is_ok()) {
+                result = Err(w.failed(m));
+            }
+        }
+        result
+    }
+}
+
+impl Worker {
+    fn failed(&self, message: String) -> RenderError {
+        RenderError::Worker {
+            who: self.who.clone(),
+            message,
+        }
+    }
+}
+
+impl Drop for WorkerPool {
+    fn drop(&mut self) {
+        for w in &mut self.workers {
+            w.stdin = None;
+            if let Ok(mut c) = w.child.lock() {
+                // Finished workers were waited for: kill and wait then do nothing.
+                let _ = c.kill();
+                let _ = c.wait();
+            }
+            if let Some(r) = w.reader.take() {
+                let _ = r.join();
+            }
+        }
+    }
+}
+
+/// This very executable: `/proc/self/exe` where there is one, else `current_exe`.
+fn worker_exe() -> Result<std::path::PathBuf, RenderError> {
+    let proc_self = std::path::Path::new("/proc/self/exe");
+    if proc_self.exists() {
+        return Ok(proc_self.to_path_buf());
+    }
+    std::env::current_exe().map_err(|e| RenderError::Worker {
+        who: "render worker".into(),
+        message: format!(
+            "cannot find this program's executable to start: {e} (--render-contexts 1 renders without one)"
+        ),
+    })
+}
+
+/// Magic, setup and model, as the worker reads them.
+fn setup_bytes(model: &MjModel, s: &PipelineSettings, rgb: bool) -> Result<Vec<u8>, RenderError> {
+    let header = serde_json::to_vec(&Setup {
+        version: env!("CARGO_PKG_VERSION").into(),
+        width: s.width,
+        height: s.height,
+        camera: s.camera.clone(),
+        compression: s.compression,
+        rgb,
+    })
+    .map_err(protocol)?;
+    let mut mjb = vec![0u8; model.size()];
+    model
+        .save_to_buffer(&mut mjb)
+        .map_err(|e| protocol(format!("cannot save the model for the workers: {e}")))?;
+    let mut out = Vec::with_capacity(MAGIC.len() + 12 + header.len() + mjb.len());
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&(header.len() as u32).to_le_bytes());
+    out.extend_from_slice(&header);
+    out.extend_from_slice(&(mjb.len() as u64).to_le_bytes());
+    out.extend_from_slice(&mjb);
+    Ok(out)
+}
+
+/// A worker's answer.
+enum Reply {
+    Ready,
+    Error(String),
+    Frame {
+        index: usize,
+        png: Vec<u8>,
+        rgb: Vec<u8>,
+    },
+}
+
+/// The next answer, or `None` when the worker's output ended.
+fn read_reply(input: &mut impl Read, s: &PipelineSettings) -> Result<Option<Reply>, RenderError> {
+    let mut tag = [0u8; 1];
+    if !read_first(input, &mut tag[0])? {
+        return Ok(None);
+    }
+    let pixels = 3 * s.width as usize * s.height as usize;
+    match tag[0] {
+        b'R' => Ok(Some(Reply::Ready)),
+        b'E' => {
+            let len = read_u32(input)? as usize;
+            let text = read_bytes(input, len, 1 << 16)?;
+            Ok(Some(Reply::Error(
+                String::from_utf8_lossy(&text).into_owned(),
+            )))
+        }
+        b'F' => {
+            let index = usize::try_from(read_u64(input)?).map_err(protocol)?;
+            let len = usize::try_from(read_u64(input)?).map_err(protocol)?;
+            // A PNG of 8-bit RGB is at most the raw pixels and some headers.
+            let png = read_bytes(input, len, 2 * pixels + (1 << 16))?;
+            let len = usize::try_from(read_u64(input)?).map_err(protocol)?;
+            let rgb = read_bytes(input, len, pixels)?;
+            Ok(Some(Reply::Frame { index, png, rgb }))
+        }
+        other => Err(protocol(format!("unknown answer {other:#04x}"))),
+    }
+}
+
+/// A worker's frames into the collector, until its output ends; an early end is an error
+/// naming the worker and how it ended.
+fn read_results(
+    who: &str,
+    mut input: BufReader<ChildStdout>,
+    child: &Mutex<Child>,
+    outstanding: &AtomicUsize,
+    s: &PipelineSettings,
+    results: &SyncSender<(usize, Done)>,
+    error: &ErrorSlot,
+) {
+    let fail = |message: String| {
+        store(
+            error,
+            RenderError::Worker {
+                who: who.to_string(),
+                message,
+            },
+        )
+    };
+    loop {
+        match read_reply(&mut input, s) {
+            Ok(Some(Reply::Frame { index, png, rgb })) => {
+                outstanding.fetch_sub(1, Ordering::SeqCst);
+                let done = Done::Image {
+                    rgb,
+                    png: Some(png),
+                };
+                if results.send((index, done)).is_err() {
+                    return; // The collector stopped; dropping the output stops the worker.
+                }
+            }
+            Ok(Some(Reply::Error(message))) => return fail(message),
+            Ok(Some(Reply::Ready)) => return fail("answered out of turn".into()),
+            Ok(None) => {
+                let left = outstanding.load(Ordering::SeqCst);
+                if left > 0 {
+                    fail(format!(
+                        "stopped with {left} frame(s) unanswered: {}",
+                        ended(child)
+                    ));
+                }
+                return;
+            }
+            Err(e) => return fail(format!("{}: {}", message(e), ended(child))),
+        }
+    }
+}
