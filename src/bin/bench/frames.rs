@@ -1,7 +1,8 @@
 //! Frames: the one-context render rate (rendering alone, llvmpipe on every core) against the
 //! default walk written end to end — frames rendered, encoded and on disk — with one GL
-//! context and with N contexts on their own threads, per quality preset. Each figure comes
-//! from a child process, since llvmpipe reads `LP_NUM_THREADS` once per process.
+//! context in the walk's process and with N renderers (worker processes running this binary
+//! on llvmpipe, `LP_NUM_THREADS` = cores / N each; threads on a GPU), per quality preset. Each
+//! figure comes from a child process, since llvmpipe reads `LP_NUM_THREADS` once per process.
 
 use std::process::Command;
 use std::time::Instant;
@@ -47,8 +48,9 @@ fn render_only(quality: Quality, n: usize) -> Result<f64> {
     Ok(n as f64 / t.elapsed().as_secs_f64())
 }
 
-/// `(frames, rendered, wall s)` of the default walk written with `contexts` contexts.
-fn walk(quality: Quality, contexts: usize) -> Result<(usize, usize, f64)> {
+/// `(frames, rendered, wall s, how rendered)` of the default walk written with `contexts`
+/// renderers.
+fn walk(quality: Quality, contexts: usize) -> Result<(usize, usize, f64, String)> {
     let dir = tempfile::tempdir()?;
     let mut cfg = WalkConfig::new(model());
     cfg.output.dir = Some(dir.path().join("w"));
@@ -62,10 +64,12 @@ fn walk(quality: Quality, contexts: usize) -> Result<(usize, usize, f64)> {
     });
     let t = Instant::now();
     let r = run_walk(&cfg)?;
-    Ok((r.frames, r.frames_rendered, t.elapsed().as_secs_f64()))
+    let by = r.frames_rendered_by.unwrap_or_default();
+    Ok((r.frames, r.frames_rendered, t.elapsed().as_secs_f64(), by))
 }
 
-/// The child's side: `bench frames-child render|walk PRESET [CONTEXTS]`; prints numbers.
+/// The child's side: `bench frames-child render|walk PRESET [CONTEXTS]`; prints numbers on
+/// its first line (and, for a walk, how it rendered on the second).
 pub fn child(args: &[String]) -> Result<()> {
     let quality = match args.get(1).map(String::as_str) {
         Some("draft") => Quality::Draft,
@@ -76,21 +80,21 @@ pub fn child(args: &[String]) -> Result<()> {
         Some("render") => println!("{}", render_only(quality, 120)?),
         Some("walk") => {
             let contexts: usize = args.get(2).and_then(|c| c.parse().ok()).unwrap_or(1);
-            let (frames, rendered, wall) = walk(quality, contexts)?;
-            println!("{frames} {rendered} {wall}");
+            let (frames, rendered, wall, by) = walk(quality, contexts)?;
+            println!("{frames} {rendered} {wall}\n{by}");
         }
         _ => bail!("frames-child render|walk PRESET [CONTEXTS]"),
     }
     Ok(())
 }
 
-fn run_child(args: &[&str], lp_threads: Option<usize>) -> Result<Vec<f64>> {
+/// The numbers a child printed on its first line and the text of its second; llvmpipe in it
+/// (and in its workers, which the pipeline gives cores / N threads) left to its defaults.
+fn run_child(args: &[&str]) -> Result<(Vec<f64>, String)> {
     let mut cmd = Command::new(std::env::current_exe()?);
-    cmd.arg("frames-child").args(args);
-    match lp_threads {
-        Some(n) => cmd.env("LP_NUM_THREADS", n.to_string()),
-        None => cmd.env_remove("LP_NUM_THREADS"),
-    };
+    cmd.arg("frames-child")
+        .args(args)
+        .env_remove("LP_NUM_THREADS");
     let out = cmd.output().context("bench child")?;
     if !out.status.success() {
         bail!(
@@ -98,10 +102,18 @@ fn run_child(args: &[&str], lp_threads: Option<usize>) -> Result<Vec<f64>> {
             String::from_utf8_lossy(&out.stderr)
         );
     }
-    Ok(String::from_utf8_lossy(&out.stdout)
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut lines = text.lines();
+    let numbers: Vec<f64> = lines
+        .next()
+        .unwrap_or("")
         .split_whitespace()
         .filter_map(|w| w.parse().ok())
-        .collect())
+        .collect();
+    if numbers.is_empty() || (args[0] == "walk" && numbers.len() < 3) {
+        bail!("bench child {args:?} printed no figures: {text}");
+    }
+    Ok((numbers, lines.next().unwrap_or("").to_string()))
 }
 
 /// Prints the frame figures.
@@ -109,7 +121,10 @@ pub fn report(quick: bool) -> Result<()> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let n = stationarm::media::default_contexts().max(2);
     println!("\n5. frames at 640x480: the default walk end to end (540 frames) against the one-context render rate");
-    println!("   preset    render-only 1 ctx   walk 1 ctx        walk {n} ctx (LP_NUM_THREADS={})   rendered/written", (cores / n).max(1));
+    println!(
+        "   preset    render-only 1 ctx   walk 1 ctx        walk {n} renderers   rendered/written   ({n} renderers: worker processes, LP_NUM_THREADS={} each, on llvmpipe; threads on a GPU)",
+        (cores / n).max(1)
+    );
     let presets: &[(&str, Quality)] = if quick {
         &[("default", Quality::Default)]
     } else {
@@ -120,13 +135,14 @@ pub fn report(quick: bool) -> Result<()> {
         ]
     };
     let mut default_ratio = None;
+    let mut how = Vec::new();
     for (name, _) in presets {
-        let render = run_child(&["render", name], None)?[0];
-        let one = run_child(&["walk", name, "1"], None)?;
-        let many = run_child(&["walk", name, &n.to_string()], Some((cores / n).max(1)))?;
+        let render = run_child(&["render", name])?.0[0];
+        let (one, one_by) = run_child(&["walk", name, "1"])?;
+        let (many, many_by) = run_child(&["walk", name, &n.to_string()])?;
         let fps = |v: &[f64]| v[0] / v[2];
         println!(
-            "   {name:<9} {render:>10.1} frames/s  {:>8.1} frames/s  {:>8.1} frames/s                  {}/{}",
+            "   {name:<9} {render:>10.1} frames/s  {:>8.1} frames/s  {:>8.1} frames/s  {:>7}/{}",
             fps(&one),
             fps(&many),
             many[1],
@@ -135,10 +151,16 @@ pub fn report(quick: bool) -> Result<()> {
         if *name == "default" {
             default_ratio = Some(fps(&many) / render);
         }
+        if how.is_empty() {
+            how = vec![one_by, many_by];
+        }
+    }
+    for h in how {
+        println!("   rendered by: {h}");
     }
     if let Some(r) = default_ratio {
         goal(
-            &format!("walk with {n} contexts / one-context render rate (default preset)"),
+            &format!("walk with {n} renderers / one-context render rate (default preset)"),
             r,
             1.3,
             true,
