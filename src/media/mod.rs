@@ -28,7 +28,7 @@ pub use quality::{PngCompression, Quality};
 pub use render::{FrameState, Renderer};
 pub use video::{find_ffmpeg, write_apng, FfmpegPipe, VideoError};
 pub use worker::{
-    enable_worker_processes, run_worker_if_asked, worker_processes_enabled, MAGIC, WORKER_ARG,
+    enable_worker_processes, run_worker_if_asked, worker_processes_enabled, WORKER_ARG,
 };
 
 /// Errors of rendering and writing frames.

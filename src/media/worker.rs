@@ -19,7 +19,7 @@
 //! standard input; no file is written. Protocol, little-endian, every variable part
 //! length-prefixed and bounded:
 //!
-//! - parent → worker: [`MAGIC`], the setup as JSON (u32 length), the model (u64 length); then
+//! - parent → worker: `stationarm-render-1\n`, the setup as JSON (u32 length), the model (u64 length); then
 //!   per frame its index (u64), `nq` (u32) and the rounded `qpos` (`nq` f64). End of input ends
 //!   the worker, after it has answered every frame.
 //! - worker → parent: `R` (ready) or `E` + a message (u32 length), after which it exits; per
@@ -52,7 +52,7 @@ use super::{PngCompression, RenderError};
 pub const WORKER_ARG: &str = "__stationarm-render-worker";
 
 /// First bytes the parent sends: the protocol and its version.
-pub const MAGIC: &[u8; 20] = b"stationarm-render-1\n";
+const MAGIC: &[u8; 20] = b"stationarm-render-1\n";
 
 static ENABLED: AtomicBool = AtomicBool::new(false);
 
