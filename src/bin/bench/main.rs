@@ -91,6 +91,11 @@ impl Options {
 }
 
 fn main() -> std::process::ExitCode {
+    // The frames section's walks render in worker processes running this binary.
+    if let Some(code) = stationarm::media::run_worker_if_asked() {
+        return code;
+    }
+    stationarm::media::enable_worker_processes();
     match run() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
