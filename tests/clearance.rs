@@ -47,6 +47,19 @@ fn the_clearance_of_the_straight_arm_on_s0_is_its_gap_to_the_socket() {
 }
 
 #[test]
+fn beyond_reach_the_clearance_reads_the_reach_and_names_no_pair() {
+    // The straight arm on s0 clears the station by 20.5 mm and its links by 40 mm: with a reach
+    // just short of each, neither is found and no pair is named, though some pairs' bounding
+    // spheres come within the reach.
+    let mut sim = Sim::load(&common::model_path()).unwrap();
+    sim.set_configuration(&sim.nominal_socket_pose(0), &[0.0; 7]);
+    let c = sim.clearance_now(Foot::A, 0.02);
+    assert_eq!((c.station, c.station_pair), (0.02, (0, 0)));
+    let c = sim.clearance_now(Foot::A, 0.039);
+    assert_eq!((c.self_links, c.self_pair), (0.039, (0, 0)));
+}
+
+#[test]
 fn every_arm_measures_the_clearance_of_its_straight_pose_as_its_own_geometry_says() {
     for (model, spec) in common::models() {
         let mut sim = Sim::load_with(&model, &spec).unwrap();

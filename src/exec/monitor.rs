@@ -99,3 +99,50 @@ impl StepWatch {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::StepWatch;
+    use crate::model::Foot;
+    use crate::sim::Sim;
+
+    /// Foot A on socket 0, the arm swept kinematically through `n` configurations: the shoulder
+    /// pitch swings the arm towards the hull and back three times, the wrist yaw brings foot B
+    /// towards the shoulder and back five times, each swing wider than the last (so each comes
+    /// closer than the one before, after a retreat).
+    fn sweep(n: usize, mut at_each: impl FnMut(&mut Sim)) {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
+        let mut sim = Sim::load(std::path::Path::new(path)).unwrap();
+        sim.reset_home(Foot::A, 0).unwrap();
+        let (root, home) = (sim.root_pose(), sim.joint_positions());
+        for k in 0..n {
+            let s = k as f64 / n as f64;
+            let tau = std::f64::consts::TAU;
+            let mut q = home.clone();
+            q[2] += (0.195 + 0.04 * s) * (tau * 3.0 * s).sin();
+            q[5] += (0.5 + 0.4 * s) * (tau * 2.5 * s).sin();
+            sim.set_configuration(&root, &q);
+            at_each(&mut sim);
+        }
+    }
+
+    #[test]
+    fn the_watch_has_the_minima_of_measuring_every_time_at_every_moment() {
+        let (mut skipping, mut every) = (StepWatch::on(Foot::A, 0), StepWatch::on(Foot::A, 0));
+        let mut tick = 0;
+        sweep(3000, |sim| {
+            skipping.measure(sim, true);
+            every.last = None; // nothing to skip against: measures each time
+            every.measure(sim, true);
+            let minima = |w: &StepWatch| (w.station_m, w.self_m);
+            assert_eq!(minima(&skipping), minima(&every), "tick {tick}");
+            tick += 1;
+        });
+        assert_eq!(every.clearance_measurements, 3000);
+        assert_eq!(skipping.contacts, every.contacts);
+        assert!(
+            skipping.clearance_measurements < every.clearance_measurements,
+            "nothing skipped"
+        );
+    }
+}

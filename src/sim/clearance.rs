@@ -167,6 +167,13 @@ mod tests {
     }
 
     #[test]
+    fn the_clearance_is_the_smaller_of_the_two_distances() {
+        assert_eq!(c(0.004, 0.010, 0).min(), 0.004);
+        assert_eq!(c(0.010, 0.004, 0).min(), 0.004);
+        assert_eq!(c(-0.002, 0.010, 0).min(), -0.002);
+    }
+
+    #[test]
     fn minima_of_each_kind_come_from_the_sample_that_has_them() {
         // The station comes closest in the first sample, the links in the second: a path's
         // clearance is both, not the sample with the smaller of the two.
@@ -178,6 +185,12 @@ mod tests {
                 .station_pair,
             (10, 10)
         );
+    }
+
+    #[test]
+    fn on_a_tie_the_first_sample_keeps_its_pairs() {
+        let m = c(0.004, 0.010, 10).min_each(&c(0.004, 0.010, 20));
+        assert_eq!((m.station_pair, m.self_pair), ((10, 10), (11, 11)));
     }
 
     impl Clearance {
