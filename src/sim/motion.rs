@@ -112,8 +112,11 @@ mod tests {
     /// A bent posture (no joint at zero, so sums and differences of angles differ).
     const Q: [f64; 7] = [0.3, -0.2, 0.5, 1.0, -0.4, 0.2, 0.1];
 
+    /// The arm's geoms (id, world centre) and its joint anchors (world).
+    type ArmPoints = (Vec<(usize, Vector3<f64>)>, Vec<Vector3<f64>>);
+
     /// World positions of the arm's geom centres and joint anchors.
-    fn arm_points(sim: &Sim) -> (Vec<(usize, Vector3<f64>)>, Vec<Vector3<f64>>) {
+    fn arm_points(sim: &Sim) -> ArmPoints {
         let (m, arm) = (sim.model(), sim.arm());
         let geoms = (0..m.ffi().ngeom as usize)
             .filter(|&g| arm.is_arm_body(m.geom_bodyid()[g] as usize))
