@@ -13,7 +13,7 @@ use stationarm::config::WalkConfig;
 use stationarm::exec::run_walk;
 use stationarm::sim::Perturbation;
 
-const GOLDEN: &str = "55a4135a33105535bff0fe143270b407e4b38721411c8a455dc1c89a1f36621a";
+const GOLDEN: &str = "07bc4ab8130a97eb4eff1631973a7511591421f53ea8b1647569a1a0b99fad3d";
 
 fn telemetry_hash() -> String {
     let dir = tempfile::tempdir().unwrap();
