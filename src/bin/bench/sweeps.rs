@@ -6,7 +6,7 @@ use anyhow::Result;
 use stationarm::config::Scenario;
 use stationarm::sweep::{run_sweep, Bounds, Shard, SweepConfig};
 
-use crate::goal;
+use crate::{goal, median};
 
 fn rate(runs: u64, threads: usize) -> Result<f64> {
     let path = std::path::PathBuf::from(concat!(
@@ -43,10 +43,17 @@ fn rate(runs: u64, threads: usize) -> Result<f64> {
 
 /// Prints the sweep figures.
 pub fn report(quick: bool) -> Result<()> {
-    let runs = if quick { 8 } else { 24 };
-    let one = rate(runs, 1)?;
-    let two = rate(runs, 2)?;
-    println!("\n4. sweeps: {runs} runs of the default walk, sockets ±3 mm / 2 deg");
+    let (runs, reps) = if quick { (8, 1) } else { (24, 3) };
+    // Alternated, so a burst of load elsewhere on the machine falls on both.
+    let (mut ones, mut twos) = (Vec::new(), Vec::new());
+    for _ in 0..reps {
+        ones.push(rate(runs, 1)?);
+        twos.push(rate(runs, 2)?);
+    }
+    let (one, two) = (median(ones), median(twos));
+    println!(
+        "\n4. sweeps: {runs} runs of the default walk, sockets ±3 mm / 2 deg (median of {reps})"
+    );
     println!("   1 thread  {one:>6.2} runs/s");
     println!("   2 threads {two:>6.2} runs/s");
     goal("sweep 2 threads / 1 thread", two / one, 1.8, true, "x");
