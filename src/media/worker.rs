@@ -266,6 +266,63 @@ pub(crate) struct WorkerPool {
     workers: Vec<Worker>,
 }
 
+/// Starts render worker `k` (this program again, with [`WORKER_ARG`]) and returns it with its
+/// output pipe.
+fn spawn(
+    exe: &std::path::Path,
+    k: usize,
+    lp_threads: &str,
+) -> Result<(Worker, Option<ChildStdout>), RenderError> {
+    let mut cmd = Command::new(exe);
+    cmd.arg(WORKER_ARG)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit());
+    if std::env::var_os("LP_NUM_THREADS").is_none() {
+        cmd.env("LP_NUM_THREADS", lp_threads);
+    }
+    let mut child = cmd.spawn().map_err(|e| RenderError::Worker {
+        who: format!("render worker {k}"),
+        message: format!(
+            "cannot start {}: {e} (--render-contexts 1 renders without one)",
+            exe.display()
+        ),
+    })?;
+    let who = format!("render worker {k} (process {})", child.id());
+    let (stdin, stdout) = (child.stdin.take(), child.stdout.take());
+    let worker = Worker {
+        who,
+        child: Arc::new(Mutex::new(child)),
+        stdin: stdin.map(|s| BufWriter::with_capacity(1 << 16, s)),
+        outstanding: Arc::new(AtomicUsize::new(0)),
+        reader: None,
+    };
+    Ok((worker, stdout))
+}
+
+/// Waits for worker `w`'s answer to its setup: ready, or the error that stopped it.
+fn await_ready(
+    w: &Worker,
+    out: ChildStdout,
+    settings: &PipelineSettings,
+) -> Result<BufReader<ChildStdout>, RenderError> {
+    let mut out = BufReader::with_capacity(1 << 20, out);
+    match read_reply(&mut out, settings) {
+        Ok(Some(Reply::Ready)) => Ok(out),
+        Ok(Some(Reply::Error(message))) => Err(w.failed(message)),
+        Ok(Some(Reply::Frame { .. })) => Err(w.failed("answered out of turn".into())),
+        Ok(None) => {
+            let how = ended(&w.child);
+            Err(w.failed(format!("stopped before it was ready: {how}")))
+        }
+        Err(e) => {
+            let how = ended(&w.child);
+            let e = message(e);
+            Err(w.failed(format!("{e}, before it was ready: {how}")))
+        }
+    }
+}
+
 impl WorkerPool {
     /// Starts `n` workers rendering `model` as `settings` say, each sending its frames (with
     /// the RGB pixels when `rgb`) to `results`; waits until every one is ready.
@@ -285,30 +342,8 @@ impl WorkerPool {
         };
         let mut outputs = Vec::with_capacity(n);
         for k in 1..=n {
-            let mut cmd = Command::new(&exe);
-            cmd.arg(WORKER_ARG)
-                .stdin(Stdio::piped())
-                .stdout(Stdio::piped())
-                .stderr(Stdio::inherit());
-            if std::env::var_os("LP_NUM_THREADS").is_none() {
-                cmd.env("LP_NUM_THREADS", &lp_threads);
-            }
-            let mut child = cmd.spawn().map_err(|e| RenderError::Worker {
-                who: format!("render worker {k}"),
-                message: format!(
-                    "cannot start {}: {e} (--render-contexts 1 renders without one)",
-                    exe.display()
-                ),
-            })?;
-            let who = format!("render worker {k} (process {})", child.id());
-            let (stdin, stdout) = (child.stdin.take(), child.stdout.take());
-            pool.workers.push(Worker {
-                who,
-                child: Arc::new(Mutex::new(child)),
-                stdin: stdin.map(|s| BufWriter::with_capacity(1 << 16, s)),
-                outstanding: Arc::new(AtomicUsize::new(0)),
-                reader: None,
-            });
+            let (worker, stdout) = spawn(&exe, k, &lp_threads)?;
+            pool.workers.push(worker);
             outputs.push(stdout);
         }
         let setup = setup_bytes(model, settings, rgb)?;
@@ -325,23 +360,7 @@ impl WorkerPool {
             let Some(out) = out else {
                 return Err(w.failed("has no output".into()));
             };
-            let mut out = BufReader::with_capacity(1 << 20, out);
-            match read_reply(&mut out, settings) {
-                Ok(Some(Reply::Ready)) => {}
-                Ok(Some(Reply::Error(message))) => return Err(w.failed(message)),
-                Ok(Some(Reply::Frame { .. })) => {
-                    return Err(w.failed("answered out of turn".into()))
-                }
-                Ok(None) => {
-                    let how = ended(&w.child);
-                    return Err(w.failed(format!("stopped before it was ready: {how}")));
-                }
-                Err(e) => {
-                    let how = ended(&w.child);
-                    let e = message(e);
-                    return Err(w.failed(format!("{e}, before it was ready: {how}")));
-                }
-            }
+            let out = await_ready(w, out, settings)?;
             let (who, child, outstanding) = (
                 w.who.clone(),
                 Arc::clone(&w.child),
