@@ -127,6 +127,22 @@ mod tests {
     }
 
     #[test]
+    fn the_base_drift_is_the_foot_to_socket_distance_in_millimetres() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
+        let mut sim = Sim::load(std::path::Path::new(path)).unwrap();
+        let on = sim.nominal_socket_pose(0);
+        let mut drift_at = |shift: nalgebra::Translation3<f64>| {
+            sim.set_configuration(&(shift * on), &[0.0; 7]);
+            let mut watch = StepWatch::on(Foot::A, 0);
+            watch.measure(&mut sim, false);
+            watch.drift_mm
+        };
+        assert!(drift_at(nalgebra::Translation3::identity()) < 1e-9);
+        let d = drift_at(nalgebra::Translation3::new(0.0, 0.003, 0.004));
+        assert!((d - 5.0).abs() < 1e-9, "{d} mm");
+    }
+
+    #[test]
     fn the_watch_has_the_minima_of_measuring_every_time_at_every_moment() {
         let (mut skipping, mut every) = (StepWatch::on(Foot::A, 0), StepWatch::on(Foot::A, 0));
         let mut tick = 0;
