@@ -143,6 +143,31 @@ mod tests {
     }
 
     #[test]
+    fn links_that_pass_through_each_other_are_a_contact() {
+        // MuJoCo's contacts leave out the arm's own pairs: only the clearance sees links
+        // pass through each other. Fold the elbow until they do.
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
+        let mut sim = Sim::load(std::path::Path::new(path)).unwrap();
+        let on = sim.nominal_socket_pose(0);
+        let mut folded = None;
+        for k in 0..=300 {
+            let mut q = [0.0; 7];
+            q[3] = std::f64::consts::PI * k as f64 / 300.0;
+            sim.set_configuration(&on, &q);
+            let c = sim.clearance_now(Foot::A, 0.05);
+            if c.self_links < 0.0 {
+                folded = Some(c.self_pair);
+                break;
+            }
+        }
+        let pair = folded.expect("folding the elbow never makes two links overlap");
+        let mut watch = StepWatch::on(Foot::A, 0);
+        watch.measure(&mut sim, true);
+        assert!(watch.self_m < 0.0, "{}", watch.self_m);
+        assert!(watch.contacts.contains(&pair), "{:?}", watch.contacts);
+    }
+
+    #[test]
     fn the_watch_has_the_minima_of_measuring_every_time_at_every_moment() {
         let (mut skipping, mut every) = (StepWatch::on(Foot::A, 0), StepWatch::on(Foot::A, 0));
         let mut tick = 0;
