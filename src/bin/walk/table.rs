@@ -13,10 +13,22 @@ pub fn steps(report: &WalkReport) -> std::io::Result<()> {
         report.steps.len(),
         report.planning_time_s
     );
-    text.push_str("step  from -> to   base swing  time_s  landing_mm  landing_deg   drift_mm  clearance_mm  contacts  latched\n");
+    // The socket columns as wide as the longest name (a user's model names its own sockets).
+    let width = |name: fn(&stationarm::output::StepReport) -> &str| {
+        report
+            .steps
+            .iter()
+            .map(|s| name(s).len())
+            .fold(4, usize::max)
+    };
+    let (wf, wt) = (width(|s| &s.from), width(|s| &s.to));
+    text.push_str(&format!(
+        "step  {:>wf$} -> {:<wt$} base swing  time_s  landing_mm  landing_deg   drift_mm  clearance_mm  contacts  latched\n",
+        "from", "to"
+    ));
     for s in &report.steps {
         text.push_str(&format!(
-            "{:>4}  {:>4} -> {:<4} {:>4} {:>5}  {:>6.2}  {:>10.6}  {:>11.6}  {:>9.6}  {:>12.1}  {:>8}  {}\n",
+            "{:>4}  {:>wf$} -> {:<wt$} {:>4} {:>5}  {:>6.2}  {:>10.6}  {:>11.6}  {:>9.6}  {:>12.1}  {:>8}  {}\n",
             s.index,
             s.from,
             s.to,
