@@ -330,3 +330,74 @@ pub fn write_atomically(root: &Path, path: &Path, bytes: &[u8]) -> Result<(), Ou
     tmp.persist(path).map_err(|e| io_at(path)(e.error))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn manifest(files: &[&str], dirs: &[&str]) -> Manifest {
+        Manifest {
+            program: "stationarm test".into(),
+            kind: RunKind::Walk,
+            command: Vec::new(),
+            started: now_rfc3339(),
+            pid: 1,
+            state: RunState::Complete,
+            files: files.iter().map(|f| f.to_string()).collect(),
+            sequences: Vec::new(),
+            dirs: dirs.iter().map(|d| d.to_string()).collect(),
+        }
+    }
+
+    #[test]
+    fn an_empty_path_the_root_and_a_file_are_not_output_folders() {
+        let tmp = tempfile::tempdir().unwrap();
+        let file = tmp.path().join("thesis.txt");
+        fs::write(&file, "mine").unwrap();
+        assert!(matches!(
+            check_path(Path::new("")),
+            Err(OutputError::EmptyPath)
+        ));
+        assert!(matches!(
+            check_path(Path::new("/")),
+            Err(OutputError::RootPath { .. })
+        ));
+        assert!(matches!(
+            check_path(&file),
+            Err(OutputError::NotAFolder { .. })
+        ));
+        assert!(check_path(&tmp.path().join("new")).is_ok());
+        assert!(check_path(tmp.path()).is_ok());
+    }
+
+    #[test]
+    fn the_start_time_is_rfc3339_and_now() {
+        let started = humantime::parse_rfc3339(&now_rfc3339()).unwrap();
+        let age = std::time::SystemTime::now()
+            .duration_since(started)
+            .unwrap();
+        assert!(age.as_secs() < 60, "{age:?}");
+    }
+
+    #[test]
+    fn a_listed_folder_is_searched_and_an_unlisted_one_is_foreign_even_empty() {
+        let tmp = tempfile::tempdir().unwrap();
+        fs::create_dir_all(tmp.path().join("plots")).unwrap();
+        fs::write(tmp.path().join("plots/a.png"), "").unwrap();
+        fs::write(tmp.path().join("report.json"), "{}").unwrap();
+        let earlier = manifest(&["report.json", "plots/a.png"], &["plots"]);
+        assert_eq!(first_foreign(tmp.path(), "", Some(&earlier)).unwrap(), None);
+        // The same folder without `plots` in the manifest's folders: foreign as a whole.
+        let no_dirs = manifest(&["report.json", "plots/a.png"], &[]);
+        assert_eq!(
+            first_foreign(tmp.path(), "", Some(&no_dirs)).unwrap(),
+            Some("plots/".into())
+        );
+        // A user's empty folder beside the run's outputs is theirs.
+        fs::create_dir_all(tmp.path().join("mine")).unwrap();
+        assert_eq!(
+            first_foreign(tmp.path(), "", Some(&earlier)).unwrap(),
+            Some("mine/".into())
+        );
+    }
+}
