@@ -139,7 +139,10 @@ fn planning_that_outruns_its_budget_stops_with_what_it_reached() {
         err.contains("before the budget ran out") && err.contains("reachable so far"),
         "{err}"
     );
-    assert!(err.contains("planning.budget_s"), "{err}");
+    assert!(
+        err.contains("its 0.001 s budget (planning.budget_s)"),
+        "{err}"
+    );
 }
 
 #[test]

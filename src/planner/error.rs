@@ -65,7 +65,10 @@ pub enum PlanError {
         reason: String,
     },
     /// The planning budget ran out.
-    #[error("planning ran out of its {budget_s:.0} s budget (planning.budget_s) after evaluating {evaluated} steps")]
+    #[error(
+        "planning ran out of its {budget_s} s budget (planning.budget_s) after evaluating {evaluated} step{}",
+        if *.evaluated == 1 { "" } else { "s" }
+    )]
     OutOfTime {
         /// The budget, s.
         budget_s: f64,
