@@ -400,4 +400,110 @@ mod tests {
             Some("mine/".into())
         );
     }
+
+    fn frames() -> Sequence {
+        Sequence {
+            dir: "frames".into(),
+            prefix: "frame_".into(),
+            digits: 6,
+            suffix: ".png".into(),
+        }
+    }
+
+    fn strings(names: &[&str]) -> Vec<String> {
+        names.iter().map(|n| n.to_string()).collect()
+    }
+
+    /// A finished earlier run in `dir`: `files` and two frames written, `dirs` made.
+    fn earlier_run(dir: &Path, files: &[&str], dirs: &[&str]) {
+        let mut out = OutputFolder::open(dir, RunKind::Walk, Vec::new(), false).unwrap();
+        out.declare(strings(files), vec![frames()], strings(dirs), &[])
+            .unwrap();
+        for f in files {
+            fs::write(dir.join(f), "earlier").unwrap();
+        }
+        for k in 0..2 {
+            fs::write(dir.join(format!("frames/frame_{k:06}.png")), "png").unwrap();
+        }
+        out.finish(RunState::Complete).unwrap();
+    }
+
+    fn on_disk_manifest(dir: &Path) -> Manifest {
+        read_manifest(dir).expect("a manifest")
+    }
+
+    #[test]
+    fn replacing_an_earlier_run_removes_what_it_listed_except_what_is_kept() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
+        earlier_run(dir, &["report.json", "old.txt", "runs.jsonl"], &["frames"]);
+        let mut out = OutputFolder::open(dir, RunKind::Walk, Vec::new(), false).unwrap();
+        out.declare(
+            strings(&["report.json"]),
+            vec![frames()],
+            strings(&["frames"]),
+            &["runs.jsonl"],
+        )
+        .unwrap();
+        assert!(!dir.join("old.txt").exists(), "an earlier file was left");
+        assert!(
+            !dir.join("report.json").exists(),
+            "an earlier file was left"
+        );
+        assert!(
+            !dir.join("frames/frame_000000.png").exists(),
+            "an earlier frame was left"
+        );
+        assert!(dir.join("runs.jsonl").exists(), "a kept file was removed");
+    }
+
+    #[test]
+    fn with_force_a_users_file_among_the_frames_stays() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
+        earlier_run(dir, &["report.json"], &["frames"]);
+        fs::write(dir.join("frames/notes.txt"), "mine").unwrap();
+        let mut out = OutputFolder::open(dir, RunKind::Walk, Vec::new(), true).unwrap();
+        out.declare(
+            strings(&["report.json"]),
+            vec![frames()],
+            strings(&["frames"]),
+            &[],
+        )
+        .unwrap();
+        assert_eq!(
+            fs::read_to_string(dir.join("frames/notes.txt")).unwrap(),
+            "mine"
+        );
+        assert!(!dir.join("frames/frame_000001.png").exists());
+    }
+
+    #[test]
+    fn a_replacement_that_fails_leaves_a_manifest_listing_old_and_new_once() {
+        // The earlier run's `old.txt` is now a folder (forced past the refusal): removing it
+        // fails, and the write-ahead manifest on disk lists both runs' outputs, each once.
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
+        earlier_run(dir, &["report.json", "old.txt"], &["frames", "plots"]);
+        fs::remove_file(dir.join("old.txt")).unwrap();
+        fs::create_dir_all(dir.join("old.txt/inside")).unwrap();
+        let mut out = OutputFolder::open(dir, RunKind::Walk, Vec::new(), true).unwrap();
+        let err = out
+            .declare(
+                strings(&["report.json", "new.txt"]),
+                vec![],
+                strings(&["frames"]),
+                &[],
+            )
+            .unwrap_err();
+        assert!(err.to_string().contains("old.txt"), "{err}");
+        let m = on_disk_manifest(dir);
+        let mut files = m.files.clone();
+        files.sort();
+        assert_eq!(files, strings(&["new.txt", "old.txt", "report.json"]));
+        assert_eq!(m.sequences, vec![frames()]);
+        let mut dirs = m.dirs.clone();
+        dirs.sort();
+        assert_eq!(dirs, strings(&["frames", "plots"]));
+    }
 }
