@@ -132,3 +132,56 @@ pub(crate) fn weld_in_place(
     eq_data[weld][6..10].copy_from_slice(&quat_wxyz(&rel.rotation));
     data.eq_active_mut()[weld] = true;
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+    use super::{body_pose_of, HOLD_ANGLE, HOLD_POSITION};
+    use crate::model::Foot;
+    use crate::sim::Sim;
+
+    /// Foot A on s0 in the home posture, foot B latched where it hangs.
+    fn latched_b() -> Sim {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
+        let mut sim = Sim::load(std::path::Path::new(path)).unwrap();
+        sim.reset_home(Foot::A, 0).unwrap();
+        sim.latch(Foot::B, 1);
+        assert!(sim.latch_confirmed(Foot::B));
+        sim
+    }
+
+    /// The latched arm moved as a whole (joints kept) by `motion` of the world, given foot B's
+    /// body origin.
+    fn moved(motion: impl Fn(Vector3<f64>) -> Isometry3<f64>) -> Sim {
+        let mut sim = latched_b();
+        let foot = sim.station.arm.foot(Foot::B).body;
+        let origin = body_pose_of(&sim.data, foot).translation.vector;
+        let (root, q) = (sim.root_pose(), sim.joint_positions());
+        sim.set_configuration(&(motion(origin) * root), &q);
+        sim
+    }
+
+    fn slid(by: f64) -> Sim {
+        moved(|_| Isometry3::translation(0.0, by, 0.0))
+    }
+
+    fn turned(by: f64) -> Sim {
+        moved(|o| {
+            let turn = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), by);
+            Translation3::from(o) * turn * Translation3::from(-o)
+        })
+    }
+
+    #[test]
+    fn a_foot_that_slid_out_of_its_latch_without_turning_is_not_held() {
+        assert!(slid(0.9 * HOLD_POSITION).latch_confirmed(Foot::B));
+        assert!(!slid(1.1 * HOLD_POSITION).latch_confirmed(Foot::B));
+    }
+
+    #[test]
+    fn a_foot_that_turned_in_its_latch_without_sliding_is_not_held() {
+        assert!(turned(0.9 * HOLD_ANGLE).latch_confirmed(Foot::B));
+        assert!(!turned(1.1 * HOLD_ANGLE).latch_confirmed(Foot::B));
+    }
+}
