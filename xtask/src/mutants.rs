@@ -50,9 +50,54 @@ pub fn run(extra: &[String]) -> Result<()> {
         }
         cmd.args(extra);
     }
+    if parallel_jobs(extra) > 1 && std::env::var_os("CARGO_TARGET_DIR").is_some() {
+        // Parallel jobs sharing one target folder overwrite each other's test binaries (the
+        // copies build the same package to the same file names): each copy builds its own.
+        eprintln!("xtask: parallel jobs: CARGO_TARGET_DIR unset for cargo-mutants (each copy builds in its own target folder)");
+        cmd.env_remove("CARGO_TARGET_DIR");
+    }
     let status = cmd.status().context("cargo mutants")?;
     if !status.success() {
         bail!("cargo mutants found mutants no test catches ({status}); see mutants.out/missed.txt");
     }
     Ok(())
+}
+
+/// The `-j`/`--jobs` value among cargo-mutants' arguments (1 when not given).
+fn parallel_jobs(args: &[String]) -> usize {
+    let mut jobs = 1;
+    for (i, a) in args.iter().enumerate() {
+        let value = match a.as_str() {
+            "-j" | "--jobs" => args.get(i + 1).map(String::as_str),
+            _ => a
+                .strip_prefix("--jobs=")
+                .or_else(|| a.strip_prefix("-j").filter(|v| !v.is_empty())),
+        };
+        if let Some(n) = value.and_then(|v| v.parse().ok()) {
+            jobs = n;
+        }
+    }
+    jobs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parallel_jobs;
+
+    fn args(a: &[&str]) -> Vec<String> {
+        a.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn the_job_count_is_read_in_every_spelling() {
+        assert_eq!(parallel_jobs(&args(&[])), 1);
+        assert_eq!(parallel_jobs(&args(&["-j", "3"])), 3);
+        assert_eq!(parallel_jobs(&args(&["-j2"])), 2);
+        assert_eq!(parallel_jobs(&args(&["--jobs", "4"])), 4);
+        assert_eq!(
+            parallel_jobs(&args(&["--jobs=5", "--file", "src/lib.rs"])),
+            5
+        );
+        assert_eq!(parallel_jobs(&args(&["--file", "src/sim/latch.rs"])), 1);
+    }
 }
