@@ -438,6 +438,11 @@ mod tests {
         let dir = tmp.path();
         earlier_run(dir, &["report.json", "old.txt", "runs.jsonl"], &["frames"]);
         let mut out = OutputFolder::open(dir, RunKind::Walk, Vec::new(), false).unwrap();
+        let earlier = out.earlier().expect("the earlier run's manifest");
+        assert_eq!(
+            earlier.files,
+            strings(&["report.json", "old.txt", "runs.jsonl"])
+        );
         out.declare(
             strings(&["report.json"]),
             vec![frames()],
