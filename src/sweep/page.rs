@@ -8,7 +8,7 @@ use std::fmt::Write;
 use std::path::Path;
 
 use super::{for_each_record, Judgement, RunRecord, Summary, SweepError};
-use crate::output::page::html::{document, escape, facts, fixed, num, plain, table, Cell};
+use crate::output::page::html::{document, escape, facts, fixed, notes, num, plain, table, Cell};
 use crate::output::page::svg::{histogram, Histogram};
 
 /// Failed runs listed on the page (those with the smallest indices).
@@ -525,15 +525,4 @@ fn failed_runs(input: &SweepPageInput<'_>, scan: &Scan) -> String {
         "<p>{shown} Replay one as a single walk (with frames and plots) with its command.</p>\n{}",
         table("failed", &head, rows)
     )
-}
-
-fn notes(notes: &[String]) -> String {
-    if notes.is_empty() {
-        return String::new();
-    }
-    let items: String = notes
-        .iter()
-        .map(|n| format!("<li>{}</li>", escape(n)))
-        .collect();
-    format!("<ul class=\"notes\">{items}</ul>\n")
 }

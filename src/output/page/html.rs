@@ -188,9 +188,30 @@ pub fn kpis(id: &str, items: &[(&str, String, &str)]) -> String {
     out
 }
 
+/// A list of notes (`<ul class="notes">`), or nothing when there are none.
+pub fn notes(notes: &[String]) -> String {
+    if notes.is_empty() {
+        return String::new();
+    }
+    let items: String = notes
+        .iter()
+        .map(|n| format!("<li>{}</li>", escape(n)))
+        .collect();
+    format!("<ul class=\"notes\">{items}</ul>\n")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn notes_are_an_escaped_list_or_nothing() {
+        assert_eq!(notes(&[]), "");
+        assert_eq!(
+            notes(&["a <b>".into(), "c".into()]),
+            "<ul class=\"notes\"><li>a &lt;b&gt;</li><li>c</li></ul>\n"
+        );
+    }
 
     #[test]
     fn escapes_every_special_character() {

@@ -4,7 +4,7 @@
 
 use std::fmt::Write;
 
-use super::html::{document, escape, facts, fixed, kpis, num, section, table, url, Cell};
+use super::html::{document, escape, facts, fixed, kpis, notes, num, section, table, url, Cell};
 use super::svg::{station_views, Scene};
 use crate::output::{StepReport, WalkReport};
 
@@ -446,17 +446,6 @@ fn plots(r: &WalkReport) -> String {
     }
     out.push_str("</div>\n");
     out
-}
-
-fn notes(notes: &[String]) -> String {
-    if notes.is_empty() {
-        return String::new();
-    }
-    let items: String = notes
-        .iter()
-        .map(|n| format!("<li>{}</li>", escape(n)))
-        .collect();
-    format!("<ul class=\"notes\">{items}</ul>\n")
 }
 
 fn footer() -> String {
