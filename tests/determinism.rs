@@ -13,7 +13,7 @@ use stationarm::config::WalkConfig;
 use stationarm::exec::run_walk;
 use stationarm::sim::Perturbation;
 
-const GOLDEN: &str = "07bc4ab8130a97eb4eff1631973a7511591421f53ea8b1647569a1a0b99fad3d";
+const GOLDEN: &str = "2e1a2bc4ae811f259b33d8ed2643bc2562c680a32730c270e17587233bc15524";
 
 fn telemetry_hash() -> String {
     let dir = tempfile::tempdir().unwrap();

@@ -24,7 +24,7 @@
 //! supervisory control of the configuration and behavior of multibody mechanisms",
 //! IEEE T-SMC 7(12), 1977), then a descent polishes the result.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector6};
 
 use super::limits::{clamp_to_limits, fits, nearest_equivalent};
 use super::task::{Objective, Residual};
@@ -59,11 +59,11 @@ pub(crate) fn descend(
     let (ptol, otol) = (opts.position_tolerance, opts.orientation_tolerance);
     for _ in 0..opts.max_iterations {
         let (tip, jac) = chain.jacobian_unchecked(&q);
-        let (e, j, res) = obj.linearize(&tip, &jac);
+        let (e, j, res) = obj.linearize(&tip, jac);
         if obj.accepts(&res, ptol, otol) {
             return (q, res);
         }
-        match limited_step(chain, &q, &e, &j, opts.scaled_damping) {
+        match limited_step(chain, &q, (&e, &j, obj.dims()), opts.scaled_damping) {
             Some(dq) if dq.iter().all(|d| d.is_finite()) => q = step(chain, q, &dq),
             _ => break,
         }
@@ -79,15 +79,20 @@ fn add_diagonal(m: &mut DMatrix<f64>, v: f64) {
     }
 }
 
+/// `J·Jᵀ + v·I` (6 × 6, on the stack).
+fn gram(j: &Matrix6xX<f64>, v: f64) -> Matrix6<f64> {
+    Matrix6::from_fn(|r, c| j.row(r).dot(&j.row(c)) + if r == c { v } else { 0.0 })
+}
+
+/// A linearised task: weighted errors `e_W`, rows `J_W` (six, those left out zero), and the
+/// number of rows the task has.
+type Linear<'a> = (&'a Vector6<f64>, &'a Matrix6xX<f64>, usize);
+
 /// The damped step with the joints in `blocked` held still. Solved in the smaller of the two
 /// equivalent forms, `(JᵀJ + μI)⁻¹Jᵀe = Jᵀ(JJᵀ + μI)⁻¹e`, `μ = ½|e|² + λ̄·min(1, |e|)` (or
-/// `+ λ̄` without [`IkOptions::scaled_damping`]).
-fn lm_step(
-    e: &DVector<f64>,
-    j: &DMatrix<f64>,
-    blocked: &[bool],
-    scaled: bool,
-) -> Option<DVector<f64>> {
+/// `+ λ̄` without [`IkOptions::scaled_damping`]): the 6 × 6 one while the task has fewer rows
+/// than the chain has joints.
+fn lm_step((e, j, dims): Linear, blocked: &[bool], scaled: bool) -> Option<DVector<f64>> {
     let held;
     let j = if blocked.contains(&true) {
         let mut jb = j.clone();
@@ -106,29 +111,20 @@ fn lm_step(
         LAMBDA_BAR
     };
     let damping = 0.5 * norm * norm + floor;
-    let jt = j.transpose();
-    if j.nrows() < j.ncols() {
-        let mut a = j * &jt;
-        add_diagonal(&mut a, damping);
-        Some(jt * a.cholesky()?.solve(e))
+    if dims < j.ncols() {
+        Some(j.tr_mul(&gram(j, damping).cholesky()?.solve(e)))
     } else {
-        let mut h = &jt * j;
+        let mut h = j.tr_mul(j);
         add_diagonal(&mut h, damping);
-        Some(h.cholesky()?.solve(&(jt * e)))
+        Some(h.cholesky()?.solve(&j.tr_mul(e)))
     }
 }
 
 /// The step with every joint that sits on a limit and would be pushed out of it held still.
-fn limited_step(
-    chain: &Chain,
-    q: &[f64],
-    e: &DVector<f64>,
-    j: &DMatrix<f64>,
-    scaled: bool,
-) -> Option<DVector<f64>> {
+fn limited_step(chain: &Chain, q: &[f64], lin: Linear, scaled: bool) -> Option<DVector<f64>> {
     let mut blocked = vec![false; q.len()];
     loop {
-        let dq = lm_step(e, j, &blocked, scaled)?;
+        let dq = lm_step(lin, &blocked, scaled)?;
         let mut changed = false;
         for (i, joint) in chain.joints().iter().enumerate() {
             let (lo, hi) = joint.limits;
@@ -188,15 +184,14 @@ fn slide(
     let n = chain.dof();
     for _ in 0..opts.null_space_iterations {
         let (tip, jac) = chain.jacobian_unchecked(&q);
-        let (e, j, _) = obj.linearize(&tip, &jac);
-        let mut jjt = &j * j.transpose();
-        add_diagonal(&mut jjt, 1e-12);
-        let Some(chol) = jjt.cholesky() else { break };
+        let (e, j, _) = obj.linearize(&tip, jac);
+        let Some(chol) = gram(&j, 1e-12).cholesky() else {
+            break;
+        };
         let g = DVector::from_iterator(n, q.iter().zip(q_ref).map(|(a, b)| BETA * (b - a)));
         let jg = &j * &g;
-        let jt = j.transpose();
-        let dq_null = &g - &jt * chol.solve(&jg);
-        let dq = &g + &jt * chol.solve(&(e - jg));
+        let dq_null = &g - j.tr_mul(&chol.solve(&jg));
+        let dq = &g + j.tr_mul(&chol.solve(&(e - jg)));
         if !dq.iter().all(|d| d.is_finite()) {
             break;
         }

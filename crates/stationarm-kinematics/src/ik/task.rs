@@ -1,7 +1,7 @@
 //! What an IK target asks of the tip: [`Task`] (documented there with the error vector and
 //! Jacobian rows of each task), and the [`Objective`] that evaluates them for the solver.
 
-use nalgebra::{DMatrix, DVector, Isometry3, Matrix6xX, Unit, Vector3, Vector6};
+use nalgebra::{Isometry3, Matrix6xX, Unit, Vector3, Vector6};
 
 /// What a target asks of the chain's tip. The target itself is always an `Isometry3<f64>` in
 /// the chain's base frame; a task says which parts of it count.
@@ -183,22 +183,22 @@ impl Objective {
         self.residual_of(&e)
     }
 
-    /// Weighted errors `e_W`, Jacobian rows `J_W` (dims × n) and residuals at `tip` with the
-    /// geometric Jacobian `jac`.
+    /// Weighted errors `e_W`, Jacobian rows `J_W` and residuals at `tip` with the geometric
+    /// Jacobian `jac`. All six rows are kept, fixed-size: a row the task leaves out is zero in
+    /// both, so it drops out of every product the solver forms (its entry of `J_W J_Wᵀ + μI`
+    /// holds only the damping and solves to 0), and no matrix is allocated for the rows kept.
     pub fn linearize(
         &self,
         tip: &Isometry3<f64>,
-        jac: &Matrix6xX<f64>,
-    ) -> (DVector<f64>, DMatrix<f64>, Residual) {
+        jac: Matrix6xX<f64>,
+    ) -> (Vector6<f64>, Matrix6xX<f64>, Residual) {
         let (e, a) = self.rows6(tip, Some(jac));
-        let a = a.unwrap_or_else(|| jac.clone());
-        let n = jac.ncols();
-        let m = self.rows.len();
-        let ew = DVector::from_iterator(m, self.rows.iter().map(|&i| self.weights[i] * e[i]));
-        let jw = DMatrix::from_fn(m, n, |r, c| {
-            let i = self.rows[r];
-            self.weights[i] * a[(i, c)]
-        });
+        let mut jw = a.expect("rows6 returns the rows of the Jacobian it is given");
+        let mut ew = e;
+        for (i, w) in self.weights.iter().enumerate() {
+            ew[i] *= w;
+            jw.row_mut(i).scale_mut(*w);
+        }
         (ew, jw, self.residual_of(&e))
     }
 
@@ -223,10 +223,10 @@ impl Objective {
     fn rows6(
         &self,
         tip: &Isometry3<f64>,
-        jac: Option<&Matrix6xX<f64>>,
+        jac: Option<Matrix6xX<f64>>,
     ) -> (Vector6<f64>, Option<Matrix6xX<f64>>) {
         let Task::PositionAxis { axis } = self.task else {
-            return (pose_error(tip, &self.target), jac.cloned());
+            return (pose_error(tip, &self.target), jac);
         };
         let a_w = tip.rotation * axis.into_inner();
         let a_t = self.target.rotation * axis.into_inner();
@@ -295,8 +295,9 @@ mod tests {
         let target = chain.fk(&[0.3, 0.2, -0.1, 1.0, 0.5, -0.4, 0.9]).unwrap();
         let obj = Objective::new(Task::position_and_z_axis(), &target, 1.0);
         let (tip, jac) = chain.jacobian(&q).unwrap();
-        let (e, j, res) = obj.linearize(&tip, &jac);
-        assert_eq!(j.nrows(), 5);
+        let (e, j, res) = obj.linearize(&tip, jac);
+        assert_eq!(obj.dims(), 5);
+        assert_eq!((e[5], j.row(5).norm()), (0.0, 0.0), "the free row is zero");
         assert_relative_eq!(res.orientation, e.rows(3, 2).norm(), epsilon = 1e-12);
         // The axis angle shrinks at the rate the rows predict: θ̇ = −(r/θ)·(J_r q̇).
         let h = 1e-7;
