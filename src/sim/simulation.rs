@@ -76,6 +76,8 @@ pub(crate) fn place(data: &mut MjData<Box<MjModel>>, arm: &Arm, root: &Isometry3
 }
 
 /// Places the arm kinematically with `base`'s latch site at `base_pose` (world), joints at `q`.
+/// Updates the poses only (`mj_kinematics`: bodies, geoms, sites), what a distance query or a
+/// weld needs; a step or `mj_forward` computes the rest.
 pub(crate) fn place_on(
     data: &mut MjData<Box<MjModel>>,
     arm: &Arm,
@@ -84,11 +86,11 @@ pub(crate) fn place_on(
     q: &[f64],
 ) {
     place(data, arm, &Isometry3::identity(), q);
-    data.forward_kinematics();
+    data.kinematics();
     let site = arm.foot(base).site;
     let root_to_base = iso_from(&data.site_xpos()[site], &data.site_xmat()[site]);
     place(data, arm, &(base_pose * root_to_base.inverse()), q);
-    data.forward_kinematics();
+    data.kinematics();
 }
 
 impl Sim {
