@@ -120,14 +120,12 @@ impl GeomPairs {
             station_pair: (0, 0),
             self_pair: (0, 0),
         };
-        // Bounding spheres first: a pair whose spheres are farther apart than the smallest
-        // distance found so far cannot be closer, and needs no exact distance (nor does the
-        // exact one need to look farther).
+        // Bounds first: a pair that is apart by more than the smallest distance found so far
+        // cannot be closer, and needs no exact distance (nor does the exact one need to look
+        // farther). Only a positive bound is trusted: a penetration's depth is whatever the
+        // narrow phase says, so every pair that may touch is measured.
         let far = |data: &MjData<Box<MjModel>>, a: usize, b: usize, best: f64| {
-            let (pa, pb) = (data.geom_xpos()[a], data.geom_xpos()[b]);
-            let rb = data.model().geom_rbound();
-            let d2 = (0..3).map(|i| (pa[i] - pb[i]).powi(2)).sum::<f64>();
-            d2.sqrt() - rb[a] - rb[b] > best
+            gap_bound(data, a, b).is_some_and(|d| d > best.max(0.0))
         };
         for &(a, body, o) in &self.station {
             if body == excluded || far(data, a, o, out.station) {
@@ -153,9 +151,172 @@ impl GeomPairs {
     }
 }
 
+/// A bound on the gap between geoms `a` and `b` (poses current): when positive, they are
+/// apart by at least that much; zero or less says nothing. It is the larger of the gap between
+/// their bounding spheres and the gap between `a`'s sphere and `b`'s bounding box (`geom_aabb`,
+/// in `b`'s frame: what bounds a long hull tightly); a shape inside a sphere or a box is no
+/// closer to another than that is. `None` when either geom is unbounded (`geom_rbound` 0: a
+/// plane).
+fn gap_bound(data: &MjData<Box<MjModel>>, a: usize, b: usize) -> Option<f64> {
+    let model = data.model();
+    let rb = model.geom_rbound();
+    if rb[a] <= 0.0 || rb[b] <= 0.0 {
+        return None;
+    }
+    let (pa, pb) = (data.geom_xpos()[a], data.geom_xpos()[b]);
+    let d = [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]];
+    let spheres = d.iter().map(|x| x * x).sum::<f64>().sqrt() - rb[a] - rb[b];
+    // `a`'s centre in `b`'s frame (geom_xmat is row-major: column k is b's axis k), then its
+    // distance to the box.
+    let (r, aabb) = (data.geom_xmat()[b], model.geom_aabb()[b]);
+    let outside = (0..3)
+        .map(|k| {
+            let local = (0..3).map(|i| r[3 * i + k] * d[i]).sum::<f64>() - aabb[k];
+            (local.abs() - aabb[3 + k]).max(0.0).powi(2)
+        })
+        .sum::<f64>()
+        .sqrt();
+    Some(spheres.max(outside - rb[a]))
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Clearance;
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    use rand::{Rng, SeedableRng};
+
+    use mujoco_rs::prelude::*;
+
+    use super::{gap_bound, Clearance};
+    use crate::model::Foot;
+    use crate::sim::Sim;
+
+    fn shipped() -> Sim {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
+        Sim::load(std::path::Path::new(path)).unwrap()
+    }
+
+    /// The arm placed at random, kinematically: a root near the hull, any turn, any angles.
+    fn scatter(sim: &mut Sim, rng: &mut rand_chacha::ChaCha8Rng) {
+        let root =
+            Translation3::new(
+                rng.gen_range(-0.5..0.5),
+                rng.gen_range(-0.3..0.3),
+                rng.gen_range(-0.3..0.3),
+            ) * UnitQuaternion::from_scaled_axis(Vector3::from_fn(|_, _| rng.gen_range(-3.0..3.0)));
+        let q: Vec<f64> = (0..sim.arm().dof())
+            .map(|_| rng.gen_range(-3.0..3.0))
+            .collect();
+        sim.set_configuration(&Isometry3::from(root), &q);
+    }
+
+    /// Every watched pair measured exactly, none skipped: what the bounds must not change.
+    fn brute_force(sim: &mut Sim, excluded: usize, reach: f64) -> (f64, f64) {
+        let (station, links) = (sim.pairs.station.clone(), sim.pairs.self_links.clone());
+        let data = &mut sim.data;
+        let s = station
+            .iter()
+            .filter(|(_, body, _)| *body != excluded)
+            .map(|&(a, _, o)| data.geom_distance(a, o, reach, None))
+            .fold(reach, f64::min);
+        let l = links
+            .iter()
+            .map(|&(a, b)| data.geom_distance(a, b, reach, None))
+            .fold(reach, f64::min);
+        (s, l)
+    }
+
+    #[test]
+    fn the_bounds_never_exceed_a_separated_pairs_distance() {
+        let mut sim = shipped();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+        let mut tighter = 0;
+        for _ in 0..200 {
+            scatter(&mut sim, &mut rng);
+            let pairs: Vec<(usize, usize)> = sim.pairs.station.iter().map(|p| (p.0, p.2)).collect();
+            for (a, b) in pairs.into_iter().chain(sim.pairs.self_links.clone()) {
+                let d = sim.data.geom_distance(a, b, 10.0, None);
+                let bound = gap_bound(&sim.data, a, b).unwrap();
+                if d > 0.0 {
+                    assert!(
+                        bound <= d + 1e-9,
+                        "pair {a}-{b}: bound {bound} > distance {d}"
+                    );
+                }
+                let (pa, pb) = (sim.data.geom_xpos()[a], sim.data.geom_xpos()[b]);
+                let rb = sim.model().geom_rbound();
+                let spheres = Vector3::from(pa).metric_distance(&Vector3::from(pb)) - rb[a] - rb[b];
+                tighter += usize::from(bound > spheres + 1e-3);
+            }
+        }
+        assert!(
+            tighter > 1000,
+            "the box bound tightened only {tighter} pairs"
+        );
+    }
+
+    #[test]
+    fn the_box_bound_holds_for_a_mesh_whose_box_is_off_its_origin() {
+        // A wedge: MuJoCo puts a mesh geom's frame at its centre of mass, so its bounding box
+        // is centred elsewhere, and a unit plane (rbound 0) that no bound may skip.
+        let xml = r#"<mujoco><asset><mesh name="wedge"
+            vertex="0 0 0  0.4 0 0  0 0.1 0  0 0 0.1  0.4 0 0.1  0 0.1 0.1"/></asset>
+            <worldbody><geom name="hull" type="mesh" mesh="wedge"/>
+            <geom name="floor" type="plane" size="1 1 0.1" pos="0 0 -1"/>
+            <body name="probe" mocap="true"><geom type="capsule" size="0.01 0.03"/></body>
+            </worldbody></mujoco>"#;
+        let model = crate::model::load_mjcf_str(xml).unwrap();
+        let centre = model.geom_aabb()[0];
+        assert!(centre[..3].iter().any(|c| c.abs() > 0.01), "{centre:?}");
+        let mut data = MjData::new(Box::new(model));
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..2000 {
+            let p = [0.0; 3].map(|_| rng.gen_range(-0.4..0.6));
+            data.mocap_pos_mut()[0] = p;
+            data.mocap_quat_mut()[0] = [1.0, rng.gen_range(-1.0..1.0), 0.5, -0.3];
+            data.kinematics();
+            let d = data.geom_distance(2, 0, 10.0, None);
+            let bound = gap_bound(&data, 2, 0).unwrap();
+            assert!(
+                d <= 0.0 || bound <= d + 1e-9,
+                "at {p:?}: bound {bound} > {d}"
+            );
+        }
+        assert_eq!(gap_bound(&data, 2, 1), None, "a plane is unbounded");
+    }
+
+    #[test]
+    fn skipping_pairs_by_their_bounds_finds_what_measuring_every_pair_finds() {
+        let mut sim = shipped();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let excluded = sim.arm().foot(Foot::A).body;
+        let mut within = 0;
+        for _ in 0..200 {
+            scatter(&mut sim, &mut rng);
+            for reach in [0.05, 0.5] {
+                let c = sim.pairs.measure(&mut sim.data, excluded, reach);
+                let (s, l) = brute_force(&mut sim, excluded, reach);
+                // A penetration's depth moves with the distance cut-off asked of the narrow
+                // phase (~1e-7 m), a gap does not.
+                let tol = |d: f64| if d < 0.0 { 1e-5 } else { 1e-12 };
+                assert!(
+                    (c.station - s).abs() < tol(s),
+                    "station {} vs {s}",
+                    c.station
+                );
+                assert!(
+                    (c.self_links - l).abs() < tol(l),
+                    "links {} vs {l}",
+                    c.self_links
+                );
+                within +=
+                    usize::from((0.0..reach).contains(&s)) + usize::from((0.0..reach).contains(&l));
+            }
+        }
+        assert!(
+            within > 100,
+            "only {within} gaps within reach: the test sees nothing"
+        );
+    }
 
     fn c(station: f64, self_links: f64, pairs: usize) -> Clearance {
         Clearance {
