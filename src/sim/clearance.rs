@@ -286,7 +286,24 @@ mod tests {
 
     #[test]
     fn skipping_pairs_by_their_bounds_finds_what_measuring_every_pair_finds() {
-        let mut sim = shipped();
+        // The shipped station, and the same with a floor just below it: a plane has no bound.
+        let xml = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/models/stationarm.xml"
+        ))
+        .unwrap()
+        .replacen(
+            "<worldbody>",
+            r#"<worldbody><geom name="floor" type="plane" size="2 2 0.1" pos="0 0 -0.45"/>"#,
+            1,
+        );
+        let floored = Sim::from_xml_str(&xml, &Default::default()).unwrap();
+        for (name, sim) in [("shipped", shipped()), ("with a floor", floored)] {
+            agrees_with_brute_force(name, sim);
+        }
+    }
+
+    fn agrees_with_brute_force(name: &str, mut sim: Sim) {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
         let excluded = sim.arm().foot(Foot::A).body;
         let mut within = 0;
@@ -300,12 +317,12 @@ mod tests {
                 let tol = |d: f64| if d < 0.0 { 1e-5 } else { 1e-12 };
                 assert!(
                     (c.station - s).abs() < tol(s),
-                    "station {} vs {s}",
+                    "{name}: station {} vs {s}",
                     c.station
                 );
                 assert!(
                     (c.self_links - l).abs() < tol(l),
-                    "links {} vs {l}",
+                    "{name}: links {} vs {l}",
                     c.self_links
                 );
                 within +=
