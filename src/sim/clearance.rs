@@ -1,6 +1,8 @@
 //! Distances between the arm and the station, and between the arm's own links, from MuJoCo's
 //! `mj_geomDistance`.
 
+use std::cell::Cell;
+
 use mujoco_rs::prelude::*;
 
 use crate::model::{Arm, Foot};
@@ -52,6 +54,8 @@ pub(crate) struct GeomPairs {
     station: Vec<(usize, usize, usize)>,
     /// Pairs of arm geoms three or more links apart.
     self_links: Vec<(usize, usize)>,
+    /// Index of the closest pair of each kind last measured (station, own links).
+    hints: [Cell<usize>; 2],
 }
 
 impl GeomPairs {
@@ -104,6 +108,7 @@ impl GeomPairs {
         Self {
             station,
             self_links,
+            hints: Default::default(),
         }
     }
 
@@ -120,35 +125,45 @@ impl GeomPairs {
             station_pair: (0, 0),
             self_pair: (0, 0),
         };
-        // Bounds first: a pair that is apart by more than the smallest distance found so far
-        // cannot be closer, and needs no exact distance (nor does the exact one need to look
-        // farther). Only a positive bound is trusted: a penetration's depth is whatever the
-        // narrow phase says, so every pair that may touch is measured.
-        let far = |data: &MjData<Box<MjModel>>, a: usize, b: usize, best: f64| {
-            gap_bound(data, a, b).is_some_and(|d| d > best.max(0.0))
-        };
-        for &(a, body, o) in &self.station {
-            if body == excluded || far(data, a, o, out.station) {
-                continue;
-            }
-            let d = data.geom_distance(a, o, out.station, None);
-            if d < out.station {
-                out.station = d;
-                out.station_pair = (a, o);
-            }
-        }
-        for &(a, b) in &self.self_links {
-            if far(data, a, b, out.self_links) {
-                continue;
-            }
-            let d = data.geom_distance(a, b, out.self_links, None);
-            if d < out.self_links {
-                out.self_links = d;
-                out.self_pair = (a, b);
-            }
-        }
+        let station = self
+            .station
+            .iter()
+            .map(|&(a, body, o)| (a, o, body == excluded));
+        (out.station, out.station_pair) = closest(data, station, &self.hints[0], reach);
+        let links = self.self_links.iter().map(|&(a, b)| (a, b, false));
+        (out.self_links, out.self_pair) = closest(data, links, &self.hints[1], reach);
         out
     }
+}
+
+/// The smallest distance below `reach` among `pairs` (geom, geom, skipped) and its pair, or
+/// `reach` and `(0, 0)`. The pair at index `hint` (the closest one last time) is measured first,
+/// so that the bound is tight from the start, and `hint` is left at the closest one found.
+///
+/// Bounds first: a pair that is apart by more than the smallest distance found so far cannot
+/// be closer, and needs no exact distance (nor does the exact one need to look farther). Only a
+/// positive bound is trusted: a penetration's depth is whatever the narrow phase says, so every
+/// pair that may touch is measured.
+fn closest(
+    data: &mut MjData<Box<MjModel>>,
+    pairs: impl Iterator<Item = (usize, usize, bool)> + Clone,
+    hint: &Cell<usize>,
+    reach: f64,
+) -> (f64, (usize, usize)) {
+    let (mut best, mut pair, mut at) = (reach, (0, 0), hint.get());
+    let first = pairs.clone().nth(hint.get()).map(|p| (hint.get(), p));
+    let rest = pairs.enumerate().filter(|(i, _)| *i != hint.get());
+    for (i, (a, b, skipped)) in first.into_iter().chain(rest) {
+        if skipped || gap_bound(data, a, b).is_some_and(|d| d > best.max(0.0)) {
+            continue;
+        }
+        let d = data.geom_distance(a, b, best, None);
+        if d < best {
+            (best, pair, at) = (d, (a, b), i);
+        }
+    }
+    hint.set(at);
+    (best, pair)
 }
 
 /// A bound on the gap between geoms `a` and `b` (poses current): when positive, they are
