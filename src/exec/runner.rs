@@ -235,3 +235,36 @@ fn sample(sim: &Sim, cmd: Command<'_>) -> Sample {
         qdd: [sim.joint_accelerations(), qdd_cmd],
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Every;
+
+    /// How many of `steps` physics steps of `dt` (time summed as MuJoCo sums it) an event at
+    /// `hz` is due in.
+    fn due_count(hz: f64, dt: f64, steps: usize) -> usize {
+        let (mut every, mut t) = (Every::new(hz), 0.0);
+        let mut due = 0;
+        for _ in 0..steps {
+            due += usize::from(every.due(t));
+            t += dt;
+        }
+        due
+    }
+
+    #[test]
+    fn an_event_at_the_physics_rate_is_due_at_every_step() {
+        // 1/(1/dt) need not be dt to the last bit; the summed times drift apart by far less than
+        // the tolerance.
+        for dt in [0.001, 0.002, 0.0025, 1.0 / 600.0] {
+            assert_eq!(due_count(1.0 / dt, dt, 100_000), 100_000, "dt = {dt}");
+        }
+    }
+
+    #[test]
+    fn an_event_at_a_fraction_of_the_physics_rate_is_due_at_that_fraction() {
+        assert_eq!(due_count(100.0, 0.001, 10_000), 1000);
+        assert_eq!(due_count(30.0, 0.001, 10_000), 300);
+        assert_eq!(due_count(0.5, 0.001, 10_000), 5, "due at 0, 2, 4, 6 and 8 s");
+    }
+}
