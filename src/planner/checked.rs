@@ -155,11 +155,12 @@ fn verify(query: &StepQuery<'_>, step: &PlannedStep, task: ArmTask) -> Result<()
                 start.len()
             ));
         }
+        // NaN-sticky (`f64::max` would drop a NaN joint and report the others' gap).
         let gap = start
             .iter()
             .zip(&at)
             .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
+            .fold(0.0, |m: f64, d| if d > m || d.is_nan() { d } else { m });
         if gap.is_nan() || gap > CONTINUITY {
             return unusable(format!(
                 "the {} phase starts {gap:.2e} rad away from where the arm is",
