@@ -265,6 +265,10 @@ mod tests {
     fn an_event_at_a_fraction_of_the_physics_rate_is_due_at_that_fraction() {
         assert_eq!(due_count(100.0, 0.001, 10_000), 1000);
         assert_eq!(due_count(30.0, 0.001, 10_000), 300);
-        assert_eq!(due_count(0.5, 0.001, 10_000), 5, "due at 0, 2, 4, 6 and 8 s");
+        assert_eq!(
+            due_count(0.5, 0.001, 10_000),
+            5,
+            "due at 0, 2, 4, 6 and 8 s"
+        );
     }
 }

@@ -178,6 +178,47 @@ mod tests {
     }
 
     #[test]
+    fn a_cheaper_label_found_later_replaces_the_first() {
+        // 2 settles before 3 and labels 4 with travel 11; 3 then offers 4 at travel 3.
+        let edges = [(1, 2, 1.0), (1, 3, 2.0), (2, 4, 10.0), (3, 4, 1.0)];
+        let r = shortest_route(1, (), |s| *s == 4, graph(&edges), 10).unwrap();
+        assert_eq!((names(&r), r.travel), (vec![1, 3, 4], 3.0));
+    }
+
+    #[test]
+    fn ties_go_to_the_earliest_found() {
+        // An equal label found later does not replace the parent ...
+        let edges = [(1, 2, 1.0), (1, 3, 1.0), (2, 4, 1.0), (3, 4, 1.0)];
+        let r = shortest_route(1, (), |s| *s == 4, graph(&edges), 10).unwrap();
+        assert_eq!(names(&r), [1, 2, 4]);
+        // ... and of many goals at the same cost, the first labelled is the route's, however
+        // the heap was shuffled by the cheaper entries settled in between.
+        let mut edges = Vec::new();
+        for k in 0..8 {
+            edges.push((0, 20 + k, 5.0));
+            edges.push((0, 10 + k, 1.0 + k as f64 / 10.0));
+        }
+        let r = shortest_route(0, (), |s| *s >= 20, graph(&edges), 10).unwrap();
+        assert_eq!(names(&r), [0, 20]);
+    }
+
+    #[test]
+    fn entries_are_equal_exactly_when_they_order_equal() {
+        let e = |steps, travel, seq| Entry {
+            steps,
+            travel,
+            state: (),
+            seq,
+        };
+        assert!(e(1, 2.0, 3) == e(1, 2.0, 3));
+        assert!(e(1, 2.0, 3) != e(1, 2.0, 4));
+        assert!(e(1, 2.0, 3) != e(2, 2.0, 3));
+        // Cheaper first out of the max-heap: the cheaper entry is the greater.
+        assert!(e(1, 1.0, 0) > e(1, 2.0, 0) && e(1, 9.0, 0) > e(2, 0.0, 0));
+        assert!(e(1, 1.0, 0) > e(1, 1.0, 1), "the earlier pushed first");
+    }
+
+    #[test]
     fn no_route_lists_what_is_reachable() {
         let edges = [(1, 2, 1.0), (2, 1, 1.0), (2, 3, 1.0), (5, 6, 1.0)];
         let err = shortest_route(1, (), |s| *s == 6, graph(&edges), 10).unwrap_err();
