@@ -46,6 +46,15 @@ fn a_socket_beyond_the_correction_range_is_retried_then_aborted_with_the_arm_hel
         step["capture_attempts"].as_u64(),
         Some(1 + cfg.capture.retries as u64)
     );
+    // Out of the correction range at every look: nothing was corrected, so none is recorded.
+    assert_eq!(
+        (
+            step["correction_mm"].as_f64(),
+            step["correction_deg"].as_f64()
+        ),
+        (Some(0.0), Some(0.0)),
+        "{step}"
+    );
     assert_eq!(report["failure"]["step"].as_u64(), Some(1));
     assert_eq!(report["failure"]["kind"], "not_captured");
     assert_eq!(report["failure"]["holding_foot"], "a");
@@ -128,6 +137,12 @@ fn random_routes_keep_a_foot_latched_at_every_step() {
                         s.latched
                             && s.landing_position_error_mm < 0.5
                             && s.landing_orientation_error_deg < 0.2
+                    );
+                    // The socket was off its drawn pose at the first look, and corrected to.
+                    assert!(
+                        s.correction_mm > 0.0 && s.correction_mm < 10.0,
+                        "{goal}: corrected {} mm",
+                        s.correction_mm
                     );
                 }
             }

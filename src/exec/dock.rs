@@ -238,3 +238,34 @@ fn plan_failed(runner: &Runner<'_>, what: &str, reason: String) -> WalkError {
         source: Box::new(PlanError::Unusable { reason }),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+    use super::{axis_angle, landing_error};
+
+    #[test]
+    fn the_axis_angle_ignores_a_turn_about_the_axis_and_measures_a_tilt() {
+        let socket = Isometry3::from_parts(
+            Translation3::new(0.1, 0.2, 0.3),
+            UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0),
+        );
+        let turned = socket * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 1.2);
+        assert!(axis_angle(&turned, &socket) < 1e-7);
+        for tilt in [0.01, 0.5, 3.0] {
+            let tilted = turned * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), tilt);
+            assert!((axis_angle(&tilted, &socket) - tilt).abs() < 1e-9, "{tilt}");
+        }
+        // Upside down: the full half turn, not NaN from a dot product a hair past -1.
+        let flipped =
+            socket * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::PI);
+        assert!((axis_angle(&flipped, &socket) - std::f64::consts::PI).abs() < 1e-7);
+        // The full landing error sees the turn the axis angle leaves free.
+        let (mm, deg) = landing_error(&turned, &socket);
+        assert!(
+            mm < 1e-9 && (deg - 1.2f64.to_degrees()).abs() < 1e-9,
+            "{mm} {deg}"
+        );
+    }
+}
