@@ -242,8 +242,101 @@ fn plan_failed(runner: &Runner<'_>, what: &str, reason: String) -> WalkError {
 #[cfg(test)]
 mod tests {
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    use rand::{Rng, SeedableRng};
+    use stationarm_kinematics::trajectory::{JointTrajectory, PointToPoint, Profile};
 
-    use super::{axis_angle, landing_error};
+    use super::{axis_angle, landing_error, move_is_clear};
+    use crate::config::WalkConfig;
+    use crate::exec::progress::Progress;
+    use crate::exec::runner::Runner;
+    use crate::model::{chain_order, Foot};
+    use crate::planner::{joint_limits, ClearanceProbe};
+    use crate::sim::{Clearance, Sim};
+
+    /// The smallest clearances at the ends of `mv` and along it (foot A latched at `base`),
+    /// sampled 50 times finer than the safety's sampling `dt`: the ground truth a check must
+    /// agree with.
+    fn along(sim: &mut Sim, base: Isometry3<f64>, mv: &PointToPoint, dt: f64) -> [Clearance; 2] {
+        let mut probe = ClearanceProbe::new(sim, Foot::A, base);
+        let at = |probe: &mut ClearanceProbe<'_>, t: f64| probe.at(&mv.position(t));
+        let ends = at(&mut probe, 0.0).min_each(&at(&mut probe, mv.duration()));
+        let n = ((mv.duration() / dt).ceil() as usize).max(1) * 50;
+        let all = (0..=n).fold(ends, |c, k| {
+            c.min_each(&at(&mut probe, mv.duration() * k as f64 / n as f64))
+        });
+        [ends, all]
+    }
+
+    /// The shipped model with foot A latched on s0 at home, and s0's pose.
+    fn at_home() -> (Sim, Isometry3<f64>) {
+        let mut sim = shipped();
+        let s0 = sim.socket_index("s0").unwrap();
+        sim.reset_home(Foot::A, s0).unwrap();
+        let pose = sim.socket_pose(s0);
+        (sim, pose)
+    }
+
+    fn shipped() -> Sim {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
+        Sim::load(std::path::Path::new(path)).unwrap()
+    }
+
+    /// `move_is_clear` of `mv` for foot A latched on s0, with margins (station, own links; m).
+    fn judged(mv: &PointToPoint, margins: (f64, f64)) -> bool {
+        let mut cfg =
+            WalkConfig::new(concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml").into());
+        (cfg.safety.clearance_m, cfg.safety.self_clearance_m) = margins;
+        let (sim, pose) = at_home();
+        let mut quiet = |_: &crate::exec::ProgressEvent| {};
+        let status = Progress {
+            sim_time: 0.0,
+            total_time: 0.0,
+            frames: 0,
+            step: 1,
+            steps: 1,
+        };
+        let mut runner = Runner::new(sim, &cfg, None, None, &mut quiet, status);
+        move_is_clear(&mut runner, Foot::A, &pose, mv)
+    }
+
+    #[test]
+    fn a_joint_move_is_clear_exactly_when_every_sample_of_it_keeps_both_margins() {
+        let cfg =
+            WalkConfig::new(concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml").into());
+        let dt = cfg.safety.sample_dt_s;
+        let (mut sim, pose) = at_home();
+        let home = chain_order(Foot::A, &sim.joint_positions());
+        let limits = joint_limits(&cfg.step, home.len());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let (mut free, mut blocked_inside) = (None, None);
+        for _ in 0..400 {
+            let goal: Vec<f64> = home.iter().map(|q| q + rng.gen_range(-1.5..1.5)).collect();
+            let mv = PointToPoint::new(&home, &goal, &limits, Profile::Trapezoid).unwrap();
+            let [ends, all] = along(&mut sim, pose, &mv, dt);
+            let clear = |c: &Clearance| c.station > 0.01 && c.self_links > 0.01;
+            if clear(&all) && free.is_none() {
+                free = Some((mv, all));
+            } else if clear(&ends) && all.station < 0.0 && blocked_inside.is_none() {
+                blocked_inside = Some(mv);
+            }
+            if free.is_some() && blocked_inside.is_some() {
+                break;
+            }
+        }
+        let (free, c) = free.expect("a move clear all along");
+        let blocked = blocked_inside.expect("a move through the station between clear ends");
+        assert!(judged(&free, (0.005, 0.003)), "clear all along: {c:?}");
+        assert!(
+            !judged(&blocked, (0.005, 0.003)),
+            "its ends are clear, its middle is not"
+        );
+        // Each margin judged on its own kind of distance, just above or below what the move has.
+        let (s, l) = (c.station, c.self_links);
+        assert!(!judged(&free, (s + 1e-3, 0.0)), "station margin above {s}");
+        assert!(judged(&free, (s - 1e-3, 0.0)));
+        assert!(!judged(&free, (0.0, l + 1e-3)), "links margin above {l}");
+        assert!(judged(&free, (0.0, l - 1e-3)));
+    }
 
     #[test]
     fn the_axis_angle_ignores_a_turn_about_the_axis_and_measures_a_tilt() {
