@@ -260,3 +260,14 @@ fn a_dh_table_that_disagrees_with_the_model_is_refused_with_the_worst_disagreeme
         other => panic!("expected a D-H mismatch, got {:?}", other.err()),
     }
 }
+
+#[test]
+fn an_arm_asked_for_position_and_tool_axis_only_walks_and_latches() {
+    let mut cfg = WalkConfig::new(common::model_path());
+    cfg.arm.task = ArmTask::PositionAxis;
+    cfg.goal = Goal::Route(vec!["s1".into()]);
+    let report = run_walk(&cfg).unwrap();
+    let step = &report.steps[0];
+    assert!(step.latched, "{step:?}");
+    assert!(step.landing_position_error_mm < 0.5, "{step:?}");
+}
