@@ -151,6 +151,30 @@ mod tests {
         sim
     }
 
+    #[test]
+    fn the_welds_a_model_starts_with_active_are_its_latches_at_load() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
+        let sim = Sim::load(std::path::Path::new(path)).unwrap();
+        let s0 = sim.socket_index("s0").unwrap();
+        assert_eq!(
+            (sim.latched(Foot::A), sim.latched(Foot::B)),
+            (Some(s0), None)
+        );
+        let xml = std::fs::read_to_string(path).unwrap().replacen(
+            r#"<weld name="weld_b_s2" body1="socket_s2" body2="foot_b" relpose="0 0 0 1 0 0 0"
+          active="false""#,
+            r#"<weld name="weld_b_s2" body1="socket_s2" body2="foot_b" relpose="0 0 0 1 0 0 0"
+          active="true""#,
+            1,
+        );
+        let sim = Sim::from_xml_str(&xml, &Default::default()).unwrap();
+        let s2 = sim.socket_index("s2").unwrap();
+        assert_eq!(
+            (sim.latched(Foot::A), sim.latched(Foot::B)),
+            (Some(s0), Some(s2))
+        );
+    }
+
     /// The latched arm moved as a whole (joints kept) by `motion` of the world, given foot B's
     /// body origin.
     fn moved(motion: impl Fn(Vector3<f64>) -> Isometry3<f64>) -> Sim {
