@@ -41,15 +41,7 @@ pub fn run(extra: &[String]) -> Result<()> {
     }
     let mut cmd = Command::new(&cargo);
     cmd.current_dir(crate::provision::project_root())
-        .arg("mutants");
-    if extra.iter().any(|a| a == "--file" || a == "-f") {
-        cmd.args(extra);
-    } else {
-        for f in SAFETY_FILES {
-            cmd.args(["--file", f]);
-        }
-        cmd.args(extra);
-    }
+        .args(mutants_args(extra));
     if parallel_jobs(extra) > 1 && std::env::var_os("CARGO_TARGET_DIR").is_some() {
         // Parallel jobs sharing one target folder overwrite each other's test binaries (the
         // copies build the same package to the same file names): each copy builds its own.
@@ -61,6 +53,20 @@ pub fn run(extra: &[String]) -> Result<()> {
         bail!("cargo mutants found mutants no test catches ({status}); see mutants.out/missed.txt");
     }
     Ok(())
+}
+
+/// cargo-mutants' command line: over the whole workspace (without `--workspace` it looks at
+/// the root package only, and the kinematics crate's files match no mutant), on
+/// [`SAFETY_FILES`] unless `extra` names files.
+fn mutants_args(extra: &[String]) -> Vec<String> {
+    let mut out = vec!["mutants".to_string(), "--workspace".to_string()];
+    if !extra.iter().any(|a| a == "--file" || a == "-f") {
+        for f in SAFETY_FILES {
+            out.extend(["--file".to_string(), f.to_string()]);
+        }
+    }
+    out.extend(extra.iter().cloned());
+    out
 }
 
 /// The `-j`/`--jobs` value among cargo-mutants' arguments (1 when not given).
@@ -82,10 +88,22 @@ fn parallel_jobs(args: &[String]) -> usize {
 
 #[cfg(test)]
 mod tests {
-    use super::parallel_jobs;
+    use super::{mutants_args, parallel_jobs, SAFETY_FILES};
 
     fn args(a: &[&str]) -> Vec<String> {
         a.iter().map(|s| s.to_string()).collect()
+    }
+
+    #[test]
+    fn every_safety_file_is_searched_across_the_workspace_unless_files_are_given() {
+        let all = mutants_args(&args(&["-j", "1"]));
+        assert_eq!(all[..2], ["mutants", "--workspace"]);
+        for f in SAFETY_FILES {
+            assert!(all.windows(2).any(|w| w == ["--file", *f]), "{f}");
+        }
+        assert_eq!(all[all.len() - 2..], ["-j", "1"]);
+        let one = mutants_args(&args(&["-f", "src/sim/latch.rs"]));
+        assert_eq!(one, ["mutants", "--workspace", "-f", "src/sim/latch.rs"]);
     }
 
     #[test]
