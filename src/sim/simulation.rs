@@ -457,3 +457,125 @@ impl Sim {
         (&mut self.probe, &self.station, &self.pairs)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+
+    use super::Sim;
+    use crate::model::Foot;
+    use crate::sim::Perturbation;
+
+    fn shipped_xml() -> String {
+        std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/models/stationarm.xml"
+        ))
+        .unwrap()
+    }
+
+    fn perturbation() -> Perturbation {
+        Perturbation {
+            seed: 9,
+            socket_position: 0.003,
+            socket_angle: 0.03,
+            joint_offset: 0.01,
+            gain_error: 0.1,
+        }
+    }
+
+    fn servo_gains(sim: &Sim) -> Vec<(f64, f64)> {
+        let m = sim.model();
+        let acts = sim.arm().joints().iter().map(|j| j.servo.actuator);
+        acts.map(|a| (m.actuator_gainprm()[a][0], m.actuator_biasprm()[a][1]))
+            .collect()
+    }
+
+    #[test]
+    fn a_perturbation_moves_each_socket_by_its_draw_and_scales_each_servo_gain() {
+        let mut sim = Sim::from_xml_str(&shipped_xml(), &Default::default()).unwrap();
+        let p = perturbation();
+        let bodies: Vec<usize> = sim.station.sockets.iter().map(|s| s.body).collect();
+        let before: Vec<Vector3<f64>> = bodies
+            .iter()
+            .map(|&b| Vector3::from(sim.data.xpos()[b]))
+            .collect();
+        let gains = servo_gains(&sim);
+        sim.perturb(&p);
+        let draw = p.draw(bodies.len(), sim.arm().dof());
+        for (k, &b) in bodies.iter().enumerate() {
+            let parent = sim.model().body_parentid()[b] as usize;
+            let q = sim.data.xquat()[parent];
+            let frame = UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]));
+            let moved = Vector3::from(sim.data.xpos()[b]) - before[k];
+            let drawn = frame * draw.sockets[k].0;
+            assert!(
+                (moved - drawn).norm() < 1e-12,
+                "socket {k}: {moved} vs {drawn}"
+            );
+        }
+        for (((kp, bias), (kp0, _)), g) in servo_gains(&sim).iter().zip(&gains).zip(&draw.gains) {
+            assert!((kp - kp0 * g).abs() < 1e-12, "kp {kp} vs {kp0} x {g}");
+            assert_eq!(*bias, -kp, "the servo's bias follows its gain");
+        }
+        let qpos = sim.data.qpos();
+        for ((j, b), read) in sim
+            .arm()
+            .joints()
+            .iter()
+            .zip(&draw.bias)
+            .zip(sim.joint_positions())
+        {
+            assert!((read - qpos[j.qpos_adr] - b).abs() < 1e-15, "{}", j.name);
+        }
+    }
+
+    #[test]
+    fn the_servos_bring_the_encoder_readings_to_the_command() {
+        // Geared servos, so that the gear's side of each conversion matters.
+        let xml = shipped_xml().replace(
+            r#"<position kp="40" kv="2.5" inheritrange="1"/>"#,
+            r#"<position kp="10" kv="1.25" gear="2"/>"#,
+        );
+        let mut sim = Sim::from_xml_str(&xml, &Default::default()).unwrap();
+        sim.perturb(&perturbation());
+        let s0 = sim.socket_index("s0").unwrap();
+        sim.reset_home(Foot::A, s0).unwrap();
+        let target: Vec<f64> = sim.joint_positions().iter().map(|q| q + 0.05).collect();
+        sim.set_command(&target);
+        let back = sim.command();
+        assert!(
+            target.iter().zip(&back).all(|(a, b)| (a - b).abs() < 1e-12),
+            "{back:?}"
+        );
+        let mut fastest = 0.0f64;
+        for _ in 0..3000 {
+            sim.step().unwrap();
+            let (qvel, qacc) = (sim.data.qvel(), sim.data.qacc());
+            for (j, (v, a)) in sim
+                .arm()
+                .joints()
+                .iter()
+                .zip(sim.joint_velocities().iter().zip(sim.joint_accelerations()))
+            {
+                assert_eq!((*v, a), (qvel[j.dof_adr], qacc[j.dof_adr]), "{}", j.name);
+            }
+            fastest = fastest.max(
+                sim.joint_velocities()
+                    .iter()
+                    .fold(0.0, |m, v| m.max(v.abs())),
+            );
+        }
+        assert_eq!(sim.joint_velocities().len(), sim.arm().dof());
+        assert!(fastest > 0.01, "the arm moved ({fastest} rad/s)");
+        let read = sim.joint_positions();
+        let worst = read
+            .iter()
+            .zip(&target)
+            .fold(0.0f64, |m, (r, t)| m.max((r - t).abs()));
+        assert!(
+            worst < 1e-3,
+            "encoder readings {worst} rad from the command"
+        );
+    }
+}
