@@ -541,7 +541,13 @@ mod tests {
         sim.perturb(&perturbation());
         let s0 = sim.socket_index("s0").unwrap();
         sim.reset_home(Foot::A, s0).unwrap();
-        let target: Vec<f64> = sim.joint_positions().iter().map(|q| q + 0.05).collect();
+        // At home the servos hold where the arm is.
+        let (held, read) = (sim.command(), sim.joint_positions());
+        assert!(
+            held.iter().zip(&read).all(|(a, b)| (a - b).abs() < 1e-12),
+            "{held:?}"
+        );
+        let target: Vec<f64> = read.iter().map(|q| q + 0.05).collect();
         sim.set_command(&target);
         let back = sim.command();
         assert!(
