@@ -12,7 +12,7 @@ use rand_chacha::ChaCha8Rng;
 use stationarm_kinematics::fixtures;
 use stationarm_kinematics::trajectory::{
     CartesianLine, CubicSpline, JointLimits, JointTrajectory, ParabolicBlend, PointToPoint,
-    Profile, TrajectoryError, MAX_GRID_POINTS,
+    Profile, TimeLaw, TrajectoryError, MAX_GRID_POINTS,
 };
 use stationarm_kinematics::IkSolver;
 
@@ -85,6 +85,28 @@ fn a_stretched_trapezoid_keeps_its_limits_and_ends() {
                 assert_eq!(fast.clone().stretched_to(d), fast, "stretched to {d}");
             }
         }
+    }
+}
+
+#[test]
+fn a_trapezoid_stretched_k_times_peaks_k_times_slower_and_k_squared_times_gentler() {
+    let fast = TimeLaw::fastest(Profile::Trapezoid, 2.0, 3.0);
+    for k in [1.5, 4.0] {
+        let slow = fast.stretched_to(k * fast.duration());
+        let peak = |law: &TimeLaw| {
+            let n = 2000;
+            (0..=n).fold((0.0f64, 0.0f64), |(v, a), i| {
+                let (_, ds, dds) = law.eval(law.duration() * i as f64 / n as f64);
+                (v.max(ds.abs()), a.max(dds.abs()))
+            })
+        };
+        let ((vf, af), (vs, as_)) = (peak(&fast), peak(&slow));
+        assert!((vs - vf / k).abs() < 1e-9, "velocity {vs} vs {vf}/{k}");
+        assert!(
+            (as_ - af / (k * k)).abs() < 1e-9,
+            "acceleration {as_} vs {af}/{k}²"
+        );
+        assert!((slow.eval(slow.duration()).0 - 1.0).abs() < 1e-12);
     }
 }
 
