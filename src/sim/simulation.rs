@@ -440,18 +440,6 @@ impl Sim {
         quality.shadowsize = shadowsize;
     }
 
-    /// Camera names in the model.
-    pub fn cameras(&self) -> Vec<String> {
-        let model = self.data.model();
-        (0..model.ffi().ncam as usize)
-            .filter_map(|i| {
-                model
-                    .id_to_name(MjtObjBase::mjOBJ_CAMERA, i)
-                    .map(str::to_string)
-            })
-            .collect()
-    }
-
     /// The probe: a second data on the nominal model for planned configurations.
     pub(super) fn probe_parts(&mut self) -> (&mut Probe, &StationModel, &GeomPairs) {
         (&mut self.probe, &self.station, &self.pairs)
@@ -528,6 +516,14 @@ mod tests {
         {
             assert!((read - qpos[j.qpos_adr] - b).abs() < 1e-15, "{}", j.name);
         }
+    }
+
+    #[test]
+    fn the_visual_quality_is_written_into_the_model_the_renderers_read() {
+        let mut sim = Sim::from_xml_str(&shipped_xml(), &Default::default()).unwrap();
+        sim.set_visual_quality(2, 512);
+        let q = &sim.model().vis().quality;
+        assert_eq!((q.offsamples, q.shadowsize), (2, 512));
     }
 
     #[test]
