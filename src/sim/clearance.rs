@@ -154,7 +154,7 @@ fn closest(
     let first = pairs.clone().nth(hint.get()).map(|p| (hint.get(), p));
     let rest = pairs.enumerate().filter(|(i, _)| *i != hint.get());
     for (i, (a, b, skipped)) in first.into_iter().chain(rest) {
-        if skipped || gap_bound(data, a, b).is_some_and(|d| d > best.max(0.0)) {
+        if skipped || apart_by_more_than(data, a, b, best.max(0.0)) {
             continue;
         }
         let d = data.geom_distance(a, b, best, None);
@@ -166,32 +166,34 @@ fn closest(
     (best, pair)
 }
 
-/// A bound on the gap between geoms `a` and `b` (poses current): when positive, they are
-/// apart by at least that much; zero or less says nothing. It is the larger of the gap between
-/// their bounding spheres and the gap between `a`'s sphere and `b`'s bounding box (`geom_aabb`,
-/// in `b`'s frame: what bounds a long hull tightly); a shape inside a sphere or a box is no
-/// closer to another than that is. `None` when either geom is unbounded (`geom_rbound` 0: a
-/// plane).
-fn gap_bound(data: &MjData<Box<MjModel>>, a: usize, b: usize) -> Option<f64> {
+/// Whether geoms `a` and `b` (poses current) are provably apart by more than `t` (≥ 0): their
+/// bounding spheres are, or `a`'s sphere and `b`'s bounding box are (`geom_aabb`, in `b`'s
+/// frame: what bounds a long hull tightly); a shape inside a sphere or a box is no closer to
+/// another than that is. Never for an unbounded geom (`geom_rbound` 0: a plane). Compared in
+/// squares, no root taken.
+fn apart_by_more_than(data: &MjData<Box<MjModel>>, a: usize, b: usize, t: f64) -> bool {
     let model = data.model();
     let rb = model.geom_rbound();
     if rb[a] <= 0.0 || rb[b] <= 0.0 {
-        return None;
+        return false;
     }
     let (pa, pb) = (data.geom_xpos()[a], data.geom_xpos()[b]);
     let d = [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]];
-    let spheres = d.iter().map(|x| x * x).sum::<f64>().sqrt() - rb[a] - rb[b];
+    let spheres = t + rb[a] + rb[b];
+    if d.iter().map(|x| x * x).sum::<f64>() > spheres * spheres {
+        return true;
+    }
     // `a`'s centre in `b`'s frame (geom_xmat is row-major: column k is b's axis k), then its
-    // distance to the box.
+    // squared distance to the box.
     let (r, aabb) = (data.geom_xmat()[b], model.geom_aabb()[b]);
-    let outside = (0..3)
+    let outside: f64 = (0..3)
         .map(|k| {
             let local = (0..3).map(|i| r[3 * i + k] * d[i]).sum::<f64>() - aabb[k];
             (local.abs() - aabb[3 + k]).max(0.0).powi(2)
         })
-        .sum::<f64>()
-        .sqrt();
-    Some(spheres.max(outside - rb[a]))
+        .sum();
+    let sphere_to_box = t + rb[a];
+    outside > sphere_to_box * sphere_to_box
 }
 
 #[cfg(test)]
@@ -201,7 +203,7 @@ mod tests {
 
     use mujoco_rs::prelude::*;
 
-    use super::{gap_bound, Clearance};
+    use super::{apart_by_more_than, Clearance};
     use crate::model::Foot;
     use crate::sim::Sim;
 
@@ -241,7 +243,7 @@ mod tests {
     }
 
     #[test]
-    fn the_bounds_never_exceed_a_separated_pairs_distance() {
+    fn no_separated_pair_is_said_to_be_farther_apart_than_it_is() {
         let mut sim = shipped();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
         let mut tighter = 0;
@@ -250,17 +252,22 @@ mod tests {
             let pairs: Vec<(usize, usize)> = sim.pairs.station.iter().map(|p| (p.0, p.2)).collect();
             for (a, b) in pairs.into_iter().chain(sim.pairs.self_links.clone()) {
                 let d = sim.data.geom_distance(a, b, 10.0, None);
-                let bound = gap_bound(&sim.data, a, b).unwrap();
                 if d > 0.0 {
                     assert!(
-                        bound <= d + 1e-9,
-                        "pair {a}-{b}: bound {bound} > distance {d}"
+                        !apart_by_more_than(&sim.data, a, b, d + 1e-9),
+                        "pair {a}-{b} at {d}"
                     );
                 }
+                // The box says more than the spheres (a long hull's sphere says little).
                 let (pa, pb) = (sim.data.geom_xpos()[a], sim.data.geom_xpos()[b]);
                 let rb = sim.model().geom_rbound();
                 let spheres = Vector3::from(pa).metric_distance(&Vector3::from(pb)) - rb[a] - rb[b];
-                tighter += usize::from(bound > spheres + 1e-3);
+                let t = spheres.max(0.0) + 1e-3;
+                tighter += usize::from(apart_by_more_than(&sim.data, a, b, t));
+                assert!(
+                    !apart_by_more_than(&sim.data, a, b, 10.0),
+                    "nothing is 10 m apart"
+                );
             }
         }
         assert!(
@@ -290,13 +297,15 @@ mod tests {
             data.mocap_quat_mut()[0] = [1.0, rng.gen_range(-1.0..1.0), 0.5, -0.3];
             data.kinematics();
             let d = data.geom_distance(2, 0, 10.0, None);
-            let bound = gap_bound(&data, 2, 0).unwrap();
             assert!(
-                d <= 0.0 || bound <= d + 1e-9,
-                "at {p:?}: bound {bound} > {d}"
+                d <= 0.0 || !apart_by_more_than(&data, 2, 0, d + 1e-9),
+                "at {p:?}: {d}"
             );
         }
-        assert_eq!(gap_bound(&data, 2, 1), None, "a plane is unbounded");
+        assert!(
+            !apart_by_more_than(&data, 2, 1, 0.0),
+            "a plane is unbounded"
+        );
     }
 
     #[test]
