@@ -134,6 +134,20 @@ fn spline_through_via_points_is_within_limits() {
         let points: Vec<Vec<f64>> = (0..waypoints).map(|_| random_q(&mut rng)).collect();
         let spline = CubicSpline::through(&points, &limits).unwrap();
         assert_good(&spline, &points, &limits);
+        // ... and no slower than they need: some joint reaches its speed or its acceleration
+        // limit (the scaling is exact, so to within the sampling).
+        let n = 4000;
+        let peak = (0..=n).fold(0.0f64, |m, i| {
+            let t = spline.duration() * i as f64 / n as f64;
+            let (v, a) = (spline.velocity(t), spline.acceleration(t));
+            let v = v.iter().zip(&limits).map(|(x, l)| x.abs() / l.velocity);
+            let a = a.iter().zip(&limits).map(|(x, l)| x.abs() / l.acceleration);
+            v.chain(a).fold(m, f64::max)
+        });
+        assert!(
+            peak > 0.99,
+            "{waypoints} waypoints: peak {peak} of the limits"
+        );
         assert_eq!(spline.knot_times().len(), waypoints);
         for (t, p) in spline.knot_times().iter().zip(&points) {
             for (a, b) in spline.position(*t).iter().zip(p) {
