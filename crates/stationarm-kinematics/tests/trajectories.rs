@@ -129,25 +129,38 @@ fn a_zero_move_stretched_stays_put_for_the_duration() {
 #[test]
 fn spline_through_via_points_is_within_limits() {
     let mut rng = ChaCha8Rng::seed_from_u64(2);
-    let limits = same_limits(0.5, 0.8, 7);
-    for waypoints in 2..7 {
+    // Speed binds with the second limits, acceleration with the third.
+    for (limits, waypoints) in [
+        (same_limits(0.5, 0.8, 7), 2..7),
+        (same_limits(0.05, 10.0, 7), 2..7),
+        (same_limits(10.0, 0.05, 7), 2..7),
+    ]
+    .into_iter()
+    .flat_map(|(l, w)| w.map(move |n| (l.clone(), n)))
+    {
+        let limits = &limits;
         let points: Vec<Vec<f64>> = (0..waypoints).map(|_| random_q(&mut rng)).collect();
-        let spline = CubicSpline::through(&points, &limits).unwrap();
-        assert_good(&spline, &points, &limits);
+        let spline = CubicSpline::through(&points, limits).unwrap();
+        assert_good(&spline, &points, limits);
         // ... and no slower than they need: some joint reaches its speed or its acceleration
         // limit (the scaling is exact, so to within the sampling).
         let n = 4000;
         let peak = (0..=n).fold(0.0f64, |m, i| {
             let t = spline.duration() * i as f64 / n as f64;
             let (v, a) = (spline.velocity(t), spline.acceleration(t));
-            let v = v.iter().zip(&limits).map(|(x, l)| x.abs() / l.velocity);
-            let a = a.iter().zip(&limits).map(|(x, l)| x.abs() / l.acceleration);
+            let v = v.iter().zip(limits).map(|(x, l)| x.abs() / l.velocity);
+            let a = a.iter().zip(limits).map(|(x, l)| x.abs() / l.acceleration);
             v.chain(a).fold(m, f64::max)
         });
         assert!(
             peak > 0.99,
             "{waypoints} waypoints: peak {peak} of the limits"
         );
+        // The last knot too, where the final segment may brake hardest.
+        let end = spline.acceleration(spline.duration());
+        for (x, l) in end.iter().zip(limits) {
+            assert!(x.abs() <= l.acceleration * (1.0 + 1e-9), "{x} at the end");
+        }
         assert_eq!(spline.knot_times().len(), waypoints);
         for (t, p) in spline.knot_times().iter().zip(&points) {
             for (a, b) in spline.position(*t).iter().zip(p) {
