@@ -245,12 +245,12 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use stationarm_kinematics::trajectory::{JointTrajectory, PointToPoint, Profile};
 
-    use super::{axis_angle, landing_error, move_is_clear};
+    use super::{axis_angle, corrected_approach, landing_error, move_is_clear};
     use crate::config::WalkConfig;
     use crate::exec::progress::Progress;
     use crate::exec::runner::Runner;
     use crate::model::{chain_order, Foot};
-    use crate::planner::{joint_limits, ClearanceProbe};
+    use crate::planner::{joint_limits, straight_line, ClearanceProbe};
     use crate::sim::{Clearance, Sim};
 
     /// The smallest clearances at the ends of `mv` and along it (foot A latched at `base`),
@@ -336,6 +336,88 @@ mod tests {
         assert!(judged(&free, (s - 1e-3, 0.0)));
         assert!(!judged(&free, (0.0, l + 1e-3)), "links margin above {l}");
         assert!(judged(&free, (0.0, l - 1e-3)));
+    }
+
+    /// Joint vectors in chain order: a corrected line's start and end.
+    type Ends = (Vec<f64>, Vec<f64>);
+
+    /// `corrected_approach` from home (foot A latched on s0) to `goal`, with margins
+    /// (station, own links; m): what it returned (the line's start and end, chain order) and
+    /// where the arm's joints are afterwards.
+    fn corrected(goal: &Isometry3<f64>, margins: (f64, f64)) -> (Option<Ends>, Vec<f64>) {
+        let mut cfg =
+            WalkConfig::new(concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml").into());
+        (cfg.safety.clearance_m, cfg.safety.self_clearance_m) = margins;
+        let (sim, pose) = at_home();
+        let chain = sim.arm().chain(Foot::A).clone();
+        let home = chain_order(Foot::A, &sim.joint_positions());
+        let mut quiet = |_: &crate::exec::ProgressEvent| {};
+        let status = Progress {
+            sim_time: 0.0,
+            total_time: 0.0,
+            frames: 0,
+            step: 1,
+            steps: 1,
+        };
+        let solver = cfg.solver();
+        let mut runner = Runner::new(sim, &cfg, None, None, &mut quiet, status);
+        let line = corrected_approach(&mut runner, &chain, &solver, Foot::A, &pose, &home, goal)
+            .unwrap()
+            .map(|l| (l.position(0.0), l.end().to_vec()));
+        (line, chain_order(Foot::A, &runner.sim.joint_positions()))
+    }
+
+    #[test]
+    fn a_correction_the_arm_cannot_follow_straight_is_reached_from_another_ik_branch() {
+        let cfg =
+            WalkConfig::new(concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml").into());
+        let (step, solver) = (&cfg.step, cfg.solver());
+        let (sim, _) = at_home();
+        let chain = sim.arm().chain(Foot::A).clone();
+        let home = chain_order(Foot::A, &sim.joint_positions());
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        // A goal (as a corrected socket, its pre-approach pose `approach_m` out along its
+        // axis) that no straight line from home reaches, but one from another branch does.
+        let found = (0..3000).find_map(|_| {
+            let q: Vec<f64> = home.iter().map(|v| v + rng.gen_range(-1.5..1.5)).collect();
+            let pre = chain.fk(&q).ok()?;
+            let goal = pre * Translation3::new(0.0, 0.0, -step.approach_m);
+            if straight_line(&chain, &solver, step, &home, &goal).is_ok() {
+                return None;
+            }
+            let (line, after) = corrected(&goal, (0.005, 0.003));
+            line.map(|l| (goal, l, after))
+        });
+        let (goal, (start, end), after) = found.expect("a correction reached by the fallback");
+        // The arm was moved to the branch the line starts from, far from home ...
+        let gap = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max)
+        };
+        assert!(
+            gap(&start, &home) > 0.1,
+            "the line starts at another branch"
+        );
+        assert!(
+            gap(&after, &start) < 0.02,
+            "the arm is at the line's start: {after:?} {start:?}"
+        );
+        // ... the corrected pre-approach pose, `approach_m` out along the goal's axis, and the
+        // line ends at the goal.
+        let pre = goal * Translation3::new(0.0, 0.0, step.approach_m);
+        for (q, pose) in [(&start, pre), (&end, goal)] {
+            let (mm, deg) = landing_error(&chain.fk(q).unwrap(), &pose);
+            assert!(mm < 1e-3 && deg < 1e-4, "{mm} mm {deg} deg");
+        }
+        // With margins no move keeps, the same correction finds no way and the arm stays.
+        let (none, stayed) = corrected(&goal, (10.0, 10.0));
+        assert!(none.is_none());
+        assert!(
+            gap(&stayed, &home) < 1e-9,
+            "the arm did not move: {stayed:?}"
+        );
     }
 
     #[test]
