@@ -33,3 +33,5 @@ pub mod output;
 pub mod planner;
 pub mod sim;
 pub mod sweep;
+#[cfg(test)]
+mod test_support;

@@ -241,12 +241,12 @@ fn plan_failed(runner: &Runner<'_>, what: &str, reason: String) -> WalkError {
 
 #[cfg(test)]
 mod tests {
+    use crate::test_support::{shipped, shipped_config};
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
     use rand::{Rng, SeedableRng};
     use stationarm_kinematics::trajectory::{JointTrajectory, PointToPoint, Profile};
 
     use super::{axis_angle, corrected_approach, landing_error, move_is_clear};
-    use crate::config::WalkConfig;
     use crate::exec::progress::Progress;
     use crate::exec::runner::Runner;
     use crate::model::{chain_order, Foot};
@@ -276,15 +276,9 @@ mod tests {
         (sim, pose)
     }
 
-    fn shipped() -> Sim {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
-        Sim::load(std::path::Path::new(path)).unwrap()
-    }
-
     /// `move_is_clear` of `mv` for foot A latched on s0, with margins (station, own links; m).
     fn judged(mv: &PointToPoint, margins: (f64, f64)) -> bool {
-        let mut cfg =
-            WalkConfig::new(concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml").into());
+        let mut cfg = shipped_config();
         (cfg.safety.clearance_m, cfg.safety.self_clearance_m) = margins;
         let (sim, pose) = at_home();
         let mut quiet = |_: &crate::exec::ProgressEvent| {};
@@ -301,8 +295,7 @@ mod tests {
 
     #[test]
     fn a_joint_move_is_clear_exactly_when_every_sample_of_it_keeps_both_margins() {
-        let cfg =
-            WalkConfig::new(concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml").into());
+        let cfg = shipped_config();
         let dt = cfg.safety.sample_dt_s;
         let (mut sim, pose) = at_home();
         let home = chain_order(Foot::A, &sim.joint_positions());
@@ -345,8 +338,7 @@ mod tests {
     /// (station, own links; m): what it returned (the line's start and end, chain order) and
     /// where the arm's joints are afterwards.
     fn corrected(goal: &Isometry3<f64>, margins: (f64, f64)) -> (Option<Ends>, Vec<f64>) {
-        let mut cfg =
-            WalkConfig::new(concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml").into());
+        let mut cfg = shipped_config();
         (cfg.safety.clearance_m, cfg.safety.self_clearance_m) = margins;
         let (sim, pose) = at_home();
         let chain = sim.arm().chain(Foot::A).clone();
@@ -369,8 +361,7 @@ mod tests {
 
     #[test]
     fn a_correction_the_arm_cannot_follow_straight_is_reached_from_another_ik_branch() {
-        let cfg =
-            WalkConfig::new(concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml").into());
+        let cfg = shipped_config();
         let (step, solver) = (&cfg.step, cfg.solver());
         let (sim, _) = at_home();
         let chain = sim.arm().chain(Foot::A).clone();

@@ -105,14 +105,14 @@ mod tests {
     use super::StepWatch;
     use crate::model::Foot;
     use crate::sim::Sim;
+    use crate::test_support::shipped;
 
     /// Foot A on socket 0, the arm swept kinematically through `n` configurations: the shoulder
     /// pitch swings the arm towards the hull and back three times, the wrist yaw brings foot B
     /// towards the shoulder and back five times, each swing wider than the last (so each comes
     /// closer than the one before, after a retreat).
     fn sweep(n: usize, mut at_each: impl FnMut(&mut Sim)) {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
-        let mut sim = Sim::load(std::path::Path::new(path)).unwrap();
+        let mut sim = shipped();
         sim.reset_home(Foot::A, 0).unwrap();
         let (root, home) = (sim.root_pose(), sim.joint_positions());
         for k in 0..n {
@@ -128,8 +128,7 @@ mod tests {
 
     #[test]
     fn the_base_drift_is_the_foot_to_socket_distance_in_millimetres() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
-        let mut sim = Sim::load(std::path::Path::new(path)).unwrap();
+        let mut sim = shipped();
         let on = sim.nominal_socket_pose(0);
         let mut drift_at = |shift: nalgebra::Translation3<f64>| {
             sim.set_configuration(&(shift * on), &[0.0; 7]);
@@ -146,8 +145,7 @@ mod tests {
     fn links_that_pass_through_each_other_are_a_contact() {
         // MuJoCo's contacts leave out the arm's own pairs: only the clearance sees links
         // pass through each other. Fold the elbow until they do.
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
-        let mut sim = Sim::load(std::path::Path::new(path)).unwrap();
+        let mut sim = shipped();
         let on = sim.nominal_socket_pose(0);
         let mut folded = None;
         for k in 0..=300 {

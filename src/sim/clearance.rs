@@ -198,6 +198,7 @@ fn apart_by_more_than(data: &MjData<Box<MjModel>>, a: usize, b: usize, t: f64) -
 
 #[cfg(test)]
 mod tests {
+    use crate::test_support::{shipped, shipped_xml};
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
     use rand::{Rng, SeedableRng};
 
@@ -206,11 +207,6 @@ mod tests {
     use super::{apart_by_more_than, Clearance};
     use crate::model::Foot;
     use crate::sim::Sim;
-
-    fn shipped() -> Sim {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
-        Sim::load(std::path::Path::new(path)).unwrap()
-    }
 
     /// The arm placed at random, kinematically: a root near the hull, any turn, any angles.
     fn scatter(sim: &mut Sim, rng: &mut rand_chacha::ChaCha8Rng) {
@@ -311,12 +307,7 @@ mod tests {
     #[test]
     fn skipping_pairs_by_their_bounds_finds_what_measuring_every_pair_finds() {
         // The shipped station, and the same with a floor just below it: a plane has no bound.
-        let xml = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/models/stationarm.xml"
-        ))
-        .unwrap()
-        .replacen(
+        let xml = shipped_xml().replacen(
             "<worldbody>",
             r#"<worldbody><geom name="floor" type="plane" size="2 2 0.1" pos="0 0 -0.45"/>"#,
             1,

@@ -135,6 +135,7 @@ pub(crate) fn weld_in_place(
 
 #[cfg(test)]
 mod tests {
+    use crate::test_support::{shipped, shipped_xml};
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
     use super::{body_pose_of, HOLD_ANGLE, HOLD_POSITION};
@@ -143,8 +144,7 @@ mod tests {
 
     /// Foot A on s0 in the home posture, foot B latched where it hangs.
     fn latched_b() -> Sim {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
-        let mut sim = Sim::load(std::path::Path::new(path)).unwrap();
+        let mut sim = shipped();
         sim.reset_home(Foot::A, 0).unwrap();
         sim.latch(Foot::B, 1);
         assert!(sim.latch_confirmed(Foot::B));
@@ -153,14 +153,13 @@ mod tests {
 
     #[test]
     fn the_welds_a_model_starts_with_active_are_its_latches_at_load() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
-        let sim = Sim::load(std::path::Path::new(path)).unwrap();
+        let sim = shipped();
         let s0 = sim.socket_index("s0").unwrap();
         assert_eq!(
             (sim.latched(Foot::A), sim.latched(Foot::B)),
             (Some(s0), None)
         );
-        let xml = std::fs::read_to_string(path).unwrap().replacen(
+        let xml = shipped_xml().replacen(
             r#"<weld name="weld_b_s2" body1="socket_s2" body2="foot_b" relpose="0 0 0 1 0 0 0"
           active="false""#,
             r#"<weld name="weld_b_s2" body1="socket_s2" body2="foot_b" relpose="0 0 0 1 0 0 0"

@@ -98,16 +98,12 @@ impl Sim {
 
 #[cfg(test)]
 mod tests {
+    use crate::test_support::{shipped, shipped_xml};
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
     use rand::{Rng, SeedableRng};
 
     use super::angle_bound;
     use crate::sim::Sim;
-
-    fn shipped() -> Sim {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
-        Sim::load(std::path::Path::new(path)).unwrap()
-    }
 
     /// A bent posture (no joint at zero, so sums and differences of angles differ).
     const Q: [f64; 7] = [0.3, -0.2, 0.5, 1.0, -0.4, 0.2, 0.1];
@@ -212,8 +208,7 @@ mod tests {
     /// the shoulder pitch (0.21 m), the upper boom's centre at (0.03, 0.04, 0.12) (0.13 m), the
     /// elbow joint's anchor at (0.003, 0.004, 0.012) in its link (0.013 m).
     fn skewed() -> Sim {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
-        let xml = std::fs::read_to_string(path).unwrap();
+        let xml = shipped_xml();
         let edits = [
             (
                 r#"<body name="elbow_link" pos="0 0 0.215">"#,

@@ -448,19 +448,12 @@ impl Sim {
 
 #[cfg(test)]
 mod tests {
+    use crate::test_support::shipped_xml;
     use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
     use super::Sim;
     use crate::model::Foot;
     use crate::sim::Perturbation;
-
-    fn shipped_xml() -> String {
-        std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/models/stationarm.xml"
-        ))
-        .unwrap()
-    }
 
     fn perturbation() -> Perturbation {
         Perturbation {
