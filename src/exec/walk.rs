@@ -231,6 +231,7 @@ fn skeleton(
         notes: Vec::new(),
         sim_time_s: 0.0,
         wall_time_s: 0.0,
+        physics_time_s: 0.0,
     }
 }
 
@@ -288,6 +289,7 @@ fn walk_and_write(
     let (spans, mut failure) = run_steps(&mut runner, planner, ctx, start, route, report);
     let names = runner.sim.arm().joint_names();
     report.sim_time_s = runner.sim.time();
+    report.physics_time_s = runner.sim.physics_time();
     let held = holding(&runner.sim);
     match runner.finish() {
         Ok((stats, samples)) => {

@@ -147,4 +147,8 @@ pub struct WalkReport {
     pub sim_time_s: f64,
     /// Wall-clock time of the run, s.
     pub wall_time_s: f64,
+    /// Of that, the time spent inside MuJoCo's `mj_step`, s (0 in reports of earlier
+    /// versions).
+    #[serde(default)]
+    pub physics_time_s: f64,
 }

@@ -5,6 +5,7 @@
 //! for drawing only (crate-private [`Sim::data_mut`]).
 
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 use mujoco_rs::prelude::*;
 use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
@@ -42,6 +43,8 @@ pub struct Sim {
     warnings: [i32; WARNING_NAMES.len()],
     /// Largest distance from a joint axis to a point of the arm's geoms, m.
     pub(super) arm_extent: f64,
+    /// Wall-clock time spent inside `mj_step` by [`Sim::step`] so far.
+    physics: Duration,
 }
 
 pub(crate) fn iso_from(pos: &[f64; 3], mat: &[f64; 9]) -> Isometry3<f64> {
@@ -127,6 +130,7 @@ impl Sim {
             bias,
             warnings: [0; WARNING_NAMES.len()],
             arm_extent,
+            physics: Duration::ZERO,
         };
         sim.data.forward();
         sim.nominal_sockets = (0..sim.station.sockets.len())
@@ -367,7 +371,9 @@ impl Sim {
             return Err(SimError::Unheld { time: self.time() });
         }
         let time = self.time() + self.timestep();
+        let started = Instant::now();
         self.data.step();
+        self.physics += started.elapsed();
         let counts = self.warning_counts();
         if let Some(i) = (0..counts.len()).find(|&i| counts[i] > self.warnings[i]) {
             self.warnings = counts;
@@ -387,6 +393,12 @@ impl Sim {
             return Err(SimError::NonFinite { time });
         }
         Ok(())
+    }
+
+    /// Wall-clock seconds [`Sim::step`] has spent inside MuJoCo's `mj_step` since the
+    /// simulation was loaded: the physics' share of a run's time.
+    pub fn physics_time(&self) -> f64 {
+        self.physics.as_secs_f64()
     }
 
     /// Clearance of the arm now: smallest distance from the arm to the station (the geoms of
@@ -509,6 +521,29 @@ mod tests {
         {
             assert!((read - qpos[j.qpos_adr] - b).abs() < 1e-15, "{}", j.name);
         }
+    }
+
+    #[test]
+    fn the_physics_time_is_what_the_steps_spent_inside_mj_step_and_nothing_else() {
+        let mut sim = Sim::from_xml_str(&shipped_xml(), &Default::default()).unwrap();
+        sim.reset_home(Foot::A, 0).unwrap();
+        assert_eq!(sim.physics_time(), 0.0, "no step yet");
+        let t = std::time::Instant::now();
+        for _ in 0..200 {
+            sim.step().unwrap();
+        }
+        let (loop_s, after) = (t.elapsed().as_secs_f64(), sim.physics_time());
+        assert!(
+            after > 0.0 && after <= loop_s,
+            "{after} s of a {loop_s} s loop"
+        );
+        // Work outside the steps is not physics.
+        for _ in 0..200 {
+            sim.clearance_now(Foot::A, 1.0);
+        }
+        assert_eq!(sim.physics_time(), after);
+        sim.step().unwrap();
+        assert!(sim.physics_time() > after, "it accumulates");
     }
 
     #[test]

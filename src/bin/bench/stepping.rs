@@ -1,5 +1,6 @@
 //! Stepping: the `--no-render` default walk against a bare loop of the same number of
-//! `mj_step` calls on the same model, in-process and as a whole process with start-up.
+//! `mj_step` calls on the same model, in-process and as a whole process with start-up, and the
+//! walk's time split into its own `mj_step` calls (MuJoCo's work) and the rest (the harness's).
 
 use std::time::Instant;
 
@@ -43,6 +44,7 @@ pub fn report(quick: bool) -> Result<f64> {
     let reps = if quick { 3 } else { 7 };
     let mut walk = Vec::new();
     let mut planning = Vec::new();
+    let mut physics = Vec::new();
     let mut bare = Vec::new();
     let mut latched = Vec::new();
     for _ in 0..reps {
@@ -50,12 +52,14 @@ pub fn report(quick: bool) -> Result<f64> {
         let r = run_walk(&cfg)?;
         walk.push(t.elapsed().as_secs_f64());
         planning.push(r.planning_time_s);
+        physics.push(r.physics_time_s);
         bare.push(bare_loop(steps)?);
         latched.push(bare_loop_with(steps, Some("weld_a_s0"))?);
     }
-    let (walk, planning, bare, latched) = (
+    let (walk, planning, physics, bare, latched) = (
         median(walk),
         median(planning),
+        median(physics),
         median(bare),
         median(latched),
     );
@@ -77,6 +81,16 @@ pub fn report(quick: bool) -> Result<f64> {
         walk,
         planning,
         first.sim_time_s / walk
+    );
+    println!(
+        "     of which inside mj_step  {:>8.3} s  (MuJoCo's work on the moving, docking arm: {:.2}x the bare loop)",
+        physics,
+        physics / bare
+    );
+    println!(
+        "     the harness's own        {:>8.3} s  (planning included: the walk costs {:.2}x its own mj_step calls)",
+        walk - physics,
+        walk / physics
     );
     let bin = std::env::current_exe()?.with_file_name("walk");
     let mut process = Vec::new();
