@@ -1,5 +1,6 @@
 //! IK: median time per 6-D solve, success rate and worst residual over random reachable poses
-//! from random starts, on the chain read from the model (both feet as base).
+//! from random starts, on the chain read from the model (both feet as base); and the same from
+//! starts near the answer, as the planner mostly calls it.
 
 use std::time::Instant;
 
@@ -20,12 +21,27 @@ fn sample(chain: &Chain, rng: &mut ChaCha8Rng) -> Vec<f64> {
         .collect()
 }
 
+/// Where a solve starts: anywhere within limits, or within `±spread` rad of the answer per
+/// joint (as a planner tracking a line or refining a pose calls it).
+#[derive(Clone, Copy)]
+enum Start {
+    Random,
+    Near(f64),
+}
+
 /// `(median µs, success fraction, worst residual)` of `n` solves.
-fn measure(chain: &Chain, solver: &IkSolver, n: usize, seed: u64) -> (f64, f64, f64) {
+fn measure(chain: &Chain, solver: &IkSolver, n: usize, seed: u64, from: Start) -> (f64, f64, f64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (mut times, mut ok, mut worst) = (Vec::with_capacity(n), 0usize, 0.0f64);
     for _ in 0..n {
-        let (q, start) = (sample(chain, &mut rng), sample(chain, &mut rng));
+        let q = sample(chain, &mut rng);
+        let start = match from {
+            Start::Random => sample(chain, &mut rng),
+            Start::Near(spread) => q
+                .iter()
+                .map(|v| v + rng.gen_range(-spread..spread))
+                .collect(),
+        };
         let Ok(target) = chain.fk(&q) else { continue };
         let t = Instant::now();
         let sol = solver.solve(chain, &target, &start);
@@ -58,12 +74,17 @@ pub fn report(quick: bool) -> Result<()> {
     let mut worsts = Vec::new();
     for base in Foot::BOTH {
         let chain = sim.arm().chain(base);
-        let (m, r, w) = measure(chain, &IkSolver::default(), n, 3);
-        let (nm, nr, _) = measure(chain, &numeric, n / 10, 3);
+        let (m, r, w) = measure(chain, &IkSolver::default(), n, 3, Start::Random);
+        let (nm, nr, _) = measure(chain, &numeric, n / 10, 3, Start::Random);
+        let (near, near_ok, _) = measure(chain, &IkSolver::default(), n, 4, Start::Near(0.1));
         println!(
             "   foot {base}: median {m:>7.1} us, {:.2} % within 1e-9, worst {w:.1e}  (numeric only: {nm:.0} us, {:.2} %)",
             r * 100.0,
             nr * 100.0
+        );
+        println!(
+            "           from a start within 0.1 rad of the answer per joint: median {near:>5.1} us, {:.2} % within 1e-9",
+            near_ok * 100.0
         );
         medians.push(m);
         rates.push(r);
