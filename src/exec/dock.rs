@@ -276,8 +276,12 @@ mod tests {
         (sim, pose)
     }
 
-    /// `move_is_clear` of `mv` for foot A latched on s0, with margins (station, own links; m).
-    fn judged(mv: &PointToPoint, margins: (f64, f64)) -> bool {
+    /// `f` on a runner of the shipped model with foot A latched on s0 at home (s0's pose given
+    /// to `f`) and the safety margins (station, own links; m).
+    fn on_runner<R>(
+        margins: (f64, f64),
+        f: impl FnOnce(&mut Runner<'_>, &Isometry3<f64>) -> R,
+    ) -> R {
         let mut cfg = shipped_config();
         (cfg.safety.clearance_m, cfg.safety.self_clearance_m) = margins;
         let (sim, pose) = at_home();
@@ -290,7 +294,14 @@ mod tests {
             steps: 1,
         };
         let mut runner = Runner::new(sim, &cfg, None, None, &mut quiet, status);
-        move_is_clear(&mut runner, Foot::A, &pose, mv)
+        f(&mut runner, &pose)
+    }
+
+    /// `move_is_clear` of `mv` for foot A latched on s0, with margins (station, own links; m).
+    fn judged(mv: &PointToPoint, margins: (f64, f64)) -> bool {
+        on_runner(margins, |runner, pose| {
+            move_is_clear(runner, Foot::A, pose, mv)
+        })
     }
 
     #[test]
@@ -338,25 +349,15 @@ mod tests {
     /// (station, own links; m): what it returned (the line's start and end, chain order) and
     /// where the arm's joints are afterwards.
     fn corrected(goal: &Isometry3<f64>, margins: (f64, f64)) -> (Option<Ends>, Vec<f64>) {
-        let mut cfg = shipped_config();
-        (cfg.safety.clearance_m, cfg.safety.self_clearance_m) = margins;
-        let (sim, pose) = at_home();
-        let chain = sim.arm().chain(Foot::A).clone();
-        let home = chain_order(Foot::A, &sim.joint_positions());
-        let mut quiet = |_: &crate::exec::ProgressEvent| {};
-        let status = Progress {
-            sim_time: 0.0,
-            total_time: 0.0,
-            frames: 0,
-            step: 1,
-            steps: 1,
-        };
-        let solver = cfg.solver();
-        let mut runner = Runner::new(sim, &cfg, None, None, &mut quiet, status);
-        let line = corrected_approach(&mut runner, &chain, &solver, Foot::A, &pose, &home, goal)
-            .unwrap()
-            .map(|l| (l.position(0.0), l.end().to_vec()));
-        (line, chain_order(Foot::A, &runner.sim.joint_positions()))
+        on_runner(margins, |runner, pose| {
+            let chain = runner.sim.arm().chain(Foot::A).clone();
+            let home = chain_order(Foot::A, &runner.sim.joint_positions());
+            let solver = runner.cfg().solver();
+            let line = corrected_approach(runner, &chain, &solver, Foot::A, pose, &home, goal)
+                .unwrap()
+                .map(|l| (l.position(0.0), l.end().to_vec()));
+            (line, chain_order(Foot::A, &runner.sim.joint_positions()))
+        })
     }
 
     #[test]
