@@ -2,7 +2,8 @@
 //! synchronised across joints, keeps every sample within the velocity and acceleration limits
 //! (by `velocity()`, `acceleration()` and finite differences), and reports an `acceleration()`
 //! that is the derivative of its `velocity()`; plus the spline's C² knots, the parabolic
-//! blends' properties, and the typed errors and runaway guards.
+//! blends' properties, the Cartesian lines' refusals (out of reach, a joint jump: each saying
+//! where) and shortest grids, and the typed errors and runaway guards.
 
 mod common;
 
@@ -741,4 +742,100 @@ fn cartesian_lines_refuse_runaway_grids_and_bad_parameters() {
     // A speed of 1e-12 m/s: a long but finite duration (not bounded here), built at once.
     let slow = line(1e-12, 1e-3).unwrap();
     assert!(slow.duration().is_finite() && slow.duration() >= 0.04 / 1e-12);
+}
+
+/// The stationarm's foot moved by `offset` (m, in its own frame) from [`BENT`] on a grid of
+/// `grid` m, with lax limits: the line or why not.
+fn try_line(offset: (f64, f64, f64), grid: f64) -> Result<CartesianLine, TrajectoryError> {
+    let chain = fixtures::stationarm();
+    let start = chain.fk(&BENT).unwrap();
+    let goal = start * nalgebra::Translation3::new(offset.0, offset.1, offset.2);
+    let limits = same_limits(0.5, 0.8, 7);
+    let solver = IkSolver::default();
+    CartesianLine::new(
+        &chain,
+        &solver,
+        &BENT,
+        &goal,
+        &limits,
+        Profile::Trapezoid,
+        0.03,
+        grid,
+    )
+}
+
+#[test]
+fn a_line_out_of_reach_fails_where_the_reach_ends_and_not_before() {
+    // Two metres out along the foot's axis from a 0.62 m arm: the IK stops part of the way.
+    let err = try_line((0.0, 0.0, 2.0), 0.001).unwrap_err();
+    let TrajectoryError::LineNotTrackable { fraction, .. } = err else {
+        panic!("{err:?}")
+    };
+    assert!(fraction > 0.0 && fraction < 50.0, "{fraction} %");
+    // The line up to two cells before that point is followed.
+    let reached = 2.0 * fraction / 100.0 - 0.002;
+    try_line((0.0, 0.0, reached), 0.001).unwrap();
+}
+
+#[test]
+fn a_grid_too_coarse_to_follow_is_refused_as_a_jump_saying_where() {
+    // 30 cm sideways in two cells: the first grid point is already far from the start.
+    let err = try_line((0.3, 0.0, 0.0), 0.15).unwrap_err();
+    let TrajectoryError::LineDiscontinuous { fraction, jump } = err else {
+        panic!("{err:?}")
+    };
+    assert_eq!(fraction, 50.0);
+    assert!(jump > 0.25, "{jump} rad");
+    // On a fine grid the same line is followed.
+    try_line((0.3, 0.0, 0.0), 0.001).unwrap();
+}
+
+#[test]
+fn lines_of_one_and_two_cells_report_the_acceleration_of_their_grid() {
+    // Grid points q₀, q₁ (at half time: the law is symmetric), q₂ (two cells) or the midpoint
+    // (one cell). The first cell's slope is 2·(q₁ − q₀); the curvature 4·(q₂ − 2q₁ + q₀) on both
+    // cells (zero for one cell), so q̈ = s̈·q' + ṡ²·q''. A lift-off of 1 cm near the straight
+    // arm: curved in joint space.
+    let limits = same_limits(0.5, 0.8, 7);
+    for cells in [1usize, 2] {
+        let grid = 0.01001 / cells as f64;
+        let line = line_from(
+            NEAR_STRAIGHT,
+            (0.0, 0.0, 0.01),
+            &limits,
+            Profile::Trapezoid,
+            0.03,
+            grid,
+        );
+        let t_end = line.duration();
+        let (q0, q1, q2) = (
+            line.position(0.0),
+            line.position(t_end / 2.0),
+            line.end().to_vec(),
+        );
+        let slope: Vec<f64> = (0..7).map(|j| 2.0 * (q1[j] - q0[j])).collect();
+        let curv: Vec<f64> = (0..7)
+            .map(|j| 4.0 * (q2[j] - 2.0 * q1[j] + q0[j]))
+            .collect();
+        let curved = curv.iter().any(|c| c.abs() > 1e-3);
+        assert_eq!(curved, cells == 2, "{cells} cells: {curv:?}");
+        // In the first cell (before half time): ṡ from the velocity, s̈·q' as its derivative.
+        let j = (0..7)
+            .max_by(|&a, &b| slope[a].abs().total_cmp(&slope[b].abs()))
+            .unwrap();
+        for k in 0..20 {
+            let t = t_end * (0.05 + 0.4 * k as f64 / 20.0);
+            let (v, a, h) = (line.velocity(t), line.acceleration(t), 1e-6);
+            let dv = diff(&line.velocity(t - h), &line.velocity(t + h));
+            let ds = v[j] / slope[j];
+            for i in 0..7 {
+                let want = dv[i] / (2.0 * h) + ds * ds * curv[i];
+                assert!(
+                    (a[i] - want).abs() <= 1e-6 * (1.0 + want.abs()),
+                    "{cells} cells, joint {i} at {t} s: {} against {want}",
+                    a[i]
+                );
+            }
+        }
+    }
 }

@@ -232,3 +232,83 @@ impl JointTrajectory for CartesianLine {
             .collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::time_law;
+    use crate::trajectory::{JointLimits, Profile, TimeLaw};
+
+    /// Joint 0 along `q = c·s²` and joint 1 along `q = d·s` on `n` equal cells of `s ∈ [0, 1]`:
+    /// cell slopes of joint 0 are `c·(2k + 1)/n` (largest `c·(2n − 1)/n`), its second
+    /// differences `2c/n²` (times `n²`: `2c`); joint 1's slope is `d`, its curvature 0.
+    fn grid(c: f64, d: f64, n: usize) -> Vec<Vec<f64>> {
+        (0..=n)
+            .map(|k| {
+                let s = k as f64 / n as f64;
+                vec![c * s * s, d * s]
+            })
+            .collect()
+    }
+
+    fn limits(v: [f64; 2], a: [f64; 2]) -> Vec<JointLimits> {
+        (0..2)
+            .map(|j| JointLimits {
+                velocity: v[j],
+                acceleration: a[j],
+            })
+            .collect()
+    }
+
+    /// The time law's duration against the fastest law for `v` (1/s) and `a` (1/s²).
+    fn assert_law(points: &[Vec<f64>], l: &[JointLimits], v_line: f64, v: f64, a: f64) {
+        for profile in [Profile::Trapezoid, Profile::Quintic] {
+            let (got, want) = (
+                time_law(points, l, profile, v_line).duration(),
+                TimeLaw::fastest(profile, v, a).duration(),
+            );
+            assert!(
+                (got - want).abs() <= 1e-12 * want,
+                "{profile:?}: {got} s, the fastest law for ṡ ≤ {v}, |s̈| ≤ {a} takes {want} s"
+            );
+        }
+    }
+
+    #[test]
+    fn the_time_law_is_the_fastest_the_tightest_of_the_line_speed_and_each_joints_limits_allow() {
+        let (c, d, n) = (0.8, 0.3, 10);
+        let points = grid(c, d, n);
+        let slope0 = c * (2 * n - 1) as f64 / n as f64;
+        let curv0 = 2.0 * c;
+        // Joint 0's speed limit binds ṡ; its acceleration limit binds s̈ (joint 1 is slack).
+        let l = limits([0.1, 10.0], [1.0, 100.0]);
+        let v = 0.1 / slope0;
+        assert!(v < (0.5 * 1.0 / curv0).sqrt());
+        assert_law(&points, &l, 1e9, v, 0.5 * 1.0 / slope0);
+        // Its curvature binds ṡ: ṡ²·|q''| ≤ A/2.
+        let l = limits([10.0, 10.0], [0.02, 100.0]);
+        let v = (0.5 * 0.02 / curv0).sqrt();
+        assert!(v < 10.0 / slope0);
+        assert_law(&points, &l, 1e9, v, 0.5 * 0.02 / slope0);
+        // Joint 1 binds both (its slope d, no curvature).
+        let l = limits([10.0, 0.01], [100.0, 0.05]);
+        assert_law(&points, &l, 1e9, 0.01 / d, 0.5 * 0.05 / d);
+        // The line's own speed binds ṡ.
+        let l = limits([10.0, 10.0], [100.0, 100.0]);
+        assert_law(&points, &l, 0.5, 0.5, 0.5 * 100.0 / slope0);
+    }
+
+    #[test]
+    fn a_line_that_does_not_move_a_joint_gets_a_finite_law() {
+        // No slope, no curvature: nothing bounds the law but the line's speed (or nothing).
+        let points = grid(0.0, 0.0, 4);
+        let l = limits([1.0, 1.0], [1.0, 1.0]);
+        for v_line in [f64::INFINITY, 0.5] {
+            let law = time_law(&points, &l, Profile::Trapezoid, v_line);
+            assert_eq!(
+                law,
+                TimeLaw::fastest(Profile::Trapezoid, 1.0, 1.0),
+                "{v_line}"
+            );
+        }
+    }
+}
