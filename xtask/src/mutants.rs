@@ -20,6 +20,7 @@ pub const SAFETY_FILES: &[&str] = &[
     "src/output/lock.rs",
     "crates/stationarm-kinematics/src/trajectory/spline.rs",
     "crates/stationarm-kinematics/src/trajectory/profile.rs",
+    "crates/stationarm-kinematics/src/trajectory/cartesian.rs",
 ];
 
 /// Runs cargo-mutants on [`SAFETY_FILES`] (or the files given), installing it when missing.
