@@ -94,6 +94,13 @@ fn the_default_scenario_is_the_default_walk_between_orthogonal_sockets() {
     );
     let report = check(&common::root().join("scenarios/default.toml"));
     assert_eq!(report.steps.len(), 2, "the default walk takes two steps");
+    // The report says how much of the run's time was MuJoCo's physics.
+    assert!(
+        report.physics_time_s > 0.0 && report.physics_time_s < report.wall_time_s,
+        "physics {} s of {} s",
+        report.physics_time_s,
+        report.wall_time_s
+    );
     let axis = |name: &str| report.sockets.iter().find(|s| s.name == name).unwrap().axis;
     let (a, b) = (axis("s0"), axis("s1"));
     let dot: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
