@@ -839,3 +839,93 @@ fn lines_of_one_and_two_cells_report_the_acceleration_of_their_grid() {
         }
     }
 }
+
+#[test]
+fn cartesian_line_velocity_is_the_derivative_of_its_position() {
+    // Positions are linear in s within a grid cell, so the central difference over a window
+    // far shorter than a cell is the cell's slope times ṡ; a window across a grid point mixes
+    // two neighbouring slopes, which differ by far less than the tolerance here.
+    let limits = same_limits(0.5, 0.8, 7);
+    for profile in PROFILES {
+        let (line, _) = line(LIFT_OFF, &limits, profile, 0.03, 0.0005);
+        let h = 1e-7 * line.duration();
+        for t in sample_times(line.duration()) {
+            if t < h || t > line.duration() - h {
+                continue;
+            }
+            let fd = diff(&line.position(t - h), &line.position(t + h));
+            let v = line.velocity(t);
+            for (j, l) in limits.iter().enumerate() {
+                let d = fd[j] / (2.0 * h);
+                assert!(
+                    (d - v[j]).abs() <= 1e-3 * l.velocity,
+                    "{profile:?}, joint {j} at {t} s: velocity() {} but d/dt position() {d}",
+                    v[j]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_lines_curvature_is_interpolated_across_each_cell() {
+    // Three cells: half time (s = 1/2, the law is symmetric) is the middle of the middle cell,
+    // where q'' is the mean of the second differences at its two grid points. The grid points
+    // are found where velocity() turns to the next cell's slope.
+    let limits = same_limits(0.5, 0.8, 7);
+    let line = line_from(
+        NEAR_STRAIGHT,
+        (0.0, 0.0, 0.01),
+        &limits,
+        Profile::Trapezoid,
+        0.03,
+        0.01001 / 3.0,
+    );
+    let t_end = line.duration();
+    let unit = |v: Vec<f64>| {
+        let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        v.into_iter().map(|x| x / n).collect::<Vec<f64>>()
+    };
+    let first = unit(line.velocity(1e-3 * t_end));
+    let in_first_cell = |t: f64| {
+        let d = diff(&first, &unit(line.velocity(t)));
+        d.iter().all(|x| x.abs() < 1e-9)
+    };
+    let (mut lo, mut hi) = (1e-3 * t_end, 0.5 * t_end);
+    assert!(in_first_cell(lo) && !in_first_cell(hi));
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if in_first_cell(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let q = [
+        line.position(0.0),
+        line.position(lo),
+        line.position(t_end - lo),
+        line.end().to_vec(),
+    ];
+    let second = |k: usize, j: usize| 9.0 * (q[k + 1][j] - 2.0 * q[k][j] + q[k - 1][j]);
+    let t = 0.5 * t_end;
+    let (v, a) = (line.velocity(t), line.acceleration(t));
+    let j = (0..7)
+        .max_by(|&x, &y| v[x].abs().total_cmp(&v[y].abs()))
+        .unwrap();
+    let ds = v[j] / (3.0 * (q[2][j] - q[1][j]));
+    let h = 1e-6;
+    let dv = diff(&line.velocity(t - h), &line.velocity(t + h));
+    let mut differs = false;
+    for i in 0..7 {
+        let (c1, c2) = (second(1, i), second(2, i));
+        differs |= (c1 - c2).abs() > 1e-3 * (c1.abs() + c2.abs());
+        let want = dv[i] / (2.0 * h) + ds * ds * 0.5 * (c1 + c2);
+        assert!(
+            (a[i] - want).abs() <= 1e-6 * (1.0 + want.abs()),
+            "joint {i}: {} against {want} (grid curvatures {c1}, {c2})",
+            a[i]
+        );
+    }
+    assert!(differs, "the two grid points' curvatures should differ");
+}
