@@ -374,6 +374,13 @@ fn a_weak_blend_is_refused_with_fixed_times_and_stretched_otherwise() {
             segment: 0
         }
     );
+    // Exactly at the fit, within the relative slack (1e-9 of the segment): a 1000 s segment
+    // whose blends overlap by 5e-10 of it is accepted; by 5e-9 of it, refused.
+    for (overlap, fits) in [(5e-10, true), (5e-9, false)] {
+        let a = 4.0 * 1.0 / (1000.0f64.powi(2) * (1.0 + overlap));
+        let got = ParabolicBlend::with_durations(&points[..2], &[1000.0], vec![a, 100.0]);
+        assert_eq!(got.is_ok(), fits, "overlap {overlap}: {got:?}");
+    }
     // Timed to the limits: a weak blend only stretches the segments.
     let limits = same_limits(1.0, 5.0, 2);
     let fast = ParabolicBlend::through(&points, &limits, 5.0).unwrap();
@@ -409,6 +416,14 @@ fn blend_acceleration_errors_are_typed() {
         TrajectoryError::DimensionMismatch {
             expected: 2,
             got: 1
+        }
+    );
+    // Durations: one per segment.
+    assert_eq!(
+        ParabolicBlend::with_durations(&points, &[1.0, 1.0], 1.0).unwrap_err(),
+        TrajectoryError::DimensionMismatch {
+            expected: 1,
+            got: 2
         }
     );
     for bad in [0.0, -1.0, f64::NAN] {
