@@ -374,13 +374,6 @@ fn a_weak_blend_is_refused_with_fixed_times_and_stretched_otherwise() {
             segment: 0
         }
     );
-    // Exactly at the fit, within the relative slack (1e-9 of the segment): a 1000 s segment
-    // whose blends overlap by 5e-10 of it is accepted; by 5e-9 of it, refused.
-    for (overlap, fits) in [(5e-10, true), (5e-9, false)] {
-        let a = 4.0 * 1.0 / (1000.0f64.powi(2) * (1.0 + overlap));
-        let got = ParabolicBlend::with_durations(&points[..2], &[1000.0], vec![a, 100.0]);
-        assert_eq!(got.is_ok(), fits, "overlap {overlap}: {got:?}");
-    }
     // Timed to the limits: a weak blend only stretches the segments.
     let limits = same_limits(1.0, 5.0, 2);
     let fast = ParabolicBlend::through(&points, &limits, 5.0).unwrap();
@@ -389,6 +382,69 @@ fn a_weak_blend_is_refused_with_fixed_times_and_stretched_otherwise() {
     assert_good(&slow, &points, &limits);
     for a in slow.blend_accelerations() {
         assert!((a - 0.2).abs() < 1e-12, "{a} rad/s^2");
+    }
+}
+
+#[test]
+fn blends_with_given_times_name_the_segment_that_does_not_fit() {
+    // Blends at two vias 0.5 s apart that overlap (the end blends fit): the middle segment.
+    let zigzag = [vec![0.0], vec![1.0], vec![0.0], vec![1.0]];
+    assert_eq!(
+        ParabolicBlend::with_durations(&zigzag, &[2.0, 0.5, 2.0], 2.0).unwrap_err(),
+        TrajectoryError::BlendTooWeak {
+            joint: 0,
+            segment: 1
+        }
+    );
+    ParabolicBlend::with_durations(&zigzag, &[2.0, 0.5, 2.0], 6.0).unwrap();
+    // Out and back: the end blends fit, the via's blend (wider) overlaps the first one.
+    let back = [vec![0.0], vec![1.0], vec![0.0]];
+    assert_eq!(
+        ParabolicBlend::with_durations(&back, &[1.0, 1.0], 2.6).unwrap_err(),
+        TrajectoryError::BlendTooWeak {
+            joint: 0,
+            segment: 0
+        }
+    );
+    ParabolicBlend::with_durations(&back, &[1.0, 1.0], 3.0).unwrap();
+    // Through a via without a change of speed (no blend there): the first end blend cannot
+    // reach its line in its segment, and that segment is named.
+    let straight = [vec![0.0], vec![1.0], vec![2.0]];
+    assert_eq!(
+        ParabolicBlend::with_durations(&straight, &[1.0, 1.0], 1.0).unwrap_err(),
+        TrajectoryError::BlendTooWeak {
+            joint: 0,
+            segment: 0
+        }
+    );
+    // The same at the last end: a first segment of 2 rad timed (by bisection on Craig's
+    // `2a·x·(h − x) = |Δ|`) so that its line runs at 2 rad/s, the speed of the last line when
+    // its blend (a = 1.9 < 2|Δ|/h²) takes half of its 1 s segment: again no blend at the via.
+    let a = 1.9;
+    let corner = |h: f64| 2.0 / (a * (h + (h * h - 2.0 * 2.0 / a).sqrt()));
+    let (mut lo, mut hi) = (1.5, 1.6);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if mid - corner(mid) < 1.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let to_last = [vec![0.0], vec![2.0], vec![3.0]];
+    assert_eq!(
+        ParabolicBlend::with_durations(&to_last, &[lo, 1.0], a).unwrap_err(),
+        TrajectoryError::BlendTooWeak {
+            joint: 0,
+            segment: 1
+        }
+    );
+    // Exactly at the fit, within the relative slack (1e-9 of the segment): a 1000 s segment
+    // whose blends overlap by 5e-10 of it is accepted; by 5e-9 of it, refused.
+    for (overlap, fits) in [(5e-10, true), (5e-9, false)] {
+        let a = 4.0 * 1.0 / (1000.0f64.powi(2) * (1.0 + overlap));
+        let got = ParabolicBlend::with_durations(&[vec![0.0], vec![1.0]], &[1000.0], a);
+        assert_eq!(got.is_ok(), fits, "overlap {overlap}: {got:?}");
     }
 }
 
