@@ -449,6 +449,45 @@ fn blends_with_given_times_name_the_segment_that_does_not_fit() {
 }
 
 #[test]
+fn reversals_grow_their_segment_but_never_past_the_bound_where_blends_fit() {
+    // Out and back at each via: the reversing blends overlap on the middle segment at its
+    // speed-limited time |Δ|/V, so it grows, but never past 2V/a, where blends of at most V/a
+    // each side always fit. V ≠ 1, so that 2V/a is neither 2 + V/a nor 2/V/a.
+    for (v, a) in [(2.0, 0.2), (0.5, 0.25)] {
+        let d = 0.5 * v * v / a;
+        let zigzag = vec![vec![0.0], vec![d], vec![0.0], vec![d]];
+        let limits = same_limits(v, 5.0, 1);
+        let b = ParabolicBlend::through(&zigzag, &limits, a).unwrap();
+        assert_good(&b, &zigzag, &limits);
+        let middle = b.knot_times()[2] - b.knot_times()[1];
+        let bound = 2.0 * v / a;
+        assert!(
+            middle > d / v && middle <= bound * (1.0 + 1e-9),
+            "{middle} s: not grown from {} s, or past {bound} s",
+            d / v
+        );
+    }
+}
+
+#[test]
+fn blends_timed_to_the_limits_always_fit_however_weak_or_crowded() {
+    // Many vias, weak blends, and crowded ones (vias close together): `through` grows the
+    // segments until every blend fits, over as many rounds as that takes.
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    for case in 0..200 {
+        let n = rng.gen_range(3..9);
+        let points: Vec<Vec<f64>> = (0..n)
+            .map(|_| (0..2).map(|_| rng.gen_range(-1.0..1.0)).collect())
+            .collect();
+        let limits = same_limits(rng.gen_range(0.2..3.0), 5.0, 2);
+        let a = rng.gen_range(0.01..5.0);
+        let b = ParabolicBlend::through(&points, &limits, a)
+            .unwrap_or_else(|e| panic!("case {case}: {e:?} ({points:?}, a = {a})"));
+        assert_good(&b, &points, &limits);
+    }
+}
+
+#[test]
 fn blend_acceleration_errors_are_typed() {
     let points = vec![vec![0.0, 0.0], vec![1.0, 1.0]];
     let limits = same_limits(1.0, 2.0, 2);
