@@ -488,6 +488,45 @@ fn blends_timed_to_the_limits_always_fit_however_weak_or_crowded() {
 }
 
 #[test]
+fn blends_through_a_via_on_the_way_are_the_trapezoid_move() {
+    // A via halfway along a straight move: each half starts at its end segment's lower bound
+    // (accelerate at a to the line through the next waypoint: a triangle below V, else up to V
+    // and on), the line speeds match at the via, so no segment grows and the whole is the
+    // trapezoid (or triangle) move from end to end at V and a.
+    for (d, v, a) in [
+        (10.0, 1.0, 1.0),
+        (3.0, 1.5, 0.6),
+        (0.2, 1.0, 1.0),
+        (0.05, 2.0, 3.0),
+    ] {
+        let points = [vec![0.0], vec![d / 2.0], vec![d]];
+        let limits = [JointLimits {
+            velocity: v,
+            acceleration: a,
+        }];
+        let b = ParabolicBlend::through(&points, &limits, a).unwrap();
+        let p2p = PointToPoint::new(&points[0], &points[2], &limits, Profile::Trapezoid).unwrap();
+        let want = if d * a > v * v {
+            d / v + v / a
+        } else {
+            2.0 * (d / a).sqrt()
+        };
+        assert!(
+            (b.duration() - want).abs() <= 1e-9 * want,
+            "{d} rad: {} s, want {want} s",
+            b.duration()
+        );
+        for t in sample_times(want) {
+            let (x, y) = (b.position(t)[0], p2p.position(t)[0]);
+            assert!(
+                (x - y).abs() <= 1e-9 * d,
+                "{d} rad at {t} s: {x} against {y}"
+            );
+        }
+    }
+}
+
+#[test]
 fn blend_acceleration_errors_are_typed() {
     let points = vec![vec![0.0, 0.0], vec![1.0, 1.0]];
     let limits = same_limits(1.0, 2.0, 2);
