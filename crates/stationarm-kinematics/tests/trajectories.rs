@@ -385,38 +385,28 @@ fn a_weak_blend_is_refused_with_fixed_times_and_stretched_otherwise() {
     }
 }
 
+/// The segment that `with_durations` names as too short for joint 0's blends.
+fn weak_segment(points: &[Vec<f64>], durations: &[f64], a: f64) -> usize {
+    match ParabolicBlend::with_durations(points, durations, a) {
+        Err(TrajectoryError::BlendTooWeak { joint: 0, segment }) => segment,
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
 fn blends_with_given_times_name_the_segment_that_does_not_fit() {
     // Blends at two vias 0.5 s apart that overlap (the end blends fit): the middle segment.
     let zigzag = [vec![0.0], vec![1.0], vec![0.0], vec![1.0]];
-    assert_eq!(
-        ParabolicBlend::with_durations(&zigzag, &[2.0, 0.5, 2.0], 2.0).unwrap_err(),
-        TrajectoryError::BlendTooWeak {
-            joint: 0,
-            segment: 1
-        }
-    );
+    assert_eq!(weak_segment(&zigzag, &[2.0, 0.5, 2.0], 2.0), 1);
     ParabolicBlend::with_durations(&zigzag, &[2.0, 0.5, 2.0], 6.0).unwrap();
     // Out and back: the end blends fit, the via's blend (wider) overlaps the first one.
     let back = [vec![0.0], vec![1.0], vec![0.0]];
-    assert_eq!(
-        ParabolicBlend::with_durations(&back, &[1.0, 1.0], 2.6).unwrap_err(),
-        TrajectoryError::BlendTooWeak {
-            joint: 0,
-            segment: 0
-        }
-    );
+    assert_eq!(weak_segment(&back, &[1.0, 1.0], 2.6), 0);
     ParabolicBlend::with_durations(&back, &[1.0, 1.0], 3.0).unwrap();
     // Through a via without a change of speed (no blend there): the first end blend cannot
     // reach its line in its segment, and that segment is named.
     let straight = [vec![0.0], vec![1.0], vec![2.0]];
-    assert_eq!(
-        ParabolicBlend::with_durations(&straight, &[1.0, 1.0], 1.0).unwrap_err(),
-        TrajectoryError::BlendTooWeak {
-            joint: 0,
-            segment: 0
-        }
-    );
+    assert_eq!(weak_segment(&straight, &[1.0, 1.0], 1.0), 0);
     // The same at the last end: a first segment of 2 rad timed (by bisection on Craig's
     // `2a·x·(h − x) = |Δ|`) so that its line runs at 2 rad/s, the speed of the last line when
     // its blend (a = 1.9 < 2|Δ|/h²) takes half of its 1 s segment: again no blend at the via.
@@ -432,13 +422,7 @@ fn blends_with_given_times_name_the_segment_that_does_not_fit() {
         }
     }
     let to_last = [vec![0.0], vec![2.0], vec![3.0]];
-    assert_eq!(
-        ParabolicBlend::with_durations(&to_last, &[lo, 1.0], a).unwrap_err(),
-        TrajectoryError::BlendTooWeak {
-            joint: 0,
-            segment: 1
-        }
-    );
+    assert_eq!(weak_segment(&to_last, &[lo, 1.0], a), 1);
     // Exactly at the fit, within the relative slack (1e-9 of the segment): a 1000 s segment
     // whose blends overlap by 5e-10 of it is accepted; by 5e-9 of it, refused.
     for (overlap, fits) in [(5e-10, true), (5e-9, false)] {
@@ -452,7 +436,7 @@ fn blends_with_given_times_name_the_segment_that_does_not_fit() {
 fn reversals_grow_their_segment_but_never_past_the_bound_where_blends_fit() {
     // Out and back at each via: the reversing blends overlap on the middle segment at its
     // speed-limited time |Δ|/V, so it grows, but never past 2V/a, where blends of at most V/a
-    // each side always fit. V ≠ 1, so that 2V/a is neither 2 + V/a nor 2/V/a.
+    // each side always fit (V ≠ 1, so that the bound's V counts).
     for (v, a) in [(2.0, 0.2), (0.5, 0.25)] {
         let d = 0.5 * v * v / a;
         let zigzag = vec![vec![0.0], vec![d], vec![0.0], vec![d]];
@@ -939,23 +923,27 @@ fn a_grid_too_coarse_to_follow_is_refused_as_a_jump_saying_where() {
     try_line((0.3, 0.0, 0.0), 0.001).unwrap();
 }
 
+/// A lift-off of 1 cm near the straight arm (curved in joint space) on `cells` grid cells.
+fn short_lift(cells: usize, limits: &[JointLimits]) -> CartesianLine {
+    let grid = 0.01001 / cells as f64;
+    line_from(
+        NEAR_STRAIGHT,
+        (0.0, 0.0, 0.01),
+        limits,
+        Profile::Trapezoid,
+        0.03,
+        grid,
+    )
+}
+
 #[test]
 fn lines_of_one_and_two_cells_report_the_acceleration_of_their_grid() {
     // Grid points q₀, q₁ (at half time: the law is symmetric), q₂ (two cells) or the midpoint
     // (one cell). The first cell's slope is 2·(q₁ − q₀); the curvature 4·(q₂ − 2q₁ + q₀) on both
-    // cells (zero for one cell), so q̈ = s̈·q' + ṡ²·q''. A lift-off of 1 cm near the straight
-    // arm: curved in joint space.
+    // cells (zero for one cell), so q̈ = s̈·q' + ṡ²·q''.
     let limits = same_limits(0.5, 0.8, 7);
     for cells in [1usize, 2] {
-        let grid = 0.01001 / cells as f64;
-        let line = line_from(
-            NEAR_STRAIGHT,
-            (0.0, 0.0, 0.01),
-            &limits,
-            Profile::Trapezoid,
-            0.03,
-            grid,
-        );
+        let line = short_lift(cells, &limits);
         let t_end = line.duration();
         let (q0, q1, q2) = (
             line.position(0.0),
@@ -1022,14 +1010,7 @@ fn a_lines_curvature_is_interpolated_across_each_cell() {
     // where q'' is the mean of the second differences at its two grid points. The grid points
     // are found where velocity() turns to the next cell's slope.
     let limits = same_limits(0.5, 0.8, 7);
-    let line = line_from(
-        NEAR_STRAIGHT,
-        (0.0, 0.0, 0.01),
-        &limits,
-        Profile::Trapezoid,
-        0.03,
-        0.01001 / 3.0,
-    );
+    let line = short_lift(3, &limits);
     let t_end = line.duration();
     let unit = |v: Vec<f64>| {
         let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
