@@ -182,6 +182,11 @@ fn unusable(planner: &Rogue) -> String {
     }
 }
 
+/// Why the executor refuses a step whose `phase` has `joint` shifted `by` rad `when`.
+fn shifted(phase: &'static str, joint: usize, by: f64, when: When) -> String {
+    unusable(&Rogue::breaking(phase, Warp::Shift { joint, by, when }))
+}
+
 #[test]
 fn a_step_with_no_phases_is_refused() {
     let none = Rogue {
@@ -210,23 +215,13 @@ fn a_phase_that_drives_one_joint_fewer_is_refused() {
 
 #[test]
 fn a_phase_that_starts_away_from_the_arm_is_refused_and_one_within_a_micro_radian_is_not() {
-    let off = Warp::Shift {
-        joint: 3,
-        by: 1e-3,
-        when: When::Always,
-    };
-    let reason = unusable(&Rogue::breaking("transfer", off));
+    let reason = shifted("transfer", 3, 1e-3, When::Always);
     assert!(
         reason.contains("transfer phase starts 1.00e-3 rad away"),
         "{reason}"
     );
     // A later phase that does not continue the one before it, by NaN.
-    let nan = Warp::Shift {
-        joint: 0,
-        by: f64::NAN,
-        when: When::Always,
-    };
-    let reason = unusable(&Rogue::breaking("approach", nan));
+    let reason = shifted("approach", 0, f64::NAN, When::Always);
     assert!(reason.contains("approach phase starts NaN rad"), "{reason}");
     // Within the continuity tolerance the step runs (and lands).
     let within = Warp::Shift {
@@ -245,12 +240,7 @@ fn a_phase_that_starts_away_from_the_arm_is_refused_and_one_within_a_micro_radia
 
 #[test]
 fn a_phase_that_leaves_the_joint_limits_between_its_ends_is_refused() {
-    let out = Warp::Shift {
-        joint: 2,
-        by: 10.0,
-        when: When::Inside,
-    };
-    let reason = unusable(&Rogue::breaking("transfer", out));
+    let reason = shifted("transfer", 2, 10.0, When::Inside);
     assert!(
         reason.contains("leaves its limits") && reason.contains("into the transfer phase"),
         "{reason}"
@@ -260,12 +250,7 @@ fn a_phase_that_leaves_the_joint_limits_between_its_ends_is_refused() {
 #[test]
 fn a_step_that_ends_off_the_socket_in_position_or_in_orientation_is_refused() {
     // Shoulder yaw 1 mrad off: the foot ends about half a millimetre away.
-    let moved = Warp::Shift {
-        joint: 1,
-        by: 1e-3,
-        when: When::AtTheEnd,
-    };
-    let reason = unusable(&Rogue::breaking("approach", moved));
+    let reason = shifted("approach", 1, 1e-3, When::AtTheEnd);
     let mm: f64 = reason
         .strip_prefix("it ends ")
         .and_then(|r| r.split(' ').next())
@@ -276,23 +261,13 @@ fn a_step_that_ends_off_the_socket_in_position_or_in_orientation_is_refused() {
         "{mm} mm (the foot's offset, in mm): {reason}"
     );
     // The wrist roll 10 mrad off: the foot's centre stays, it is turned 0.57 deg.
-    let turned = Warp::Shift {
-        joint: 6,
-        by: 1e-2,
-        when: When::AtTheEnd,
-    };
-    let reason = unusable(&Rogue::breaking("approach", turned));
+    let reason = shifted("approach", 6, 1e-2, When::AtTheEnd);
     assert!(
         reason.ends_with("/ 0.573 deg from the target socket"),
         "{reason}"
     );
     // A joint that is not a number at the end is out of every limit.
-    let nan = Warp::Shift {
-        joint: 6,
-        by: f64::NAN,
-        when: When::AtTheEnd,
-    };
-    let reason = unusable(&Rogue::breaking("approach", nan));
+    let reason = shifted("approach", 6, f64::NAN, When::AtTheEnd);
     assert!(
         reason.contains("`wrist_roll` leaves its limits"),
         "{reason}"

@@ -241,7 +241,6 @@ fn plan_failed(runner: &Runner<'_>, what: &str, reason: String) -> WalkError {
 
 #[cfg(test)]
 mod tests {
-    use crate::test_support::{shipped, shipped_config};
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
     use rand::{Rng, SeedableRng};
     use stationarm_kinematics::trajectory::{JointTrajectory, PointToPoint, Profile};
@@ -252,6 +251,7 @@ mod tests {
     use crate::model::{chain_order, Foot};
     use crate::planner::{joint_limits, straight_line, ClearanceProbe};
     use crate::sim::{Clearance, Sim};
+    use crate::test_support::{shipped, shipped_config};
 
     /// The smallest clearances at the ends of `mv` and along it (foot A latched at `base`),
     /// sampled 50 times finer than the safety's sampling `dt`: the ground truth a check must

@@ -198,7 +198,6 @@ fn apart_by_more_than(data: &MjData<Box<MjModel>>, a: usize, b: usize, t: f64) -
 
 #[cfg(test)]
 mod tests {
-    use crate::test_support::{shipped, shipped_xml};
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
     use rand::{Rng, SeedableRng};
 
@@ -207,6 +206,7 @@ mod tests {
     use super::{apart_by_more_than, Clearance};
     use crate::model::Foot;
     use crate::sim::Sim;
+    use crate::test_support::{shipped, shipped_xml};
 
     /// The arm placed at random, kinematically: a root near the hull, any turn, any angles.
     fn scatter(sim: &mut Sim, rng: &mut rand_chacha::ChaCha8Rng) {

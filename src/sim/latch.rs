@@ -135,12 +135,12 @@ pub(crate) fn weld_in_place(
 
 #[cfg(test)]
 mod tests {
-    use crate::test_support::{shipped, shipped_xml};
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
     use super::{body_pose_of, HOLD_ANGLE, HOLD_POSITION};
     use crate::model::Foot;
     use crate::sim::Sim;
+    use crate::test_support::{shipped, shipped_xml};
 
     /// Foot A on s0 in the home posture, foot B latched where it hangs.
     fn latched_b() -> Sim {

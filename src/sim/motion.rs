@@ -98,12 +98,12 @@ impl Sim {
 
 #[cfg(test)]
 mod tests {
-    use crate::test_support::{shipped, shipped_xml};
     use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
     use rand::{Rng, SeedableRng};
 
     use super::angle_bound;
     use crate::sim::Sim;
+    use crate::test_support::{shipped, shipped_xml};
 
     /// A bent posture (no joint at zero, so sums and differences of angles differ).
     const Q: [f64; 7] = [0.3, -0.2, 0.5, 1.0, -0.4, 0.2, 0.1];

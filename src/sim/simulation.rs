@@ -460,12 +460,12 @@ impl Sim {
 
 #[cfg(test)]
 mod tests {
-    use crate::test_support::shipped_xml;
     use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
     use super::Sim;
     use crate::model::Foot;
     use crate::sim::Perturbation;
+    use crate::test_support::{shipped, shipped_xml};
 
     fn perturbation() -> Perturbation {
         Perturbation {
@@ -486,7 +486,7 @@ mod tests {
 
     #[test]
     fn a_perturbation_moves_each_socket_by_its_draw_and_scales_each_servo_gain() {
-        let mut sim = Sim::from_xml_str(&shipped_xml(), &Default::default()).unwrap();
+        let mut sim = shipped();
         let p = perturbation();
         let bodies: Vec<usize> = sim.station.sockets.iter().map(|s| s.body).collect();
         let before: Vec<Vector3<f64>> = bodies
@@ -525,7 +525,7 @@ mod tests {
 
     #[test]
     fn the_physics_time_is_what_the_steps_spent_inside_mj_step_and_nothing_else() {
-        let mut sim = Sim::from_xml_str(&shipped_xml(), &Default::default()).unwrap();
+        let mut sim = shipped();
         sim.reset_home(Foot::A, 0).unwrap();
         assert_eq!(sim.physics_time(), 0.0, "no step yet");
         let t = std::time::Instant::now();
@@ -548,7 +548,7 @@ mod tests {
 
     #[test]
     fn the_visual_quality_is_written_into_the_model_the_renderers_read() {
-        let mut sim = Sim::from_xml_str(&shipped_xml(), &Default::default()).unwrap();
+        let mut sim = shipped();
         sim.set_visual_quality(2, 512);
         let q = &sim.model().vis().quality;
         assert_eq!((q.offsamples, q.shadowsize), (2, 512));
