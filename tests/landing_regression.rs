@@ -1,19 +1,28 @@
 //! Every shipped model's own scenario — the stationarm's default walk (s0 → s1 → s2) and the
 //! long-reach arm's — run without rendering, lands every step within 0.5 mm and 0.2 deg,
 //! latches every step, keeps the base foot within 0.2 mm of its socket, and never touches the
-//! station with anything but the feet on their sockets.
+//! station with anything but the feet on their sockets; and a bare `mj_step` loop replaying
+//! its recorded inputs (controls, latches) ends in the walk's final state, bit for bit.
 
 mod common;
 
 use stationarm::config::{Scenario, WalkConfig};
 use stationarm::exec::run_walk;
 use stationarm::model::Foot;
+use stationarm::sim::record_steps;
 
 fn check(scenario: &std::path::Path) -> stationarm::output::WalkReport {
     let mut cfg = Scenario::load(scenario).unwrap().walk;
     cfg.output.dir = None;
     cfg.output.frames = None;
-    let report = run_walk(&cfg).unwrap_or_else(|e| panic!("{}: {e}", scenario.display()));
+    let (report, log) = record_steps(|| run_walk(&cfg));
+    let report = report.unwrap_or_else(|e| panic!("{}: {e}", scenario.display()));
+    assert!(log.steps() > 1000, "{}: steps recorded", scenario.display());
+    assert!(
+        log.replay().unwrap().same_end,
+        "{}: the replay of the walk's inputs ends elsewhere",
+        scenario.display()
+    );
     assert!(
         report.steps.len() >= 2,
         "{}: {} steps",

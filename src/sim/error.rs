@@ -43,6 +43,9 @@ pub enum SimError {
         /// MuJoCo's own message, when it printed one.
         message: Option<String>,
     },
+    /// A recorded run cannot be replayed.
+    #[error("cannot replay the recorded steps: {0}")]
+    Replay(String),
     /// A load prediction on the probe diverged.
     #[error("latch load prediction diverged at t = {time:.3} s of the predicted motion")]
     PredictionDiverged {

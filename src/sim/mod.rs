@@ -2,7 +2,8 @@
 //! the latches (welds), measures poses, contacts, clearances and latch loads, perturbs the
 //! station. Nothing else in the crate touches `MjData` (the renderer borrows it for drawing).
 //!
-//! Owns: `Sim` and its probe. Must not touch: files (but the model), the clock, planning.
+//! Owns: `Sim` and its probe. Must not touch: files (but the model), the clock (but to time
+//! `mj_step` calls and replays), planning.
 
 mod clearance;
 mod error;
@@ -11,6 +12,7 @@ mod log;
 mod motion;
 mod perturb;
 mod probe;
+mod replay;
 mod simulation;
 
 pub use clearance::Clearance;
@@ -20,4 +22,5 @@ pub use log::install_log_handler;
 pub use motion::{ArmPose, MotionBound};
 pub use perturb::Perturbation;
 pub use probe::Probe;
+pub use replay::{record_steps, Replayed, StepLog};
 pub use simulation::Sim;

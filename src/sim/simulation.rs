@@ -371,9 +371,11 @@ impl Sim {
             return Err(SimError::Unheld { time: self.time() });
         }
         let time = self.time() + self.timestep();
+        super::replay::before_step(&self.data);
         let started = Instant::now();
         self.data.step();
         self.physics += started.elapsed();
+        super::replay::after_step(&self.data);
         let counts = self.warning_counts();
         if let Some(i) = (0..counts.len()).find(|&i| counts[i] > self.warnings[i]) {
             self.warnings = counts;

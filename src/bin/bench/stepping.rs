@@ -1,6 +1,9 @@
-//! Stepping: the `--no-render` default walk against a bare loop of the same number of
-//! `mj_step` calls on the same model, in-process and as a whole process with start-up, and the
-//! walk's time split into its own `mj_step` calls (MuJoCo's work) and the rest (the harness's).
+//! Stepping: the `--no-render` default walk against bare loops of as many `mj_step` calls on
+//! the same model: one replaying the walk's own recorded inputs (its controls and latches,
+//! ending in the walk's state bit for bit: the same physics, what the goal is judged against),
+//! one with the arm at rest, one latched; in-process and as a whole process with start-up, and
+//! the walk's time split into its own `mj_step` calls (MuJoCo's work) and the rest (the
+//! harness's).
 
 use std::time::Instant;
 
@@ -8,6 +11,7 @@ use anyhow::Result;
 use mujoco_rs::prelude::*;
 use stationarm::config::WalkConfig;
 use stationarm::exec::run_walk;
+use stationarm::sim::record_steps;
 
 use crate::{goal, median, model};
 
@@ -39,14 +43,20 @@ fn bare_loop_with(steps: usize, weld: Option<&str>) -> Result<f64> {
 /// Prints the stepping figures; returns the bare loop's seconds for the walk's step count.
 pub fn report(quick: bool) -> Result<f64> {
     let cfg = WalkConfig::new(model());
-    let first = run_walk(&cfg)?;
-    let steps = (first.sim_time_s / 0.001).round() as usize;
+    let (first, log) = record_steps(|| run_walk(&cfg));
+    let first = first?;
+    let steps = log.steps();
+    anyhow::ensure!(
+        log.replay()?.same_end,
+        "the replay of the walk's steps did not end where the walk did"
+    );
     let reps = if quick { 3 } else { 7 };
     let mut walk = Vec::new();
     let mut planning = Vec::new();
     let mut physics = Vec::new();
     let mut bare = Vec::new();
     let mut latched = Vec::new();
+    let mut replayed = Vec::new();
     for _ in 0..reps {
         let t = Instant::now();
         let r = run_walk(&cfg)?;
@@ -55,13 +65,15 @@ pub fn report(quick: bool) -> Result<f64> {
         physics.push(r.physics_time_s);
         bare.push(bare_loop(steps)?);
         latched.push(bare_loop_with(steps, Some("weld_a_s0"))?);
+        replayed.push(log.replay()?.seconds);
     }
-    let (walk, planning, physics, bare, latched) = (
+    let (walk, planning, physics, bare, latched, replayed) = (
         median(walk),
         median(planning),
         median(physics),
         median(bare),
         median(latched),
+        median(replayed),
     );
     println!(
         "\n1. stepping: the default walk, --no-render, {steps} physics steps (median of {reps})"
@@ -75,6 +87,11 @@ pub fn report(quick: bool) -> Result<f64> {
         "   bare loop, foot A welded   {:>8.3} s  (the physics of a latched arm: {:.2}x the bare loop)",
         latched,
         latched / bare
+    );
+    println!(
+        "   bare loop replaying the walk {:>6.3} s  (the walk's own inputs, each step's controls and latches; ends in the walk's state bit for bit: {:.2}x the bare loop)",
+        replayed,
+        replayed / bare
     );
     println!(
         "   run_walk in-process        {:>8.3} s  (planning {:.3} s, {:.0}x real time)",
@@ -114,11 +131,23 @@ pub fn report(quick: bool) -> Result<f64> {
             median(process.clone())
         );
     }
-    goal("in-process walk / bare loop", walk / bare, 1.2, false, "x");
+    goal(
+        "in-process walk / bare loop of its own steps (replayed)",
+        walk / replayed,
+        1.2,
+        false,
+        "x",
+    );
+    println!(
+        "   (in-process walk / bare loop of an arm at rest: {:.2}x)",
+        walk / bare
+    );
     if !process.is_empty() {
+        let process = median(process);
         println!(
-            "   (whole process / bare loop: {:.2}x)",
-            median(process) / bare
+            "   (whole process / replayed loop: {:.2}x; / bare loop at rest: {:.2}x)",
+            process / replayed,
+            process / bare
         );
     }
     Ok(bare)

@@ -1,0 +1,302 @@
+//! A record of the physics a run stepped, to step it again in a bare `mj_step` loop: what the
+//! harness's own cost is measured against (the bench), and a check that nothing but the
+//! recorded inputs drives the simulation.
+//!
+//! [`record_steps`] runs a closure with recording on for the calling thread; every
+//! [`Sim::step`](super::Sim::step) in it adds to the log: the model as it was at the first step
+//! (a perturbed station included), the controls of every step, MuJoCo's integration state
+//! (`mjSTATE_INTEGRATION` less the controls: time, positions, velocities, activations,
+//! warm start, latches' `eq_active`, …) wherever it differs from where the previous step left
+//! it (the first step; a latch switched, a pose set), the welds' `eq_data` wherever the
+//! harness rewrote it (a latch's relative pose lives in the model), and the state after the
+//! last step. [`StepLog::replay`] steps a fresh copy of that model through the same inputs and
+//! says whether it ends in the same state, bit for bit.
+
+use std::cell::RefCell;
+use std::time::Instant;
+
+use mujoco_rs::prelude::*;
+
+use super::SimError;
+
+/// The state compared and restored between steps: MuJoCo's integration state less the
+/// controls (recorded every step on their own).
+const SPEC: u32 = MjtState::mjSTATE_INTEGRATION as u32 & !(MjtState::mjSTATE_CTRL as u32);
+
+thread_local! {
+    static LOG: RefCell<Option<StepLog>> = const { RefCell::new(None) };
+}
+
+/// What changed before one step besides the controls.
+#[derive(Debug, Clone)]
+enum Change {
+    /// The integration state ([`SPEC`]) to set.
+    State(Vec<f64>),
+    /// Every equality's `eq_data`, row after row.
+    EqData(Vec<f64>),
+}
+
+/// The inputs of every [`Sim::step`](super::Sim::step) of one simulation, and where it ended
+/// (module documentation).
+#[derive(Debug, Default)]
+pub struct StepLog {
+    model: Option<Box<MjModel>>,
+    /// Address of the `mjData` stepped: a log holds one simulation's steps.
+    data_id: usize,
+    /// Whether a second simulation stepped while recording.
+    mixed: bool,
+    nu: usize,
+    /// Controls, `nu` per step.
+    ctrl: Vec<f64>,
+    /// Changes, by the index of the step they precede.
+    changes: Vec<(usize, Change)>,
+    /// The state after the last step, and the `eq_data` in force.
+    last: Vec<f64>,
+    eq_data: Vec<f64>,
+    steps: usize,
+}
+
+/// A replay's outcome.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Replayed {
+    /// Wall-clock seconds of the loop (inputs written, `mj_step` called), s.
+    pub seconds: f64,
+    /// Whether the replay ended in the recorded final state, bit for bit.
+    pub same_end: bool,
+}
+
+/// Runs `f` with the steps of the calling thread's simulations recorded; returns its result
+/// and the log. Recordings nest: an inner one takes the steps made within it.
+pub fn record_steps<T>(f: impl FnOnce() -> T) -> (T, StepLog) {
+    let scope = Scope {
+        outer: Some(LOG.with(|l| l.borrow_mut().replace(StepLog::default()))),
+    };
+    let out = f();
+    let log = LOG.with(|l| l.borrow_mut().take());
+    drop(scope);
+    (out, log.unwrap_or_default())
+}
+
+/// Puts back the recording that was on before [`record_steps`], also when its closure panics.
+struct Scope {
+    outer: Option<Option<StepLog>>,
+}
+
+impl Drop for Scope {
+    fn drop(&mut self) {
+        if let Some(outer) = self.outer.take() {
+            LOG.with(|l| *l.borrow_mut() = outer);
+        }
+    }
+}
+
+/// Called by `Sim::step` before `mj_step`: records this step's inputs when recording.
+pub(super) fn before_step(data: &MjData<Box<MjModel>>) {
+    LOG.with(|l| {
+        if let Some(log) = l.borrow_mut().as_mut() {
+            log.before(data);
+        }
+    });
+}
+
+/// Called by `Sim::step` after `mj_step`: records where the step left the state.
+pub(super) fn after_step(data: &MjData<Box<MjModel>>) {
+    LOG.with(|l| {
+        if let Some(log) = l.borrow_mut().as_mut() {
+            if log.data_id == data_id(data) {
+                read_state(data, &mut log.last);
+            }
+        }
+    });
+}
+
+fn data_id(data: &MjData<Box<MjModel>>) -> usize {
+    std::ptr::from_ref(data.ffi()) as usize
+}
+
+fn read_state(data: &MjData<Box<MjModel>>, into: &mut Vec<f64>) {
+    into.resize(data.model().state_size(SPEC), 0.0);
+    data.read_state_into(SPEC, into);
+}
+
+fn eq_data_of(model: &MjModel) -> Vec<f64> {
+    model.eq_data().iter().flatten().copied().collect()
+}
+
+impl StepLog {
+    fn before(&mut self, data: &MjData<Box<MjModel>>) {
+        if self.model.is_none() {
+            self.model = Some(Box::new(data.model().clone()));
+            self.data_id = data_id(data);
+            self.nu = data.ctrl().len();
+            self.eq_data = eq_data_of(data.model());
+        } else if self.data_id != data_id(data) {
+            self.mixed = true;
+            return;
+        }
+        let mut state = Vec::new();
+        read_state(data, &mut state);
+        if self.steps == 0 || state != self.last {
+            self.changes.push((self.steps, Change::State(state)));
+        }
+        let eq = eq_data_of(data.model());
+        if eq != self.eq_data {
+            self.changes.push((self.steps, Change::EqData(eq.clone())));
+            self.eq_data = eq;
+        }
+        self.ctrl.extend_from_slice(data.ctrl());
+        self.steps += 1;
+    }
+
+    /// Steps recorded.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Steps a fresh copy of the recorded model through the recorded inputs: a bare loop of
+    /// `mj_step` calls that writes each step's controls, and the state or `eq_data` where the
+    /// run changed them. Fails when nothing was recorded or two simulations stepped while
+    /// recording.
+    pub fn replay(&self) -> Result<Replayed, SimError> {
+        let Some(model) = &self.model else {
+            return Err(SimError::Replay("no step was recorded".into()));
+        };
+        if self.mixed {
+            return Err(SimError::Replay(
+                "more than one simulation stepped while recording".into(),
+            ));
+        }
+        let mut data = MjData::new(model.clone());
+        let mut changes = self.changes.iter().peekable();
+        let nu = self.nu;
+        let started = Instant::now();
+        for i in 0..self.steps {
+            while let Some((_, change)) = changes.next_if(|(at, _)| *at == i) {
+                apply(&mut data, change)?;
+            }
+            data.ctrl_mut()
+                .copy_from_slice(&self.ctrl[i * nu..(i + 1) * nu]);
+            data.step();
+        }
+        let seconds = started.elapsed().as_secs_f64();
+        let mut end = Vec::new();
+        read_state(&data, &mut end);
+        Ok(Replayed {
+            seconds,
+            same_end: end == self.last,
+        })
+    }
+}
+
+fn apply(data: &mut MjData<Box<MjModel>>, change: &Change) -> Result<(), SimError> {
+    match change {
+        Change::State(s) => data
+            .set_state(s, SPEC)
+            .map_err(|e| SimError::Replay(format!("cannot restore a state: {e}"))),
+        Change::EqData(rows) => {
+            // SAFETY: eq_data is a plain array of numbers owned by the model; rewriting its
+            // values (as the latches do) changes no sizes or indices.
+            let eq = unsafe { data.model_mut().eq_data_mut() };
+            let mut values = rows.iter();
+            for v in eq.iter_mut().flatten() {
+                *v = *values.next().unwrap_or(v);
+            }
+            Ok(())
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{record_steps, Change};
+    use crate::model::Foot;
+    use crate::sim::{Sim, SimError};
+    use crate::test_support::shipped;
+
+    /// Foot A latched on socket 0: `n` steps with the servos swept, foot B latched where it is
+    /// half way (a weld switched on, its relative pose written into the model), and, with
+    /// `reset`, the arm put back home (a state set between steps) after three quarters.
+    fn drive_with(sim: &mut Sim, n: usize, reset: bool) {
+        sim.reset_home(Foot::A, 0).unwrap();
+        let home = sim.command();
+        for k in 0..n {
+            let s = (k as f64 / n as f64 * 6.0).sin() * 0.2;
+            let q: Vec<f64> = home.iter().map(|v| v + s).collect();
+            sim.set_command(&q);
+            if k == n / 2 {
+                sim.latch(Foot::B, 1);
+            }
+            if reset && k == 3 * n / 4 {
+                sim.reset_home(Foot::A, 0).unwrap();
+            }
+            sim.step().unwrap();
+        }
+    }
+
+    fn drive(sim: &mut Sim, n: usize) {
+        drive_with(sim, n, true);
+    }
+
+    #[test]
+    fn a_replay_ends_where_the_run_did() {
+        let mut sim = shipped();
+        let ((), log) = record_steps(|| drive(&mut sim, 400));
+        assert_eq!(log.steps(), 400);
+        let kinds = |f: fn(&Change) -> bool| log.changes.iter().filter(|(_, c)| f(c)).count();
+        // The first step, the latch, the reset: states; the latch's relative pose: eq_data.
+        assert_eq!(kinds(|c| matches!(c, Change::State(_))), 3);
+        assert!(kinds(|c| matches!(c, Change::EqData(_))) >= 1);
+        let replayed = log.replay().unwrap();
+        assert!(replayed.same_end);
+        assert!(replayed.seconds > 0.0);
+    }
+
+    #[test]
+    fn a_replay_with_other_inputs_ends_elsewhere() {
+        let mut sim = shipped();
+        let ((), mut log) = record_steps(|| drive(&mut sim, 200));
+        log.ctrl[7 * 150] += 1e-3;
+        assert!(!log.replay().unwrap().same_end);
+        // A fresh model: the first run's latch left its relative pose in this one's.
+        let mut sim = shipped();
+        let ((), mut log) = record_steps(|| drive_with(&mut sim, 200, false));
+        assert!(log.replay().unwrap().same_end);
+        log.changes.retain(|(_, c)| !matches!(c, Change::EqData(_)));
+        assert!(!log.replay().unwrap().same_end);
+    }
+
+    #[test]
+    fn refuses_an_empty_or_mixed_recording() {
+        let ((), empty) = record_steps(|| ());
+        assert!(matches!(empty.replay(), Err(SimError::Replay(_))));
+        let (mut a, mut b) = (shipped(), shipped());
+        let ((), mixed) = record_steps(|| {
+            drive(&mut a, 5);
+            drive(&mut b, 5);
+        });
+        let e = mixed.replay().unwrap_err().to_string();
+        assert!(e.contains("more than one simulation"), "{e}");
+    }
+
+    #[test]
+    fn recordings_nest_and_end() {
+        let mut sim = shipped();
+        let (((), inner), outer) = record_steps(|| {
+            drive(&mut sim, 10);
+            record_steps(|| drive(&mut sim, 20))
+        });
+        assert_eq!((outer.steps(), inner.steps()), (10, 20));
+        drive(&mut sim, 5);
+        let ((), after) = record_steps(|| ());
+        assert_eq!(after.steps(), 0);
+        // A panic inside ends the recording too.
+        let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            record_steps(|| {
+                drive(&mut sim, 3);
+                panic!("inside");
+            })
+        }));
+        assert!(caught.is_err());
+        super::LOG.with(|l| assert!(l.borrow().is_none()));
+    }
+}
