@@ -365,7 +365,8 @@ impl Sim {
 
     /// Advances one physics step. Fails when no foot is latched (the arm would drift away),
     /// when the state stops being finite, or when MuJoCo raises a warning; the error's time is
-    /// the simulated time the step reached (MuJoCo may reset its data after a warning).
+    /// the simulated time the step reached (MuJoCo may reset its data after a warning). Inside
+    /// [`record_steps`](super::record_steps) the step's inputs are recorded.
     pub fn step(&mut self) -> Result<(), SimError> {
         if self.latched.iter().all(Option::is_none) {
             return Err(SimError::Unheld { time: self.time() });
