@@ -3,6 +3,8 @@
 //! context in the walk's process and with N renderers (worker processes running this binary
 //! on llvmpipe, `LP_NUM_THREADS` = cores / N each; threads on a GPU), per quality preset. Each
 //! figure comes from a child process, since llvmpipe reads `LP_NUM_THREADS` once per process.
+//! The goal's preset runs in three interleaved rounds (render, walk 1, walk N), each round's
+//! ratio taken within it, and the median ratio is the goal's figure.
 
 use std::process::Command;
 use std::time::Instant;
@@ -14,7 +16,7 @@ use stationarm::media::{CameraChoice, FrameState, Quality, Renderer};
 use stationarm::model::Foot;
 use stationarm::sim::Sim;
 
-use crate::{goal, model};
+use crate::{goal, median, model};
 
 /// Frames per second of rendering alone: `n` frames of the arm moving, one context.
 fn render_only(quality: Quality, n: usize) -> Result<f64> {
@@ -134,34 +136,60 @@ pub fn report(quick: bool) -> Result<()> {
             ("high", Quality::High),
         ]
     };
-    let mut default_ratio = None;
+    let mut default_ratios = Vec::new();
     let mut how = Vec::new();
     for (name, _) in presets {
-        let render = run_child(&["render", name])?.0[0];
-        let (one, one_by) = run_child(&["walk", name, "1"])?;
-        let (many, many_by) = run_child(&["walk", name, &n.to_string()])?;
-        let fps = |v: &[f64]| v[0] / v[2];
+        // The goal's preset in interleaved rounds (llvmpipe's rate swings between runs on a
+        // shared machine): each round's ratio is taken within the round.
+        let rounds = if *name == "default" && !quick { 3 } else { 1 };
+        let (mut render, mut one, mut many, mut counts) = (vec![], vec![], vec![], (0.0, 0.0));
+        for _ in 0..rounds {
+            let r = run_child(&["render", name])?.0[0];
+            let (o, one_by) = run_child(&["walk", name, "1"])?;
+            let (m, many_by) = run_child(&["walk", name, &n.to_string()])?;
+            let fps = |v: &[f64]| v[0] / v[2];
+            render.push(r);
+            one.push(fps(&o));
+            many.push(fps(&m));
+            counts = (m[1], m[0]);
+            if *name == "default" {
+                default_ratios.push(fps(&m) / r);
+            }
+            if how.is_empty() {
+                how = vec![one_by, many_by];
+            }
+        }
         println!(
-            "   {name:<9} {render:>10.1} frames/s  {:>8.1} frames/s  {:>8.1} frames/s  {:>7}/{}",
-            fps(&one),
-            fps(&many),
-            many[1],
-            many[0]
+            "   {name:<9} {:>10.1} frames/s  {:>8.1} frames/s  {:>8.1} frames/s  {:>7}/{}{}",
+            median(render),
+            median(one),
+            median(many),
+            counts.0,
+            counts.1,
+            if rounds > 1 {
+                format!("   (medians of {rounds} rounds)")
+            } else {
+                String::new()
+            }
         );
-        if *name == "default" {
-            default_ratio = Some(fps(&many) / render);
-        }
-        if how.is_empty() {
-            how = vec![one_by, many_by];
-        }
     }
     for h in how {
         println!("   rendered by: {h}");
     }
-    if let Some(r) = default_ratio {
+    if !default_ratios.is_empty() {
+        if default_ratios.len() > 1 {
+            println!(
+                "   default preset, walk with {n} renderers / render rate, per round: {}",
+                default_ratios
+                    .iter()
+                    .map(|r| format!("{r:.2}x"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
         goal(
             &format!("walk with {n} renderers / one-context render rate (default preset)"),
-            r,
+            median(default_ratios),
             1.3,
             true,
             "x",
