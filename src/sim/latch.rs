@@ -2,8 +2,9 @@
 //! foot is (its relative pose set to the measured one, so latching moves nothing) and off only
 //! while the other foot's latch is confirmed.
 //!
-//! Architecture invariant: only this module writes `eq_active` / `eq_data` (besides
-//! [`Sim::reset_home`], which starts from one latch); a foot is released only while the other
+//! Architecture invariant: only this module writes the simulation's `eq_active` / `eq_data`
+//! (besides [`Sim::reset_home`], which starts from one latch; a replay writes its own copy's);
+//! a foot is released only while the other
 //! foot is latched and holding ([`Sim::release`]).
 
 use mujoco_rs::prelude::*;

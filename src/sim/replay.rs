@@ -11,8 +11,14 @@
 //! harness rewrote it (a latch's relative pose lives in the model), and the state after the
 //! last step. [`StepLog::replay`] steps a fresh copy of that model through the same inputs and
 //! says whether it ends in the same state, bit for bit.
+//!
+//! Not recorded: model fields other than `eq_data` changed after the first step (the harness
+//! changes none: `Sim::perturb` acts before a run), which a replay reports as a different
+//! end; and sleeping bodies (MuJoCo's sleep is in no state of `mj_getState`), so a model with
+//! sleep enabled is refused.
 
 use std::cell::RefCell;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use mujoco_rs::prelude::*;
@@ -22,6 +28,15 @@ use super::SimError;
 /// The state compared and restored between steps: MuJoCo's integration state less the
 /// controls (recorded every step on their own).
 const SPEC: u32 = MjtState::mjSTATE_INTEGRATION as u32 & !(MjtState::mjSTATE_CTRL as u32);
+
+/// The next simulation's identity (see [`new_id`]).
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+/// A new identity for a simulation, never given before in this process: a log holds the steps
+/// of one simulation, told apart by this (an address could be reused by a later one).
+pub(super) fn new_id() -> u64 {
+    NEXT_ID.fetch_add(1, Ordering::Relaxed)
+}
 
 thread_local! {
     static LOG: RefCell<Option<StepLog>> = const { RefCell::new(None) };
@@ -41,8 +56,8 @@ enum Change {
 #[derive(Debug, Default)]
 pub struct StepLog {
     model: Option<Box<MjModel>>,
-    /// Address of the `mjData` stepped: a log holds one simulation's steps.
-    data_id: usize,
+    /// Identity of the simulation stepped ([`new_id`]): a log holds one simulation's steps.
+    sim_id: u64,
     /// Whether a second simulation stepped while recording.
     mixed: bool,
     nu: usize,
@@ -65,8 +80,9 @@ pub struct Replayed {
     pub same_end: bool,
 }
 
-/// Runs `f` with the steps of the calling thread's simulations recorded; returns its result
-/// and the log. Recordings nest: an inner one takes the steps made within it.
+/// Runs `f` with the steps of the calling thread's simulation recorded; returns its result
+/// and the log. Recordings nest: an inner one takes the steps made within it (the outer log
+/// then holds the state the inner steps left as a change, not those steps).
 pub fn record_steps<T>(f: impl FnOnce() -> T) -> (T, StepLog) {
     let scope = Scope {
         outer: Some(LOG.with(|l| l.borrow_mut().replace(StepLog::default()))),
@@ -90,28 +106,30 @@ impl Drop for Scope {
     }
 }
 
-/// Called by `Sim::step` before `mj_step`: records this step's inputs when recording.
-pub(super) fn before_step(data: &MjData<Box<MjModel>>) {
+/// Called by `Sim::step` (simulation `sim_id`) before `mj_step`: records this step's inputs
+/// when recording.
+pub(super) fn before_step(sim_id: u64, data: &MjData<Box<MjModel>>) {
     LOG.with(|l| {
         if let Some(log) = l.borrow_mut().as_mut() {
-            log.before(data);
+            log.before(sim_id, data);
         }
     });
 }
 
 /// Called by `Sim::step` after `mj_step`: records where the step left the state.
-pub(super) fn after_step(data: &MjData<Box<MjModel>>) {
+pub(super) fn after_step(sim_id: u64, data: &MjData<Box<MjModel>>) {
     LOG.with(|l| {
         if let Some(log) = l.borrow_mut().as_mut() {
-            if log.data_id == data_id(data) {
+            if log.sim_id == sim_id && !log.mixed {
                 read_state(data, &mut log.last);
             }
         }
     });
 }
 
-fn data_id(data: &MjData<Box<MjModel>>) -> usize {
-    std::ptr::from_ref(data.ffi()) as usize
+/// Equal bit for bit (`-0.0` is not `0.0`; a NaN equals the same NaN).
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 fn read_state(data: &MjData<Box<MjModel>>, into: &mut Vec<f64>) {
@@ -124,23 +142,25 @@ fn eq_data_of(model: &MjModel) -> Vec<f64> {
 }
 
 impl StepLog {
-    fn before(&mut self, data: &MjData<Box<MjModel>>) {
+    fn before(&mut self, sim_id: u64, data: &MjData<Box<MjModel>>) {
         if self.model.is_none() {
             self.model = Some(Box::new(data.model().clone()));
-            self.data_id = data_id(data);
+            self.sim_id = sim_id;
             self.nu = data.ctrl().len();
             self.eq_data = eq_data_of(data.model());
-        } else if self.data_id != data_id(data) {
+        } else if self.sim_id != sim_id || data.ctrl().len() != self.nu {
             self.mixed = true;
+        }
+        if self.mixed {
             return;
         }
         let mut state = Vec::new();
         read_state(data, &mut state);
-        if self.steps == 0 || state != self.last {
+        if self.steps == 0 || !same_bits(&state, &self.last) {
             self.changes.push((self.steps, Change::State(state)));
         }
         let eq = eq_data_of(data.model());
-        if eq != self.eq_data {
+        if !same_bits(&eq, &self.eq_data) {
             self.changes.push((self.steps, Change::EqData(eq.clone())));
             self.eq_data = eq;
         }
@@ -156,7 +176,7 @@ impl StepLog {
     /// Steps a fresh copy of the recorded model through the recorded inputs: a bare loop of
     /// `mj_step` calls that writes each step's controls, and the state or `eq_data` where the
     /// run changed them. Fails when nothing was recorded or two simulations stepped while
-    /// recording.
+    /// recording, or the model lets bodies sleep (not part of MuJoCo's state).
     pub fn replay(&self) -> Result<Replayed, SimError> {
         let Some(model) = &self.model else {
             return Err(SimError::Replay("no step was recorded".into()));
@@ -164,6 +184,11 @@ impl StepLog {
         if self.mixed {
             return Err(SimError::Replay(
                 "more than one simulation stepped while recording".into(),
+            ));
+        }
+        if model.opt().enableflags & MjtEnableBit::mjENBL_SLEEP as i32 != 0 {
+            return Err(SimError::Replay(
+                "the model lets bodies sleep, which MuJoCo's state does not hold".into(),
             ));
         }
         let mut data = MjData::new(model.clone());
@@ -183,7 +208,7 @@ impl StepLog {
         read_state(&data, &mut end);
         Ok(Replayed {
             seconds,
-            same_end: end == self.last,
+            same_end: same_bits(&end, &self.last),
         })
     }
 }
@@ -210,8 +235,8 @@ fn apply(data: &mut MjData<Box<MjModel>>, change: &Change) -> Result<(), SimErro
 mod tests {
     use super::{record_steps, Change};
     use crate::model::Foot;
-    use crate::sim::{Sim, SimError};
-    use crate::test_support::shipped;
+    use crate::sim::{Perturbation, Sim, SimError};
+    use crate::test_support::{shipped, shipped_xml};
 
     /// Foot A latched on socket 0: `n` steps with the servos swept, foot B latched where it is
     /// half way (a weld switched on, its relative pose written into the model), and, with
@@ -255,7 +280,7 @@ mod tests {
     fn a_replay_with_other_inputs_ends_elsewhere() {
         let mut sim = shipped();
         let ((), mut log) = record_steps(|| drive(&mut sim, 200));
-        log.ctrl[7 * 150] += 1e-3;
+        log.ctrl[log.nu * 150] += 1e-3;
         assert!(!log.replay().unwrap().same_end);
         // A fresh model: the first run's latch left its relative pose in this one's.
         let mut sim = shipped();
@@ -263,6 +288,35 @@ mod tests {
         assert!(log.replay().unwrap().same_end);
         log.changes.retain(|(_, c)| !matches!(c, Change::EqData(_)));
         assert!(!log.replay().unwrap().same_end);
+    }
+
+    /// A perturbed station (sockets moved, servo gains changed in the model before the run)
+    /// replays on the perturbed model.
+    #[test]
+    fn a_perturbed_run_replays() {
+        let mut sim = shipped();
+        sim.perturb(&Perturbation {
+            seed: 4,
+            socket_position: 0.003,
+            socket_angle: 0.03,
+            joint_offset: 0.01,
+            gain_error: 0.2,
+        });
+        let ((), log) = record_steps(|| drive(&mut sim, 300));
+        assert!(log.replay().unwrap().same_end);
+    }
+
+    #[test]
+    fn refuses_a_model_whose_bodies_may_sleep() {
+        let xml = shipped_xml().replacen(
+            r#"integrator="implicitfast"/>"#,
+            r#"integrator="implicitfast"><flag sleep="enable"/></option>"#,
+            1,
+        );
+        let mut sim = Sim::from_xml_str(&xml, &Default::default()).unwrap();
+        let ((), log) = record_steps(|| drive(&mut sim, 5));
+        let e = log.replay().unwrap_err().to_string();
+        assert!(e.contains("sleep"), "{e}");
     }
 
     #[test]
@@ -286,6 +340,9 @@ mod tests {
             record_steps(|| drive(&mut sim, 20))
         });
         assert_eq!((outer.steps(), inner.steps()), (10, 20));
+        // The outer log holds the state the inner steps left as a change.
+        assert!(outer.replay().unwrap().same_end);
+        assert!(inner.replay().unwrap().same_end);
         drive(&mut sim, 5);
         let ((), after) = record_steps(|| ());
         assert_eq!(after.steps(), 0);

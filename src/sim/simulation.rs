@@ -1,8 +1,9 @@
 //! `Sim`: owns the model's `MjData`, places and steps the arm, measures poses. Latching lives
 //! in [`super::latch`], planned-configuration probes in [`super::probe`].
 //!
-//! Architecture invariant: nothing outside this module holds `MjData`; the renderer borrows it
-//! for drawing only (crate-private [`Sim::data_mut`]).
+//! Architecture invariant: nothing outside `sim` holds the simulation's `MjData`; the probe and
+//! a replay (`replay.rs`) step data of their own on copies of the model, renderers draw
+//! recorded states on theirs.
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -45,6 +46,8 @@ pub struct Sim {
     pub(super) arm_extent: f64,
     /// Wall-clock time spent inside `mj_step` by [`Sim::step`] so far.
     physics: Duration,
+    /// This simulation's identity among the process's (for [`super::record_steps`]).
+    id: u64,
 }
 
 pub(crate) fn iso_from(pos: &[f64; 3], mat: &[f64; 9]) -> Isometry3<f64> {
@@ -131,6 +134,7 @@ impl Sim {
             warnings: [0; WARNING_NAMES.len()],
             arm_extent,
             physics: Duration::ZERO,
+            id: super::replay::new_id(),
         };
         sim.data.forward();
         sim.nominal_sockets = (0..sim.station.sockets.len())
@@ -372,11 +376,11 @@ impl Sim {
             return Err(SimError::Unheld { time: self.time() });
         }
         let time = self.time() + self.timestep();
-        super::replay::before_step(&self.data);
+        super::replay::before_step(self.id, &self.data);
         let started = Instant::now();
         self.data.step();
         self.physics += started.elapsed();
-        super::replay::after_step(&self.data);
+        super::replay::after_step(self.id, &self.data);
         let counts = self.warning_counts();
         if let Some(i) = (0..counts.len()).find(|&i| counts[i] > self.warnings[i]) {
             self.warnings = counts;

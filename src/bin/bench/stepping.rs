@@ -132,15 +132,18 @@ pub fn report(quick: bool) -> Result<f64> {
         );
     }
     goal(
-        "in-process walk / bare loop of its own steps (replayed)",
+        "in-process walk / bare loop replaying its own steps",
         walk / replayed,
         1.2,
         false,
         "x",
     );
-    println!(
-        "   (in-process walk / bare loop of an arm at rest: {:.2}x)",
-        walk / bare
+    goal(
+        "in-process walk / bare loop of an arm at rest (as the issue first measured)",
+        walk / bare,
+        1.2,
+        false,
+        "x",
     );
     if !process.is_empty() {
         let process = median(process);
