@@ -3,8 +3,8 @@
 //! context in the walk's process and with N renderers (worker processes running this binary
 //! on llvmpipe, `LP_NUM_THREADS` = cores / N each; threads on a GPU), per quality preset. Each
 //! figure comes from a child process, since llvmpipe reads `LP_NUM_THREADS` once per process.
-//! The goal's preset runs in three interleaved rounds (one with `--quick`: render, walk 1, walk N), each round's
-//! ratio taken within it, and the median ratio is the goal's figure.
+//! The goal's preset runs in three interleaved rounds (render, walk 1, walk N; one round with
+//! `--quick`), each round's ratio taken within it; the median ratio is the goal's figure.
 
 use std::process::Command;
 use std::time::Instant;
