@@ -82,7 +82,8 @@ pub struct Replayed {
 
 /// Runs `f` with the steps of the calling thread's simulation recorded; returns its result
 /// and the log. Recordings nest: an inner one takes the steps made within it (the outer log
-/// then holds the state the inner steps left as a change, not those steps).
+/// then holds the state the inner steps left as a change, not those steps). The log grows with
+/// the run: the controls of every step (`nu` numbers) and a state per change.
 pub fn record_steps<T>(f: impl FnOnce() -> T) -> (T, StepLog) {
     let scope = Scope {
         outer: Some(LOG.with(|l| l.borrow_mut().replace(StepLog::default()))),
@@ -120,7 +121,8 @@ pub(super) fn before_step(sim_id: u64, data: &MjData<Box<MjModel>>) {
 pub(super) fn after_step(sim_id: u64, data: &MjData<Box<MjModel>>) {
     LOG.with(|l| {
         if let Some(log) = l.borrow_mut().as_mut() {
-            if log.sim_id == sim_id && !log.mixed {
+            // (A mixed log is refused whatever it holds.)
+            if log.sim_id == sim_id {
                 read_state(data, &mut log.last);
             }
         }
