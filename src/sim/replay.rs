@@ -68,6 +68,8 @@ pub struct StepLog {
     /// The state after the last step, and the `eq_data` in force.
     last: Vec<f64>,
     eq_data: Vec<f64>,
+    /// The state before the step being recorded (kept to spare an allocation a step).
+    before: Vec<f64>,
     steps: usize,
 }
 
@@ -139,8 +141,8 @@ fn read_state(data: &MjData<Box<MjModel>>, into: &mut Vec<f64>) {
     data.read_state_into(SPEC, into);
 }
 
-fn eq_data_of(model: &MjModel) -> Vec<f64> {
-    model.eq_data().iter().flatten().copied().collect()
+fn eq_data_of(model: &MjModel) -> &[f64] {
+    model.eq_data().as_flattened()
 }
 
 impl StepLog {
@@ -149,22 +151,23 @@ impl StepLog {
             self.model = Some(Box::new(data.model().clone()));
             self.sim_id = sim_id;
             self.nu = data.ctrl().len();
-            self.eq_data = eq_data_of(data.model());
+            self.eq_data = eq_data_of(data.model()).to_vec();
         } else if self.sim_id != sim_id || data.ctrl().len() != self.nu {
             self.mixed = true;
         }
         if self.mixed {
             return;
         }
-        let mut state = Vec::new();
-        read_state(data, &mut state);
-        if self.steps == 0 || !same_bits(&state, &self.last) {
+        read_state(data, &mut self.before);
+        if self.steps == 0 || !same_bits(&self.before, &self.last) {
+            let state = self.before.clone();
             self.changes.push((self.steps, Change::State(state)));
         }
         let eq = eq_data_of(data.model());
-        if !same_bits(&eq, &self.eq_data) {
-            self.changes.push((self.steps, Change::EqData(eq.clone())));
-            self.eq_data = eq;
+        if !same_bits(eq, &self.eq_data) {
+            self.eq_data = eq.to_vec();
+            let change = Change::EqData(self.eq_data.clone());
+            self.changes.push((self.steps, change));
         }
         self.ctrl.extend_from_slice(data.ctrl());
         self.steps += 1;
@@ -224,10 +227,7 @@ fn apply(data: &mut MjData<Box<MjModel>>, change: &Change) -> Result<(), SimErro
             // SAFETY: eq_data is a plain array of numbers owned by the model; rewriting its
             // values (as the latches do) changes no sizes or indices.
             let eq = unsafe { data.model_mut().eq_data_mut() };
-            let mut values = rows.iter();
-            for v in eq.iter_mut().flatten() {
-                *v = *values.next().unwrap_or(v);
-            }
+            eq.as_flattened_mut().copy_from_slice(rows);
             Ok(())
         }
     }
