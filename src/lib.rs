@@ -27,6 +27,7 @@ pub use stationarm_kinematics::trajectory;
 
 pub mod config;
 pub mod exec;
+pub mod input_file;
 pub mod media;
 pub mod model;
 pub mod output;
