@@ -64,6 +64,51 @@ pub enum OutputError {
         /// When it started (UTC).
         started: String,
     },
+    /// A manifest lists a path outside its folder.
+    #[error(
+        "{manifest} lists `{entry}`, which {problem}: this tool acts only on paths inside its \
+         folder, so the folder's bookkeeping was edited or is not this tool's; nothing was \
+         removed (check the folder, then remove its .stationarm/ by hand to start afresh)"
+    )]
+    BadManifestEntry {
+        /// The manifest file.
+        manifest: PathBuf,
+        /// The entry as written.
+        entry: String,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
+    /// A path the run would write is not inside its folder (a programming error).
+    #[error("internal: output `{entry}` {problem}")]
+    Outside {
+        /// The path.
+        entry: String,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
+    /// A symbolic link where the tool keeps its own file or folder.
+    #[error(
+        "{path} is a symbolic link where this tool keeps its own output; it never follows a \
+         link inside its output folder: remove the link or choose another folder"
+    )]
+    Symlink {
+        /// The link.
+        path: PathBuf,
+    },
+    /// Something other than a plain file where the tool keeps its own file.
+    #[error("{path} is not a regular file, and this tool keeps its own output there: remove it or choose another folder")]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+    },
+    /// A file of the folder's bookkeeping could not be read.
+    #[error("cannot read the output folder's {what}: {source}")]
+    Bookkeeping {
+        /// `manifest`, `lock`.
+        what: &'static str,
+        /// Why.
+        source: crate::input_file::InputFileError,
+    },
     /// A file system operation failed.
     #[error("cannot write output {path}: {source}")]
     Io {

@@ -12,9 +12,11 @@ use std::fs;
 use std::io::Write;
 use std::path::{Component, Path, PathBuf};
 
+use super::confine::{check_manifest, check_sequence, resolve};
 use super::error::{io_at, OutputError};
 use super::lock::{acquire, FolderLock, Holder};
 use super::manifest::{Manifest, RunKind, RunState, Sequence};
+use crate::input_file::{read_text_bounded, Links, MANIFEST_LIMIT};
 
 /// The folder of the tool's own bookkeeping inside an output folder.
 pub const META_DIR: &str = ".stationarm";
@@ -54,9 +56,37 @@ fn check_path(dir: &Path) -> Result<(), OutputError> {
     Ok(())
 }
 
-fn read_manifest(dir: &Path) -> Option<Manifest> {
-    let text = fs::read_to_string(dir.join(META_DIR).join("manifest.json")).ok()?;
-    serde_json::from_str(&text).ok()
+/// Refuses a `.stationarm` that is a link or not a folder.
+fn check_meta(dir: &Path) -> Result<(), OutputError> {
+    let meta = dir.join(META_DIR);
+    match fs::symlink_metadata(&meta) {
+        Ok(m) if m.file_type().is_symlink() => Err(OutputError::Symlink { path: meta }),
+        Ok(m) if !m.is_dir() => Err(OutputError::NotAFolder { path: meta }),
+        _ => Ok(()),
+    }
+}
+
+/// The folder's manifest: `None` when there is none (or it is not one: then nothing in the
+/// folder is taken for this tool's); refused when it is a link, not a regular file, larger
+/// than [`MANIFEST_LIMIT`], or lists a path outside the folder.
+fn read_manifest(dir: &Path) -> Result<Option<Manifest>, OutputError> {
+    check_meta(dir)?;
+    let path = dir.join(META_DIR).join("manifest.json");
+    let text = match read_text_bounded(&path, MANIFEST_LIMIT, Links::Refuse) {
+        Ok(text) => text,
+        Err(e) if e.is_missing() => return Ok(None),
+        Err(source) => {
+            return Err(OutputError::Bookkeeping {
+                what: "manifest",
+                source,
+            })
+        }
+    };
+    let Ok(manifest) = serde_json::from_str::<Manifest>(&text) else {
+        return Ok(None);
+    };
+    check_manifest(&manifest, &path)?;
+    Ok(Some(manifest))
 }
 
 /// The first entry under `dir` (relative, `/`-separated) that `earlier` does not list; folders
@@ -131,7 +161,7 @@ impl OutputFolder {
                 _ => Ok(()),
             }
         };
-        refuse(read_manifest(dir).as_ref())?;
+        refuse(read_manifest(dir)?.as_ref())?;
         let meta = dir.join(META_DIR);
         fs::create_dir_all(&meta).map_err(io_at(&meta))?;
         let me = Holder {
@@ -140,7 +170,7 @@ impl OutputFolder {
         };
         let (lock, previous) = acquire(dir, &meta, &me)?;
         // Under the lock: the folder as the last holder left it.
-        let earlier = read_manifest(dir);
+        let earlier = read_manifest(dir)?;
         refuse(earlier.as_ref())?;
         let mut notes = Vec::new();
         if let (Some(m), Some(p)) = (&earlier, previous) {
@@ -210,15 +240,7 @@ impl OutputFolder {
         dirs: Vec<String>,
         keep: &[&str],
     ) -> Result<(), OutputError> {
-        let ours = |rel: &str| self.earlier.as_ref().is_some_and(|m| m.lists(rel));
-        for f in &files {
-            if self.root.join(f).exists() && !ours(f) {
-                return Err(OutputError::Clash {
-                    path: self.root.clone(),
-                    file: f.clone(),
-                });
-            }
-        }
+        self.check_declared(&files, &sequences, &dirs)?;
         // Write-ahead: the union of old and new, so a kill from here on leaves a folder whose
         // manifest lists everything in it.
         let earlier = self.earlier.clone();
@@ -247,8 +269,46 @@ impl OutputFolder {
         self.manifest.dirs = dirs;
         self.write_manifest()?;
         for d in &self.manifest.dirs {
-            let p = self.root.join(d);
+            let p = resolve(&self.root, d)?;
             fs::create_dir_all(&p).map_err(io_at(&p))?;
+        }
+        Ok(())
+    }
+
+    /// Before anything is written or removed: every path of the earlier run and of this one
+    /// is inside the folder with no link on the way, and a declared file that exists is the
+    /// earlier run's (a link or a folder in its place is refused too).
+    fn check_declared(
+        &self,
+        files: &[String],
+        sequences: &[Sequence],
+        dirs: &[String],
+    ) -> Result<(), OutputError> {
+        let none = Manifest::empty();
+        let earlier = self.earlier.as_ref().unwrap_or(&none);
+        for d in dirs.iter().chain(&earlier.dirs) {
+            resolve(&self.root, d)?;
+        }
+        for s in sequences.iter().chain(&earlier.sequences) {
+            check_sequence(&self.root, s)?;
+        }
+        for f in &earlier.files {
+            resolve(&self.root, f)?;
+        }
+        for f in files {
+            let path = resolve(&self.root, f)?;
+            let Ok(meta) = fs::symlink_metadata(&path) else {
+                continue;
+            };
+            if !earlier.lists(f) {
+                return Err(OutputError::Clash {
+                    path: self.root.clone(),
+                    file: f.clone(),
+                });
+            }
+            if !meta.is_file() {
+                return Err(OutputError::NotAFile { path });
+            }
         }
         Ok(())
     }
@@ -256,10 +316,11 @@ impl OutputFolder {
     /// Removes exactly the earlier run's files (and its folders, once empty).
     fn remove_earlier(&self, m: &Manifest, keep: &[&str]) -> Result<(), OutputError> {
         for f in m.files.iter().filter(|f| !keep.contains(&f.as_str())) {
-            remove_file_if_there(&self.root.join(f))?;
+            remove_file_if_there(&resolve(&self.root, f)?)?;
         }
         for s in &m.sequences {
-            let dir = self.root.join(&s.dir);
+            check_sequence(&self.root, s)?;
+            let dir = resolve(&self.root, &s.dir)?;
             let Ok(entries) = fs::read_dir(&dir) else {
                 continue;
             };
@@ -273,7 +334,7 @@ impl OutputFolder {
         let mut dirs = m.dirs.clone();
         dirs.sort_by_key(|d| std::cmp::Reverse(d.matches('/').count()));
         for d in dirs {
-            let p = self.root.join(&d);
+            let p = resolve(&self.root, &d)?;
             if fs::read_dir(&p).is_ok_and(|mut e| e.next().is_none()) {
                 fs::remove_dir(&p).map_err(io_at(&p))?;
             }
@@ -284,7 +345,7 @@ impl OutputFolder {
     /// The path of a declared file.
     pub fn path(&self, rel: &str) -> Result<PathBuf, OutputError> {
         if self.manifest.lists(rel) || self.manifest.lists_dir(rel) {
-            Ok(self.root.join(rel))
+            resolve(&self.root, rel)
         } else {
             Err(OutputError::Undeclared { file: rel.into() })
         }
@@ -301,7 +362,9 @@ impl OutputFolder {
     /// whether the run completed. The lock is released when `self` drops.
     pub fn finish(&mut self, state: RunState) -> Result<(), OutputError> {
         let root = self.root.clone();
-        self.manifest.files.retain(|f| root.join(f).exists());
+        self.manifest
+            .files
+            .retain(|f| fs::symlink_metadata(root.join(f)).is_ok());
         self.manifest.state = state;
         self.write_manifest()
     }
@@ -429,7 +492,7 @@ mod tests {
     }
 
     fn on_disk_manifest(dir: &Path) -> Manifest {
-        read_manifest(dir).expect("a manifest")
+        read_manifest(dir).unwrap().expect("a manifest")
     }
 
     #[test]
@@ -510,5 +573,157 @@ mod tests {
         let mut dirs = m.dirs.clone();
         dirs.sort();
         assert_eq!(dirs, strings(&["frames", "plots"]));
+    }
+
+    mod hostile_manifests {
+        //! Random manifests — entries with `..`, absolute paths, links planted in the folder,
+        //! duplicates — thrown at the replacement logic, with and without `--force`: nothing
+        //! outside the output folder changes, whatever is refused.
+
+        use super::super::*;
+        use proptest::prelude::*;
+        use std::collections::BTreeMap;
+
+        /// Every entry under `dir` (links not followed): its kind and content.
+        fn snapshot(dir: &Path) -> BTreeMap<String, String> {
+            let mut out = BTreeMap::new();
+            let mut todo = vec![dir.to_path_buf()];
+            while let Some(d) = todo.pop() {
+                for e in fs::read_dir(&d).unwrap() {
+                    let p = e.unwrap().path();
+                    let rel = p.strip_prefix(dir).unwrap().display().to_string();
+                    let m = fs::symlink_metadata(&p).unwrap();
+                    let what = if m.file_type().is_symlink() {
+                        format!("link {}", fs::read_link(&p).unwrap().display())
+                    } else if m.is_dir() {
+                        todo.push(p);
+                        "dir".into()
+                    } else {
+                        format!("file {}", fs::read_to_string(&p).unwrap())
+                    };
+                    out.insert(rel, what);
+                }
+            }
+            out
+        }
+
+        /// A user's folder beside the output folder.
+        fn victim(root: &Path) -> PathBuf {
+            let v = root.join("victim");
+            fs::create_dir_all(v.join("frames")).unwrap();
+            fs::create_dir_all(v.join("some_empty_dir")).unwrap();
+            fs::write(v.join("victim.txt"), "mine").unwrap();
+            fs::write(v.join("landing.png"), "my figure").unwrap();
+            fs::write(v.join("frames/frame_000000.png"), "my frame").unwrap();
+            fs::write(v.join("frames/frame_999999.png"), "my other frame").unwrap();
+            v
+        }
+
+        /// An entry; `{ABS}` stands for the user's folder's absolute path.
+        fn entry() -> impl Strategy<Value = &'static str> {
+            prop::sample::select(vec![
+                "report.json",
+                "plots/landing.png",
+                "plots",
+                "frames",
+                "link/landing.png",
+                "link",
+                "../victim/victim.txt",
+                "../victim/some_empty_dir",
+                "../victim",
+                "frames/../../victim/landing.png",
+                "./report.json",
+                ".stationarm/lock",
+                "",
+                "{ABS}/victim.txt",
+                "{ABS}/frames",
+                "{ABS}",
+            ])
+        }
+
+        fn place(entries: &[&str], victim: &Path) -> Vec<String> {
+            let abs = victim.display().to_string();
+            entries.iter().map(|e| e.replace("{ABS}", &abs)).collect()
+        }
+
+        /// The folder's links: none, `link`, `frames` or `plots` to the user's folder, or
+        /// `plots/landing.png` to the user's figure.
+        fn plant_links(out: &Path, victim: &Path, which: u8) {
+            let link =
+                |rel: &str, to: &Path| std::os::unix::fs::symlink(to, out.join(rel)).unwrap();
+            match which {
+                1 => link("link", victim),
+                2 => link("frames", &victim.join("frames")),
+                3 => link("plots", victim),
+                4 => {
+                    fs::create_dir_all(out.join("plots")).unwrap();
+                    link("plots/landing.png", &victim.join("landing.png"));
+                }
+                _ => {}
+            }
+        }
+
+        fn manifest_text(files: &[String], dirs: &[String], seq_dir: &str) -> String {
+            serde_json::json!({
+                "program": "stationarm 0.1.0", "kind": "walk", "command": [],
+                "started": "2026-01-01T00:00:00Z", "pid": 1, "state": "complete",
+                "files": files, "dirs": dirs,
+                "sequences": [{"dir": seq_dir, "prefix": "frame_", "digits": 6, "suffix": ".png"}],
+            })
+            .to_string()
+        }
+
+        fn replace(out: &Path, force: bool) {
+            let Ok(mut folder) = OutputFolder::open(out, RunKind::Walk, Vec::new(), force) else {
+                return;
+            };
+            let frames = Sequence {
+                dir: "frames".into(),
+                prefix: "frame_".into(),
+                digits: 6,
+                suffix: ".png".into(),
+            };
+            let files = vec!["report.json".to_string(), "plots/landing.png".into()];
+            let dirs = vec!["frames".to_string(), "plots".into()];
+            if folder.declare(files, vec![frames], dirs, &[]).is_ok() {
+                let _ = folder.write_atomic("plots/landing.png", b"new");
+                if let Ok(dir) = folder.path("frames") {
+                    let _ = fs::write(dir.join("frame_000000.png"), "new frame");
+                }
+                let _ = folder.finish(RunState::Complete);
+            }
+        }
+
+        proptest! {
+            #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+            #[test]
+            fn nothing_outside_the_folder_changes(
+                extra_files in prop::collection::vec(entry(), 0..4),
+                extra_dirs in prop::collection::vec(entry(), 0..3),
+                seq in prop_oneof![3 => Just("frames"), 1 => entry()],
+                force in any::<bool>(),
+                links in 0u8..5,
+            ) {
+                let tmp = tempfile::tempdir().unwrap();
+                let v = victim(tmp.path());
+                let out = tmp.path().join("out");
+                fs::create_dir_all(out.join(META_DIR)).unwrap();
+                fs::write(out.join("report.json"), "earlier").unwrap();
+                plant_links(&out, &v, links);
+                let files = [&["report.json", "plots/landing.png"][..], &extra_files].concat();
+                let dirs = [&["frames", "plots"][..], &extra_dirs].concat();
+                let (files, dirs) = (place(&files, &v), place(&dirs, &v));
+                let seq = place(&[seq], &v).remove(0);
+                fs::write(
+                    out.join(META_DIR).join("manifest.json"),
+                    manifest_text(&files, &dirs, &seq),
+                )
+                .unwrap();
+                let before = snapshot(&v);
+                replace(&out, force);
+                replace(&out, force);
+                prop_assert_eq!(snapshot(&v), before, "files {:?} dirs {:?} seq {:?}", files, dirs, seq);
+            }
+        }
     }
 }

@@ -93,6 +93,21 @@ pub struct Manifest {
 }
 
 impl Manifest {
+    /// A manifest listing nothing.
+    pub(crate) fn empty() -> Manifest {
+        Manifest {
+            program: String::new(),
+            kind: RunKind::Walk,
+            command: Vec::new(),
+            started: String::new(),
+            pid: 0,
+            state: RunState::Complete,
+            files: Vec::new(),
+            sequences: Vec::new(),
+            dirs: Vec::new(),
+        }
+    }
+
     /// Whether `rel` is one of this run's files.
     pub fn lists(&self, rel: &str) -> bool {
         self.files.iter().any(|f| f == rel) || self.sequences.iter().any(|s| s.matches(rel))

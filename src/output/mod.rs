@@ -4,6 +4,7 @@
 //! Owns: every file a run writes, and the rule that no file this tool did not write is ever
 //! deleted or overwritten. Must not touch: MuJoCo, planning.
 
+mod confine;
 mod error;
 mod estimate;
 mod folder;
