@@ -88,6 +88,22 @@ impl InputFileError {
         }
     }
 
+    /// What is wrong, without the path (for errors that name the file themselves).
+    pub fn reason(&self) -> String {
+        match self {
+            InputFileError::Missing { .. } => "does not exist".into(),
+            InputFileError::Directory { .. } => "is a directory, not a file".into(),
+            InputFileError::NotRegular { .. } => "is not a regular file".into(),
+            InputFileError::Link { .. } => {
+                "is a symbolic link inside a folder this tool owns".into()
+            }
+            InputFileError::TooLarge { limit, .. } => {
+                format!("is larger than {limit} bytes, the most read for this kind of file")
+            }
+            InputFileError::Io { source, .. } => format!("cannot be read: {source}"),
+        }
+    }
+
     /// Whether there was nothing at the path.
     pub fn is_missing(&self) -> bool {
         matches!(self, InputFileError::Missing { .. })

@@ -7,6 +7,7 @@
 //! to the file's folder; the output folder is relative to where the run starts, like the
 //! command line's. Errors name the file, the key and the line.
 
+use crate::input_file::{read_bounded, Links, SCENARIO_LIMIT};
 use std::path::{Path, PathBuf};
 
 use sha2::{Digest, Sha256};
@@ -106,7 +107,8 @@ impl Scenario {
             line: None,
             message,
         };
-        let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read it: {e}")))?;
+        let bytes =
+            read_bounded(path, SCENARIO_LIMIT, Links::Follow).map_err(|e| fail(e.reason()))?;
         let text = String::from_utf8(bytes).map_err(|_| fail("is not UTF-8 text".into()))?;
         Scenario::parse(&text, path)
     }

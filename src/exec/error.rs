@@ -199,12 +199,51 @@ impl From<WalkError> for WalkFailure {
 
 /// An error and its sources, joined by ": " on one line.
 pub fn error_chain(e: &dyn std::error::Error) -> String {
-    let mut text = e.to_string();
+    let mut messages = vec![e.to_string()];
     let mut source = e.source();
     while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
+        messages.push(s.to_string());
         source = s.source();
     }
+    join_causes(messages)
+}
+
+/// An error's messages, outermost first, joined with `: `, each cause said once: one whose
+/// text the message so far already holds (an OS error a wrapper printed) is left out.
+pub fn join_causes(messages: impl IntoIterator<Item = String>) -> String {
+    let mut text = String::new();
+    for m in messages {
+        if m.is_empty() || text.contains(&m) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&m);
+    }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_os_error_a_wrapper_already_printed_is_said_once() {
+        let os = std::io::Error::from_raw_os_error(libc::ENOSPC);
+        let e = crate::output::OutputError::Io {
+            path: "out/telemetry.csv".into(),
+            source: os,
+        };
+        let text = error_chain(&e);
+        assert_eq!(text.matches("No space left on device").count(), 1, "{text}");
+        assert!(
+            text.starts_with("cannot write output out/telemetry.csv"),
+            "{text}"
+        );
+        assert_eq!(
+            join_causes(["a".to_string(), "b".into(), "".into(), "b".into()]),
+            "a: b"
+        );
+    }
 }

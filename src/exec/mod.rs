@@ -15,7 +15,7 @@ mod step_exec;
 mod walk;
 
 pub use dock::{landing_error, Docking};
-pub use error::{error_chain, WalkError, WalkFailure};
+pub use error::{error_chain, join_causes, WalkError, WalkFailure};
 pub use monitor::StepWatch;
 pub use outputs::{FRAMES, PAGE, PLOTS, REPORT, TELEMETRY};
 pub use progress::{Progress, ProgressEvent};

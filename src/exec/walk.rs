@@ -86,10 +86,17 @@ pub fn run_walk_with(
     }
     if let Some(o) = outputs.as_mut() {
         if let Err(e) = outputs::write_report(o, &report) {
-            return Err(WalkFailure {
-                error: e,
-                report: Some(Box::new(report)),
-            });
+            if result.is_none() {
+                return Err(WalkFailure {
+                    error: e,
+                    report: Some(Box::new(report)),
+                });
+            }
+            // The walk's own failure comes first: it is what went wrong.
+            report.notes.push(format!(
+                "the report was not written either: {}",
+                error_chain(&e)
+            ));
         }
     }
     match result {
@@ -146,6 +153,10 @@ pub fn plan_walk(cfg: &WalkConfig, planner: &dyn StepPlanner) -> Result<WalkPlan
 fn prepare(cfg: &WalkConfig) -> Result<(Sim, Stance), WalkError> {
     validate(cfg)?;
     let mut sim = Sim::load_with(&cfg.model, &cfg.arm)?;
+    if let Some(f) = &cfg.output.frames {
+        crate::media::check_camera_name(&f.camera, sim.model())?;
+        crate::media::check_size(sim.model(), f.width, f.height)?;
+    }
     let physics_hz = 1.0 / sim.timestep();
     if cfg.output.telemetry_hz > physics_hz * (1.0 + 1e-9) {
         return Err(WalkError::TelemetryRate {

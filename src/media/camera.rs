@@ -79,6 +79,32 @@ pub fn camera_names(model: &MjModel) -> Vec<String> {
         .collect()
 }
 
+/// Refuses a camera name that is neither the model's nor a virtual camera, naming those
+/// there are: checked before a walk opens its folder.
+pub fn check_camera_name(name: &str, model: &MjModel) -> Result<(), RenderError> {
+    let known = camera_names(model).iter().any(|n| n == name)
+        || [FOLLOW_CAMERA, ROUTE_CAMERA, AUTO_CAMERA].contains(&name);
+    if known {
+        return Ok(());
+    }
+    Err(unknown_camera(name, model))
+}
+
+fn unknown_camera(name: &str, model: &MjModel) -> RenderError {
+    RenderError::UnknownCamera {
+        name: name.to_string(),
+        known: [
+            camera_names(model).join(", "),
+            format!("{FOLLOW_CAMERA}, {ROUTE_CAMERA}, {AUTO_CAMERA}"),
+        ]
+        .iter()
+        .filter(|s| !s.is_empty())
+        .cloned()
+        .collect::<Vec<_>>()
+        .join(", "),
+    }
+}
+
 /// Resolves a camera name (a model camera, `follow`, `route` or `auto`).
 pub fn resolve_camera(
     name: &str,
@@ -110,18 +136,7 @@ pub fn resolve_camera(
                 _ => route_camera(model, framing),
             })
         }
-        _ => Err(RenderError::UnknownCamera {
-            name: name.to_string(),
-            known: [
-                names.join(", "),
-                format!("{FOLLOW_CAMERA}, {ROUTE_CAMERA}, {AUTO_CAMERA}"),
-            ]
-            .iter()
-            .filter(|s| !s.is_empty())
-            .cloned()
-            .collect::<Vec<_>>()
-            .join(", "),
-        }),
+        _ => Err(unknown_camera(name, model)),
     }
 }
 

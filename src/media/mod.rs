@@ -16,8 +16,8 @@ mod worker;
 use std::path::PathBuf;
 
 pub use camera::{
-    camera_names, resolve_camera, CameraChoice, Framing, AUTO_CAMERA, FOLLOW_CAMERA,
-    PREFERRED_CAMERA, ROUTE_CAMERA,
+    camera_names, check_camera_name, resolve_camera, CameraChoice, Framing, AUTO_CAMERA,
+    FOLLOW_CAMERA, PREFERRED_CAMERA, ROUTE_CAMERA,
 };
 pub use pipeline::{
     default_contexts, frame_name, rounded_state, FramePipeline, PipelineSettings, PipelineStats,
@@ -25,7 +25,7 @@ pub use pipeline::{
 };
 pub use png_file::{encode_png, read_png, write_png};
 pub use quality::{PngCompression, Quality};
-pub use render::{FrameState, Renderer};
+pub use render::{check_size, FrameState, Renderer};
 pub use video::{find_ffmpeg, write_apng, FfmpegPipe, VideoError};
 pub use worker::{
     enable_worker_processes, run_worker_if_asked, worker_processes_enabled, WORKER_ARG,

@@ -36,6 +36,22 @@ pub struct Renderer {
     gl_renderer: Option<String>,
 }
 
+/// Refuses a frame size of zero or beyond the model's off-screen buffer
+/// (`<visual><global offwidth/offheight>`): checked before a walk opens its folder.
+pub fn check_size(model: &MjModel, width: u32, height: u32) -> Result<(), RenderError> {
+    let global = &model.vis().global;
+    let (max_width, max_height) = (global.offwidth as u32, global.offheight as u32);
+    if width == 0 || height == 0 || width > max_width || height > max_height {
+        return Err(RenderError::BadSize {
+            width,
+            height,
+            max_width,
+            max_height,
+        });
+    }
+    Ok(())
+}
+
 impl Renderer {
     /// Opens an EGL context and a MuJoCo rendering context for `model` (its visual quality
     /// already set), `width` × `height` px, seen through `camera`.
@@ -45,16 +61,7 @@ impl Renderer {
         height: u32,
         camera: &CameraChoice,
     ) -> Result<Self, RenderError> {
-        let global = &model.vis().global;
-        let (max_width, max_height) = (global.offwidth as u32, global.offheight as u32);
-        if width == 0 || height == 0 || width > max_width || height > max_height {
-            return Err(RenderError::BadSize {
-                width,
-                height,
-                max_width,
-                max_height,
-            });
-        }
+        check_size(model, width, height)?;
         let cam = match camera {
             CameraChoice::Fixed { id, .. } => MjvCamera::new_fixed(*id),
             _ => MjvCamera::new_free(model),

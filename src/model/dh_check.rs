@@ -9,6 +9,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stationarm_kinematics::{Chain, DhTable};
 
+use crate::input_file::{read_text_bounded, Links, DH_TABLE_LIMIT};
+
 use super::ModelError;
 
 /// Largest disagreement accepted, m and rad.
@@ -16,10 +18,11 @@ const TOLERANCE: f64 = 1e-9;
 
 /// Reads the table at `path`.
 pub fn read_table(path: &Path) -> Result<DhTable, ModelError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ModelError::DhFile {
-        path: path.to_path_buf(),
-        source: stationarm_kinematics::DhError::Parse(format!("cannot read it: {e}")),
-    })?;
+    let text =
+        read_text_bounded(path, DH_TABLE_LIMIT, Links::Follow).map_err(|e| ModelError::DhFile {
+            path: path.to_path_buf(),
+            source: stationarm_kinematics::DhError::Parse(e.reason()),
+        })?;
     DhTable::from_toml_str(&text).map_err(|source| ModelError::DhFile {
         path: path.to_path_buf(),
         source,

@@ -113,7 +113,12 @@ fn first_foreign(
             continue;
         }
         let full = dir.join(&name);
-        let is_dir = full.symlink_metadata().is_ok_and(|m| m.is_dir());
+        let meta = full.symlink_metadata().map_err(io_at(&full))?;
+        let listed = earlier.is_some_and(|m| m.lists(&path) || m.lists_dir(&path));
+        if meta.file_type().is_symlink() && listed {
+            return Err(OutputError::Symlink { path: full });
+        }
+        let is_dir = meta.is_dir();
         let ours = match (is_dir, earlier) {
             (true, Some(m)) if m.lists_dir(&path) => match first_foreign(&full, &path, earlier)? {
                 Some(inner) => return Ok(Some(inner)),
@@ -383,7 +388,7 @@ fn remove_file_if_there(path: &Path) -> Result<(), OutputError> {
 pub fn write_atomically(root: &Path, path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let meta = root.join(META_DIR);
     let mut tmp = tempfile::NamedTempFile::new_in(&meta).map_err(io_at(&meta))?;
-    tmp.write_all(bytes).map_err(io_at(path))?;
+    tmp.as_file_mut().write_all(bytes).map_err(io_at(path))?;
     tmp.as_file().sync_data().map_err(io_at(path))?;
     // tempfile creates 0600; outputs are as readable as any other file the run writes.
     use std::os::unix::fs::PermissionsExt;

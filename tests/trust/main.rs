@@ -4,3 +4,8 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+mod errors_that_mislead;
+mod folder_fixtures;
+mod losing_a_users_results;
+mod reaching_outside_the_folder;
+mod unbounded_reads;

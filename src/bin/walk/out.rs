@@ -44,7 +44,8 @@ pub fn fail(e: &anyhow::Error) -> ExitCode {
         if is_io {
             error_line(&format!("Error: cannot write to standard output: {e}"));
         } else {
-            error_line(&format!("Error: {e:#}"));
+            let text = stationarm::exec::join_causes(e.chain().map(|c| c.to_string()));
+            error_line(&format!("Error: {text}"));
         }
     }
     ExitCode::FAILURE

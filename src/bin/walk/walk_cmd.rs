@@ -143,17 +143,44 @@ pub fn walk(args: WalkArgs) -> Result<()> {
             r.steps.len(),
             r.sim_time_s,
             started.elapsed().as_secs_f64(),
-            r.frames
+            frames_written(r, cfg.output.dir.as_deref())
         ));
         print_report(r, cfg.output.dir.as_deref())?;
     }
     result.map(|_| ()).map_err(anyhow::Error::new)
 }
 
+/// The frames the walk wrote: the report's count, or, when the walk stopped before it
+/// counted them, those on disk.
+fn frames_written(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> usize {
+    if r.frames > 0 {
+        return r.frames;
+    }
+    let Some(Ok(entries)) = dir.map(|d| std::fs::read_dir(d.join("frames"))) else {
+        return 0;
+    };
+    entries
+        .flatten()
+        .filter(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let digits = name
+                .strip_prefix("frame_")
+                .and_then(|n| n.strip_suffix(".png"));
+            digits.is_some_and(|d| d.len() == 6 && d.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .count()
+}
+
+/// The outcome and, of the files the report names, those that are there.
 fn print_report(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> Result<()> {
     table::steps(r)?;
     let Some(dir) = dir else { return Ok(()) };
     let out = dir.display();
+    let there = |rel: &str| dir.join(rel).is_file();
+    let frames = frames_written(r, Some(dir));
+    if r.frames == 0 && frames > 0 {
+        say!("{frames} frames in {out}/frames/ (written before the walk stopped)")?;
+    }
     if r.frames > 0 {
         say!(
             "{} frames in {out}/frames/ ({} fps, camera {}; {} rendered, {} unchanged; {})",
@@ -167,26 +194,35 @@ fn print_report(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> Resul
                 .unwrap_or("renderer unknown")
         )?;
     }
-    if let Some(v) = &r.video {
+    if let Some(v) = r.video.as_deref().filter(|v| there(v)) {
         say!("video: {out}/{v}")?;
     }
-    if let Some(a) = &r.animation {
+    if let Some(a) = r.animation.as_deref().filter(|a| there(a)) {
         say!("animation: {out}/{a}")?;
     }
-    if !r.plots.is_empty() {
-        say!("plots: {out}/plots/ ({} files)", r.plots.len())?;
+    let plots = r.plots.iter().filter(|p| there(p)).count();
+    if plots > 0 {
+        say!("plots: {out}/plots/ ({plots} files)")?;
     }
-    if let Some(p) = &r.page {
+    if let Some(p) = r.page.as_deref().filter(|p| there(p)) {
         say!("page: {out}/{p}")?;
     }
     for note in &r.notes {
         say!("note: {note}")?;
     }
-    say!(
-        "report: {out}/report.json, telemetry: {out}/telemetry.csv ({:.1} s simulated in {:.1} s)",
-        r.sim_time_s,
-        r.wall_time_s
-    )?;
+    let files: Vec<String> = [("report", "report.json"), ("telemetry", "telemetry.csv")]
+        .iter()
+        .filter(|(_, f)| there(f))
+        .map(|(what, f)| format!("{what}: {out}/{f}"))
+        .collect();
+    if !files.is_empty() {
+        say!(
+            "{} ({:.1} s simulated in {:.1} s)",
+            files.join(", "),
+            r.sim_time_s,
+            r.wall_time_s
+        )?;
+    }
     Ok(())
 }
 

@@ -1,0 +1,49 @@
+//! A command that is refused changes nothing on disk: every check that can be made without
+//! running (camera names, frame sizes against the model's off-screen buffer, every range, the
+//! route) comes before the output folder is opened.
+
+use std::path::Path;
+
+use crate::common::fails;
+use crate::folder_fixtures::{earlier_walk, snapshot};
+
+/// `walk ARGS -o out` fails naming `needle`, and `out` is as it was, byte for byte.
+fn refused_before_the_folder_is_touched(out: &Path, args: &[&str], needle: &str) {
+    let before = snapshot(out);
+    let mut all = args.to_vec();
+    all.extend(["-o", out.to_str().unwrap()]);
+    let e = fails(&all);
+    assert!(e.contains(needle), "{args:?}: {e}");
+    assert_eq!(snapshot(out), before, "{args:?} changed the folder: {e}");
+}
+
+#[test]
+fn a_typo_in_the_camera_leaves_the_earlier_walk_untouched() {
+    let tmp = tempfile::tempdir().unwrap();
+    earlier_walk(tmp.path());
+    refused_before_the_folder_is_touched(tmp.path(), &["--camera", "sdie"], "sdie");
+}
+
+#[test]
+fn a_width_beyond_the_models_offscreen_buffer_leaves_the_earlier_walk_untouched() {
+    let tmp = tempfile::tempdir().unwrap();
+    earlier_walk(tmp.path());
+    refused_before_the_folder_is_touched(tmp.path(), &["--width", "4000"], "4000");
+    refused_before_the_folder_is_touched(tmp.path(), &["--height", "2000"], "2000");
+}
+
+#[test]
+fn every_refused_command_leaves_the_earlier_walk_untouched() {
+    let tmp = tempfile::tempdir().unwrap();
+    earlier_walk(tmp.path());
+    for (args, needle) in [
+        (&["--fps", "-1"][..], "--fps"),
+        (&["--route", "s0,nowhere"], "nowhere"),
+        (&["--start", "nowhere"], "nowhere"),
+        (&["--scenario", "no_such.toml"], "no_such.toml"),
+        (&["--model", "no_such.xml"], "no_such.xml"),
+        (&["--max-frames", "1"], "frames"),
+    ] {
+        refused_before_the_folder_is_touched(tmp.path(), args, needle);
+    }
+}
