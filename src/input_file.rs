@@ -142,7 +142,10 @@ fn io(path: &Path, source: std::io::Error) -> InputFileError {
 fn classify(path: &Path, e: std::io::Error) -> InputFileError {
     let path = path.to_path_buf();
     match e.kind() {
-        std::io::ErrorKind::NotFound => InputFileError::Missing { path },
+        // A part of the path that is a file: nothing can be there either.
+        std::io::ErrorKind::NotFound | std::io::ErrorKind::NotADirectory => {
+            InputFileError::Missing { path }
+        }
         std::io::ErrorKind::IsADirectory => InputFileError::Directory { path },
         // O_NOFOLLOW on a link fails with ELOOP.
         _ if e.raw_os_error() == Some(libc::ELOOP) => InputFileError::Link { path },
