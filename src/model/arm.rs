@@ -11,7 +11,7 @@ use super::actuators::{servos, Servo};
 use super::conventions::FeetNames;
 use super::kinematic_path::{self, name_of};
 use super::sockets::id;
-use super::{dh_check, mirror, Foot, ModelError};
+use super::{dh_check, home_range, latch_site, mirror, servo_reach, Foot, ModelError};
 
 /// What the harness asks of the arm's inverse kinematics.
 #[derive(
@@ -117,14 +117,17 @@ impl Arm {
             });
         }
         let joints = arm_joints(model, &path.joints)?;
+        servo_reach::check(model, &joints)?;
         if let Some(dh) = &spec.dh {
             dh_check::check(&dh_check::read_table(dh)?, dh, &path.chain)?;
         }
         let chain_a = path.chain;
-        let chain_b = chain_a.reversed();
         let nq = model.ffi().nq as usize;
         let key = &model.key_qpos()[home_key * nq..(home_key + 1) * nq];
         let home_a: Vec<f64> = joints.iter().map(|j| key[j.qpos_adr]).collect();
+        home_range::check(&chain_a, &home_a)?;
+        latch_site::check(&chain_a, &home_a, &spec.feet)?;
+        let chain_b = chain_a.reversed();
         let solver = IkSolver::new(stationarm_kinematics::IkOptions {
             task: spec.task.ik_task(),
             ..Default::default()

@@ -13,6 +13,32 @@ fn hint(name: &str) -> &'static str {
     }
 }
 
+/// An interval in degrees, `[-270.0, 270.0] deg`; an unbounded one says so.
+fn span((lo, hi): (f64, f64)) -> String {
+    if lo.is_infinite() && hi.is_infinite() {
+        "any angle (a continuous joint)".into()
+    } else {
+        format!("[{lo:.1}, {hi:.1}] deg")
+    }
+}
+
+/// A distance between two geoms in words.
+fn gap(mm: f64) -> String {
+    if mm < 0.0 {
+        format!("{:.1} mm into each other", -mm)
+    } else {
+        format!("touching ({mm:.3} mm apart)")
+    }
+}
+
+/// The latch welds active at start, in words.
+fn start_welds(active: &[String]) -> String {
+    match active {
+        [] => "no latch weld is active at start".into(),
+        many => format!("latch welds {} are all active at start", many.join(", ")),
+    }
+}
+
 /// Why a model cannot be used.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -23,6 +49,10 @@ pub enum ModelError {
         /// Path given.
         path: PathBuf,
     },
+    /// The model path is not a regular file (a directory, a FIFO, a device) or cannot be
+    /// opened.
+    #[error("model file {0}")]
+    File(crate::input_file::InputFileError),
     /// MuJoCo rejected the model.
     #[error("could not load model {path}: {message}")]
     Load {
@@ -114,6 +144,64 @@ pub enum ModelError {
         actuator: String,
         /// Joint name.
         joint: String,
+    },
+    /// A joint's servo cannot hold it across its whole range.
+    #[error(
+        "actuator `{actuator}` can hold joint `{joint}` only within {} but the joint's range is {}: \
+         widen its ctrlrange (inheritrange does not account for the gear) or change its gear",
+        span(*held), span(*range)
+    )]
+    ServoReach {
+        /// Actuator name.
+        actuator: String,
+        /// Joint name.
+        joint: String,
+        /// The angles the servo can hold, deg (infinite: unbounded).
+        held: (f64, f64),
+        /// The joint's range, deg (infinite: a continuous joint).
+        range: (f64, f64),
+    },
+    /// The `home` keyframe puts a joint outside its range.
+    #[error("the home keyframe puts joint `{joint}` at {value_deg:.3} deg, outside its range {}", span(*range))]
+    HomeOutsideRange {
+        /// Joint name.
+        joint: String,
+        /// The keyframe's value, deg.
+        value_deg: f64,
+        /// The joint's range, deg.
+        range: (f64, f64),
+    },
+    /// The home posture, docked, touches or enters the station or the arm itself.
+    #[error("the home posture with foot {foot} on socket `{socket}` is not collision-free: geoms `{a}` and `{b}` are {} (see README, \"Bring your own arm\")", gap(*distance_mm))]
+    HomeInCollision {
+        /// The base foot.
+        foot: super::Foot,
+        /// The socket it stands on.
+        socket: String,
+        /// The arm's geom.
+        a: String,
+        /// The other geom (the station's or the arm's).
+        b: String,
+        /// Their distance, mm (negative: penetration).
+        distance_mm: f64,
+    },
+    /// A foot's latch site does not point into the arm.
+    #[error("latch site `{site}` is flipped or tilted: its z axis must point into the arm, but {what} is {distance_mm:.1} mm away at {angle_deg:.1} deg from it (see README, \"Bring your own arm\")")]
+    LatchSiteFlipped {
+        /// The site.
+        site: String,
+        /// The first part of the arm off the site (`joint `j1``, `foot_b_latch`).
+        what: String,
+        /// How far it is, mm.
+        distance_mm: f64,
+        /// The angle from the site's z axis to it, deg.
+        angle_deg: f64,
+    },
+    /// Not exactly one latch weld is active when the model starts.
+    #[error("{}; exactly one latch weld must be active at start (active=\"true\" on the start socket's weld) (see README, \"Bring your own arm\")", start_welds(active))]
+    StartLatches {
+        /// The latch welds active at start.
+        active: Vec<String>,
     },
     /// The arm has too few joints for the task.
     #[error("the arm has {joints} joints; full-pose walking needs at least 6 (or set [arm] task = \"position_axis\" or \"position\")")]

@@ -3,7 +3,9 @@
 //! from here, read from MuJoCo's compiled model; nothing is written into code for one arm.
 //!
 //! Owns: the naming conventions (the public interface for users' models), the derivation of
-//! the kinematic chain, the D-H cross-check. Must not touch: `MjData` (that is `sim`'s),
+//! the kinematic chain, the D-H cross-check, the checks of a model at load (servo reach, `home`
+//! within the ranges, latch sites, one latch at start; `home` clear of the station is `sim`'s,
+//! which measures distances). Must not touch: `MjData` (that is `sim`'s),
 //! files other than the model and a D-H table, the clock.
 
 mod actuators;
@@ -12,9 +14,13 @@ mod conventions;
 mod dh_check;
 mod error;
 mod foot;
+mod home_range;
 mod kinematic_path;
+mod latch_site;
 mod mirror;
+mod servo_reach;
 mod sockets;
+mod start_latch;
 mod station;
 
 pub use actuators::Servo;

@@ -1,4 +1,5 @@
-//! A loaded MJCF file with its conventions resolved: the arm, the sockets and their welds.
+//! A loaded MJCF file with its conventions resolved: the arm, the sockets and their welds, the
+//! latch the model starts with.
 
 use std::path::{Path, PathBuf};
 
@@ -6,7 +7,8 @@ use mujoco_rs::prelude::*;
 
 use super::conventions::HOME_KEY;
 use super::sockets::{id, sockets, Socket};
-use super::{Arm, ArmSpec, ModelError};
+use super::{start_latch, Arm, ArmSpec, Foot, ModelError};
+use crate::input_file::{open_regular, Links};
 
 /// The station and its arm, as the model defines them.
 #[derive(Debug, Clone)]
@@ -17,6 +19,8 @@ pub struct StationModel {
     pub sockets: Vec<Socket>,
     /// The `home` keyframe's id.
     pub home_key: usize,
+    /// The one latch active when the model starts: the foot and its socket's index.
+    pub start: (Foot, usize),
 }
 
 /// MuJoCo's multi-line messages folded into one line.
@@ -24,13 +28,18 @@ fn one_line(text: &str) -> String {
     text.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
-/// Compiles an MJCF file.
+/// Compiles an MJCF file. The path is checked first: a directory, a FIFO or a device is
+/// refused by kind before MuJoCo opens it (opening a FIFO to look never blocks).
 pub fn load_mjcf(path: &Path) -> Result<MjModel, ModelError> {
     crate::sim::install_log_handler();
-    if !path.is_file() {
-        return Err(ModelError::Missing {
-            path: path.to_path_buf(),
-        });
+    match open_regular(path, Links::Follow) {
+        Ok(_) => {}
+        Err(e) if e.is_missing() => {
+            return Err(ModelError::Missing {
+                path: path.to_path_buf(),
+            })
+        }
+        Err(e) => return Err(ModelError::File(e)),
     }
     MjModel::from_xml(path).map_err(|e| ModelError::Load {
         path: path.to_path_buf(),
@@ -54,10 +63,12 @@ impl StationModel {
         let arm = Arm::from_model(model, spec, home_key)?;
         let feet = [arm.foot(super::Foot::A).body, arm.foot(super::Foot::B).body];
         let sockets = sockets(model, &spec.feet, feet)?;
+        let start = start_latch::check(model, &sockets)?;
         Ok(StationModel {
             arm,
             sockets,
             home_key,
+            start,
         })
     }
 

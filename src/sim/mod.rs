@@ -7,6 +7,7 @@
 
 mod clearance;
 mod error;
+mod home_clearance;
 mod latch;
 mod log;
 mod motion;

@@ -142,6 +142,8 @@ impl Sim {
             .collect();
         sim.latched = sim.active_latches();
         sim.warnings = sim.warning_counts();
+        let (foot, socket) = sim.station.start;
+        sim.check_home_clear(foot, socket)?;
         Ok(sim)
     }
 
@@ -186,8 +188,10 @@ impl Sim {
     /// Puts the arm in its `home` posture for `foot` as base, docked and latched on `socket`:
     /// the root is placed so the two latch frames coincide, only that weld is active, the arm
     /// is at rest and the servos hold the home angles. The rest of the model starts as the
-    /// `home` keyframe says (a free body may drift, as debris).
+    /// `home` keyframe says (a free body may drift, as debris). Refused, changing nothing, when
+    /// the posture on that socket (as drawn) touches the station or the arm itself.
     pub fn reset_home(&mut self, foot: Foot, socket: usize) -> Result<(), SimError> {
+        self.check_home_clear(foot, socket)?;
         self.data
             .reset_keyframe(self.station.home_key)
             .map_err(|_| crate::model::ModelError::MissingElement {
