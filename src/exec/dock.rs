@@ -40,6 +40,17 @@ pub fn landing_error(foot: &Isometry3<f64>, socket: &Isometry3<f64>) -> (f64, f6
     (d, a)
 }
 
+/// The orientation error (deg) of a latch frame against a socket's, judged on what `task`
+/// controls: the whole turn for `pose`, the angle between the z axes for `position_axis` (free
+/// about the axis: a foot landed turned half round about it is on its socket), and for
+/// `position`, which controls none of it, the whole turn as landed.
+pub fn orientation_error_deg(task: ArmTask, foot: &Isometry3<f64>, socket: &Isometry3<f64>) -> f64 {
+    match task {
+        ArmTask::PositionAxis => axis_angle(foot, socket).to_degrees(),
+        ArmTask::Pose | ArmTask::Position => landing_error(foot, socket).1,
+    }
+}
+
 /// Angle between two latch frames' z axes, rad.
 fn axis_angle(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
     let (za, zb) = (
@@ -79,7 +90,8 @@ pub fn dock(
         // The socket as the foot sees it, against where it should be from here.
         let seen = runner.sim.foot_pose(swing).inverse() * runner.sim.socket_pose(to);
         let expected = Isometry3::translation(0.0, 0.0, -step.approach_m);
-        let (off_mm, off_deg) = landing_error(&seen, &expected);
+        let off_mm = landing_error(&seen, &expected).0;
+        let off_deg = orientation_error_deg(cfg.arm.task, &seen, &expected);
         let q_now = chain_order(base, &runner.sim.joint_positions());
         let in_range = off_mm <= capture.correction_range_m * 1000.0
             && off_deg <= capture.correction_range_rad.to_degrees();
@@ -127,8 +139,8 @@ pub fn dock(
     Ok(docking)
 }
 
-/// The landing error of foot `swing` on socket `to` (mm, deg) and whether it is within the
-/// capture tolerance for the arm's task (the orientation judged on what the task controls).
+/// The landing error of foot `swing` on socket `to` (mm, deg; the orientation judged on what
+/// the arm's task controls) and whether it is within the capture tolerance.
 fn capture_check(
     runner: &Runner<'_>,
     cfg: &WalkConfig,
@@ -137,10 +149,10 @@ fn capture_check(
 ) -> (f64, f64, bool) {
     let capture = &cfg.capture;
     let (foot, socket) = (runner.sim.foot_pose(swing), runner.sim.socket_pose(to));
-    let (pos_mm, ang_deg) = landing_error(&foot, &socket);
+    let pos_mm = landing_error(&foot, &socket).0;
+    let ang_deg = orientation_error_deg(cfg.arm.task, &foot, &socket);
     let orientation_ok = match cfg.arm.task {
-        ArmTask::Pose => ang_deg <= capture.orientation_rad.to_degrees(),
-        ArmTask::PositionAxis => axis_angle(&foot, &socket) <= capture.orientation_rad,
+        ArmTask::Pose | ArmTask::PositionAxis => ang_deg <= capture.orientation_rad.to_degrees(),
         ArmTask::Position => true,
     };
     (
