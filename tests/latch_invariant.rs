@@ -4,7 +4,7 @@
 
 mod common;
 
-use stationarm::model::Foot;
+use stationarm::model::{Foot, ModelError};
 use stationarm::sim::{Sim, SimError};
 
 #[test]
@@ -29,22 +29,19 @@ fn a_foot_is_released_only_while_the_other_holds() {
 }
 
 #[test]
-fn stepping_with_no_foot_latched_is_refused() {
-    // The shipped model with every weld off: nothing holds the arm.
+fn a_model_that_starts_with_no_foot_latched_is_refused_before_it_can_step() {
+    // The shipped model with every weld off: nothing would hold the arm. (That `Sim::step`
+    // itself refuses with no foot latched is a unit test of `sim`: no public call leads there.)
     let xml = std::fs::read_to_string(common::model_path())
         .unwrap()
         .replace("active=\"true\"", "active=\"false\"");
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("unheld.xml");
     std::fs::write(&path, xml).unwrap();
-    let mut sim = Sim::load(&path).unwrap();
-    assert_eq!((sim.latched(Foot::A), sim.latched(Foot::B)), (None, None));
-    let t = sim.time();
-    match sim.step() {
-        Err(SimError::Unheld { time }) => assert_eq!(time, t),
-        other => panic!("expected Unheld, got {other:?}"),
+    match Sim::load(&path) {
+        Err(SimError::Model(ModelError::StartLatches { active })) => assert!(active.is_empty()),
+        other => panic!("expected StartLatches, got {:?}", other.err()),
     }
-    assert_eq!(sim.time(), t, "the refused step did not run");
 }
 
 #[test]

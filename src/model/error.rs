@@ -198,7 +198,7 @@ pub enum ModelError {
         angle_deg: f64,
     },
     /// Not exactly one latch weld is active when the model starts.
-    #[error("{}; exactly one latch weld must be active at start (active=\"true\" on the start socket's weld) (see README, \"Bring your own arm\")", start_welds(active))]
+    #[error("{}: exactly one must be, the weld of the foot on its start socket (active=\"true\") (see README, \"Bring your own arm\")", start_welds(active))]
     StartLatches {
         /// The latch welds active at start.
         active: Vec<String>,

@@ -160,19 +160,23 @@ mod tests {
             (sim.latched(Foot::A), sim.latched(Foot::B)),
             (Some(s0), None)
         );
-        let xml = shipped_xml().replacen(
-            r#"<weld name="weld_b_s2" body1="socket_s2" body2="foot_b" relpose="0 0 0 1 0 0 0"
+        // Foot B on s2 instead: the model's one active weld is its start.
+        let xml = shipped_xml()
+            .replace(r#"active="true""#, r#"active="false""#)
+            .replacen(
+                r#"<weld name="weld_b_s2" body1="socket_s2" body2="foot_b" relpose="0 0 0 1 0 0 0"
           active="false""#,
-            r#"<weld name="weld_b_s2" body1="socket_s2" body2="foot_b" relpose="0 0 0 1 0 0 0"
+                r#"<weld name="weld_b_s2" body1="socket_s2" body2="foot_b" relpose="0 0 0 1 0 0 0"
           active="true""#,
-            1,
-        );
+                1,
+            );
         let sim = Sim::from_xml_str(&xml, &Default::default()).unwrap();
         let s2 = sim.socket_index("s2").unwrap();
         assert_eq!(
             (sim.latched(Foot::A), sim.latched(Foot::B)),
-            (Some(s0), Some(s2))
+            (None, Some(s2))
         );
+        assert_eq!(sim.station().start, (Foot::B, s2));
     }
 
     /// The latched arm moved as a whole (joints kept) by `motion` of the world, given foot B's

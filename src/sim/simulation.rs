@@ -475,7 +475,7 @@ mod tests {
 
     use super::Sim;
     use crate::model::Foot;
-    use crate::sim::Perturbation;
+    use crate::sim::{Perturbation, SimError};
     use crate::test_support::{shipped, shipped_xml};
 
     fn perturbation() -> Perturbation {
@@ -555,6 +555,21 @@ mod tests {
         assert_eq!(sim.physics_time(), after);
         sim.step().unwrap();
         assert!(sim.physics_time() > after, "it accumulates");
+    }
+
+    #[test]
+    fn stepping_with_no_foot_latched_is_refused() {
+        // A model loads with exactly one latch and no public call releases the last one, so
+        // only the state itself can be cleared here.
+        let mut sim = shipped();
+        sim.reset_home(Foot::A, 0).unwrap();
+        sim.latched = [None, None];
+        let t = sim.time();
+        match sim.step() {
+            Err(SimError::Unheld { time }) => assert_eq!(time, t),
+            other => panic!("expected Unheld, got {other:?}"),
+        }
+        assert_eq!(sim.time(), t, "the refused step did not run");
     }
 
     #[test]

@@ -4,3 +4,5 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+mod model_checked_at_load;
+mod model_path_errors;
