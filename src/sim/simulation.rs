@@ -142,6 +142,8 @@ impl Sim {
             .collect();
         sim.latched = sim.active_latches();
         sim.warnings = sim.warning_counts();
+        let (foot, socket) = sim.station.start;
+        sim.check_home_clear(foot, socket)?;
         Ok(sim)
     }
 
@@ -186,8 +188,10 @@ impl Sim {
     /// Puts the arm in its `home` posture for `foot` as base, docked and latched on `socket`:
     /// the root is placed so the two latch frames coincide, only that weld is active, the arm
     /// is at rest and the servos hold the home angles. The rest of the model starts as the
-    /// `home` keyframe says (a free body may drift, as debris).
+    /// `home` keyframe says (a free body may drift, as debris). Refused, changing nothing, when
+    /// the posture on that socket (as drawn) touches the station or the arm itself.
     pub fn reset_home(&mut self, foot: Foot, socket: usize) -> Result<(), SimError> {
+        self.check_home_clear(foot, socket)?;
         self.data
             .reset_keyframe(self.station.home_key)
             .map_err(|_| crate::model::ModelError::MissingElement {
@@ -471,7 +475,7 @@ mod tests {
 
     use super::Sim;
     use crate::model::Foot;
-    use crate::sim::Perturbation;
+    use crate::sim::{Perturbation, SimError};
     use crate::test_support::{shipped, shipped_xml};
 
     fn perturbation() -> Perturbation {
@@ -551,6 +555,21 @@ mod tests {
         assert_eq!(sim.physics_time(), after);
         sim.step().unwrap();
         assert!(sim.physics_time() > after, "it accumulates");
+    }
+
+    #[test]
+    fn stepping_with_no_foot_latched_is_refused() {
+        // A model loads with exactly one latch and no public call releases the last one, so
+        // only the state itself can be cleared here.
+        let mut sim = shipped();
+        sim.reset_home(Foot::A, 0).unwrap();
+        sim.latched = [None, None];
+        let t = sim.time();
+        match sim.step() {
+            Err(SimError::Unheld { time }) => assert_eq!(time, t),
+            other => panic!("expected Unheld, got {other:?}"),
+        }
+        assert_eq!(sim.time(), t, "the refused step did not run");
     }
 
     #[test]

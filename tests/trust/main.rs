@@ -7,5 +7,7 @@ mod common;
 mod errors_that_mislead;
 mod folder_fixtures;
 mod losing_a_users_results;
+mod model_checked_at_load;
+mod model_path_errors;
 mod reaching_outside_the_folder;
 mod unbounded_reads;
