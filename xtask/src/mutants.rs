@@ -1,6 +1,6 @@
 //! Mutation testing of the safety-critical code with cargo-mutants: each mutant (a function
 //! body replaced, an operator flipped) must make some test fail. Not run by CI (it takes
-//! hours on two cores); the counts are in the closing notes.
+//! hours on two cores).
 
 use std::process::Command;
 
@@ -17,7 +17,10 @@ pub const SAFETY_FILES: &[&str] = &[
     "src/planner/checked.rs",
     "src/planner/route_search.rs",
     "src/output/folder.rs",
+    "src/output/confine.rs",
+    "src/output/manifest.rs",
     "src/output/lock.rs",
+    "src/input_file.rs",
     "crates/stationarm-kinematics/src/trajectory/spline.rs",
     "crates/stationarm-kinematics/src/trajectory/profile.rs",
     "crates/stationarm-kinematics/src/trajectory/cartesian.rs",
