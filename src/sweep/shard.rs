@@ -37,40 +37,84 @@ impl Shard {
         Ok(Shard { index, count })
     }
 
-    /// The shard a batch scheduler assigned through the environment: a Slurm job array
-    /// (`SLURM_ARRAY_TASK_ID` − `SLURM_ARRAY_TASK_MIN`, of `SLURM_ARRAY_TASK_COUNT`), or a
-    /// Kubernetes Indexed Job (`JOB_COMPLETION_INDEX`, with the count from `shards`).
-    pub fn from_env(shards: Option<usize>) -> Result<Option<Shard>, String> {
-        Self::from_vars(shards, |name| {
+    /// The shard from the command line (`--shard I/N`, `--shards N`) and the environment a
+    /// batch scheduler set: all or nothing, so a cluster task never runs the whole sweep by
+    /// mistake. See [`Shard::resolve`] for the rules.
+    pub fn from_settings(flag: Option<&str>, shards: Option<usize>) -> Result<Shard, String> {
+        Self::resolve(flag, shards, |name| {
             std::env::var(name).ok().filter(|v| !v.is_empty())
         })
     }
 
-    fn from_vars(
+    /// The shard from `--shard` (`flag`), `--shards` and the variables `var` gives:
+    ///
+    /// - a Slurm job array sets `SLURM_ARRAY_TASK_ID` and `SLURM_ARRAY_TASK_COUNT` (and
+    ///   `SLURM_ARRAY_TASK_MIN`) together: one without the other is an error naming them;
+    /// - a Kubernetes Indexed Job sets `JOB_COMPLETION_INDEX`, whose count comes from
+    ///   `--shards`; both schedulers' variables at once are an error;
+    /// - `--shards N` without an index (`--shard`, `JOB_COMPLETION_INDEX`,
+    ///   `SLURM_ARRAY_TASK_ID`) is an error, and so is an `N` that disagrees with
+    ///   `SLURM_ARRAY_TASK_COUNT` or `--shard`'s count;
+    /// - `--shard I/N` inside a job names the job's own task: `I` must be
+    ///   `JOB_COMPLETION_INDEX`, or `SLURM_ARRAY_TASK_ID` (that minus `SLURM_ARRAY_TASK_MIN`
+    ///   also agrees); `N` may differ from the array's count, so some shards of a sweep can be
+    ///   rerun by themselves;
+    /// - nothing at all is the whole sweep.
+    pub fn resolve(
+        flag: Option<&str>,
         shards: Option<usize>,
         var: impl Fn(&str) -> Option<String>,
-    ) -> Result<Option<Shard>, String> {
-        if let (Some(i), Some(n)) = (var("SLURM_ARRAY_TASK_ID"), var("SLURM_ARRAY_TASK_COUNT")) {
-            let id: usize = i
-                .parse()
-                .map_err(|_| format!("SLURM_ARRAY_TASK_ID `{i}` is not a number"))?;
-            let min: usize = match var("SLURM_ARRAY_TASK_MIN") {
-                Some(m) => m
-                    .parse()
-                    .map_err(|_| format!("SLURM_ARRAY_TASK_MIN `{m}` is not a number"))?,
-                None => 0,
-            };
-            let index = id.checked_sub(min).ok_or_else(|| {
-                format!("SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {min}")
-            })?;
-            return Shard::parse(&format!("{index}/{n}")).map(Some);
+    ) -> Result<Shard, String> {
+        let slurm = slurm_task(&var)?;
+        let k8s = var("JOB_COMPLETION_INDEX")
+            .map(|i| number("JOB_COMPLETION_INDEX", &i))
+            .transpose()?;
+        if slurm.is_some() && k8s.is_some() {
+            return Err("both SLURM_ARRAY_TASK_ID and JOB_COMPLETION_INDEX are set: \
+                 the shard's index would be ambiguous; unset the one that is not this job's"
+                .into());
         }
-        if let Some(i) = var("JOB_COMPLETION_INDEX") {
-            let n = shards
-                .ok_or("JOB_COMPLETION_INDEX is set: give the number of shards with --shards")?;
-            return Shard::parse(&format!("{i}/{n}")).map(Some);
+        if let Some(text) = flag {
+            let shard = Shard::parse(text)?;
+            return shard.agrees(shards, slurm, k8s).map(|()| shard);
         }
-        Ok(None)
+        match (slurm, k8s, shards) {
+            (Some(task), _, _) => task.shard(shards),
+            (None, Some(i), Some(n)) => Shard::parse(&format!("{i}/{n}")),
+            (None, Some(_), None) => {
+                Err("JOB_COMPLETION_INDEX is set: give the number of shards with --shards".into())
+            }
+            (None, None, Some(n)) => Err(format!(
+                "--shards {n} without a shard index: give --shard I/{n}, or run it as a task \
+                 that sets JOB_COMPLETION_INDEX (Kubernetes) or SLURM_ARRAY_TASK_ID and \
+                 SLURM_ARRAY_TASK_COUNT (Slurm)"
+            )),
+            (None, None, None) => Ok(Shard::ALL),
+        }
+    }
+
+    /// Checks `--shard` against `--shards` and the job's variables.
+    fn agrees(
+        &self,
+        shards: Option<usize>,
+        slurm: Option<SlurmTask>,
+        k8s: Option<usize>,
+    ) -> Result<(), String> {
+        let me = format!("--shard {}/{}", self.index, self.count);
+        if let Some(n) = shards.filter(|&n| n != self.count) {
+            return Err(format!("{me} disagrees with --shards {n}"));
+        }
+        if let Some(i) = k8s.filter(|&i| i != self.index) {
+            return Err(format!("{me} disagrees with JOB_COMPLETION_INDEX {i}"));
+        }
+        if let Some(t) = slurm.filter(|t| t.id != self.index && t.id - t.min != self.index) {
+            return Err(format!(
+                "{me} disagrees with SLURM_ARRAY_TASK_ID {} (SLURM_ARRAY_TASK_MIN {}): \
+                 each task of the array must run its own shard",
+                t.id, t.min
+            ));
+        }
+        Ok(())
     }
 
     /// Whether run `run` is in this shard.
@@ -82,6 +126,70 @@ impl Shard {
     pub fn size(&self, runs: u64) -> u64 {
         (runs + (self.count - 1 - self.index) as u64) / self.count as u64
     }
+}
+
+/// A Slurm array task's variables.
+#[derive(Debug, Clone, Copy)]
+struct SlurmTask {
+    id: usize,
+    min: usize,
+    count: usize,
+}
+
+impl SlurmTask {
+    /// Its shard: `SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN` of `SLURM_ARRAY_TASK_COUNT`.
+    fn shard(self, shards: Option<usize>) -> Result<Shard, String> {
+        if let Some(n) = shards.filter(|&n| n != self.count) {
+            return Err(format!(
+                "--shards {n} disagrees with SLURM_ARRAY_TASK_COUNT {}: to run some shards of a \
+                 sweep by themselves, give each task --shard $SLURM_ARRAY_TASK_ID/{n}",
+                self.count
+            ));
+        }
+        let index = self.id.checked_sub(self.min).ok_or_else(|| {
+            format!(
+                "SLURM_ARRAY_TASK_ID {} is below SLURM_ARRAY_TASK_MIN {}",
+                self.id, self.min
+            )
+        })?;
+        Shard::parse(&format!("{index}/{}", self.count))
+    }
+}
+
+/// The Slurm array task's variables, all or none of them.
+fn slurm_task(var: &impl Fn(&str) -> Option<String>) -> Result<Option<SlurmTask>, String> {
+    let (id, count) = (var("SLURM_ARRAY_TASK_ID"), var("SLURM_ARRAY_TASK_COUNT"));
+    let (id, count) = match (id, count) {
+        (Some(i), Some(n)) => (i, n),
+        (None, None) => return Ok(None),
+        (Some(_), None) => {
+            return Err("SLURM_ARRAY_TASK_ID is set without SLURM_ARRAY_TASK_COUNT: \
+                 a Slurm array task sets both; set the count, or unset the id"
+                .into())
+        }
+        (None, Some(_)) => {
+            return Err("SLURM_ARRAY_TASK_COUNT is set without SLURM_ARRAY_TASK_ID: \
+                 a Slurm array task sets both; set the id, or unset the count"
+                .into())
+        }
+    };
+    let min = match var("SLURM_ARRAY_TASK_MIN") {
+        Some(m) => number("SLURM_ARRAY_TASK_MIN", &m)?,
+        None => 0,
+    };
+    Ok(Some(SlurmTask {
+        id: number("SLURM_ARRAY_TASK_ID", &id)?,
+        min,
+        count: number("SLURM_ARRAY_TASK_COUNT", &count)?,
+    }))
+}
+
+/// A variable's value as a number, or an error naming it.
+fn number(name: &str, value: &str) -> Result<usize, String> {
+    value
+        .trim()
+        .parse()
+        .map_err(|_| format!("{name} `{value}` is not a number"))
 }
 
 #[cfg(test)]
@@ -124,18 +232,117 @@ mod tests {
             }
         };
         assert_eq!(
-            Shard::from_vars(None, vars("1")).unwrap(),
-            Some(Shard { index: 0, count: 4 })
+            Shard::resolve(None, None, vars("1")).unwrap(),
+            Shard { index: 0, count: 4 }
         );
         assert_eq!(
-            Shard::from_vars(None, vars("4")).unwrap(),
-            Some(Shard { index: 3, count: 4 })
+            Shard::resolve(None, None, vars("4")).unwrap(),
+            Shard { index: 3, count: 4 }
         );
         let k8s = |name: &str| (name == "JOB_COMPLETION_INDEX").then(|| "2".to_string());
-        assert!(Shard::from_vars(None, k8s).is_err());
+        assert!(Shard::resolve(None, None, k8s).is_err());
         assert_eq!(
-            Shard::from_vars(Some(3), k8s).unwrap(),
-            Some(Shard { index: 2, count: 3 })
+            Shard::resolve(None, Some(3), k8s).unwrap(),
+            Shard { index: 2, count: 3 }
+        );
+    }
+
+    /// An environment of the given variables only.
+    fn env(vars: &'static [(&'static str, &'static str)]) -> impl Fn(&str) -> Option<String> {
+        move |name| {
+            vars.iter()
+                .find(|(k, _)| *k == name)
+                .map(|(_, v)| v.to_string())
+        }
+    }
+
+    #[test]
+    fn shards_without_an_index_is_an_error_naming_the_variables() {
+        let err = Shard::resolve(None, Some(4), env(&[])).unwrap_err();
+        for name in ["--shards 4", "--shard", "JOB_COMPLETION_INDEX", "SLURM_ARRAY_TASK_ID"] {
+            assert!(err.contains(name), "{name}: {err}");
+        }
+        assert_eq!(Shard::resolve(None, None, env(&[])).unwrap(), Shard::ALL);
+    }
+
+    #[test]
+    fn a_slurm_array_id_without_its_count_and_the_reverse_are_errors() {
+        for vars in [
+            &[("SLURM_ARRAY_TASK_ID", "2")][..],
+            &[("SLURM_ARRAY_TASK_COUNT", "4")][..],
+        ] {
+            let vars: &'static [_] = Box::leak(vars.to_vec().into_boxed_slice());
+            for shards in [None, Some(4)] {
+                let err = Shard::resolve(None, shards, env(vars)).unwrap_err();
+                assert!(
+                    err.contains("SLURM_ARRAY_TASK_ID") && err.contains("SLURM_ARRAY_TASK_COUNT"),
+                    "{err}"
+                );
+            }
+            let err = Shard::resolve(Some("2/4"), None, env(vars)).unwrap_err();
+            assert!(err.contains("without"), "{err}");
+        }
+        let err = Shard::resolve(
+            None,
+            None,
+            env(&[
+                ("SLURM_ARRAY_TASK_ID", "1"),
+                ("SLURM_ARRAY_TASK_COUNT", "2"),
+                ("JOB_COMPLETION_INDEX", "1"),
+            ]),
+        )
+        .unwrap_err();
+        assert!(
+            err.contains("SLURM_ARRAY_TASK_ID") && err.contains("JOB_COMPLETION_INDEX"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn an_index_from_the_environment_that_disagrees_with_a_flag_is_an_error() {
+        let k8s = env(&[("JOB_COMPLETION_INDEX", "2")]);
+        let err = Shard::resolve(Some("1/4"), None, &k8s).unwrap_err();
+        assert!(
+            err.contains("--shard 1/4") && err.contains("JOB_COMPLETION_INDEX 2"),
+            "{err}"
+        );
+        assert_eq!(
+            Shard::resolve(Some("2/4"), Some(4), &k8s).unwrap(),
+            Shard { index: 2, count: 4 }
+        );
+        let err = Shard::resolve(Some("2/4"), Some(3), &k8s).unwrap_err();
+        assert!(err.contains("--shards 3"), "{err}");
+        let slurm = env(&[
+            ("SLURM_ARRAY_TASK_ID", "3"),
+            ("SLURM_ARRAY_TASK_COUNT", "2"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+        ]);
+        // Rerunning shards 1 and 3 of 4 as an array of two tasks: the flag names the task.
+        assert_eq!(
+            Shard::resolve(Some("3/4"), None, &slurm).unwrap(),
+            Shard { index: 3, count: 4 }
+        );
+        assert_eq!(
+            Shard::resolve(Some("2/4"), None, &slurm).unwrap(),
+            Shard { index: 2, count: 4 }
+        );
+        let err = Shard::resolve(Some("0/1"), None, &slurm).unwrap_err();
+        assert!(
+            err.contains("--shard 0/1") && err.contains("SLURM_ARRAY_TASK_ID 3"),
+            "{err}"
+        );
+        let err = Shard::resolve(None, Some(4), &slurm).unwrap_err();
+        assert!(
+            err.contains("--shards 4") && err.contains("SLURM_ARRAY_TASK_COUNT 2"),
+            "{err}"
+        );
+        let array = env(&[
+            ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "2"),
+        ]);
+        assert_eq!(
+            Shard::resolve(None, Some(2), &array).unwrap(),
+            Shard { index: 1, count: 2 }
         );
     }
 }

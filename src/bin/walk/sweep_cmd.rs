@@ -48,12 +48,8 @@ fn sweep_bounds(args: &SweepArgs, scenario: &Scenario) -> Result<Bounds> {
 pub fn sweep(args: SweepArgs) -> Result<()> {
     let path = resolve_scenario(args.scenario.clone());
     let scenario = Scenario::load(&path)?;
-    let shard = match &args.shard {
-        Some(text) => Shard::parse(text).map_err(anyhow::Error::msg)?,
-        None => Shard::from_env(args.shards)
-            .map_err(anyhow::Error::msg)?
-            .unwrap_or(Shard::ALL),
-    };
+    let shard =
+        Shard::from_settings(args.shard.as_deref(), args.shards).map_err(anyhow::Error::msg)?;
     flag("--runs", "--runs", args.runs as f64)?;
     flag("--tolerance-mm", "--tolerance-mm", args.tolerance_mm)?;
     flag("--tolerance-deg", "--tolerance-deg", args.tolerance_deg)?;
