@@ -16,6 +16,9 @@ pub const DH_TABLE_LIMIT: u64 = 1 << 20;
 pub const MANIFEST_LIMIT: u64 = 16 << 20;
 /// The largest `sweep.json` read, bytes.
 pub const SWEEP_JSON_LIMIT: u64 = 1 << 20;
+/// The largest MJCF file (a model or a file it includes) read to find the files it references,
+/// bytes.
+pub const MODEL_LIMIT: u64 = 64 << 20;
 /// The longest line of `runs.jsonl` read, bytes.
 pub const RECORD_LINE_LIMIT: u64 = 1 << 20;
 

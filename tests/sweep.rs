@@ -88,6 +88,8 @@ fn shards_merge_into_the_summary_of_the_whole_sweep_byte_for_byte() {
         allow_partial: false,
         tolerance_mm: None,
         tolerance_deg: None,
+        verify: 0,
+        threads: 1,
         command_line: vec![],
     })
     .unwrap();

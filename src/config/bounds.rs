@@ -84,6 +84,7 @@ pub const RANGES: &[Range] = &[
     closed("output.render_contexts", 1.0, 16.0, "contexts"),
     closed("--runs", 1.0, 100_000_000.0, "runs"),
     closed("--threads", 1.0, 1024.0, "threads"),
+    closed("--verify", 1.0, 100_000.0, "records"),
     open("--tolerance-mm", 0.0, 1000.0, "mm"),
     open("--tolerance-deg", 0.0, 180.0, "deg"),
 ];

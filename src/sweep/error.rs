@@ -55,6 +55,18 @@ pub enum SweepError {
         /// The folder's.
         theirs: String,
     },
+    /// A resumed sweep whose files changed since it ran.
+    #[error("{path} holds a sweep whose {file} changed since it ran ({then} then, {now} now); restore it to resume, or start a new sweep without --resume")]
+    ResumeChanged {
+        /// The folder.
+        path: PathBuf,
+        /// `file PATH`.
+        file: String,
+        /// Its hash then (or `absent`).
+        then: String,
+        /// Its hash now (or `absent`).
+        now: String,
+    },
     /// `--resume` on a folder without a sweep.
     #[error(
         "{path} holds no sweep to resume (no .stationarm manifest of `walk sweep` and sweep.json)"
@@ -73,23 +85,126 @@ pub enum SweepError {
         /// The first missing run.
         first: u64,
     },
-    /// Two shards disagree about a run.
-    #[error("{path}: run {run} differs from another shard's")]
-    Conflict {
-        /// The shard.
+    /// A record whose index is recorded before in the same file.
+    #[error("{path}, line {line}: run {run} is recorded a second time in this file")]
+    Duplicate {
+        /// The file.
         path: PathBuf,
+        /// Line, from 1.
+        line: usize,
         /// The run.
         run: u64,
     },
     /// A run index beyond the sweep.
-    #[error("{path}: run {run} is beyond the sweep's {runs} runs")]
+    #[error("{path}, line {line}: run {run} is beyond the sweep's {runs} runs")]
     OutOfSweep {
-        /// The shard.
+        /// The file.
         path: PathBuf,
+        /// Line, from 1.
+        line: usize,
         /// The run.
         run: u64,
         /// Runs in the sweep.
         runs: u64,
+    },
+    /// A record of a run that is not in the file's shard.
+    #[error("{path}, line {line}: run {run} is not in shard {shard} (runs i with i % {count} == {index})")]
+    NotInShard {
+        /// The file.
+        path: PathBuf,
+        /// Line, from 1.
+        line: usize,
+        /// The run.
+        run: u64,
+        /// The shard as `I/N`.
+        shard: String,
+        /// N.
+        count: usize,
+        /// I.
+        index: usize,
+    },
+    /// A record whose seed is not the one its sweep derives for it.
+    #[error("{path}, line {line}: run {run} has seed {seed}, but the sweep's seed {sweep_seed} gives run {run} the seed {expected}: the record was edited")]
+    WrongSeed {
+        /// The file.
+        path: PathBuf,
+        /// Line, from 1.
+        line: usize,
+        /// The run.
+        run: u64,
+        /// The record's seed.
+        seed: u64,
+        /// The sweep's seed.
+        sweep_seed: u64,
+        /// The seed derived from (sweep seed, run).
+        expected: u64,
+    },
+    /// A record whose `success` is not what its own numbers give at the sweep's tolerances.
+    #[error("{path}, line {line}: run {run} says success {stated}, but its numbers at the sweep's tolerances give {judged}: the record was edited")]
+    WrongJudgement {
+        /// The file.
+        path: PathBuf,
+        /// Line, from 1.
+        line: usize,
+        /// The run.
+        run: u64,
+        /// The record's `success`.
+        stated: bool,
+        /// Its numbers judged.
+        judged: bool,
+    },
+    /// A replayed record that differs from the stored one.
+    #[error("{path}, line {line}: run {run} does not replay to its record: its {field} is {stored}, the replay gives {replayed}; the record was edited or corrupted, or the sweep ran elsewhere")]
+    Verify {
+        /// The file.
+        path: PathBuf,
+        /// Line, from 1.
+        line: usize,
+        /// The run.
+        run: u64,
+        /// The first field that differs.
+        field: String,
+        /// Its stored value.
+        stored: String,
+        /// Its replayed value.
+        replayed: String,
+    },
+    /// A sweep stopped before it finished, run again without `--resume`.
+    #[error("{path} holds a sweep that stopped before it finished ({runs} runs on disk); pass --resume to continue it, or --force to start over")]
+    Stopped {
+        /// The folder.
+        path: PathBuf,
+        /// Records in its `runs.jsonl`.
+        runs: u64,
+    },
+    /// A file of the sweep whose content is not what the sweep read.
+    #[error("the sweep's {file} changed since it ran ({then} then, {now} now)")]
+    Changed {
+        /// `file PATH`.
+        file: String,
+        /// Its hash then (or `absent`).
+        then: String,
+        /// Its hash now (or `absent`).
+        now: String,
+    },
+    /// A file the sweep reads, refused or unreadable.
+    #[error(transparent)]
+    Input(#[from] crate::input_file::InputFileError),
+    /// A file a model references that cannot be read.
+    #[error("{source} (referenced by {by})")]
+    Referenced {
+        /// The file that references it.
+        by: PathBuf,
+        /// Why it cannot be read.
+        source: crate::input_file::InputFileError,
+    },
+    /// A model file that cannot be parsed as XML.
+    #[error("{path}: {message}")]
+    Model {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        message: String,
     },
     /// A replay reference that cannot be followed.
     #[error("cannot replay {what}: {reason}")]

@@ -1,16 +1,23 @@
 //! Merging sweep shards: shards must come from one sweep (the same provenance but for the
-//! shard, each shard once); their runs are concatenated into one `runs.jsonl` (streamed), the
-//! sweep's runs not in any shard are reported (an error unless partial merges are allowed),
-//! and the summary is judged at the sweep's own tolerances unless others are asked for — then
-//! it says so.
+//! shard, the same files by content, each shard once); every record is checked against the
+//! sweep (index in the sweep and in its shard, once, seed derived from the sweep's, `success`
+//! what its numbers give), `--verify K` replays K of them and refuses the merge if one differs,
+//! all before the output folder is touched; the runs are then concatenated into one
+//! `runs.jsonl` (streamed), the sweep's runs not in any shard are reported (an error unless
+//! partial merges are allowed), and the summary is judged at the sweep's own tolerances unless
+//! others are asked for — then it says so.
 
-use std::io::{BufRead, BufWriter, Write};
+use std::fs::OpenOptions;
+use std::io::{BufWriter, Write};
+use std::os::unix::fs::OpenOptionsExt;
 use std::path::{Path, PathBuf};
 
 use super::error::{io_at, SweepError};
 use super::provenance::{Provenance, SWEEP_JSON};
 use super::record::{Judgement, RunRecord};
-use super::run::{write_page, PAGE, RUNS, SUMMARY};
+use super::record_check::RecordCheck;
+use super::run::{link_or_io, write_page, PAGE, RUNS, SUMMARY};
+use super::runs_file::for_each_line;
 use super::summary::{summarize, Summary};
 use super::Shard;
 use crate::output::{OutputFolder, RunKind, RunState};
@@ -30,6 +37,11 @@ pub struct MergeConfig {
     pub tolerance_mm: Option<f64>,
     /// And this, deg.
     pub tolerance_deg: Option<f64>,
+    /// Replay this many records, chosen at random from the sweep's seed, and refuse the merge
+    /// if one differs from its replay (0: none).
+    pub verify: u64,
+    /// Worker threads of the replays.
+    pub threads: usize,
     /// The command line, for the folder's manifest.
     pub command_line: Vec<String>,
 }
@@ -52,8 +64,8 @@ fn same_folder(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// The shards' common provenance (with the shard of the whole sweep).
-fn common_provenance(shards: &[PathBuf]) -> Result<Provenance, SweepError> {
+/// The shards' common provenance (with the shard of the whole sweep), and each shard's.
+fn common_provenance(shards: &[PathBuf]) -> Result<(Provenance, Vec<Shard>), SweepError> {
     let mut first: Option<Provenance> = None;
     let mut seen: Vec<(Shard, &PathBuf)> = Vec::new();
     for dir in shards {
@@ -91,7 +103,7 @@ fn common_provenance(shards: &[PathBuf]) -> Result<Provenance, SweepError> {
         path: PathBuf::from("(no shards)"),
     })?;
     p.shard = Shard::ALL;
-    Ok(p)
+    Ok((p, seen.into_iter().map(|(s, _)| s).collect()))
 }
 
 /// Merges the shards into `cfg.out`.
@@ -102,7 +114,32 @@ pub fn merge(cfg: &MergeConfig) -> Result<MergeOutcome, SweepError> {
             file: format!("{} (a shard being merged)", dir.display()),
         }));
     }
-    let provenance = common_provenance(&cfg.shards)?;
+    let (provenance, shards) = common_provenance(&cfg.shards)?;
+    let check = scan(&cfg.shards, &shards, &provenance, |_, _, _, _| Ok(()))?;
+    let missing = provenance.runs - check.count();
+    let mut notes = Vec::new();
+    if missing > 0 {
+        let first = (0..provenance.runs).find(|&r| !check.seen(r)).unwrap_or(0);
+        if !cfg.allow_partial {
+            return Err(SweepError::MissingRuns {
+                missing,
+                runs: provenance.runs,
+                first,
+            });
+        }
+        notes.push(format!(
+            "partial merge: {missing} of {} runs are missing (e.g. run {first})",
+            provenance.runs
+        ));
+    }
+    if cfg.verify > 0 {
+        let shards: Vec<(PathBuf, Shard)> =
+            cfg.shards.iter().cloned().zip(shards.clone()).collect();
+        let n = super::verify::verify(&provenance, &shards, &check, cfg.verify, cfg.threads)?;
+        notes.push(format!(
+            "verified: {n} records chosen from the sweep's seed replay to their records bit for bit"
+        ));
+    }
     let mut folder = OutputFolder::open(
         &cfg.out,
         RunKind::Merge,
@@ -116,32 +153,9 @@ pub fn merge(cfg: &MergeConfig) -> Result<MergeOutcome, SweepError> {
         &[],
     )?;
     let runs_path = folder.path(RUNS)?;
-    let seen = concatenate(&cfg.shards, &runs_path, provenance.runs);
-    let seen = match seen {
-        Ok(s) => s,
-        Err(e) => {
-            folder.finish(RunState::Failed)?;
-            return Err(e);
-        }
-    };
-    let missing = provenance.runs - seen.iter().map(|w| u64::from(w.count_ones())).sum::<u64>();
-    let mut notes = Vec::new();
-    if missing > 0 {
-        let first = (0..provenance.runs)
-            .find(|r| seen[(r / 64) as usize] >> (r % 64) & 1 == 0)
-            .unwrap_or(0);
-        if !cfg.allow_partial {
-            folder.finish(RunState::Failed)?;
-            return Err(SweepError::MissingRuns {
-                missing,
-                runs: provenance.runs,
-                first,
-            });
-        }
-        notes.push(format!(
-            "partial merge: {missing} of {} runs are missing (e.g. run {first})",
-            provenance.runs
-        ));
+    if let Err(e) = concatenate(&cfg.shards, &shards, &provenance, &runs_path) {
+        folder.finish(RunState::Failed)?;
+        return Err(e);
     }
     let judge = Judgement {
         tolerance_mm: cfg.tolerance_mm.unwrap_or(provenance.tolerance_mm),
@@ -174,41 +188,44 @@ pub fn merge(cfg: &MergeConfig) -> Result<MergeOutcome, SweepError> {
     })
 }
 
-/// Streams every shard's records into `out`, checking each run index once and in the sweep;
-/// returns the bitset of the runs seen.
-fn concatenate(shards: &[PathBuf], out: &Path, runs: u64) -> Result<Vec<u64>, SweepError> {
-    let mut seen = vec![0u64; runs.div_ceil(64) as usize];
-    let file = std::fs::File::create(out).map_err(io_at(out))?;
-    let mut w = BufWriter::new(file);
-    for dir in shards {
+/// Calls `f(path, line, record, bytes)` for every record of every shard, each checked against
+/// the sweep; returns the check, with the runs seen.
+pub(super) fn scan(
+    dirs: &[PathBuf],
+    shards: &[Shard],
+    provenance: &Provenance,
+    mut f: impl FnMut(&Path, usize, &RunRecord, &[u8]) -> Result<(), SweepError>,
+) -> Result<RecordCheck, SweepError> {
+    let mut check = RecordCheck::new(provenance);
+    for (dir, &shard) in dirs.iter().zip(shards) {
         let path = dir.join(RUNS);
-        let reader = std::io::BufReader::new(std::fs::File::open(&path).map_err(io_at(&path))?);
-        for (i, line) in reader.lines().enumerate() {
-            let line = line.map_err(io_at(&path))?;
-            if line.trim().is_empty() {
-                continue;
-            }
-            let rec: RunRecord =
-                serde_json::from_str(&line).map_err(|e| SweepError::BadRecord {
-                    path: path.clone(),
-                    line: i + 1,
-                    message: e.to_string(),
-                })?;
-            if rec.run >= runs {
-                return Err(SweepError::OutOfSweep {
-                    path,
-                    run: rec.run,
-                    runs,
-                });
-            }
-            let (word, bit) = ((rec.run / 64) as usize, rec.run % 64);
-            if seen[word] >> bit & 1 == 1 {
-                return Err(SweepError::Conflict { path, run: rec.run });
-            }
-            seen[word] |= 1 << bit;
-            writeln!(w, "{line}").map_err(io_at(out))?;
-        }
+        for_each_line(&path, |line, rec, bytes| {
+            check.check(shard, &path, line, &rec)?;
+            f(&path, line, &rec, bytes)
+        })?;
     }
-    w.flush().map_err(io_at(out))?;
-    Ok(seen)
+    Ok(check)
+}
+
+/// Streams every shard's records into `out` (checked again as they are copied).
+fn concatenate(
+    dirs: &[PathBuf],
+    shards: &[Shard],
+    provenance: &Provenance,
+    out: &Path,
+) -> Result<(), SweepError> {
+    let file = OpenOptions::new()
+        .write(true)
+        .create(true)
+        .truncate(true)
+        .custom_flags(libc::O_NOFOLLOW | libc::O_CLOEXEC)
+        .open(out)
+        .map_err(|e| link_or_io(out, e))?;
+    let mut w = BufWriter::new(file);
+    scan(dirs, shards, provenance, |_, _, _, bytes| {
+        w.write_all(bytes)
+            .and_then(|()| w.write_all(b"\n"))
+            .map_err(io_at(out))
+    })?;
+    w.flush().map_err(io_at(out))
 }

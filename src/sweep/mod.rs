@@ -4,24 +4,30 @@
 //!
 //! Owns: `sweep.json`, `runs.jsonl`, `summary.json`. Must not touch: rendering.
 
+mod content;
 mod error;
 mod merge;
+mod model_files;
 mod page;
 mod provenance;
 pub mod quantile;
 mod record;
+mod record_check;
 mod replay;
 mod run;
+mod runs_file;
 mod seed;
 mod shard;
 mod summary;
+mod verify;
 
+pub use content::{sweep_files, ContentFile};
 pub use error::SweepError;
 pub use merge::{merge, MergeConfig, MergeOutcome};
 pub use page::{sweep_page, SweepPageInput, LISTED_FAILURES};
 pub use provenance::{Bounds, Provenance, SWEEP_JSON};
 pub use record::{Judgement, RunRecord};
-pub use replay::{find_run, ReplayTarget};
+pub use replay::{check_content, find_run, ReplayTarget};
 pub use run::{perturbation, run_one, run_sweep, SweepConfig, SweepOutcome, PAGE, RUNS, SUMMARY};
 pub use seed::run_seed;
 pub use shard::Shard;

@@ -1,14 +1,17 @@
 //! A sweep's provenance, written to `sweep.json` beside its `runs.jsonl` and into its
-//! `summary.json`: what it ran (the scenario's content hash), with which seed, bounds and
-//! tolerances, how many runs, which shard, which program. `merge` refuses shards whose
-//! provenance differs (but for the shard), and a resumed sweep must match its folder's.
+//! `summary.json`: what it ran (the scenario, the model and every file they read, each with the
+//! SHA-256 of its content), with which seed, bounds and tolerances, how many runs, which shard,
+//! which program. `merge` refuses shards whose provenance differs (but for the shard), a
+//! resumed sweep must match its folder's, and a changed file is named.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::error::{io_at, SweepError};
+use super::content::{first_change, ContentFile};
+use super::error::SweepError;
 use super::Shard;
+use crate::input_file::{read_text_bounded, Links, SWEEP_JSON_LIMIT};
 
 /// The largest perturbations of a sweep, in the units of the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -34,6 +37,10 @@ pub struct Provenance {
     pub scenario_sha256: String,
     /// The model file the scenario names.
     pub model: String,
+    /// Every file the sweep reads, with its SHA-256: the scenario, the model, the files the
+    /// model reads (includes, meshes, textures, height fields, skins), the D-H table.
+    #[serde(default)]
+    pub files: Vec<ContentFile>,
     /// The sweep's seed.
     pub seed: u64,
     /// Runs in the whole sweep (all shards).
@@ -55,15 +62,18 @@ pub const SWEEP_JSON: &str = "sweep.json";
 
 impl Provenance {
     /// The first field in which `self` and `other` differ (the shard ignored), with both
-    /// values.
+    /// values; a file whose content differs comes first, as `file PATH`.
     pub fn difference(&self, other: &Provenance) -> Option<(String, String, String)> {
+        if let Some(change) = first_change(&self.files, &other.files) {
+            return Some(change);
+        }
         let (a, b) = (
             serde_json::to_value(self).ok()?,
             serde_json::to_value(other).ok()?,
         );
         let (a, b) = (a.as_object()?, b.as_object()?);
         a.iter()
-            .filter(|(k, _)| k.as_str() != "shard")
+            .filter(|(k, _)| k.as_str() != "shard" && k.as_str() != "files")
             .find(|(k, v)| b.get(*k) != Some(v))
             .map(|(k, v)| {
                 (
@@ -74,10 +84,11 @@ impl Provenance {
             })
     }
 
-    /// Reads a folder's `sweep.json`.
+    /// Reads a folder's `sweep.json`: a regular file of at most [`SWEEP_JSON_LIMIT`] bytes,
+    /// never through a symbolic link.
     pub fn read(dir: &Path) -> Result<Provenance, SweepError> {
         let path = dir.join(SWEEP_JSON);
-        let text = std::fs::read_to_string(&path).map_err(io_at(&path))?;
+        let text = read_text_bounded(&path, SWEEP_JSON_LIMIT, Links::Refuse)?;
         serde_json::from_str(&text).map_err(|e| SweepError::BadRecord {
             path,
             line: e.line(),

@@ -1,20 +1,26 @@
 //! Running a sweep: many walks of one scenario on perturbed stations, on a pool of threads
 //! (rayon), one simulation per run. Each finished run's line is appended and flushed to
 //! `runs.jsonl` at once, so a killed sweep keeps what it finished and `--resume` continues it;
-//! nothing grows with the number of runs but the file.
+//! nothing grows with the number of runs but the file. A sweep that stopped before it finished
+//! is continued only with `--resume` (its records checked against the sweep) and started over
+//! only with `--force`.
 
 use std::collections::HashSet;
 use std::fs::OpenOptions;
-use std::io::{BufRead, BufWriter, Write};
+use std::io::{BufWriter, Read, Write};
+use std::os::unix::fs::OpenOptionsExt;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
 
+use super::content::first_change;
 use super::error::{io_at, SweepError};
 use super::provenance::{Bounds, Provenance, SWEEP_JSON};
 use super::record::{Judgement, RunRecord};
+use super::record_check::RecordCheck;
+use super::runs_file::{drop_partial_line, for_each_line};
 use super::seed::run_seed;
 use super::summary::{summarize, Summary};
 use super::Shard;
@@ -78,13 +84,15 @@ pub struct SweepOutcome {
 }
 
 impl SweepConfig {
-    /// The sweep's provenance.
-    pub fn provenance(&self) -> Provenance {
-        Provenance {
+    /// The sweep's provenance, with every file it reads hashed (an error names a file that
+    /// cannot be read).
+    pub fn provenance(&self) -> Result<Provenance, SweepError> {
+        Ok(Provenance {
             program: format!("stationarm {}", env!("CARGO_PKG_VERSION")),
             scenario: self.scenario.display().to_string(),
             scenario_sha256: self.scenario_sha256.clone(),
             model: self.walk.model.display().to_string(),
+            files: super::content::sweep_files(&self.scenario, &self.walk)?,
             seed: self.seed,
             runs: self.runs,
             bounds: self.bounds,
@@ -92,7 +100,7 @@ impl SweepConfig {
             tolerance_deg: self.tolerance_deg,
             clearance_mm: self.walk.safety.clearance_m * 1000.0,
             shard: self.shard,
-        }
+        })
     }
 
     /// How runs are judged.
@@ -136,7 +144,7 @@ pub fn run_sweep(
     cfg: &SweepConfig,
     on_run: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<SweepOutcome, SweepError> {
-    let provenance = cfg.provenance();
+    let provenance = cfg.provenance()?;
     let mut folder = OutputFolder::open(
         &cfg.out,
         RunKind::Sweep,
@@ -146,6 +154,7 @@ pub fn run_sweep(
     let done = if cfg.resume {
         resume_state(&folder, &provenance)?
     } else {
+        refuse_stopped(&folder, cfg.force)?;
         HashSet::new()
     };
     let files = vec![
@@ -190,8 +199,9 @@ fn run_pool(
     let file = OpenOptions::new()
         .create(true)
         .append(true)
+        .custom_flags(libc::O_NOFOLLOW | libc::O_CLOEXEC)
         .open(runs_path)
-        .map_err(io_at(runs_path))?;
+        .map_err(|e| link_or_io(runs_path, e))?;
     let out = Mutex::new(BufWriter::new(file));
     let error: Mutex<Option<SweepError>> = Mutex::new(None);
     let failed = Mutex::new(Vec::new());
@@ -259,6 +269,14 @@ fn resume_state(
     }
     let theirs = Provenance::read(root)?;
     let shard_differs = theirs.shard != provenance.shard;
+    if let Some((file, now, then)) = first_change(&provenance.files, &theirs.files) {
+        return Err(SweepError::ResumeChanged {
+            path: root.to_path_buf(),
+            file,
+            then,
+            now,
+        });
+    }
     if let Some((field, ours, theirs)) = provenance.difference(&theirs) {
         return Err(SweepError::ResumeMismatch {
             path: root.to_path_buf(),
@@ -278,48 +296,49 @@ fn resume_state(
     let runs = root.join(RUNS);
     drop_partial_line(&runs)?;
     let mut done = HashSet::new();
-    let file = std::fs::File::open(&runs).map_err(io_at(&runs))?;
-    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
-        let line = line.map_err(io_at(&runs))?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let rec: RunRecord = serde_json::from_str(&line).map_err(|e| SweepError::BadRecord {
-            path: runs.clone(),
-            line: i + 1,
-            message: e.to_string(),
-        })?;
+    let mut check = RecordCheck::new(provenance);
+    for_each_line(&runs, |line, rec, _| {
+        check.check(provenance.shard, &runs, line, &rec)?;
         done.insert(rec.run);
-    }
+        Ok(())
+    })?;
     Ok(done)
 }
 
-/// Truncates `path` after its last newline (a line cut short by a kill); reads only its tail.
-fn drop_partial_line(path: &Path) -> Result<(), SweepError> {
-    use std::io::{Read, Seek, SeekFrom};
-    let mut f = match OpenOptions::new().read(true).write(true).open(path) {
-        Ok(f) => f,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) => return Err(io_at(path)(e)),
-    };
-    let len = f.metadata().map_err(io_at(path))?.len();
-    let tail = len.min(1 << 20);
-    f.seek(SeekFrom::Start(len - tail)).map_err(io_at(path))?;
-    let mut bytes = Vec::with_capacity(tail as usize);
-    f.read_to_end(&mut bytes).map_err(io_at(path))?;
-    let keep = match bytes.iter().rposition(|&b| b == b'\n') {
-        Some(i) => len - tail + i as u64 + 1,
-        None if tail == len => 0,
-        None => {
-            return Err(io_at(path)(std::io::Error::other(
-                "a line longer than 1 MiB",
-            )))
-        }
-    };
-    if keep < len {
-        f.set_len(keep).map_err(io_at(path))?;
+/// A sweep that stopped before it finished (killed, or failed) is not started over without
+/// `--force`: its finished runs would be lost.
+fn refuse_stopped(folder: &OutputFolder, force: bool) -> Result<(), SweepError> {
+    let stopped = folder.earlier().is_some_and(|m| {
+        m.kind == RunKind::Sweep && matches!(m.state, RunState::Running | RunState::Failed)
+    });
+    if !stopped || force {
+        return Ok(());
     }
-    Ok(())
+    Err(SweepError::Stopped {
+        path: folder.root().to_path_buf(),
+        runs: count_lines(&folder.root().join(RUNS)),
+    })
+}
+
+/// Newlines in `path` (0 if it cannot be read), counted a block at a time.
+fn count_lines(path: &Path) -> u64 {
+    let Ok(mut file) = crate::input_file::open_regular(path, crate::input_file::Links::Refuse)
+    else {
+        return 0;
+    };
+    let (mut block, mut lines) = (vec![0u8; 1 << 16], 0u64);
+    while let Ok(n @ 1..) = file.read(&mut block) {
+        lines += block[..n].iter().filter(|&&b| b == b'\n').count() as u64;
+    }
+    lines
+}
+
+/// An error opening `path`: a symbolic link (refused) named as one.
+pub(super) fn link_or_io(path: &Path, e: std::io::Error) -> SweepError {
+    if e.raw_os_error() == Some(libc::ELOOP) {
+        return crate::input_file::InputFileError::Link { path: path.into() }.into();
+    }
+    io_at(path)(e)
 }
 
 /// Writes the sweep's `report.html` from its summary and runs.

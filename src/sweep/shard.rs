@@ -70,9 +70,11 @@ impl Shard {
             .map(|i| number("JOB_COMPLETION_INDEX", &i))
             .transpose()?;
         if slurm.is_some() && k8s.is_some() {
-            return Err("both SLURM_ARRAY_TASK_ID and JOB_COMPLETION_INDEX are set: \
+            return Err(
+                "both SLURM_ARRAY_TASK_ID and JOB_COMPLETION_INDEX are set: \
                  the shard's index would be ambiguous; unset the one that is not this job's"
-                .into());
+                    .into(),
+            );
         }
         if let Some(text) = flag {
             let shard = Shard::parse(text)?;
@@ -163,14 +165,18 @@ fn slurm_task(var: &impl Fn(&str) -> Option<String>) -> Result<Option<SlurmTask>
         (Some(i), Some(n)) => (i, n),
         (None, None) => return Ok(None),
         (Some(_), None) => {
-            return Err("SLURM_ARRAY_TASK_ID is set without SLURM_ARRAY_TASK_COUNT: \
+            return Err(
+                "SLURM_ARRAY_TASK_ID is set without SLURM_ARRAY_TASK_COUNT: \
                  a Slurm array task sets both; set the count, or unset the id"
-                .into())
+                    .into(),
+            )
         }
         (None, Some(_)) => {
-            return Err("SLURM_ARRAY_TASK_COUNT is set without SLURM_ARRAY_TASK_ID: \
+            return Err(
+                "SLURM_ARRAY_TASK_COUNT is set without SLURM_ARRAY_TASK_ID: \
                  a Slurm array task sets both; set the id, or unset the count"
-                .into())
+                    .into(),
+            )
         }
     };
     let min = match var("SLURM_ARRAY_TASK_MIN") {
@@ -259,7 +265,12 @@ mod tests {
     #[test]
     fn shards_without_an_index_is_an_error_naming_the_variables() {
         let err = Shard::resolve(None, Some(4), env(&[])).unwrap_err();
-        for name in ["--shards 4", "--shard", "JOB_COMPLETION_INDEX", "SLURM_ARRAY_TASK_ID"] {
+        for name in [
+            "--shards 4",
+            "--shard",
+            "JOB_COMPLETION_INDEX",
+            "SLURM_ARRAY_TASK_ID",
+        ] {
             assert!(err.contains(name), "{name}: {err}");
         }
         assert_eq!(Shard::resolve(None, None, env(&[])).unwrap(), Shard::ALL);

@@ -3,12 +3,11 @@
 //! percentile and worst of each run's landing errors, latch loads and clearance.
 
 use std::collections::BTreeMap;
-use std::io::BufRead;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::error::{io_at, SweepError};
+use super::error::SweepError;
 use super::provenance::Provenance;
 use super::quantile::{nearest_rank, select};
 use super::record::{Judgement, RunRecord};
@@ -68,22 +67,13 @@ pub struct Summary {
     pub min_clearance_mm: Option<LowDistribution>,
 }
 
-/// Calls `f` for every record in `path` (blank lines skipped).
+/// Calls `f` for every record in `path` (blank lines skipped), read a line at a time within
+/// the record line limit, never through a symbolic link.
 pub fn for_each_record(path: &Path, mut f: impl FnMut(RunRecord)) -> Result<(), SweepError> {
-    let file = std::fs::File::open(path).map_err(io_at(path))?;
-    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
-        let line = line.map_err(io_at(path))?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let rec: RunRecord = serde_json::from_str(&line).map_err(|e| SweepError::BadRecord {
-            path: path.to_path_buf(),
-            line: i + 1,
-            message: e.to_string(),
-        })?;
+    super::runs_file::for_each_line(path, |_, rec, _| {
         f(rec);
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 type Metric = fn(&RunRecord) -> Option<f64>;

@@ -41,6 +41,13 @@ pub enum Command {
 
 /// Monte Carlo sweep: writes OUT/runs.jsonl (one line per run, appended as each finishes),
 /// OUT/sweep.json (its provenance) and OUT/summary.json.
+///
+/// The provenance lists every file the sweep reads with its SHA-256: the scenario, the model,
+/// the files the model reads (includes, meshes, textures, height fields, skins, found as MuJoCo
+/// finds them) and the D-H table. A sweep that stopped before it finished is continued only
+/// with --resume (refused if any setting or file differs, naming it; its records checked: index
+/// in the sweep and the shard, once, seed derived from the sweep's) and started over only with
+/// --force.
 #[derive(Debug, clap::Args)]
 pub struct SweepArgs {
     /// Scenario every run walks; its `[perturb]` bounds are the sweep's unless the options below
@@ -55,9 +62,13 @@ pub struct SweepArgs {
     pub seed: u64,
     /// Run only shard I of N (0-based); default from SLURM_ARRAY_TASK_ID (minus
     /// SLURM_ARRAY_TASK_MIN) of SLURM_ARRAY_TASK_COUNT, or JOB_COMPLETION_INDEX (with --shards).
+    /// All or nothing: a Slurm id without its count (or the reverse), both schedulers'
+    /// variables, --shards without an index, or an I that is not the job's own task
+    /// (JOB_COMPLETION_INDEX, SLURM_ARRAY_TASK_ID) are errors naming the variables.
     #[arg(long)]
     pub shard: Option<String>,
-    /// Number of shards when the index comes from JOB_COMPLETION_INDEX.
+    /// Number of shards when the index comes from JOB_COMPLETION_INDEX or a Slurm array (then
+    /// it must equal SLURM_ARRAY_TASK_COUNT).
     #[arg(long)]
     pub shards: Option<usize>,
     /// Worker threads (default: one per core).
@@ -94,7 +105,12 @@ pub struct SweepArgs {
     pub resume: bool,
 }
 
-/// Merge sweep shards.
+/// Merge sweep shards: they must be shards of one sweep (the same provenance but for the shard,
+/// the same files by content: scenario, model, the files the model reads, D-H table), each
+/// shard once. Every record is checked before anything is written: its index within the
+/// sweep's runs and in its shard, recorded once, its seed the one derived from the sweep's seed
+/// and its index, its `success` what its numbers give at the sweep's tolerances; each refusal
+/// names the file and the line. `--verify K` also replays K records.
 #[derive(Debug, clap::Args)]
 pub struct MergeArgs {
     /// Shard output folders (each with a sweep.json and a runs.jsonl).
@@ -113,6 +129,17 @@ pub struct MergeArgs {
     /// Merge even when some of the sweep's runs are in no shard (they are listed).
     #[arg(long)]
     pub allow_partial: bool,
+    /// Replay K records, chosen at random by a generator seeded with the sweep's seed (the same
+    /// merge replays the same records), walking each run again from the sweep's scenario, and
+    /// refuse the merge if a replayed record differs from the stored one by a single byte (bit
+    /// for bit for numbers; the simulation is deterministic, so a difference is an edited or
+    /// corrupted record). Needs the program version that ran the sweep and every file it read,
+    /// unchanged. 1 to 100000; K above the records' count replays them all.
+    #[arg(long, value_name = "K")]
+    pub verify: Option<u64>,
+    /// Worker threads of the --verify replays (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
     /// Write next to files this tool did not write, or replace another kind of run's outputs.
     #[arg(long)]
     pub force: bool,

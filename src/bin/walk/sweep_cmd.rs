@@ -117,6 +117,14 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         .tolerance_deg
         .map(|v| flag("--tolerance-deg", "--tolerance-deg", v))
         .transpose()?;
+    let verify = match args.verify {
+        Some(k) => flag("--verify", "--verify", k as f64)? as u64,
+        None => 0,
+    };
+    let threads = match args.threads {
+        Some(t) => flag("--threads", "--threads", t as f64)? as usize,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
     let outcome = merge_shards(&MergeConfig {
         shards: args.shards,
         out: args.out.clone(),
@@ -124,6 +132,8 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         allow_partial: args.allow_partial,
         tolerance_mm,
         tolerance_deg,
+        verify,
+        threads,
         command_line: std::env::args().collect(),
     })?;
     for note in &outcome.notes {

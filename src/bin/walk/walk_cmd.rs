@@ -11,7 +11,7 @@ use stationarm::exec::{run_walk_with, ProgressEvent};
 use stationarm::media::{camera_names, AUTO_CAMERA, FOLLOW_CAMERA, ROUTE_CAMERA};
 use stationarm::planner::SearchPlanner;
 use stationarm::sim::Sim;
-use stationarm::sweep::{find_run, perturbation};
+use stationarm::sweep::{check_content, find_run, perturbation};
 
 use crate::cli::{WalkArgs, DEFAULT_SCENARIO};
 use crate::{say, table};
@@ -42,6 +42,8 @@ fn load(args: &WalkArgs) -> Result<Scenario> {
     if scenario.sha256 != p.scenario_sha256 {
         bail!("cannot replay {spec}: the scenario {} changed since the sweep ran (SHA-256 {} now, {} then)", p.scenario, scenario.sha256, p.scenario_sha256);
     }
+    check_content(p, Path::new(&p.scenario), &scenario.walk)
+        .map_err(|e| anyhow::anyhow!("cannot replay {spec}: {e}"))?;
     scenario.walk.perturb = Some(perturbation(&p.bounds, target.record.seed));
     scenario.walk.output.dir = Some(PathBuf::from(format!("out/replay_{}", target.record.run)));
     Ok(scenario)

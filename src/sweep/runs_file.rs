@@ -1,0 +1,149 @@
+//! Reading `runs.jsonl`: opened only as a regular file and never through a symbolic link, read
+//! a line at a time within [`RECORD_LINE_LIMIT`], so a file ending in NUL bytes or grown
+//! without bound is never read whole. A line longer than the limit, one cut short (no newline
+//! at its end: what a kill leaves) or one that is not a record is an error naming the file and
+//! the line; `--resume` first drops a cut-short last line ([`drop_partial_line`]).
+
+use std::fs::OpenOptions;
+use std::io::{BufReader, Read, Seek, SeekFrom};
+use std::os::unix::fs::OpenOptionsExt;
+use std::path::Path;
+
+use super::error::{io_at, SweepError};
+use super::record::RunRecord;
+use crate::input_file::{next_line, open_regular, InputFileError, Line, Links, RECORD_LINE_LIMIT};
+
+/// Calls `f(line, record, bytes)` for every record of `path` (line from 1, blank lines
+/// skipped).
+pub fn for_each_line(
+    path: &Path,
+    mut f: impl FnMut(usize, RunRecord, &[u8]) -> Result<(), SweepError>,
+) -> Result<(), SweepError> {
+    let file = open_regular(path, Links::Refuse)?;
+    let mut reader = BufReader::new(file);
+    let bad = |line: usize, message: String| SweepError::BadRecord {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    for n in 1.. {
+        let bytes =
+            match next_line(&mut reader, RECORD_LINE_LIMIT).map_err(io_at(path))? {
+                Line::End => return Ok(()),
+                Line::Whole(b) => b,
+                Line::Partial(_) => return Err(bad(
+                    n,
+                    "the line is cut short (no newline at its end): the sweep was stopped while \
+                     writing it; `walk sweep --resume` on its folder drops it"
+                        .into(),
+                )),
+                Line::TooLong => {
+                    return Err(bad(
+                        n,
+                        format!("longer than {RECORD_LINE_LIMIT} bytes, the longest record read"),
+                    ))
+                }
+            };
+        if bytes.iter().all(u8::is_ascii_whitespace) {
+            continue;
+        }
+        let rec: RunRecord = serde_json::from_slice(&bytes).map_err(|e| bad(n, e.to_string()))?;
+        f(n, rec, &bytes)?;
+    }
+    Ok(())
+}
+
+/// Truncates `path` after its last newline: a line cut short by a kill, and NUL bytes a crash
+/// left after it, are dropped. Reads the file backwards a block at a time; a last line longer
+/// than [`RECORD_LINE_LIMIT`] that is not all NUL bytes is an error. Never follows a link.
+pub fn drop_partial_line(path: &Path) -> Result<(), SweepError> {
+    const BLOCK: u64 = 1 << 16;
+    let mut f = match OpenOptions::new()
+        .read(true)
+        .write(true)
+        .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_CLOEXEC)
+        .open(path)
+    {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) if e.raw_os_error() == Some(libc::ELOOP) => {
+            return Err(InputFileError::Link { path: path.into() }.into())
+        }
+        Err(e) => return Err(io_at(path)(e)),
+    };
+    let meta = f.metadata().map_err(io_at(path))?;
+    if !meta.is_file() {
+        return Err(InputFileError::NotRegular { path: path.into() }.into());
+    }
+    let len = meta.len();
+    let (mut end, mut only_nul) = (len, true);
+    let keep = loop {
+        let start = end.saturating_sub(BLOCK);
+        let mut block = vec![0u8; (end - start) as usize];
+        f.seek(SeekFrom::Start(start)).map_err(io_at(path))?;
+        f.read_exact(&mut block).map_err(io_at(path))?;
+        if let Some(i) = block.iter().rposition(|&b| b == b'\n') {
+            break start + i as u64 + 1;
+        }
+        only_nul &= block.iter().all(|&b| b == 0);
+        if !only_nul && len - start > RECORD_LINE_LIMIT {
+            return Err(io_at(path)(std::io::Error::other(format!(
+                "its last line is longer than {RECORD_LINE_LIMIT} bytes, the longest record read"
+            ))));
+        }
+        if start == 0 {
+            break 0;
+        }
+        end = start;
+    };
+    if keep < len {
+        f.set_len(keep).map_err(io_at(path))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cut_short_line_and_nul_bytes_after_it_are_dropped() {
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("runs.jsonl");
+        let mut bytes = b"{\"a\":1}\n{\"b\":".to_vec();
+        bytes.extend(std::iter::repeat_n(0u8, 300_000));
+        std::fs::write(&p, &bytes).unwrap();
+        drop_partial_line(&p).unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"{\"a\":1}\n");
+        std::fs::write(&p, vec![0u8; 3 << 20]).unwrap();
+        drop_partial_line(&p).unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"");
+    }
+
+    #[test]
+    fn a_link_is_refused_and_its_target_left_alone() {
+        let tmp = tempfile::tempdir().unwrap();
+        let target = tmp.path().join("target");
+        std::fs::write(&target, b"x\ny").unwrap();
+        let link = tmp.path().join("runs.jsonl");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        let err = drop_partial_line(&link).unwrap_err().to_string();
+        assert!(err.contains("symbolic link"), "{err}");
+        assert_eq!(std::fs::read(&target).unwrap(), b"x\ny");
+        let err = for_each_line(&link, |_, _, _| Ok(())).unwrap_err();
+        assert!(err.to_string().contains("symbolic link"), "{err}");
+    }
+
+    #[test]
+    fn a_last_line_longer_than_the_limit_is_an_error() {
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("runs.jsonl");
+        std::fs::write(&p, vec![b'x'; RECORD_LINE_LIMIT as usize + (1 << 17)]).unwrap();
+        let err = drop_partial_line(&p).unwrap_err().to_string();
+        assert!(err.contains("longer than"), "{err}");
+        assert_eq!(
+            std::fs::metadata(&p).unwrap().len(),
+            RECORD_LINE_LIMIT + (1 << 17)
+        );
+    }
+}
