@@ -4,3 +4,7 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+
+mod identity_of_a_sweep;
+mod losing_a_users_results;
+mod sweep_reads;
