@@ -47,6 +47,9 @@ fn sweep_bounds(args: &SweepArgs, scenario: &Scenario) -> Result<Bounds> {
 /// Runs `walk sweep`.
 pub fn sweep(args: SweepArgs) -> Result<()> {
     let path = resolve_scenario(args.scenario.clone());
+    // Loaded from its absolute path, so the model and the files it reads are recorded as the
+    // same paths whatever the working folder of a later resume, merge or replay.
+    let path = std::fs::canonicalize(&path).unwrap_or(path);
     let scenario = Scenario::load(&path)?;
     let shard =
         Shard::from_settings(args.shard.as_deref(), args.shards).map_err(anyhow::Error::msg)?;
@@ -63,7 +66,7 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
     let cfg = SweepConfig {
         bounds: sweep_bounds(&args, &scenario)?,
         walk: scenario.walk,
-        scenario: std::fs::canonicalize(&path).unwrap_or(path),
+        scenario: path,
         scenario_sha256: scenario.sha256,
         runs: args.runs,
         seed: args.seed,
