@@ -27,10 +27,7 @@ pub struct ContentFile {
 /// file the model reads, the D-H table. A file that cannot be read (or a model that cannot be
 /// parsed) is an error naming it.
 pub fn sweep_files(scenario: &Path, walk: &WalkConfig) -> Result<Vec<ContentFile>, SweepError> {
-    let mut files = vec![
-        hashed(scenario, scenario)?,
-        hashed(&walk.model, &walk.model)?,
-    ];
+    let mut files = vec![hashed(scenario)?, hashed(&walk.model)?];
     for r in model_files(&walk.model)? {
         let sha256 = sha256_of(&r.resolved).map_err(|source| SweepError::Referenced {
             by: r.by.clone(),
@@ -42,14 +39,15 @@ pub fn sweep_files(scenario: &Path, walk: &WalkConfig) -> Result<Vec<ContentFile
         });
     }
     if let Some(dh) = &walk.arm.dh {
-        files.push(hashed(dh, dh)?);
+        files.push(hashed(dh)?);
     }
     Ok(files)
 }
 
-fn hashed(path: &Path, name: &Path) -> Result<ContentFile, SweepError> {
+/// `path` as given, with its hash.
+fn hashed(path: &Path) -> Result<ContentFile, SweepError> {
     Ok(ContentFile {
-        path: name.display().to_string(),
+        path: path.display().to_string(),
         sha256: sha256_of(path)?,
     })
 }

@@ -34,20 +34,27 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run many walks of a scenario on perturbed stations (no rendering) and summarise them.
+    ///
+    /// Writes OUT/runs.jsonl (one line per run, appended as each finishes), OUT/sweep.json (its
+    /// provenance) and OUT/summary.json. OUT/sweep.json lists every file the sweep reads with its SHA-256: the scenario, the
+    /// model, the files the model reads (includes, meshes, textures, height fields, skins,
+    /// found as MuJoCo finds them) and the D-H table. A sweep that stopped before it finished
+    /// is continued only with --resume (refused if a setting or a file differs, naming it; its
+    /// records checked: index in the sweep and the shard, once, seed derived from the sweep's)
+    /// and started over only with --force. Shard settings are all or nothing (see --shard).
     Sweep(SweepArgs),
     /// Combine the shards of a sweep into one runs.jsonl and summary.json.
+    ///
+    /// The shards must be of one sweep: the same provenance but for the shard, the same files
+    /// by content (named when one differs), each shard once. Every record is checked before
+    /// anything is written: its index within the sweep's runs and in its shard, recorded once,
+    /// its seed the one derived from the sweep's seed and its index, its success what its
+    /// numbers give at the sweep's tolerances; a refusal names the file and the line. --verify
+    /// K also replays K records and refuses the merge if one differs.
     Merge(MergeArgs),
 }
 
-/// Monte Carlo sweep: writes OUT/runs.jsonl (one line per run, appended as each finishes),
-/// OUT/sweep.json (its provenance) and OUT/summary.json.
-///
-/// The provenance lists every file the sweep reads with its SHA-256: the scenario, the model,
-/// the files the model reads (includes, meshes, textures, height fields, skins, found as MuJoCo
-/// finds them) and the D-H table. A sweep that stopped before it finished is continued only
-/// with --resume (refused if any setting or file differs, naming it; its records checked: index
-/// in the sweep and the shard, once, seed derived from the sweep's) and started over only with
-/// --force.
+// Monte Carlo sweep (the help is the `Sweep` variant's documentation).
 #[derive(Debug, clap::Args)]
 pub struct SweepArgs {
     /// Scenario every run walks; its `[perturb]` bounds are the sweep's unless the options below
@@ -105,12 +112,7 @@ pub struct SweepArgs {
     pub resume: bool,
 }
 
-/// Merge sweep shards: they must be shards of one sweep (the same provenance but for the shard,
-/// the same files by content: scenario, model, the files the model reads, D-H table), each
-/// shard once. Every record is checked before anything is written: its index within the
-/// sweep's runs and in its shard, recorded once, its seed the one derived from the sweep's seed
-/// and its index, its `success` what its numbers give at the sweep's tolerances; each refusal
-/// names the file and the line. `--verify K` also replays K records.
+// Merge sweep shards (the help is the `Merge` variant's documentation).
 #[derive(Debug, clap::Args)]
 pub struct MergeArgs {
     /// Shard output folders (each with a sweep.json and a runs.jsonl).
