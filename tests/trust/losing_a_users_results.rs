@@ -1,10 +1,13 @@
-//! A command that is refused changes nothing on disk: every check that can be made without
-//! running (camera names, frame sizes against the model's off-screen buffer, every range, the
-//! route) comes before the output folder is opened.
+//! A user's results are never lost by a command that looks harmless. A command that is refused
+//! changes nothing on disk: every check that can be made without running (camera names, frame
+//! sizes against the model's off-screen buffer, every range, the route) comes before the output
+//! folder is opened. A sweep that stopped before it finished is not started over without
+//! `--force`.
 
+use std::fs;
 use std::path::Path;
 
-use crate::common::fails;
+use crate::common::{self, fails, walk};
 use crate::folder_fixtures::{earlier_walk, snapshot};
 
 /// `walk ARGS -o out` fails naming `needle`, and `out` is as it was, byte for byte.
@@ -46,4 +49,43 @@ fn every_refused_command_leaves_the_earlier_walk_untouched() {
     ] {
         refused_before_the_folder_is_touched(tmp.path(), args, needle);
     }
+}
+
+#[test]
+fn a_killed_sweep_rerun_without_resume_is_refused_and_keeps_its_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let scenario = common::root().join("scenarios/default.toml");
+    let args = [
+        "sweep",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--runs",
+        "2",
+        "--threads",
+        "2",
+        "-o",
+        out.to_str().unwrap(),
+    ];
+    walk().args(args).assert().success();
+    // A finished sweep rerun without flags replaces itself, as it always did.
+    walk().args(args).assert().success();
+    // As a kill leaves it: the manifest still says running.
+    let manifest = out.join(".stationarm/manifest.json");
+    let text = fs::read_to_string(&manifest).unwrap();
+    assert!(text.contains("\"state\": \"complete\""), "{text}");
+    fs::write(
+        &manifest,
+        text.replace("\"state\": \"complete\"", "\"state\": \"running\""),
+    )
+    .unwrap();
+    let runs = fs::read(out.join("runs.jsonl")).unwrap();
+    let err = fails(&args);
+    assert!(
+        err.contains("stopped before it finished (2 runs on disk)")
+            && err.contains("pass --resume to continue it, or --force to start over"),
+        "{err}"
+    );
+    assert_eq!(fs::read(out.join("runs.jsonl")).unwrap(), runs);
+    walk().args(args).arg("--force").assert().success();
 }

@@ -6,8 +6,10 @@
 mod common;
 mod errors_that_mislead;
 mod folder_fixtures;
+mod identity_of_a_sweep;
 mod losing_a_users_results;
 mod model_checked_at_load;
 mod model_path_errors;
 mod reaching_outside_the_folder;
+mod sweep_reads;
 mod unbounded_reads;

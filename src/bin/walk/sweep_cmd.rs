@@ -47,13 +47,12 @@ fn sweep_bounds(args: &SweepArgs, scenario: &Scenario) -> Result<Bounds> {
 /// Runs `walk sweep`.
 pub fn sweep(args: SweepArgs) -> Result<()> {
     let path = resolve_scenario(args.scenario.clone());
+    // Loaded from its absolute path, so the model and the files it reads are recorded as the
+    // same paths whatever the working folder of a later resume, merge or replay.
+    let path = std::fs::canonicalize(&path).unwrap_or(path);
     let scenario = Scenario::load(&path)?;
-    let shard = match &args.shard {
-        Some(text) => Shard::parse(text).map_err(anyhow::Error::msg)?,
-        None => Shard::from_env(args.shards)
-            .map_err(anyhow::Error::msg)?
-            .unwrap_or(Shard::ALL),
-    };
+    let shard =
+        Shard::from_settings(args.shard.as_deref(), args.shards).map_err(anyhow::Error::msg)?;
     flag("--runs", "--runs", args.runs as f64)?;
     flag("--tolerance-mm", "--tolerance-mm", args.tolerance_mm)?;
     flag("--tolerance-deg", "--tolerance-deg", args.tolerance_deg)?;
@@ -67,7 +66,7 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
     let cfg = SweepConfig {
         bounds: sweep_bounds(&args, &scenario)?,
         walk: scenario.walk,
-        scenario: std::fs::canonicalize(&path).unwrap_or(path),
+        scenario: path,
         scenario_sha256: scenario.sha256,
         runs: args.runs,
         seed: args.seed,
@@ -121,6 +120,14 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         .tolerance_deg
         .map(|v| flag("--tolerance-deg", "--tolerance-deg", v))
         .transpose()?;
+    let verify = match args.verify {
+        Some(k) => flag("--verify", "--verify", k as f64)? as u64,
+        None => 0,
+    };
+    let threads = match args.threads {
+        Some(t) => flag("--threads", "--threads", t as f64)? as usize,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
     let outcome = merge_shards(&MergeConfig {
         shards: args.shards,
         out: args.out.clone(),
@@ -128,6 +135,8 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         allow_partial: args.allow_partial,
         tolerance_mm,
         tolerance_deg,
+        verify,
+        threads,
         command_line: std::env::args().collect(),
     })?;
     for note in &outcome.notes {
