@@ -193,6 +193,10 @@ fn video_pipes_raw_frames_to_ffmpeg() {
     )
     .unwrap();
     std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    // And a stand-in ffprobe beside it that takes the raw file for a video.
+    let probe = dir.path().join("ffprobe");
+    std::fs::write(&probe, "#!/bin/sh\necho video\n").unwrap();
+    std::fs::set_permissions(&probe, std::fs::Permissions::from_mode(0o755)).unwrap();
     let out = dir.path().join("out");
     walk()
         .env("FFMPEG", &fake)

@@ -130,6 +130,7 @@ fn an_unchanged_scene_is_written_without_rendering_again_and_equals_a_render() {
             compression: PngCompression::Fast,
             contexts,
             reuse_unchanged: true,
+            child_timeout: std::time::Duration::from_secs(60),
         };
         let mut p = FramePipeline::new(sim.model(), settings, None).unwrap();
         let mut q = sim.qpos().to_vec();
@@ -189,7 +190,8 @@ fn walk_binary(out: &Path, contexts: &str, ffmpeg: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
 }
 
-/// A stand-in ffmpeg that stores the raw frames it is fed in its output file.
+/// A stand-in ffmpeg that stores the raw frames it is fed in its output file, with a stand-in
+/// ffprobe beside it that takes that file for a video.
 fn fake_ffmpeg(dir: &Path) -> std::path::PathBuf {
     use std::os::unix::fs::PermissionsExt;
     let fake = dir.join("ffmpeg");
@@ -199,6 +201,9 @@ fn fake_ffmpeg(dir: &Path) -> std::path::PathBuf {
     )
     .unwrap();
     std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let probe = dir.join("ffprobe");
+    std::fs::write(&probe, "#!/bin/sh\necho video\n").unwrap();
+    std::fs::set_permissions(&probe, std::fs::Permissions::from_mode(0o755)).unwrap();
     fake
 }
 

@@ -335,6 +335,9 @@ fn apply_output(
     f.contexts = r
         .count("output.render_contexts", o.render_contexts)?
         .unwrap_or(f.contexts);
+    f.child_timeout_s = r
+        .num("output.child_timeout_s", o.child_timeout_s)?
+        .unwrap_or(f.child_timeout_s);
     f.camera = o.camera.unwrap_or(f.camera);
     if o.quality.is_some() {
         f.quality = o.quality;

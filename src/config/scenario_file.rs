@@ -200,6 +200,8 @@ section!(
         png_compression: PngCompression,
         /// Renderers drawing in parallel (worker processes on llvmpipe, threads on a GPU).
         render_contexts: usize,
+        /// Seconds a render worker or ffmpeg may go without progress before it is killed.
+        child_timeout_s: f64,
         /// Telemetry rows per simulated second.
         telemetry_hz: f64,
         /// Write a video.
@@ -304,6 +306,7 @@ impl OutputSection {
             quality: fr.quality,
             png_compression: Some(fr.compression),
             render_contexts: None,
+            child_timeout_s: Some(fr.child_timeout_s),
             telemetry_hz: Some(o.telemetry_hz),
             video: Some(o.video),
             plots: Some(o.plots),

@@ -129,6 +129,7 @@ fn validate_output(cfg: &WalkConfig) -> Result<(), ConfigError> {
         num("output.width", f64::from(fr.width))?;
         num("output.height", f64::from(fr.height))?;
         num("output.render_contexts", fr.contexts as f64)?;
+        num("output.child_timeout_s", fr.child_timeout_s)?;
     }
     Ok(())
 }

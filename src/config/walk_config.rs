@@ -186,6 +186,10 @@ pub struct FrameSettings {
     /// Renderers drawing in parallel (1: on the simulation thread; several: worker processes
     /// or threads, see [`crate::media::FramePipeline::new`]).
     pub contexts: usize,
+    /// How long a render worker or ffmpeg may go without progress (a frame answered, bytes of
+    /// a frame taken, its exit after its input ended) before it is killed and the walk fails
+    /// naming it, s.
+    pub child_timeout_s: f64,
 }
 
 impl Default for FrameSettings {
@@ -198,6 +202,7 @@ impl Default for FrameSettings {
             quality: Some(Quality::Default),
             compression: PngCompression::Fast,
             contexts: crate::media::default_contexts(),
+            child_timeout_s: 60.0,
         }
     }
 }

@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use super::WalkError;
 use crate::config::WalkConfig;
 use crate::media::{
-    find_ffmpeg, resolve_camera, write_apng, FfmpegPipe, FramePipeline, Framing, PipelineSettings,
+    find_ffmpeg, find_ffprobe, resolve_camera, write_apng, FfmpegPipe, FramePipeline, Framing,
+    PipelineSettings,
 };
 use crate::model::Foot;
 use crate::output::{
@@ -190,6 +191,7 @@ pub fn pipeline(
             f.width,
             f.height,
             f.fps,
+            std::time::Duration::from_secs_f64(f.child_timeout_s),
         )?),
         _ => None,
     };
@@ -201,6 +203,7 @@ pub fn pipeline(
         compression: f.compression,
         contexts: f.contexts,
         reuse_unchanged: true,
+        child_timeout: std::time::Duration::from_secs_f64(f.child_timeout_s),
     };
     Ok(Some((
         FramePipeline::new(sim.model(), settings, video)?,
@@ -218,7 +221,20 @@ pub fn write_media(
     spans: &[StepSpan],
 ) -> Result<(), WalkError> {
     match &outputs.video {
-        VideoChoice::Mp4(_) if report.frames > 0 => report.video = Some("walk.mp4".into()),
+        // The pipeline finished, so ffmpeg exited 0 and its file passed the checks of
+        // `FfmpegPipe::finish`; it is listed only if it is there.
+        VideoChoice::Mp4(ffmpeg)
+            if report.frames > 0 && outputs.folder.path("walk.mp4")?.is_file() =>
+        {
+            report.video = Some("walk.mp4".into());
+            if find_ffprobe(ffmpeg).is_none() {
+                report.notes.push(
+                    "no ffprobe found (in $FFPROBE, beside ffmpeg or on PATH): walk.mp4 was not \
+                     checked to be a readable video"
+                        .into(),
+                );
+            }
+        }
         VideoChoice::Apng if report.frames > 0 => {
             let fps = cfg.output.frames.as_ref().map_or(1.0, |f| f.fps);
             write_apng(

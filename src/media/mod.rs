@@ -6,12 +6,14 @@
 //! data of their own), planning.
 
 mod camera;
+mod child_watch;
 mod pipeline;
 mod png_file;
 mod quality;
 mod render;
 mod video;
 mod worker;
+mod worker_watch;
 
 use std::path::PathBuf;
 
@@ -26,7 +28,7 @@ pub use pipeline::{
 pub use png_file::{encode_png, read_png, write_png};
 pub use quality::{PngCompression, Quality};
 pub use render::{FrameState, Renderer};
-pub use video::{find_ffmpeg, write_apng, FfmpegPipe, VideoError};
+pub use video::{find_ffmpeg, find_ffprobe, write_apng, FfmpegPipe, VideoError};
 pub use worker::{
     enable_worker_processes, run_worker_if_asked, worker_processes_enabled, WORKER_ARG,
 };

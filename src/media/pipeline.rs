@@ -75,6 +75,10 @@ pub struct PipelineSettings {
     pub contexts: usize,
     /// Skip rendering a frame whose state equals the previous one's.
     pub reuse_unchanged: bool,
+    /// How long a render worker process may go without progress (ready after its setup, a
+    /// frame answered, its exit after its input ended) before it is killed and the pipeline
+    /// fails naming it.
+    pub child_timeout: std::time::Duration,
 }
 
 /// A frame on its way to the collector.
@@ -243,6 +247,14 @@ impl FramePipeline {
 
     /// Submits the next frame: the simulation's whole `qpos` now.
     pub fn submit(&mut self, qpos: &[f64]) -> Result<(), RenderError> {
+        self.submit_one(qpos).map_err(|e| match e {
+            // A thread stopped on an error of its own: that error says why.
+            RenderError::WriterStopped => self.take_error().unwrap_or(e),
+            e => e,
+        })
+    }
+
+    fn submit_one(&mut self, qpos: &[f64]) -> Result<(), RenderError> {
         if let Some(e) = self.take_error() {
             return Err(e);
         }

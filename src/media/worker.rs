@@ -27,25 +27,31 @@
 //!   unless a video takes them).
 //!
 //! A worker that dies is an error naming it and how it ended, never a hang: its standard output
-//! closes, and the pipeline stops waiting for it. Workers are waited for at the end and killed
-//! if the pipeline is dropped early; each inherits the parent's standard error.
+//! closes, and the pipeline stops waiting for it. A worker that stops answering (stopped,
+//! deadlocked, lost in a frame) is killed by the watchdog ([`super::worker_watch`]) after the
+//! progress timeout, and the error names it and what it was doing. Workers are waited for at
+//! the end and killed if the pipeline is dropped early; the standard error of each is drained
+//! by a thread, and its tail ends the worker's error.
 
 use std::ffi::OsStr;
 use std::io::{BufReader, BufWriter, Read, Write};
 use std::os::fd::AsFd;
 use std::process::{Child, ChildStdin, ChildStdout, Command, ExitCode, Stdio};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::SyncSender;
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 use mujoco_rs::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::camera::CameraChoice;
+use super::child_watch::{kill, wait_until, PipeTail};
 use super::pipeline::{store, Done, ErrorSlot, PipelineSettings};
 use super::png_file::encode_png;
 use super::render::{FrameState, Renderer};
+use super::worker_watch::{Watch, Watchdog, Watched};
 use super::{PngCompression, RenderError};
 
 /// The hidden first argument that makes a binary a render worker.
@@ -239,31 +245,30 @@ struct Worker {
     who: String,
     child: Arc<Mutex<Child>>,
     stdin: Option<BufWriter<ChildStdin>>,
-    /// Frames sent and not answered yet.
-    outstanding: Arc<AtomicUsize>,
+    /// What it is doing, for the watchdog.
+    watch: Arc<Watch>,
+    /// Its standard error, drained.
+    stderr: PipeTail,
     reader: Option<JoinHandle<()>>,
 }
 
 /// How a worker ended, for an error message: its exit status once it has exited, waiting at
 /// most two seconds for that (its output closed or broke, so it is on its way out).
 fn ended(child: &Mutex<Child>) -> String {
-    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(2);
-    loop {
-        match child.lock().map(|mut c| c.try_wait()) {
-            Ok(Ok(Some(status))) => return format!("it exited ({status})"),
-            Ok(Ok(None)) if std::time::Instant::now() < deadline => {
-                std::thread::sleep(std::time::Duration::from_millis(20));
-            }
-            Ok(Ok(None)) => return "it is still running".into(),
-            Ok(Err(e)) => return format!("waiting for it failed: {e}"),
-            Err(_) => return "its state is unknown".into(),
-        }
+    let deadline = Instant::now() + Duration::from_secs(2);
+    match wait_until(child, deadline) {
+        Ok(Some(status)) => format!("it exited ({status})"),
+        Ok(None) => "it is still running".into(),
+        Err(e) => format!("waiting for it failed: {e}"),
     }
 }
 
-/// The pipeline's worker processes.
+/// The pipeline's worker processes, watched.
 pub(crate) struct WorkerPool {
     workers: Vec<Worker>,
+    watchdog: Option<Watchdog>,
+    error: ErrorSlot,
+    timeout: Duration,
 }
 
 /// Starts render worker `k` (this program again, with [`WORKER_ARG`]) and returns it with its
@@ -277,7 +282,7 @@ fn spawn(
     cmd.arg(WORKER_ARG)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
-        .stderr(Stdio::inherit());
+        .stderr(Stdio::piped());
     if std::env::var_os("LP_NUM_THREADS").is_none() {
         cmd.env("LP_NUM_THREADS", lp_threads);
     }
@@ -290,11 +295,13 @@ fn spawn(
     })?;
     let who = format!("render worker {k} (process {})", child.id());
     let (stdin, stdout) = (child.stdin.take(), child.stdout.take());
+    let stderr = PipeTail::drain(child.stderr.take());
     let worker = Worker {
         who,
         child: Arc::new(Mutex::new(child)),
         stdin: stdin.map(|s| BufWriter::with_capacity(1 << 16, s)),
-        outstanding: Arc::new(AtomicUsize::new(0)),
+        watch: Arc::new(Watch::new()),
+        stderr,
         reader: None,
     };
     Ok((worker, stdout))
@@ -308,7 +315,10 @@ fn await_ready(
 ) -> Result<BufReader<ChildStdout>, RenderError> {
     let mut out = BufReader::with_capacity(1 << 20, out);
     match read_reply(&mut out, settings) {
-        Ok(Some(Reply::Ready)) => Ok(out),
+        Ok(Some(Reply::Ready)) => {
+            w.watch.ready();
+            Ok(out)
+        }
         Ok(Some(Reply::Error(message))) => Err(w.failed(message)),
         Ok(Some(Reply::Frame { .. })) => Err(w.failed("answered out of turn".into())),
         Ok(None) => {
@@ -325,7 +335,8 @@ fn await_ready(
 
 impl WorkerPool {
     /// Starts `n` workers rendering `model` as `settings` say, each sending its frames (with
-    /// the RGB pixels when `rgb`) to `results`; waits until every one is ready.
+    /// the RGB pixels when `rgb`) to `results`; waits until every one is ready. Each is
+    /// watched from its start with `settings.child_timeout`.
     pub(crate) fn start(
         model: &MjModel,
         settings: &PipelineSettings,
@@ -339,6 +350,9 @@ impl WorkerPool {
         let lp_threads = (cores / n).max(1).to_string();
         let mut pool = WorkerPool {
             workers: Vec::with_capacity(n),
+            watchdog: None,
+            error: Arc::clone(error),
+            timeout: settings.child_timeout,
         };
         let mut outputs = Vec::with_capacity(n);
         for k in 1..=n {
@@ -346,8 +360,68 @@ impl WorkerPool {
             pool.workers.push(worker);
             outputs.push(stdout);
         }
-        let setup = setup_bytes(model, settings, rgb)?;
-        for w in &mut pool.workers {
+        pool.watch();
+        pool.setup(model, settings, rgb)
+            .map_err(|e| pool.first_error(e))?;
+        for (k, out) in outputs.into_iter().enumerate() {
+            let w = &mut pool.workers[k];
+            let Some(out) = out else {
+                let e = w.failed("has no output".into());
+                return Err(pool.first_error(e));
+            };
+            let out = match await_ready(w, out, settings) {
+                Ok(out) => out,
+                Err(e) => return Err(pool.first_error(e)),
+            };
+            let (who, child, watch, stderr) = (
+                w.who.clone(),
+                Arc::clone(&w.child),
+                Arc::clone(&w.watch),
+                w.stderr.clone(),
+            );
+            let (s, results, error) = (settings.clone(), results.clone(), Arc::clone(error));
+            w.reader = Some(std::thread::spawn(move || {
+                let worker = ReaderSide {
+                    who: &who,
+                    child: &child,
+                    watch: &watch,
+                    stderr: &stderr,
+                };
+                read_results(&worker, out, &s, &results, &error)
+            }));
+        }
+        Ok(pool)
+    }
+
+    /// Starts the watchdog over every worker.
+    fn watch(&mut self) {
+        let watched = self
+            .workers
+            .iter()
+            .map(|w| Watched {
+                who: w.who.clone(),
+                child: Arc::clone(&w.child),
+                watch: Arc::clone(&w.watch),
+                stderr: w.stderr.clone(),
+            })
+            .collect();
+        self.watchdog = Some(Watchdog::start(
+            watched,
+            self.timeout,
+            Arc::clone(&self.error),
+        ));
+    }
+
+    /// Sends every worker its setup (a worker that does not take it is killed by the
+    /// watchdog, which ends the write).
+    fn setup(
+        &mut self,
+        model: &MjModel,
+        s: &PipelineSettings,
+        rgb: bool,
+    ) -> Result<(), RenderError> {
+        let setup = setup_bytes(model, s, rgb)?;
+        for w in &mut self.workers {
             let sent = match &mut w.stdin {
                 Some(s) => s.write_all(&setup).and_then(|()| s.flush()),
                 None => Err(std::io::ErrorKind::BrokenPipe.into()),
@@ -356,22 +430,17 @@ impl WorkerPool {
                 return Err(w.failed(format!("took no setup ({e})")));
             }
         }
-        for (w, out) in pool.workers.iter_mut().zip(outputs) {
-            let Some(out) = out else {
-                return Err(w.failed("has no output".into()));
-            };
-            let out = await_ready(w, out, settings)?;
-            let (who, child, outstanding) = (
-                w.who.clone(),
-                Arc::clone(&w.child),
-                Arc::clone(&w.outstanding),
-            );
-            let (s, results, error) = (settings.clone(), results.clone(), Arc::clone(error));
-            w.reader = Some(std::thread::spawn(move || {
-                read_results(&who, out, &child, &outstanding, &s, &results, &error)
-            }));
-        }
-        Ok(pool)
+        Ok(())
+    }
+
+    /// The watchdog's error when it killed a worker (the cause of `e`, a closed pipe), else
+    /// `e`.
+    fn first_error(&self, e: RenderError) -> RenderError {
+        self.error
+            .lock()
+            .ok()
+            .and_then(|mut s| s.take())
+            .unwrap_or(e)
     }
 
     /// Sends a frame to the worker with the fewest frames outstanding.
@@ -379,9 +448,9 @@ impl WorkerPool {
         let w = self
             .workers
             .iter_mut()
-            .min_by_key(|w| w.outstanding.load(Ordering::SeqCst))
+            .min_by_key(|w| w.watch.outstanding())
             .ok_or(RenderError::WriterStopped)?;
-        w.outstanding.fetch_add(1, Ordering::SeqCst);
+        w.watch.sent(state.index);
         let mut job = Vec::with_capacity(12 + 8 * state.qpos.len());
         job.extend_from_slice(&(state.index as u64).to_le_bytes());
         job.extend_from_slice(&(state.qpos.len() as u32).to_le_bytes());
@@ -392,16 +461,22 @@ impl WorkerPool {
             Some(s) => s.write_all(&job).and_then(|()| s.flush()),
             None => Err(std::io::ErrorKind::BrokenPipe.into()),
         };
-        sent.map_err(|e| {
-            let how = ended(&w.child);
-            w.failed(format!("stopped taking frames ({e}): {how}"))
-        })
+        let e = match sent {
+            Ok(()) => return Ok(()),
+            Err(e) => {
+                let how = ended(&w.child);
+                w.failed(format!("stopped taking frames ({e}): {how}"))
+            }
+        };
+        Err(self.first_error(e))
     }
 
-    /// Ends the input of every worker, waits until each has answered its frames and exited.
+    /// Ends the input of every worker, waits until each has answered its frames and exited
+    /// (the watchdog kills one that does not within the timeout).
     pub(crate) fn finish(&mut self) -> Result<(), RenderError> {
         for w in &mut self.workers {
             w.stdin = None;
+            w.watch.closing();
         }
         let mut result = Ok(());
         for w in &mut self.workers {
@@ -410,39 +485,46 @@ impl WorkerPool {
                     result = Err(RenderError::WorkerPanicked);
                 }
             }
-            let status = w.child.lock().map(|mut c| c.wait());
-            let failed = match status {
-                Ok(Ok(s)) if s.success() => None,
-                Ok(Ok(s)) => Some(format!("exited ({s})")),
-                Ok(Err(e)) => Some(format!("could not be waited for: {e}")),
-                Err(_) => Some("its state is unknown".into()),
+            // The watchdog kills it past the timeout; this deadline is only a backstop.
+            let deadline = Instant::now() + self.timeout + Duration::from_secs(5);
+            let failed = match wait_until(&w.child, deadline) {
+                Ok(Some(s)) if s.success() => None,
+                Ok(Some(s)) => Some(format!("exited ({s})")),
+                Ok(None) => {
+                    kill(&w.child);
+                    Some("did not exit after its last frame: killed it".into())
+                }
+                Err(e) => Some(format!("could not be waited for: {e}")),
             };
+            w.watch.done();
             if let (Some(m), true) = (failed, result.is_ok()) {
                 result = Err(w.failed(m));
             }
         }
+        self.watchdog = None;
         result
     }
 }
 
 impl Worker {
+    /// Its error: `message`, then what it last wrote to its standard error.
     fn failed(&self, message: String) -> RenderError {
+        self.stderr.settle(Duration::from_millis(500));
         RenderError::Worker {
             who: self.who.clone(),
-            message,
+            message: format!("{message}{}", self.stderr.shown()),
         }
     }
 }
 
 impl Drop for WorkerPool {
     fn drop(&mut self) {
+        self.watchdog = None;
         for w in &mut self.workers {
             w.stdin = None;
-            if let Ok(mut c) = w.child.lock() {
-                // Finished workers were waited for: kill and wait then do nothing.
-                let _ = c.kill();
-                let _ = c.wait();
-            }
+            // Finished workers were waited for: kill and wait then do nothing.
+            kill(&w.child);
+            w.watch.done();
             if let Some(r) = w.reader.take() {
                 let _ = r.join();
             }
@@ -528,30 +610,37 @@ fn read_reply(input: &mut impl Read, s: &PipelineSettings) -> Result<Option<Repl
     }
 }
 
+/// The worker a reader thread reads, for its errors and the watchdog.
+struct ReaderSide<'a> {
+    who: &'a str,
+    child: &'a Mutex<Child>,
+    watch: &'a Watch,
+    stderr: &'a PipeTail,
+}
+
 /// A worker's frames into the collector, until its output ends; an early end is an error
-/// naming the worker and how it ended.
+/// naming the worker, how it ended and what it last wrote to its standard error.
 fn read_results(
-    who: &str,
+    w: &ReaderSide<'_>,
     mut input: BufReader<ChildStdout>,
-    child: &Mutex<Child>,
-    outstanding: &AtomicUsize,
     s: &PipelineSettings,
     results: &SyncSender<(usize, Done)>,
     error: &ErrorSlot,
 ) {
     let fail = |message: String| {
+        w.stderr.settle(Duration::from_millis(500));
         store(
             error,
             RenderError::Worker {
-                who: who.to_string(),
-                message,
+                who: w.who.to_string(),
+                message: format!("{message}{}", w.stderr.shown()),
             },
         )
     };
     loop {
         match read_reply(&mut input, s) {
             Ok(Some(Reply::Frame { index, png, rgb })) => {
-                outstanding.fetch_sub(1, Ordering::SeqCst);
+                w.watch.answered();
                 let done = Done::Image {
                     rgb,
                     png: Some(png),
@@ -559,20 +648,21 @@ fn read_results(
                 if results.send((index, done)).is_err() {
                     return; // The collector stopped; dropping the output stops the worker.
                 }
+                w.watch.delivered();
             }
             Ok(Some(Reply::Error(message))) => return fail(message),
             Ok(Some(Reply::Ready)) => return fail("answered out of turn".into()),
             Ok(None) => {
-                let left = outstanding.load(Ordering::SeqCst);
+                let left = w.watch.outstanding();
                 if left > 0 {
                     fail(format!(
                         "stopped with {left} frame(s) unanswered: {}",
-                        ended(child)
+                        ended(w.child)
                     ));
                 }
                 return;
             }
-            Err(e) => return fail(format!("{}: {}", message(e), ended(child))),
+            Err(e) => return fail(format!("{}: {}", message(e), ended(w.child))),
         }
     }
 }

@@ -4,3 +4,6 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+
+mod hangs_of_children;
+mod video_reported_only_when_written;
