@@ -165,7 +165,7 @@ fn a_stopped_render_worker_hangs_the_walk_for_ever() {
         "-o",
         out.to_str().unwrap(),
     ];
-    let child = start_walk(&args, &[]);
+    let mut child = start_walk(&args, &[]);
     // Stop a worker once frames come out: it is rendering then.
     let t = Instant::now();
     let stopped = loop {
@@ -175,20 +175,23 @@ fn a_stopped_render_worker_hangs_the_walk_for_ever() {
             signal(workers[0], libc::SIGSTOP);
             break Some(workers[0]);
         }
-        if t.elapsed() > HUNG || frames > 40 {
-            break None; // No worker processes here (a GPU renders on threads).
+        // Ended before a worker was seen rendering (a GPU renders on threads).
+        if t.elapsed() > HUNG || child.try_wait().unwrap().is_some() {
+            break None;
         }
-        std::thread::sleep(Duration::from_millis(10));
+        std::thread::sleep(Duration::from_millis(5));
     };
     let (output, _) = bounded(child);
     let Some(pid) = stopped else {
-        eprintln!("no render worker process seen: frames render on threads here");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(output.status.success(), "{stderr}");
+        eprintln!("no render worker process seen rendering: frames render on threads here");
         return;
     };
     let stopped_at = t.elapsed();
     let line = error_line(&output);
     assert!(
-        line.contains(&format!("render worker"))
+        line.contains("render worker")
             && line.contains(&format!("(process {pid})"))
             && line.contains("stopped answering")
             && line.contains("rendering frame")
