@@ -152,8 +152,11 @@ fn signal(pid: u32, signal: libc::c_int) {
     unsafe { libc::kill(pid as libc::pid_t, signal) };
 }
 
-#[test]
-fn a_stopped_render_worker_hangs_the_walk_for_ever() {
+/// Runs a walk with two render workers and SIGSTOPs the first once `frames` frames are on disk;
+/// checks the walk ended within the timeout (1 s) and the worker was killed and reaped.
+/// Returns the error line and the worker's pid; `None` where no worker process was seen (a
+/// GPU renders on threads), after checking that walk succeeded.
+fn stop_a_worker(frames: usize) -> Option<(String, u32)> {
     let dir = tempfile::tempdir().unwrap();
     let scenario = scenario(dir.path(), 1.0);
     let out = dir.path().join("out");
@@ -166,42 +169,29 @@ fn a_stopped_render_worker_hangs_the_walk_for_ever() {
         out.to_str().unwrap(),
     ];
     let mut child = start_walk(&args, &[]);
-    // Stop a worker once frames come out: it is rendering then.
     let t = Instant::now();
     let stopped = loop {
-        let frames = std::fs::read_dir(out.join("frames")).map_or(0, |d| d.count());
+        let written = std::fs::read_dir(out.join("frames")).map_or(0, |d| d.count());
         let workers = workers_of(child.id());
-        if frames > 0 && !workers.is_empty() {
+        if written >= frames && !workers.is_empty() {
             signal(workers[0], libc::SIGSTOP);
             break Some(workers[0]);
         }
-        // Ended before a worker was seen rendering (a GPU renders on threads).
         if t.elapsed() > HUNG || child.try_wait().unwrap().is_some() {
             break None;
         }
-        std::thread::sleep(Duration::from_millis(5));
+        std::thread::sleep(Duration::from_millis(2));
     };
     let (output, _) = bounded(child);
     let Some(pid) = stopped else {
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert!(output.status.success(), "{stderr}");
-        eprintln!("no render worker process seen rendering: frames render on threads here");
-        return;
+        eprintln!("no render worker process seen: frames render on threads here");
+        return None;
     };
-    let stopped_at = t.elapsed();
+    let took = t.elapsed();
     let line = error_line(&output);
-    assert!(
-        line.contains("render worker")
-            && line.contains(&format!("(process {pid})"))
-            && line.contains("stopped answering")
-            && line.contains("rendering frame")
-            && line.contains("killed it"),
-        "{line}"
-    );
-    assert!(
-        stopped_at < Duration::from_secs(30),
-        "the walk ended {stopped_at:?} after it started"
-    );
+    assert!(took < Duration::from_secs(30), "the walk took {took:?}");
     let finished = Instant::now();
     while !gone(pid) && finished.elapsed() < Duration::from_secs(5) {
         std::thread::sleep(Duration::from_millis(20));
@@ -210,9 +200,38 @@ fn a_stopped_render_worker_hangs_the_walk_for_ever() {
         signal(pid, libc::SIGKILL);
         panic!("the stopped worker {pid} was left behind");
     }
+    if frames > 0 {
+        let kept = out.join("frames").read_dir().unwrap().count();
+        assert!(kept >= frames, "frames kept: {kept}");
+    }
+    Some((line, pid))
+}
+
+#[test]
+fn a_stopped_render_worker_hangs_the_walk_for_ever() {
+    let Some((line, pid)) = stop_a_worker(1) else {
+        return;
+    };
     assert!(
-        out.join("frames").read_dir().unwrap().count() > 0,
-        "frames kept"
+        line.contains(&format!(
+            "render worker 1 (process {pid}): stopped answering"
+        )) && line.contains("no progress for 1 s (output.child_timeout_s) while rendering frame")
+            && line.contains("killed it"),
+        "{line}"
+    );
+}
+
+#[test]
+fn a_render_worker_stopped_before_it_is_ready_hangs_the_walk_for_ever() {
+    let Some((line, pid)) = stop_a_worker(0) else {
+        return;
+    };
+    // Stopped as soon as it was seen: while it loads the model, or on its first frames.
+    assert!(
+        line.contains(&format!(
+            "render worker 1 (process {pid}): stopped answering"
+        )) && line.contains("killed it"),
+        "{line}"
     );
 }
 
