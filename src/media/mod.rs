@@ -69,8 +69,8 @@ pub enum RenderError {
     /// A PNG could not be encoded.
     #[error("PNG encoding failed: {0}")]
     Encode(String),
-    /// A frame could not be written.
-    #[error("cannot write {path}: {source}")]
+    /// A frame could not be written (the OS error is the source: a chain prints it once).
+    #[error("cannot write {path}")]
     Write {
         /// File.
         path: PathBuf,
@@ -102,4 +102,24 @@ pub enum RenderError {
         /// What happened.
         message: String,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_frame_write_error_names_the_file_and_the_os_error_once() {
+        let e = RenderError::Write {
+            path: "out/frames/frame_000039.png".into(),
+            source: std::io::Error::from_raw_os_error(28),
+        };
+        let chain = crate::exec::error_chain(&e);
+        assert!(
+            chain.starts_with("cannot write out/frames/frame_000039.png: "),
+            "{chain}"
+        );
+        let os = std::io::Error::from_raw_os_error(28).to_string();
+        assert_eq!(chain.matches(&os).count(), 1, "{chain}");
+    }
 }
