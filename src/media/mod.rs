@@ -6,12 +6,14 @@
 //! data of their own), planning.
 
 mod camera;
+mod child_watch;
 mod pipeline;
 mod png_file;
 mod quality;
 mod render;
 mod video;
 mod worker;
+mod worker_watch;
 
 use std::path::PathBuf;
 
@@ -26,7 +28,7 @@ pub use pipeline::{
 pub use png_file::{encode_png, read_png, write_png};
 pub use quality::{PngCompression, Quality};
 pub use render::{check_size, FrameState, Renderer};
-pub use video::{find_ffmpeg, write_apng, FfmpegPipe, VideoError};
+pub use video::{find_ffmpeg, find_ffprobe, write_apng, FfmpegPipe, VideoError};
 pub use worker::{
     enable_worker_processes, run_worker_if_asked, worker_processes_enabled, WORKER_ARG,
 };
@@ -67,8 +69,8 @@ pub enum RenderError {
     /// A PNG could not be encoded.
     #[error("PNG encoding failed: {0}")]
     Encode(String),
-    /// A frame could not be written.
-    #[error("cannot write {path}: {source}")]
+    /// A frame could not be written (the OS error is the source: a chain prints it once).
+    #[error("cannot write {path}")]
     Write {
         /// File.
         path: PathBuf,
@@ -100,4 +102,24 @@ pub enum RenderError {
         /// What happened.
         message: String,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_frame_write_error_names_the_file_and_the_os_error_once() {
+        let e = RenderError::Write {
+            path: "out/frames/frame_000039.png".into(),
+            source: std::io::Error::from_raw_os_error(28),
+        };
+        let chain = crate::exec::error_chain(&e);
+        assert!(
+            chain.starts_with("cannot write out/frames/frame_000039.png: "),
+            "{chain}"
+        );
+        let os = std::io::Error::from_raw_os_error(28).to_string();
+        assert_eq!(chain.matches(&os).count(), 1, "{chain}");
+    }
 }

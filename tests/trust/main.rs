@@ -6,6 +6,7 @@
 mod common;
 mod errors_that_mislead;
 mod folder_fixtures;
+mod hangs_of_children;
 mod identity_of_a_sweep;
 mod losing_a_users_results;
 mod model_checked_at_load;
@@ -13,3 +14,4 @@ mod model_path_errors;
 mod reaching_outside_the_folder;
 mod sweep_reads;
 mod unbounded_reads;
+mod video_reported_only_when_written;
