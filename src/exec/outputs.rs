@@ -90,12 +90,7 @@ pub fn open(cfg: &WalkConfig, steps: usize) -> Result<Option<Outputs>, WalkError
     let (mut sequences, mut dirs) = (Vec::new(), Vec::new());
     if cfg.output.frames.is_some() {
         dirs.push(FRAMES.to_string());
-        sequences.push(Sequence {
-            dir: FRAMES.into(),
-            prefix: "frame_".into(),
-            digits: 6,
-            suffix: ".png".into(),
-        });
+        sequences.push(frames_sequence());
     }
     if cfg.output.plots {
         dirs.push(PLOTS.to_string());
@@ -120,6 +115,34 @@ pub fn open(cfg: &WalkConfig, steps: usize) -> Result<Option<Outputs>, WalkError
         notes,
         scenario: cfg.output.scenario.clone(),
     }))
+}
+
+/// The numbered frames in the folder's `frames/` (counted when the pipeline stopped before it
+/// could say how many it wrote).
+pub fn frames_on_disk(outputs: &Outputs) -> usize {
+    let sequence = frames_sequence();
+    let Ok(dir) = outputs.folder.path(FRAMES) else {
+        return 0;
+    };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    entries
+        .flatten()
+        .filter(|e| {
+            let rel = format!("{FRAMES}/{}", e.file_name().to_string_lossy());
+            sequence.matches(&rel) && e.file_type().is_ok_and(|t| t.is_file())
+        })
+        .count()
+}
+
+fn frames_sequence() -> Sequence {
+    Sequence {
+        dir: FRAMES.into(),
+        prefix: "frame_".into(),
+        digits: 6,
+        suffix: ".png".into(),
+    }
 }
 
 /// The telemetry writer.

@@ -320,7 +320,11 @@ fn walk_and_write(
                 }
             }
         }
-        Err(e) => failure = failure.or(Some((runner.status.step, e, held))),
+        Err(e) => {
+            // What the stopped pipeline wrote is on disk: the report counts it.
+            report.frames = outputs.as_deref().map_or(0, outputs::frames_on_disk);
+            failure = failure.or(Some((runner.status.step, e, held)));
+        }
     }
     failure.map(|(step, e, h)| (step, e, h.or(held)))
 }

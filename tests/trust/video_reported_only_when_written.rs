@@ -46,6 +46,15 @@ fn an_ffmpeg_that_exits_0_without_writing_is_reported_as_having_written_walk_mp4
         .contains("wrote no walk.mp4"));
     assert!(!out.join("walk.mp4").exists());
     assert!(frames(&out) > 0, "the frames are kept");
+    assert_eq!(
+        r["frames"].as_u64(),
+        Some(frames(&out) as u64),
+        "report.json counts the frames on disk"
+    );
+    assert!(
+        stdout.contains(&format!("{} frames in", frames(&out))),
+        "{stdout}"
+    );
 }
 
 #[test]

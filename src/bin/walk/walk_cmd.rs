@@ -145,32 +145,11 @@ pub fn walk(args: WalkArgs) -> Result<()> {
             r.steps.len(),
             r.sim_time_s,
             started.elapsed().as_secs_f64(),
-            frames_written(r, cfg.output.dir.as_deref())
+            r.frames
         ));
         print_report(r, cfg.output.dir.as_deref())?;
     }
     result.map(|_| ()).map_err(anyhow::Error::new)
-}
-
-/// The frames the walk wrote: the report's count, or, when the walk stopped before it
-/// counted them, those on disk.
-fn frames_written(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> usize {
-    if r.frames > 0 {
-        return r.frames;
-    }
-    let Some(Ok(entries)) = dir.map(|d| std::fs::read_dir(d.join("frames"))) else {
-        return 0;
-    };
-    entries
-        .flatten()
-        .filter(|e| {
-            let name = e.file_name().to_string_lossy().into_owned();
-            let digits = name
-                .strip_prefix("frame_")
-                .and_then(|n| n.strip_suffix(".png"));
-            digits.is_some_and(|d| d.len() == 6 && d.bytes().all(|b| b.is_ascii_digit()))
-        })
-        .count()
 }
 
 /// The outcome and, of the files the report names, those that are there.
@@ -179,11 +158,13 @@ fn print_report(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> Resul
     let Some(dir) = dir else { return Ok(()) };
     let out = dir.display();
     let there = |rel: &str| dir.join(rel).is_file();
-    let frames = frames_written(r, Some(dir));
-    if r.frames == 0 && frames > 0 {
-        say!("{frames} frames in {out}/frames/ (written before the walk stopped)")?;
+    if r.frames > 0 && r.camera.is_none() {
+        say!(
+            "{} frames in {out}/frames/ (written before the walk stopped)",
+            r.frames
+        )?;
     }
-    if r.frames > 0 {
+    if r.frames > 0 && r.camera.is_some() {
         say!(
             "{} frames in {out}/frames/ ({} fps, camera {}; {} rendered, {} unchanged; {})",
             r.frames,
