@@ -251,6 +251,61 @@ mod tests {
     }
 
     #[test]
+    fn the_limits_are_those_readme_documents() {
+        const MIB: u64 = 1024 * 1024;
+        assert_eq!(SCENARIO_LIMIT, MIB);
+        assert_eq!(DH_TABLE_LIMIT, MIB);
+        assert_eq!(MANIFEST_LIMIT, 16 * MIB);
+        assert_eq!(SWEEP_JSON_LIMIT, MIB);
+        assert_eq!(RECORD_LINE_LIMIT, MIB);
+    }
+
+    #[test]
+    fn each_refusal_says_why_without_the_path_and_only_a_missing_file_is_missing() {
+        let path = PathBuf::from("/x/f");
+        let io = std::io::Error::from_raw_os_error(libc::EACCES);
+        let cases = [
+            (
+                InputFileError::Missing { path: path.clone() },
+                "does not exist",
+            ),
+            (
+                InputFileError::Directory { path: path.clone() },
+                "is a directory, not a file",
+            ),
+            (
+                InputFileError::NotRegular { path: path.clone() },
+                "is not a regular file",
+            ),
+            (
+                InputFileError::Link { path: path.clone() },
+                "is a symbolic link",
+            ),
+            (
+                InputFileError::TooLarge {
+                    path: path.clone(),
+                    limit: 7,
+                },
+                "is larger than 7 bytes",
+            ),
+            (
+                InputFileError::Io {
+                    path: path.clone(),
+                    source: io,
+                },
+                "cannot be read: Permission denied",
+            ),
+        ];
+        for (k, (e, why)) in cases.iter().enumerate() {
+            assert!(e.reason().starts_with(why), "{}", e.reason());
+            assert!(!e.reason().contains("/x/f"), "{}", e.reason());
+            assert!(e.to_string().contains("/x/f"), "{e}");
+            assert_eq!(e.path(), path);
+            assert_eq!(e.is_missing(), k == 0, "{e}");
+        }
+    }
+
+    #[test]
     fn a_file_over_its_limit_is_refused_and_one_at_it_is_read() {
         let tmp = tempfile::tempdir().unwrap();
         let path = tmp.path().join("f");
