@@ -103,12 +103,13 @@ pub fn resolve(root: &Path, rel: &str) -> Result<PathBuf, OutputError> {
 }
 
 /// Refuses a link, or anything but a plain file, among `s`'s numbered files in `root`: the
-/// run removes and writes those names.
-pub fn check_sequence(root: &Path, s: &Sequence) -> Result<(), OutputError> {
+/// run removes and writes those names. Returns the first (by name) of those there are.
+pub fn check_sequence(root: &Path, s: &Sequence) -> Result<Option<String>, OutputError> {
     let dir = resolve(root, &s.dir)?;
     let Ok(entries) = fs::read_dir(&dir) else {
-        return Ok(());
+        return Ok(None);
     };
+    let mut first: Option<String> = None;
     for e in entries {
         let e = e.map_err(io_at(&dir))?;
         let rel = format!("{}/{}", s.dir, e.file_name().to_string_lossy());
@@ -122,8 +123,11 @@ pub fn check_sequence(root: &Path, s: &Sequence) -> Result<(), OutputError> {
         if !kind.is_file() {
             return Err(OutputError::NotAFile { path: e.path() });
         }
+        if first.as_ref().is_none_or(|f| rel < *f) {
+            first = Some(rel);
+        }
     }
-    Ok(())
+    Ok(first)
 }
 
 #[cfg(test)]

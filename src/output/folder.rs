@@ -13,6 +13,7 @@ use std::io::Write;
 use std::path::{Component, Path, PathBuf};
 
 use super::confine::{check_manifest, check_sequence, resolve};
+use super::created_paths::CreatedPaths;
 use super::error::{io_at, OutputError};
 use super::lock::{acquire, FolderLock, Holder};
 use super::manifest::{Manifest, RunKind, RunState, Sequence};
@@ -25,7 +26,9 @@ pub const META_DIR: &str = ".stationarm";
 #[derive(Debug)]
 pub struct OutputFolder {
     root: PathBuf,
-    _lock: FolderLock,
+    /// Dropped before the lock: undone while the folder is still held.
+    created: CreatedPaths,
+    lock: FolderLock,
     earlier: Option<Manifest>,
     manifest: Manifest,
     notes: Vec<String>,
@@ -168,15 +171,26 @@ impl OutputFolder {
         };
         refuse(read_manifest(dir)?.as_ref())?;
         let meta = dir.join(META_DIR);
+        let mut created = CreatedPaths::default();
+        created.folders_missing_up_to(&meta);
         fs::create_dir_all(&meta).map_err(io_at(&meta))?;
+        let (lock, previous, lock_created) = acquire(dir, &meta)?;
+        if lock_created {
+            created.file(meta.join("lock"));
+        }
+        // Under the lock: the folder as the last holder left it.
+        let earlier = match read_manifest(dir).and_then(|m| refuse(m.as_ref()).map(|()| m)) {
+            Ok(m) => m,
+            Err(e) => {
+                // Undone while the lock is still held.
+                drop(created);
+                return Err(e);
+            }
+        };
         let me = Holder {
             pid: std::process::id(),
             started: now_rfc3339(),
         };
-        let (lock, previous) = acquire(dir, &meta, &me)?;
-        // Under the lock: the folder as the last holder left it.
-        let earlier = read_manifest(dir)?;
-        refuse(earlier.as_ref())?;
         let mut notes = Vec::new();
         if let (Some(m), Some(p)) = (&earlier, previous) {
             if m.state == RunState::Running {
@@ -199,7 +213,8 @@ impl OutputFolder {
         };
         Ok(OutputFolder {
             root: dir.to_path_buf(),
-            _lock: lock,
+            created,
+            lock,
             earlier,
             manifest,
             notes,
@@ -246,6 +261,11 @@ impl OutputFolder {
         keep: &[&str],
     ) -> Result<(), OutputError> {
         self.check_declared(&files, &sequences, &dirs)?;
+        self.lock.claim(&Holder {
+            pid: self.manifest.pid,
+            started: self.manifest.started.clone(),
+        })?;
+        self.created.keep();
         // Write-ahead: the union of old and new, so a kill from here on leaves a folder whose
         // manifest lists everything in it.
         let earlier = self.earlier.clone();
@@ -294,8 +314,18 @@ impl OutputFolder {
         for d in dirs.iter().chain(&earlier.dirs) {
             resolve(&self.root, d)?;
         }
-        for s in sequences.iter().chain(&earlier.sequences) {
+        for s in &earlier.sequences {
             check_sequence(&self.root, s)?;
+        }
+        for s in sequences {
+            // Numbered files no earlier run's sequence lists are someone else's.
+            let first = check_sequence(&self.root, s)?;
+            if let Some(file) = first.filter(|_| !earlier.sequences.contains(s)) {
+                return Err(OutputError::Clash {
+                    path: self.root.clone(),
+                    file,
+                });
+            }
         }
         for f in &earlier.files {
             resolve(&self.root, f)?;

@@ -24,7 +24,8 @@ pub struct Holder {
 /// The held lock; released when dropped.
 #[derive(Debug)]
 pub struct FolderLock {
-    _file: File,
+    file: File,
+    path: std::path::PathBuf,
 }
 
 /// Opens (or creates) the lock file: never through a link, never blocking on a FIFO, and only
@@ -57,15 +58,18 @@ fn read_holder(file: &File) -> std::io::Result<Option<Holder>> {
 /// The most of the lock file read: a holder's record is a few dozen bytes.
 const HOLDER_LIMIT: u64 = 4096;
 
-/// Takes the lock of `meta` (the `.stationarm` folder) for `me`. Returns the lock and the
-/// previous holder recorded in the file, if any (a finished or killed run).
+/// Takes the lock of `meta` (the `.stationarm` folder), failing at once when another run holds
+/// it. Returns the lock, the previous holder recorded in the file, if any (a finished or killed
+/// run), and whether the lock file was created now. The file names its new holder only once
+/// the run claims the folder ([`FolderLock::claim`]): a run refused before that leaves the
+/// previous holder's record as it was.
 pub fn acquire(
     folder: &Path,
     meta: &Path,
-    me: &Holder,
-) -> Result<(FolderLock, Option<Holder>), OutputError> {
+) -> Result<(FolderLock, Option<Holder>, bool), OutputError> {
     let path = meta.join("lock");
-    let mut file = open_lock_file(&path)?;
+    let existed = std::fs::symlink_metadata(&path).is_ok();
+    let file = open_lock_file(&path)?;
     match file.try_lock() {
         Ok(()) => {}
         Err(std::fs::TryLockError::WouldBlock) => {
@@ -79,10 +83,20 @@ pub fn acquire(
         Err(std::fs::TryLockError::Error(e)) => return Err(io_at(&path)(e)),
     }
     let previous = read_holder(&file).map_err(io_at(&path))?;
-    let me_json = serde_json::to_string(me).map_err(|e| io_at(&path)(e.into()))?;
-    file.set_len(0).map_err(io_at(&path))?;
-    file.seek(SeekFrom::Start(0)).map_err(io_at(&path))?;
-    file.write_all(me_json.as_bytes()).map_err(io_at(&path))?;
-    file.flush().map_err(io_at(&path))?;
-    Ok((FolderLock { _file: file }, previous))
+    Ok((FolderLock { file, path }, previous, !existed))
+}
+
+impl FolderLock {
+    /// Records `me` as the folder's holder, for a second run to name.
+    pub fn claim(&mut self, me: &Holder) -> Result<(), OutputError> {
+        let path = &self.path;
+        let me_json = serde_json::to_string(me).map_err(|e| io_at(path)(e.into()))?;
+        self.file.set_len(0).map_err(io_at(path))?;
+        self.file.seek(SeekFrom::Start(0)).map_err(io_at(path))?;
+        self.file
+            .write_all(me_json.as_bytes())
+            .map_err(io_at(path))?;
+        self.file.flush().map_err(io_at(path))?;
+        Ok(())
+    }
 }

@@ -5,6 +5,7 @@
 //! deleted or overwritten. Must not touch: MuJoCo, planning.
 
 mod confine;
+mod created_paths;
 mod error;
 mod estimate;
 mod folder;

@@ -8,7 +8,7 @@ use std::fs;
 use std::path::Path;
 
 use crate::common::{self, fails, walk};
-use crate::folder_fixtures::{earlier_walk, snapshot};
+use crate::folder_fixtures::{earlier_walk, manifest, plant, snapshot, write_manifest};
 
 /// `walk ARGS -o out` fails naming `needle`, and `out` is as it was, byte for byte.
 fn refused_before_the_folder_is_touched(out: &Path, args: &[&str], needle: &str) {
@@ -88,4 +88,55 @@ fn a_killed_sweep_rerun_without_resume_is_refused_and_keeps_its_runs() {
     );
     assert_eq!(fs::read(out.join("runs.jsonl")).unwrap(), runs);
     walk().args(args).arg("--force").assert().success();
+}
+
+#[test]
+fn with_force_a_users_numbered_frames_are_not_overwritten() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("renders");
+    plant(&out, "frames/frame_000000.png", "my own frame");
+    let before = snapshot(&out);
+    let o = out.to_str().unwrap();
+    let e = fails(&["--force", "--width", "64", "--height", "48", "-o", o]);
+    assert!(e.contains("holds `frames/frame_000000.png`"), "{e}");
+    assert_eq!(snapshot(&out), before, "{e}");
+    // Beside an earlier walk that rendered nothing, the frames are still the user's.
+    plant(&out, "report.json", "earlier");
+    write_manifest(&out, &manifest(&["report.json"], "elsewhere", &[]));
+    let before = snapshot(&out);
+    let e = fails(&["--force", "--width", "64", "--height", "48", "-o", o]);
+    assert!(e.contains("holds `frames/frame_000000.png`"), "{e}");
+    assert_eq!(snapshot(&out), before, "{e}");
+}
+
+#[test]
+fn a_clash_refused_with_force_leaves_no_bookkeeping_behind() {
+    let tmp = tempfile::tempdir().unwrap();
+    let papers = tmp.path().join("papers");
+    plant(&papers, "report.json", "my own report");
+    let before = snapshot(&papers);
+    let e = fails(&["--no-render", "--force", "-o", papers.to_str().unwrap()]);
+    assert!(e.contains("holds `report.json`"), "{e}");
+    assert_eq!(snapshot(&papers), before, "no .stationarm left: {e}");
+}
+
+#[test]
+fn a_refused_run_leaves_the_locks_record_of_the_last_holder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    earlier_walk(&out);
+    std::fs::write(
+        out.join(".stationarm/lock"),
+        r#"{"pid":4242,"started":"2026-01-01T00:00:00Z"}"#,
+    )
+    .unwrap();
+    plant(&out, "telemetry.csv", "the user's own, not listed");
+    write_manifest(
+        &out,
+        &manifest(&["report.json"], "frames", &["frames", "plots"]),
+    );
+    let before = snapshot(&out);
+    let e = fails(&["--no-render", "--force", "-o", out.to_str().unwrap()]);
+    assert!(e.contains("holds `telemetry.csv`"), "{e}");
+    assert_eq!(snapshot(&out), before, "{e}");
 }

@@ -1,0 +1,102 @@
+//! What opening an output folder created — the folder and its parents, `.stationarm/`, the lock
+//! file — before the run declared its outputs. A run refused before it declares removes them
+//! again (folders only when empty), so a refused command leaves the disk as it found it.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+/// Paths created by this run, undone when dropped unless kept.
+#[derive(Debug, Default)]
+pub struct CreatedPaths {
+    /// In the order they were created.
+    paths: Vec<(PathBuf, Kind)>,
+    keep: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Folder,
+    File,
+}
+
+impl CreatedPaths {
+    /// Records the folders `create_dir_all(dir)` is about to create: `dir` and each missing
+    /// parent, outermost first.
+    pub fn folders_missing_up_to(&mut self, dir: &Path) {
+        let missing: Vec<PathBuf> = dir
+            .ancestors()
+            .take_while(|p| !p.as_os_str().is_empty() && fs::symlink_metadata(p).is_err())
+            .map(Path::to_path_buf)
+            .collect();
+        self.paths
+            .extend(missing.into_iter().rev().map(|p| (p, Kind::Folder)));
+    }
+
+    /// Records a file this run created.
+    pub fn file(&mut self, path: PathBuf) {
+        self.paths.push((path, Kind::File));
+    }
+
+    /// The run declared its outputs: what it created is its own from now on.
+    pub fn keep(&mut self) {
+        self.keep = true;
+    }
+}
+
+impl Drop for CreatedPaths {
+    fn drop(&mut self) {
+        if self.keep {
+            return;
+        }
+        for (path, kind) in self.paths.iter().rev() {
+            // Best effort: a folder something else wrote into stays, and so does anything
+            // that is no longer what this run created.
+            let _ = match kind {
+                Kind::Folder => fs::remove_dir(path),
+                Kind::File if fs::symlink_metadata(path).is_ok_and(|m| m.is_file()) => {
+                    fs::remove_file(path)
+                }
+                Kind::File => Ok(()),
+            };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn what_was_created_is_removed_unless_kept_and_a_folder_written_into_stays() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("a/b/c");
+        let mut created = CreatedPaths::default();
+        created.folders_missing_up_to(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        created.file(dir.join("lock"));
+        fs::write(dir.join("lock"), "").unwrap();
+        drop(created);
+        assert!(
+            !tmp.path().join("a").exists(),
+            "every created folder removed"
+        );
+
+        let mut created = CreatedPaths::default();
+        created.folders_missing_up_to(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        fs::write(tmp.path().join("a/b/theirs.txt"), "").unwrap();
+        drop(created);
+        assert!(!dir.exists());
+        assert!(
+            tmp.path().join("a/b/theirs.txt").exists(),
+            "a folder written into stays"
+        );
+
+        let mut created = CreatedPaths::default();
+        created.folders_missing_up_to(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        created.keep();
+        drop(created);
+        assert!(dir.exists(), "kept");
+    }
+}
