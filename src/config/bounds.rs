@@ -82,6 +82,8 @@ pub const RANGES: &[Range] = &[
     closed("output.max_frames", 1.0, 10_000_000.0, "frames"),
     closed("output.max_output_mib", 1.0, 1_000_000.0, "MiB"),
     closed("output.render_contexts", 1.0, 16.0, "contexts"),
+    // Bounds one frame; a render worker's start-up is allowed at least 10 s
+    // (`media::WORKER_STARTUP_ALLOWANCE`), or this where it is larger.
     closed("output.child_timeout_s", 0.1, 3600.0, "s"),
     closed("--runs", 1.0, 100_000_000.0, "runs"),
     closed("--threads", 1.0, 1024.0, "threads"),

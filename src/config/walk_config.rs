@@ -188,7 +188,8 @@ pub struct FrameSettings {
     pub contexts: usize,
     /// How long a render worker or ffmpeg may go without progress (a frame answered, bytes of
     /// a frame taken, its exit after its input ended) before it is killed and the walk fails
-    /// naming it, s.
+    /// naming it, s. A render worker's start-up has an allowance of its own:
+    /// [`crate::media::WORKER_STARTUP_ALLOWANCE`] (10 s), or this where it is larger.
     pub child_timeout_s: f64,
 }
 

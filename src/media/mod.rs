@@ -32,6 +32,7 @@ pub use video::{find_ffmpeg, find_ffprobe, write_apng, FfmpegPipe, VideoError};
 pub use worker::{
     enable_worker_processes, run_worker_if_asked, worker_processes_enabled, WORKER_ARG,
 };
+pub use worker_watch::WORKER_STARTUP_ALLOWANCE;
 
 /// Errors of rendering and writing frames.
 #[derive(Debug, thiserror::Error)]

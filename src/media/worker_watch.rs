@@ -4,7 +4,10 @@
 //! stopped process) and reaped, and the pipeline fails with an error naming it, its process
 //! and what it was doing. The clock restarts at every sign of progress; an idle worker (no
 //! frame outstanding) is never timed out, and time its answers wait for the collector (the
-//! frames' writer, or a busy ffmpeg, watched on its own) does not count against it.
+//! frames' writer, or a busy ffmpeg, watched on its own) does not count against it. Its
+//! start-up (exec, model load, GL context) has an allowance of its own,
+//! [`WORKER_STARTUP_ALLOWANCE`] or the timeout if larger, so a short timeout bounds frames,
+//! not a slow start on a loaded machine.
 
 use std::collections::VecDeque;
 use std::process::Child;
@@ -16,6 +19,15 @@ use std::time::{Duration, Instant};
 use super::child_watch::{kill, PipeTail};
 use super::pipeline::{store, ErrorSlot};
 use super::RenderError;
+
+/// The least time a worker is given from its start to its ready answer (exec, model load, GL
+/// context set-up); the progress timeout applies instead where it is larger.
+pub const WORKER_STARTUP_ALLOWANCE: Duration = Duration::from_secs(10);
+
+/// How long a worker may take to get ready with the progress timeout `timeout`.
+pub(crate) fn startup_allowance(timeout: Duration) -> Duration {
+    timeout.max(WORKER_STARTUP_ALLOWANCE)
+}
 
 /// Where a worker is in its life.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -119,25 +131,41 @@ impl Watch {
         self.with(|s| s.phase = Phase::Done);
     }
 
-    /// What it has been doing without progress for longer than `timeout` at `now`; `None`
-    /// while it is within the timeout, idle, or done.
+    /// How it stalled, when it has gone without progress for longer than it may at `now`
+    /// (`timeout` once ready, [`startup_allowance`] while starting); `None` while it is within
+    /// that, idle, or done.
     pub(crate) fn overdue(&self, now: Instant, timeout: Duration) -> Option<String> {
         self.with(|s| {
             if s.phase == Phase::Done || s.delivering {
                 return None;
             }
-            if now.saturating_duration_since(s.since) <= timeout {
+            let allowed = match s.phase {
+                Phase::Starting => startup_allowance(timeout),
+                _ => timeout,
+            };
+            if now.saturating_duration_since(s.since) <= allowed {
                 return None;
             }
-            match (s.phase, s.pending.front()) {
-                (Phase::Starting, _) => Some("starting (no answer to its setup yet)".to_string()),
-                (_, Some(frame)) => Some(format!(
+            let doing = match (s.phase, s.pending.front()) {
+                (Phase::Starting, _) => {
+                    return Some(format!(
+                        "no answer to its setup within {} s of its start (the start-up \
+                         allowance: output.child_timeout_s, at least {} s)",
+                        allowed.as_secs_f64(),
+                        WORKER_STARTUP_ALLOWANCE.as_secs()
+                    ))
+                }
+                (_, Some(frame)) => format!(
                     "rendering frame {frame} ({} frame(s) outstanding)",
                     s.pending.len()
-                )),
-                (Phase::Exiting, None) => Some("exiting after its last frame".to_string()),
-                _ => None,
-            }
+                ),
+                (Phase::Exiting, None) => "exiting after its last frame".to_string(),
+                _ => return None,
+            };
+            Some(format!(
+                "no progress for {} s (output.child_timeout_s) while {doing}",
+                timeout.as_secs_f64()
+            ))
         })
         .flatten()
     }
@@ -192,19 +220,14 @@ impl Drop for Watchdog {
 /// not the closed pipe its death leaves).
 fn check(workers: &[Watched], timeout: Duration, error: &ErrorSlot) {
     for w in workers {
-        let Some(doing) = w.watch.overdue(Instant::now(), timeout) else {
+        let Some(stall) = w.watch.overdue(Instant::now(), timeout) else {
             continue;
         };
         store(
             error,
             RenderError::Worker {
                 who: w.who.clone(),
-                message: format!(
-                    "stopped answering: no progress for {} s (output.child_timeout_s) while {doing}; \
-                     killed it{}",
-                    timeout.as_secs_f64(),
-                    w.stderr.shown()
-                ),
+                message: format!("stopped answering: {stall}; killed it{}", w.stderr.shown()),
             },
         );
         kill(&w.child);
@@ -226,8 +249,40 @@ mod tests {
     fn a_worker_that_never_gets_ready_is_overdue() {
         let w = Watch::new();
         assert_eq!(w.overdue(Instant::now(), T), None);
-        let doing = w.overdue(later(), T).unwrap();
-        assert!(doing.starts_with("starting"), "{doing}");
+        assert_eq!(
+            w.overdue(later(), T).as_deref(),
+            Some(
+                "no answer to its setup within 10 s of its start (the start-up allowance: \
+                 output.child_timeout_s, at least 10 s)"
+            )
+        );
+    }
+
+    #[test]
+    fn a_short_timeout_does_not_cut_a_workers_start_up() {
+        let short = Duration::from_millis(100);
+        let w = Watch::new();
+        let start = Instant::now();
+        let at = |s: u64| start + Duration::from_secs(s);
+        assert_eq!(w.overdue(at(2), short), None, "starting within 10 s");
+        assert_eq!(w.overdue(at(9), short), None, "starting within 10 s");
+        let stall = w.overdue(at(11), short).unwrap();
+        assert!(stall.contains("within 10 s of its start"), "{stall}");
+        let long = Duration::from_secs(20);
+        assert_eq!(w.overdue(at(15), long), None, "a larger timeout applies");
+        let stall = w.overdue(at(21), long).unwrap();
+        assert!(stall.contains("within 20 s of its start"), "{stall}");
+        w.ready();
+        w.sent(0);
+        let ready = Instant::now();
+        assert_eq!(
+            w.overdue(ready + Duration::from_secs(1), short).as_deref(),
+            Some(
+                "no progress for 0.1 s (output.child_timeout_s) while rendering frame 0 \
+                 (1 frame(s) outstanding)"
+            ),
+            "once ready, the timeout"
+        );
     }
 
     #[test]
@@ -241,14 +296,14 @@ mod tests {
         assert_eq!(w.overdue(Instant::now(), T), None, "within the timeout");
         assert_eq!(
             w.overdue(later(), T).as_deref(),
-            Some("rendering frame 7 (2 frame(s) outstanding)")
+            Some("no progress for 10 s (output.child_timeout_s) while rendering frame 7 (2 frame(s) outstanding)")
         );
         w.answered();
         assert_eq!(w.overdue(later(), T), None, "handing frame 7 over");
         w.delivered();
         assert_eq!(
             w.overdue(later(), T).as_deref(),
-            Some("rendering frame 8 (1 frame(s) outstanding)")
+            Some("no progress for 10 s (output.child_timeout_s) while rendering frame 8 (1 frame(s) outstanding)")
         );
         w.answered();
         w.delivered();
@@ -264,7 +319,9 @@ mod tests {
         assert_eq!(w.overdue(Instant::now(), T), None);
         assert_eq!(
             w.overdue(later(), T).as_deref(),
-            Some("exiting after its last frame")
+            Some(
+                "no progress for 10 s (output.child_timeout_s) while exiting after its last frame"
+            )
         );
         w.done();
         assert_eq!(w.overdue(later(), T), None);
