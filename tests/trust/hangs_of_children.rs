@@ -1,9 +1,10 @@
 //! No child can hang a run: a render worker that stops answering (SIGSTOP), an ffmpeg that
 //! floods its standard error before it reads, one that never reads, one that never exits, one
 //! that fails — each ends the walk within the progress timeout (`output.child_timeout_s`, set
-//! short here) with an error naming the child, or lets it finish; a stalled child is killed
-//! and reaped. Every `walk` here runs under a deadline of its own, so a hang fails the test
-//! instead of holding the suite.
+//! short here; a render worker's start-up has its own allowance, at least 10 s) with an error
+//! naming the child, or lets it finish; a stalled child is killed and reaped. Every `walk`
+//! here runs under a deadline of its own, so a hang fails the test instead of holding the
+//! suite.
 
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
@@ -17,9 +18,14 @@ pub(crate) const HUNG: Duration = Duration::from_secs(60);
 
 /// A scenario on the shipped model, one step, small draft frames, with `child_timeout_s`.
 pub(crate) fn scenario(dir: &Path, child_timeout_s: f64) -> PathBuf {
+    scenario_at(dir, child_timeout_s, 8.0)
+}
+
+/// [`scenario`] with `fps` frames per simulated second.
+fn scenario_at(dir: &Path, child_timeout_s: f64, fps: f64) -> PathBuf {
     let path = dir.join("scenario.toml");
     let text = format!(
-        "model = {:?}\n[goal]\nroute = [\"s1\"]\n[output]\nfps = 8.0\nwidth = 64\nheight = 48\n\
+        "model = {:?}\n[goal]\nroute = [\"s1\"]\n[output]\nfps = {fps:?}\nwidth = 64\nheight = 48\n\
          quality = \"draft\"\nplots = false\npage = false\nchild_timeout_s = {child_timeout_s:?}\n",
         common::model_path().display().to_string()
     );
@@ -152,13 +158,35 @@ fn signal(pid: u32, signal: libc::c_int) {
     unsafe { libc::kill(pid as libc::pid_t, signal) };
 }
 
+/// What rendered the frames of the walk that wrote `out`, as its `report.json` says.
+fn rendered_by(out: &Path) -> String {
+    let text = std::fs::read_to_string(out.join("report.json")).unwrap();
+    let report: serde_json::Value = serde_json::from_str(&text).unwrap();
+    report["frames_rendered_by"]
+        .as_str()
+        .unwrap_or_else(|| panic!("no frames_rendered_by in {text}"))
+        .to_string()
+}
+
+/// A worker stopped by [`stop_a_worker`], and the walk's end.
+struct Stopped {
+    /// The walk's error line.
+    line: String,
+    /// The worker's process.
+    pid: u32,
+    /// From the stop to the walk's end.
+    took: Duration,
+}
+
 /// Runs a walk with two render workers and SIGSTOPs the first once `frames` frames are on disk;
-/// checks the walk ended within the timeout (1 s) and the worker was killed and reaped.
-/// Returns the error line and the worker's pid; `None` where no worker process was seen (a
-/// GPU renders on threads), after checking that walk succeeded.
-fn stop_a_worker(frames: usize) -> Option<(String, u32)> {
+/// checks the walk failed within 30 s and the worker was killed and reaped. `None` only where
+/// the walk's report says its frames were rendered on threads (a GPU: no worker process to
+/// stop), after checking that walk succeeded; a walk whose worker processes rendered it all
+/// before one could be stopped fails the test (its walk is too short to test anything).
+fn stop_a_worker(frames: usize) -> Option<Stopped> {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = scenario(dir.path(), 1.0);
+    // 16 fps: some 130 frames over the walk's 1 to 2 s, a worker seen and stopped mid-walk.
+    let scenario = scenario_at(dir.path(), 1.0, 16.0);
     let out = dir.path().join("out");
     let args = [
         "--scenario",
@@ -175,7 +203,7 @@ fn stop_a_worker(frames: usize) -> Option<(String, u32)> {
         let workers = workers_of(child.id());
         if written >= frames && !workers.is_empty() {
             signal(workers[0], libc::SIGSTOP);
-            break Some(workers[0]);
+            break Some((workers[0], Instant::now()));
         }
         if t.elapsed() > HUNG || child.try_wait().unwrap().is_some() {
             break None;
@@ -183,13 +211,18 @@ fn stop_a_worker(frames: usize) -> Option<(String, u32)> {
         std::thread::sleep(Duration::from_millis(2));
     };
     let (output, _) = bounded(child);
-    let Some(pid) = stopped else {
+    let Some((pid, at)) = stopped else {
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert!(output.status.success(), "{stderr}");
-        eprintln!("no render worker process seen: frames render on threads here");
+        let by = rendered_by(&out);
+        assert!(
+            by.contains(" threads, "),
+            "a worker rendered but the test never stopped it: lengthen the walk ({by})"
+        );
+        eprintln!("no render worker process to stop: frames rendered by {by}");
         return None;
     };
-    let took = t.elapsed();
+    let took = at.elapsed();
     let line = error_line(&output);
     assert!(took < Duration::from_secs(30), "the walk took {took:?}");
     let finished = Instant::now();
@@ -204,12 +237,12 @@ fn stop_a_worker(frames: usize) -> Option<(String, u32)> {
         let kept = out.join("frames").read_dir().unwrap().count();
         assert!(kept >= frames, "frames kept: {kept}");
     }
-    Some((line, pid))
+    Some(Stopped { line, pid, took })
 }
 
 #[test]
 fn a_stopped_render_worker_hangs_the_walk_for_ever() {
-    let Some((line, pid)) = stop_a_worker(1) else {
+    let Some(Stopped { line, pid, took }) = stop_a_worker(1) else {
         return;
     };
     assert!(
@@ -219,20 +252,44 @@ fn a_stopped_render_worker_hangs_the_walk_for_ever() {
             && line.contains("killed it"),
         "{line}"
     );
+    assert!(took < Duration::from_secs(10), "killed after {took:?}");
 }
 
 #[test]
 fn a_render_worker_stopped_before_it_is_ready_hangs_the_walk_for_ever() {
-    let Some((line, pid)) = stop_a_worker(0) else {
+    let Some(Stopped { line, pid, took }) = stop_a_worker(0) else {
         return;
     };
-    // Stopped as soon as it was seen: while it loads the model, or on its first frames.
+    // Stopped as soon as it was seen: while it starts (loads the model, opens its GL context),
+    // or, on a fast machine, on its first frames.
+    let who = format!("render worker 1 (process {pid}): stopped answering: ");
     assert!(
-        line.contains(&format!(
-            "render worker 1 (process {pid}): stopped answering"
-        )) && line.contains("killed it"),
+        line.contains(&who) && line.contains("; killed it"),
         "{line}"
     );
+    let allowance = stationarm::media::WORKER_STARTUP_ALLOWANCE;
+    if line.contains("no answer to its setup") {
+        // Its start-up has its allowance, not the 1-s timeout.
+        assert!(
+            line.contains(
+                "no answer to its setup within 10 s of its start (the start-up allowance: \
+                 output.child_timeout_s, at least 10 s)"
+            ),
+            "{line}"
+        );
+        // The clock started at its spawn, a moment before it was seen and stopped.
+        assert!(
+            took + Duration::from_secs(1) >= allowance,
+            "killed while starting {took:?} after it was stopped: before its allowance \
+             ({allowance:?})"
+        );
+    } else {
+        eprintln!("the worker was stopped after its start-up: {line}");
+        assert!(
+            line.contains("no progress for 1 s (output.child_timeout_s) while rendering frame"),
+            "{line}"
+        );
+    }
 }
 
 #[test]
