@@ -5,8 +5,9 @@
 
 use std::path::PathBuf;
 
+use nalgebra::Isometry3;
 use stationarm::config::{Goal, WalkConfig};
-use stationarm::exec::run_walk;
+use stationarm::exec::{landing_error, run_walk};
 use stationarm::model::{ArmTask, Foot};
 use stationarm::sim::{Perturbation, Sim, SimError};
 
@@ -247,23 +248,73 @@ fn a_model_with_two_latches_active_at_start_is_refused_naming_them() {
     );
 }
 
-fn position_axis_walk(perturb: Option<Perturbation>) -> stationarm::output::WalkReport {
-    // Nothing written: the library's walk has no output folder unless given one.
+fn position_axis_config(perturb: Option<Perturbation>) -> WalkConfig {
     let mut cfg = WalkConfig::new(common::model_path());
-    assert_eq!(cfg.output.dir, None);
     cfg.arm.task = ArmTask::PositionAxis;
     cfg.goal = Goal::Route(vec!["s6".into()]);
     cfg.perturb = perturb;
+    cfg
+}
+
+fn position_axis_walk(perturb: Option<Perturbation>) -> stationarm::output::WalkReport {
+    // Nothing written: the library's walk has no output folder unless given one.
+    let cfg = position_axis_config(perturb);
+    assert_eq!(cfg.output.dir, None);
     run_walk(&cfg).unwrap()
+}
+
+/// Foot B's latch frame and socket `to`'s at the last row of the telemetry `csv` of a walk
+/// that kept foot A on `from` as `cfg` says: the arm placed at that row's joint angles, its
+/// root where `home` puts it on `from`. Checks the placed foot is where the telemetry says.
+fn foot_b_and_socket_at_end(
+    cfg: &WalkConfig,
+    csv: &str,
+    from: &str,
+    to: &str,
+) -> (Isometry3<f64>, Isometry3<f64>) {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let last: Vec<&str> = lines.last().unwrap().split(',').collect();
+    let column = |name: &str| -> f64 {
+        let i = header.iter().position(|h| *h == name).unwrap();
+        last[i].parse().unwrap()
+    };
+    let q: Vec<f64> = header
+        .iter()
+        .filter(|h| h.starts_with("q_") && !h.starts_with("q_cmd_"))
+        .map(|h| column(h))
+        .collect();
+    let mut sim = Sim::load_with(&cfg.model, &cfg.arm).unwrap();
+    let (from, to) = (
+        sim.socket_index(from).unwrap(),
+        sim.socket_index(to).unwrap(),
+    );
+    sim.reset_home(Foot::A, from).unwrap();
+    let root = sim.root_pose();
+    sim.set_configuration(&root, &q);
+    let foot = sim.foot_pose(Foot::B);
+    let logged = nalgebra::Vector3::new(column("foot_b_x"), column("foot_b_y"), column("foot_b_z"));
+    let off_mm = (foot.translation.vector - logged).norm() * 1000.0;
+    assert!(off_mm < 1.0, "foot B placed {off_mm} mm from its telemetry");
+    (foot, sim.socket_pose(to))
 }
 
 #[test]
 fn a_position_axis_landing_turned_half_round_about_the_axis_is_not_a_180_degree_error() {
     // s0 -> s6: the IK lands foot B turned half round about the socket's axis, which the task
     // leaves free.
-    let step = &position_axis_walk(None).steps[0];
+    let dir = tempfile::tempdir().unwrap();
+    let mut cfg = position_axis_config(None);
+    cfg.output.dir = Some(dir.path().join("out"));
+    (cfg.output.plots, cfg.output.page) = (false, false);
+    let step = &run_walk(&cfg).unwrap().steps[0];
     assert!(step.latched, "{step:?}");
     assert!(step.landing_orientation_error_deg < 0.1, "{step:?}");
+    // The same landing's whole turn against the socket is half round: the case judged.
+    let csv = std::fs::read_to_string(dir.path().join("out/telemetry.csv")).unwrap();
+    let (foot, socket) = foot_b_and_socket_at_end(&cfg, &csv, "s0", "s6");
+    let (_, turn_deg) = landing_error(&foot, &socket);
+    assert!((turn_deg - 180.0).abs() < 1.0, "turned {turn_deg} deg");
 }
 
 #[test]
