@@ -277,6 +277,10 @@ fn walk_and_write(
             None => Ok((None, None)),
         }
     };
+    // The folder's notes hold whatever becomes of the walk (its pipeline failing included).
+    if let Some(o) = outputs.as_deref() {
+        report.notes.extend(o.notes.iter().cloned());
+    }
     let (telemetry, pipeline) = match setup(&mut sim) {
         Ok(x) => x,
         Err(e) => return Some((0, e, holding(&sim))),
@@ -314,7 +318,6 @@ fn walk_and_write(
                 report.fps = f.fps;
             }
             if let Some(o) = outputs {
-                report.notes.extend(o.notes.iter().cloned());
                 if let Err(e) = outputs::write_media(o, cfg, report, &names, &samples, &spans) {
                     failure = failure.or(Some((runner.status.step, e, held)));
                 }
