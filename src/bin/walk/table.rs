@@ -7,12 +7,24 @@ use crate::out::print;
 
 /// Prints the route and the per-step table.
 pub fn steps(report: &WalkReport) -> std::io::Result<()> {
-    let mut text = format!(
-        "route {} ({} steps, planned in {:.2} s)\n",
-        report.route.join(" -> "),
-        report.steps.len(),
-        report.planning_time_s
-    );
+    let planned = report.planned_route.len().saturating_sub(1);
+    let mut text = if report.steps.len() == planned {
+        format!(
+            "route {} ({} steps, planned in {:.2} s)\n",
+            report.route.join(" -> "),
+            report.steps.len(),
+            report.planning_time_s
+        )
+    } else {
+        // A walk that stopped: what it planned, and how far it got.
+        format!(
+            "route {} ({planned} steps planned in {:.2} s; {} walked: {})\n",
+            report.planned_route.join(" -> "),
+            report.planning_time_s,
+            report.steps.len(),
+            report.route.join(" -> "),
+        )
+    };
     // The socket columns as wide as the longest name (a user's model names its own sockets).
     let width = |name: fn(&stationarm::output::StepReport) -> &str| {
         report
