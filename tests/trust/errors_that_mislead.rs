@@ -62,6 +62,11 @@ fn a_full_disk_is_reported_at_the_write_that_failed_and_the_summary_names_only_w
     );
     assert!(!stdout.contains("page: "), "{stdout}");
     assert!(
+        stdout.contains("route s0 -> s1 -> s2 (2 steps planned in")
+            && stdout.contains("0 walked: s0)"),
+        "the planned route and how far the walk got: {stdout}"
+    );
+    assert!(
         stdout.contains("note: the report was not written either")
             && stdout.contains("report.html"),
         "the page's failed write is said too: {stdout}"
