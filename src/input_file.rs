@@ -323,6 +323,15 @@ mod tests {
     }
 
     #[test]
+    fn a_file_longer_than_its_size_says_is_refused_past_the_limit_not_cut_short() {
+        // /proc files say they are empty and are not.
+        let status = Path::new("/proc/self/status");
+        let err = read_bounded(status, 10, Links::Follow).unwrap_err();
+        assert!(matches!(err, InputFileError::TooLarge { limit: 10, .. }), "{err}");
+        assert!(read_bounded(status, 1 << 16, Links::Follow).unwrap().len() > 10);
+    }
+
+    #[test]
     fn a_link_is_followed_only_when_asked() {
         let tmp = tempfile::tempdir().unwrap();
         let target = tmp.path().join("target");
