@@ -29,6 +29,18 @@ pub enum SweepError {
         /// Why.
         message: String,
     },
+    /// A `sweep.json` with a number outside the range a sweep can be given.
+    #[error(
+        "{path}: its {field} {message}, which no sweep can have; the file was edited or corrupted"
+    )]
+    OutOfRange {
+        /// The file.
+        path: PathBuf,
+        /// The field.
+        field: String,
+        /// The range and the value.
+        message: String,
+    },
     /// Shards of different sweeps.
     #[error(
         "{path} is a shard of another sweep: its {field} is {theirs}, the first shard's {ours}"

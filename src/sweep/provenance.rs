@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::content::{first_change, ContentFile};
 use super::error::SweepError;
 use super::Shard;
+use crate::config::bounds;
 use crate::input_file::{read_text_bounded, Links, SWEEP_JSON_LIMIT};
 
 /// The largest perturbations of a sweep, in the units of the command line.
@@ -85,19 +86,147 @@ impl Provenance {
     }
 
     /// Reads a folder's `sweep.json`: a regular file of at most [`SWEEP_JSON_LIMIT`] bytes,
-    /// never through a symbolic link.
+    /// never through a symbolic link, every number within the range a sweep can be given
+    /// ([`Provenance::check_ranges`]).
     pub fn read(dir: &Path) -> Result<Provenance, SweepError> {
         let path = dir.join(SWEEP_JSON);
         let text = read_text_bounded(&path, SWEEP_JSON_LIMIT, Links::Refuse)?;
-        serde_json::from_str(&text).map_err(|e| SweepError::BadRecord {
-            path,
+        let p: Provenance = serde_json::from_str(&text).map_err(|e| SweepError::BadRecord {
+            path: path.clone(),
             line: e.line(),
             message: e.to_string(),
-        })
+        })?;
+        p.check_ranges()
+            .map_err(|(field, message)| SweepError::OutOfRange {
+                path,
+                field,
+                message,
+            })?;
+        Ok(p)
+    }
+
+    /// The first field outside the range `walk sweep` accepts, with why: `runs` as `--runs`,
+    /// the shard (`1 ≤ count ≤` [`Shard::MAX_COUNT`], `index < count`), the seed below 2^53,
+    /// the tolerances, the bounds and the clearance within their ranges ([`bounds`]).
+    pub fn check_ranges(&self) -> Result<(), (String, String)> {
+        let b = &self.bounds;
+        let numbers = [
+            ("runs", "--runs", self.runs as f64),
+            ("tolerance_mm", "--tolerance-mm", self.tolerance_mm),
+            ("tolerance_deg", "--tolerance-deg", self.tolerance_deg),
+            ("clearance_mm", "safety.clearance_mm", self.clearance_mm),
+            (
+                "bounds.socket_mm",
+                "perturb.socket_position_mm",
+                b.socket_mm,
+            ),
+            (
+                "bounds.socket_deg",
+                "perturb.socket_angle_deg",
+                b.socket_deg,
+            ),
+            ("bounds.joint_deg", "perturb.joint_offset_deg", b.joint_deg),
+            ("bounds.gain", "perturb.gain_error", b.gain),
+        ];
+        for (field, key, value) in numbers {
+            bounds::check(key, value).map_err(|e| (field.to_string(), e.to_string()))?;
+        }
+        if self.seed > bounds::MAX_SEED {
+            return Err((
+                "seed".into(),
+                format!("must be below 2^53, got {}", self.seed),
+            ));
+        }
+        if !self.shard.is_valid() {
+            return Err((
+                "shard".into(),
+                format!(
+                    "must have 1 to {} shards and an index below their count, got {}",
+                    Shard::MAX_COUNT,
+                    self.shard_text()
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The shard count and index as `I/N`.
     pub fn shard_text(&self) -> String {
         format!("{}/{}", self.shard.index, self.shard.count)
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// A provenance within every range.
+    pub(crate) fn sample() -> Provenance {
+        Provenance {
+            program: "stationarm 0".into(),
+            scenario: "s.toml".into(),
+            scenario_sha256: "0".into(),
+            model: "m.xml".into(),
+            files: Vec::new(),
+            seed: 5,
+            runs: 3,
+            bounds: Bounds {
+                socket_mm: 3.0,
+                socket_deg: 2.0,
+                joint_deg: 0.0,
+                gain: 0.0,
+            },
+            tolerance_mm: 0.5,
+            tolerance_deg: 0.2,
+            clearance_mm: 5.0,
+            shard: Shard::ALL,
+        }
+    }
+
+    #[test]
+    fn every_number_out_of_its_range_is_named() {
+        assert_eq!(sample().check_ranges(), Ok(()));
+        let cases: [(&str, fn(&mut Provenance)); 11] = [
+            ("runs", |p| p.runs = u64::MAX),
+            ("runs", |p| p.runs = 0),
+            ("shard", |p| p.shard = Shard { index: 0, count: 0 }),
+            ("shard", |p| p.shard = Shard { index: 2, count: 2 }),
+            ("shard", |p| {
+                p.shard = Shard {
+                    index: 0,
+                    count: Shard::MAX_COUNT + 1,
+                }
+            }),
+            ("seed", |p| p.seed = 1 << 53),
+            ("tolerance_mm", |p| p.tolerance_mm = 0.0),
+            ("tolerance_deg", |p| p.tolerance_deg = 1e300),
+            ("clearance_mm", |p| p.clearance_mm = -1.0),
+            ("bounds.socket_mm", |p| p.bounds.socket_mm = 1e9),
+            ("bounds.gain", |p| p.bounds.gain = 1.0),
+        ];
+        for (field, edit) in cases {
+            let mut p = sample();
+            edit(&mut p);
+            let (named, why) = p.check_ranges().unwrap_err();
+            assert_eq!(named, field, "{why}");
+        }
+    }
+
+    #[test]
+    fn a_crafted_sweep_json_is_refused_naming_the_file_and_the_field() {
+        let tmp = tempfile::tempdir().unwrap();
+        for (field, value) in [
+            ("runs", serde_json::json!(u64::MAX)),
+            ("shard", serde_json::json!({"index": 0, "count": 0})),
+        ] {
+            let mut json = serde_json::to_value(sample()).unwrap();
+            json[field] = value;
+            std::fs::write(tmp.path().join(SWEEP_JSON), json.to_string()).unwrap();
+            let err = Provenance::read(tmp.path()).unwrap_err().to_string();
+            assert!(
+                err.contains("sweep.json") && err.contains(&format!("its {field} must")),
+                "{err}"
+            );
+        }
     }
 }

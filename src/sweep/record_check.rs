@@ -11,7 +11,8 @@ use super::record::{Judgement, RunRecord};
 use super::seed::run_seed;
 use super::Shard;
 
-/// The runs seen so far, one bit each.
+/// The runs seen so far, one bit each, the bits growing with the highest run seen (never with
+/// the sweep's stated size alone).
 pub struct RecordCheck {
     seed: u64,
     runs: u64,
@@ -30,7 +31,7 @@ impl RecordCheck {
                 tolerance_deg: provenance.tolerance_deg,
                 clearance_mm: provenance.clearance_mm,
             },
-            seen: vec![0; provenance.runs.div_ceil(64) as usize],
+            seen: Vec::new(),
         }
     }
 
@@ -82,9 +83,12 @@ impl RecordCheck {
                 judged,
             });
         }
-        let (word, bit) = ((run / 64) as usize, run % 64);
-        if self.seen[word] >> bit & 1 == 1 {
+        if self.seen(run) {
             return Err(SweepError::Duplicate { path, line, run });
+        }
+        let (word, bit) = ((run / 64) as usize, run % 64);
+        if word >= self.seen.len() {
+            self.seen.resize(word + 1, 0);
         }
         self.seen[word] |= 1 << bit;
         Ok(())
@@ -92,7 +96,10 @@ impl RecordCheck {
 
     /// Whether run `run` was seen.
     pub fn seen(&self, run: u64) -> bool {
-        run < self.runs && self.seen[(run / 64) as usize] >> (run % 64) & 1 == 1
+        usize::try_from(run / 64)
+            .ok()
+            .and_then(|word| self.seen.get(word))
+            .is_some_and(|w| w >> (run % 64) & 1 == 1)
     }
 
     /// Runs in the sweep.
@@ -103,5 +110,19 @@ impl RecordCheck {
     /// Runs seen.
     pub fn count(&self) -> u64 {
         self.seen.iter().map(|w| u64::from(w.count_ones())).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sweep_stated_as_huge_costs_no_memory_until_its_runs_are_seen() {
+        let mut p = crate::sweep::provenance::tests::sample();
+        p.runs = u64::MAX;
+        let check = RecordCheck::new(&p);
+        assert_eq!(check.seen.capacity(), 0);
+        assert!(!check.seen(u64::MAX - 1) && check.count() == 0);
     }
 }

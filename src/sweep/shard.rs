@@ -16,7 +16,10 @@ impl Shard {
     /// The whole sweep.
     pub const ALL: Shard = Shard { index: 0, count: 1 };
 
-    /// Parses `I/N` (0 ≤ I < N ≤ 100000).
+    /// The most shards a sweep is cut into.
+    pub const MAX_COUNT: usize = 100_000;
+
+    /// Parses `I/N` (0 ≤ I < N ≤ [`Shard::MAX_COUNT`]).
     pub fn parse(text: &str) -> Result<Shard, String> {
         let (i, n) = text
             .split_once('/')
@@ -29,12 +32,19 @@ impl Shard {
             .trim()
             .parse()
             .map_err(|_| format!("shard count `{n}` is not a number"))?;
-        if count == 0 || index >= count || count > 100_000 {
+        let shard = Shard { index, count };
+        if !shard.is_valid() {
             return Err(format!(
-                "shard {index}/{count}: the index must be below the count (at most 100000 shards)"
+                "shard {index}/{count}: the index must be below the count (at most {} shards)",
+                Shard::MAX_COUNT
             ));
         }
-        Ok(Shard { index, count })
+        Ok(shard)
+    }
+
+    /// Whether `1 ≤ count ≤ MAX_COUNT` and `index < count`.
+    pub fn is_valid(&self) -> bool {
+        (1..=Shard::MAX_COUNT).contains(&self.count) && self.index < self.count
     }
 
     /// The shard from the command line (`--shard I/N`, `--shards N`) and the environment a
@@ -54,7 +64,8 @@ impl Shard {
     ///   `--shards`; both schedulers' variables at once are an error;
     /// - `--shards N` without an index (`--shard`, `JOB_COMPLETION_INDEX`,
     ///   `SLURM_ARRAY_TASK_ID`) is an error, and so is an `N` that disagrees with
-    ///   `SLURM_ARRAY_TASK_COUNT` or `--shard`'s count;
+    ///   `SLURM_ARRAY_TASK_COUNT` (with or without `--shard`) or with `--shard`'s count;
+    /// - `SLURM_ARRAY_TASK_ID` below `SLURM_ARRAY_TASK_MIN` is an error naming both;
     /// - `--shard I/N` inside a job names the job's own task: `I` must be
     ///   `JOB_COMPLETION_INDEX`, or `SLURM_ARRAY_TASK_ID` (that minus `SLURM_ARRAY_TASK_MIN`
     ///   also agrees); `N` may differ from the array's count, so some shards of a sweep can be
@@ -109,7 +120,10 @@ impl Shard {
         if let Some(i) = k8s.filter(|&i| i != self.index) {
             return Err(format!("{me} disagrees with JOB_COMPLETION_INDEX {i}"));
         }
-        if let Some(t) = slurm.filter(|t| t.id != self.index && t.id - t.min != self.index) {
+        if let Some(t) = slurm {
+            t.agrees(shards)?;
+        }
+        if let Some(t) = slurm.filter(|t| t.id != self.index && t.index != self.index) {
             return Err(format!(
                 "{me} disagrees with SLURM_ARRAY_TASK_ID {} (SLURM_ARRAY_TASK_MIN {}): \
                  each task of the array must run its own shard",
@@ -119,14 +133,18 @@ impl Shard {
         Ok(())
     }
 
-    /// Whether run `run` is in this shard.
+    /// Whether run `run` is in this shard (none is in a shard that is not valid).
     pub fn contains(&self, run: u64) -> bool {
-        run % self.count as u64 == self.index as u64
+        self.is_valid() && run % self.count as u64 == self.index as u64
     }
 
-    /// Runs of a sweep of `runs` in this shard.
+    /// Runs of a sweep of `runs` in this shard (0 for a shard that is not valid).
     pub fn size(&self, runs: u64) -> u64 {
-        (runs + (self.count - 1 - self.index) as u64) / self.count as u64
+        if !self.is_valid() {
+            return 0;
+        }
+        let (count, index) = (self.count as u64, self.index as u64);
+        runs / count + u64::from(runs % count > index)
     }
 }
 
@@ -135,26 +153,29 @@ impl Shard {
 struct SlurmTask {
     id: usize,
     min: usize,
+    /// `id − min`, the task's place in the array.
+    index: usize,
     count: usize,
 }
 
 impl SlurmTask {
     /// Its shard: `SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN` of `SLURM_ARRAY_TASK_COUNT`.
     fn shard(self, shards: Option<usize>) -> Result<Shard, String> {
-        if let Some(n) = shards.filter(|&n| n != self.count) {
-            return Err(format!(
+        self.agrees(shards)?;
+        Shard::parse(&format!("{}/{}", self.index, self.count))
+    }
+
+    /// Checks `--shards` against `SLURM_ARRAY_TASK_COUNT`.
+    fn agrees(self, shards: Option<usize>) -> Result<(), String> {
+        match shards.filter(|&n| n != self.count) {
+            Some(n) => Err(format!(
                 "--shards {n} disagrees with SLURM_ARRAY_TASK_COUNT {}: to run some shards of a \
-                 sweep by themselves, give each task --shard $SLURM_ARRAY_TASK_ID/{n}",
+                 sweep by themselves, give each task --shard $SLURM_ARRAY_TASK_ID/{n} \
+                 without --shards",
                 self.count
-            ));
+            )),
+            None => Ok(()),
         }
-        let index = self.id.checked_sub(self.min).ok_or_else(|| {
-            format!(
-                "SLURM_ARRAY_TASK_ID {} is below SLURM_ARRAY_TASK_MIN {}",
-                self.id, self.min
-            )
-        })?;
-        Shard::parse(&format!("{index}/{}", self.count))
     }
 }
 
@@ -183,9 +204,17 @@ fn slurm_task(var: &impl Fn(&str) -> Option<String>) -> Result<Option<SlurmTask>
         Some(m) => number("SLURM_ARRAY_TASK_MIN", &m)?,
         None => 0,
     };
+    let id = number("SLURM_ARRAY_TASK_ID", &id)?;
+    let index = id.checked_sub(min).ok_or_else(|| {
+        format!(
+            "SLURM_ARRAY_TASK_ID {id} is below SLURM_ARRAY_TASK_MIN {min}: \
+             a Slurm array task's id is at least the array's first"
+        )
+    })?;
     Ok(Some(SlurmTask {
-        id: number("SLURM_ARRAY_TASK_ID", &id)?,
+        id,
         min,
+        index,
         count: number("SLURM_ARRAY_TASK_COUNT", &count)?,
     }))
 }
@@ -355,5 +384,48 @@ mod tests {
             Shard::resolve(None, Some(2), &array).unwrap(),
             Shard { index: 1, count: 2 }
         );
+    }
+
+    #[test]
+    fn a_slurm_task_id_below_the_arrays_first_is_an_error_naming_both_not_a_panic() {
+        let below = env(&[
+            ("SLURM_ARRAY_TASK_ID", "0"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+        ]);
+        for flag in [None, Some("1/4")] {
+            let err = Shard::resolve(flag, None, &below).unwrap_err();
+            assert!(
+                err.contains("SLURM_ARRAY_TASK_ID 0 is below SLURM_ARRAY_TASK_MIN 1"),
+                "{flag:?}: {err}"
+            );
+        }
+    }
+
+    #[test]
+    fn shards_that_disagree_with_the_slurm_array_are_an_error_with_a_shard_flag_too() {
+        let slurm = env(&[
+            ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "2"),
+        ]);
+        let err = Shard::resolve(Some("1/4"), Some(4), &slurm).unwrap_err();
+        assert!(
+            err.contains("--shards 4") && err.contains("SLURM_ARRAY_TASK_COUNT 2"),
+            "{err}"
+        );
+        assert_eq!(
+            Shard::resolve(Some("1/2"), Some(2), &slurm).unwrap(),
+            Shard { index: 1, count: 2 }
+        );
+    }
+
+    #[test]
+    fn a_shard_that_is_not_valid_holds_no_run_and_does_not_divide_by_zero() {
+        for shard in [Shard { index: 0, count: 0 }, Shard { index: 3, count: 3 }] {
+            assert!(!shard.is_valid());
+            assert!(!shard.contains(0) && !shard.contains(7));
+            assert_eq!(shard.size(10), 0);
+        }
+        assert_eq!(Shard { index: 0, count: 1 }.size(u64::MAX), u64::MAX);
     }
 }
