@@ -53,6 +53,23 @@ pub enum ModelError {
     /// opened.
     #[error("model file {0}")]
     File(crate::input_file::InputFileError),
+    /// A file the model reads (an include, a mesh, a texture...) that is not a regular file or
+    /// cannot be opened.
+    #[error("{source} (referenced by {by})")]
+    Referenced {
+        /// The model file that names it.
+        by: PathBuf,
+        /// Why it cannot be read.
+        source: crate::input_file::InputFileError,
+    },
+    /// A model file that cannot be parsed as XML to find the files it reads.
+    #[error("model file {path}: {message}")]
+    Xml {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
     /// MuJoCo rejected the model.
     #[error("could not load model {path}: {message}")]
     Load {

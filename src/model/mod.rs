@@ -6,7 +6,7 @@
 //! the kinematic chain, the D-H cross-check, the checks of a model at load (servo reach, `home`
 //! within the ranges, latch sites, one latch at start; `home` clear of the station is `sim`'s,
 //! which measures distances). Must not touch: `MjData` (that is `sim`'s),
-//! files other than the model and a D-H table, the clock.
+//! files other than the model, the files it reads and a D-H table, the clock.
 
 mod actuators;
 mod arm;
@@ -18,6 +18,7 @@ mod home_range;
 mod kinematic_path;
 mod latch_site;
 mod mirror;
+mod model_files;
 mod servo_reach;
 mod sockets;
 mod start_latch;
@@ -31,5 +32,6 @@ pub use foot::Foot;
 pub(crate) use kinematic_path::name_of as element_name;
 pub use kinematic_path::{derive as derive_path, KinematicPath};
 pub use mirror::symmetry_signs;
+pub use model_files::{model_files, Referenced};
 pub use sockets::Socket;
 pub use station::{load_mjcf, load_mjcf_str, StationModel};

@@ -1,11 +1,13 @@
 //! A loaded MJCF file with its conventions resolved: the arm, the sockets and their welds, the
-//! latch the model starts with.
+//! latch the model starts with. The model and every file it reads are opened as regular files
+//! before MuJoCo compiles it.
 
 use std::path::{Path, PathBuf};
 
 use mujoco_rs::prelude::*;
 
 use super::conventions::HOME_KEY;
+use super::model_files::model_files;
 use super::sockets::{id, sockets, Socket};
 use super::{start_latch, Arm, ArmSpec, Foot, ModelError};
 use crate::input_file::{open_regular, Links};
@@ -28,8 +30,9 @@ fn one_line(text: &str) -> String {
     text.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
-/// Compiles an MJCF file. The path is checked first: a directory, a FIFO or a device is
-/// refused by kind before MuJoCo opens it (opening a FIFO to look never blocks).
+/// Compiles an MJCF file. The path and every file the model reads are checked first
+/// ([`check_referenced`]): a directory, a FIFO or a device is refused by kind before MuJoCo
+/// opens it (opening a FIFO to look never blocks).
 pub fn load_mjcf(path: &Path) -> Result<MjModel, ModelError> {
     crate::sim::install_log_handler();
     match open_regular(path, Links::Follow) {
@@ -41,10 +44,37 @@ pub fn load_mjcf(path: &Path) -> Result<MjModel, ModelError> {
         }
         Err(e) => return Err(ModelError::File(e)),
     }
+    check_referenced(path)?;
     MjModel::from_xml(path).map_err(|e| ModelError::Load {
         path: path.to_path_buf(),
         message: one_line(&e.to_string()),
     })
+}
+
+/// Opens every file the model at `path` reads (includes, meshes, textures, height fields,
+/// skins) as MuJoCo would, without blocking: one that is a FIFO, a device or a directory is an
+/// error naming it and the file that references it, so MuJoCo never blocks on it or reads it
+/// without bound. A missing file, or XML the file finder cannot parse, is left to MuJoCo's own
+/// error, which names it.
+fn check_referenced(path: &Path) -> Result<(), ModelError> {
+    let files = match model_files(path) {
+        Ok(files) => files,
+        Err(ModelError::Xml { .. }) => return Ok(()),
+        Err(ModelError::Referenced { source, .. }) if source.is_missing() => return Ok(()),
+        Err(e) => return Err(e),
+    };
+    for r in files {
+        match open_regular(&r.resolved, Links::Follow) {
+            Err(e) if !e.is_missing() => {
+                return Err(ModelError::Referenced {
+                    by: r.by,
+                    source: e,
+                })
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// Compiles MJCF text (tests and fixtures).

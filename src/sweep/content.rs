@@ -1,5 +1,5 @@
 //! What a sweep is made of, by content: the scenario, its model, the files the model reads
-//! (includes, meshes, textures, height fields, skins; [`super::model_files`]) and the
+//! (includes, meshes, textures, height fields, skins; [`crate::model::model_files`]) and the
 //! scenario's D-H table, each with the SHA-256 of its bytes. `sweep.json` and `summary.json`
 //! list them; a resume, a merge and a replay compare them and name the file that differs.
 
@@ -9,9 +9,9 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use super::error::SweepError;
-use super::model_files::model_files;
 use crate::config::WalkConfig;
 use crate::input_file::{open_regular, Links};
+use crate::model::model_files;
 
 /// One file of a sweep and its hash.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]

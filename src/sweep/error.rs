@@ -199,6 +199,10 @@ pub enum SweepError {
         /// Its hash now (or `absent`).
         now: String,
     },
+    /// The sweep's walk cannot start on the station as drawn (its model's load-time checks,
+    /// its sockets, its route), so no run of it could.
+    #[error(transparent)]
+    Walk(#[from] crate::exec::WalkError),
     /// A file the sweep reads, refused or unreadable.
     #[error(transparent)]
     Input(#[from] crate::input_file::InputFileError),
@@ -210,14 +214,10 @@ pub enum SweepError {
         /// Why it cannot be read.
         source: crate::input_file::InputFileError,
     },
-    /// A model file that cannot be parsed as XML.
-    #[error("{path}: {message}")]
-    Model {
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        message: String,
-    },
+    /// A model whose files cannot be found (an include that cannot be read, XML that cannot
+    /// be parsed).
+    #[error(transparent)]
+    Model(#[from] crate::model::ModelError),
     /// A replay reference that cannot be followed.
     #[error("cannot replay {what}: {reason}")]
     Replay {

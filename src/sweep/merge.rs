@@ -16,7 +16,7 @@ use super::error::{io_at, SweepError};
 use super::provenance::{Provenance, SWEEP_JSON};
 use super::record::{Judgement, RunRecord};
 use super::record_check::RecordCheck;
-use super::run::{link_or_io, write_page, PAGE, RUNS, SUMMARY};
+use super::run::{failed, link_or_io, write_page, PAGE, RUNS, SUMMARY};
 use super::runs_file::for_each_line;
 use super::summary::{summarize, Summary};
 use super::Shard;
@@ -153,10 +153,8 @@ pub fn merge(cfg: &MergeConfig) -> Result<MergeOutcome, SweepError> {
         &[],
     )?;
     let runs_path = folder.path(RUNS)?;
-    if let Err(e) = concatenate(&cfg.shards, &shards, &provenance, &runs_path) {
-        folder.finish(RunState::Failed)?;
-        return Err(e);
-    }
+    concatenate(&cfg.shards, &shards, &provenance, &runs_path)
+        .map_err(|e| failed(&mut folder, e))?;
     let judge = Judgement {
         tolerance_mm: cfg.tolerance_mm.unwrap_or(provenance.tolerance_mm),
         tolerance_deg: cfg.tolerance_deg.unwrap_or(provenance.tolerance_deg),

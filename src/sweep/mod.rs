@@ -7,7 +7,6 @@
 mod content;
 mod error;
 mod merge;
-mod model_files;
 mod page;
 mod provenance;
 pub mod quantile;

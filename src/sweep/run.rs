@@ -3,7 +3,10 @@
 //! `runs.jsonl` at once, so a killed sweep keeps what it finished and `--resume` continues it;
 //! nothing grows with the number of runs but the file. A sweep that stopped before it finished
 //! is continued only with `--resume` (its records checked against the sweep) and started over
-//! only with `--force`.
+//! only with `--force`. Before the folder is opened the walk is loaded and planned once on the
+//! station as drawn, so a model or a route that cannot work is refused with the folder as it
+//! was; a resume is checked whole (provenance, files, records) before its folder is declared
+//! and before a cut-short last line is dropped.
 
 use std::collections::HashSet;
 use std::fs::OpenOptions;
@@ -20,12 +23,12 @@ use super::error::{io_at, SweepError};
 use super::provenance::{Bounds, Provenance, SWEEP_JSON};
 use super::record::{Judgement, RunRecord};
 use super::record_check::RecordCheck;
-use super::runs_file::{drop_partial_line, for_each_line};
+use super::runs_file::{complete_length, for_each_line_within, truncate_to};
 use super::seed::run_seed;
 use super::summary::{summarize, Summary};
 use super::Shard;
 use crate::config::WalkConfig;
-use crate::exec::run_walk_with;
+use crate::exec::{plan_walk, run_walk_with};
 use crate::output::{OutputFolder, RunKind, RunState};
 use crate::planner::SearchPlanner;
 use crate::sim::Perturbation;
@@ -145,17 +148,18 @@ pub fn run_sweep(
     on_run: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<SweepOutcome, SweepError> {
     let provenance = cfg.provenance()?;
+    plan_nominal(cfg)?;
     let mut folder = OutputFolder::open(
         &cfg.out,
         RunKind::Sweep,
         cfg.command_line.clone(),
         cfg.force,
     )?;
-    let done = if cfg.resume {
+    let (done, complete) = if cfg.resume {
         resume_state(&folder, &provenance)?
     } else {
         refuse_stopped(&folder, cfg.force)?;
-        HashSet::new()
+        (HashSet::new(), None)
     };
     let files = vec![
         RUNS.to_string(),
@@ -165,18 +169,15 @@ pub fn run_sweep(
     ];
     let keep: &[&str] = if cfg.resume { &[RUNS, SWEEP_JSON] } else { &[] };
     folder.declare(files, Vec::new(), Vec::new(), keep)?;
+    if let Some(len) = complete {
+        truncate_to(&folder.path(RUNS)?, len)?;
+    }
     let sweep_json =
         serde_json::to_string_pretty(&provenance).map_err(|e| io_at(SWEEP_JSON)(e.into()))? + "\n";
     folder.write_atomic(SWEEP_JSON, sweep_json.as_bytes())?;
     let runs_path = folder.path(RUNS)?;
     let outcome = run_pool(cfg, &runs_path, &done, on_run);
-    let (ran, failed) = match outcome {
-        Ok(x) => x,
-        Err(e) => {
-            folder.finish(RunState::Failed)?;
-            return Err(e);
-        }
-    };
+    let (ran, failed) = outcome.map_err(|e| failed(&mut folder, e))?;
     let summary = summarize(&runs_path, provenance, &cfg.judgement())?;
     let text = serde_json::to_string_pretty(&summary).map_err(|e| io_at(SUMMARY)(e.into()))? + "\n";
     folder.write_atomic(SUMMARY, text.as_bytes())?;
@@ -188,6 +189,23 @@ pub fn run_sweep(
         skipped: done.len() as u64,
         failed,
     })
+}
+
+/// The sweep's walk loaded (the model's load-time checks, sockets) and planned once on the
+/// station as drawn: what every run would fail on is refused before the folder is opened.
+fn plan_nominal(cfg: &SweepConfig) -> Result<(), SweepError> {
+    let mut walk = cfg.walk.clone();
+    walk.output = crate::config::OutputSettings::default();
+    walk.perturb = None;
+    plan_walk(&walk, &SearchPlanner)?;
+    Ok(())
+}
+
+/// `e`, once the folder's manifest says the run failed; a manifest that cannot be written then
+/// (a full disk) does not replace `e`, the error that stopped the run.
+pub(super) fn failed(folder: &mut OutputFolder, e: SweepError) -> SweepError {
+    let _ = folder.finish(RunState::Failed);
+    e
 }
 
 fn run_pool(
@@ -254,12 +272,14 @@ fn append(out: &Mutex<BufWriter<std::fs::File>>, rec: &RunRecord) -> std::io::Re
     w.flush()
 }
 
-/// The runs a resumed sweep finished: its folder must hold a sweep with the same provenance.
-/// A last line cut short by a kill is dropped.
+/// The runs a resumed sweep finished, and the length of `runs.jsonl` up to its last newline
+/// (what is kept): its folder must hold a sweep with the same provenance and files, and every
+/// complete record must be the sweep's. Nothing is written: a last line cut short by a kill is
+/// dropped by the caller, once the resume is accepted.
 fn resume_state(
     folder: &OutputFolder,
     provenance: &Provenance,
-) -> Result<HashSet<u64>, SweepError> {
+) -> Result<(HashSet<u64>, Option<u64>), SweepError> {
     let root = folder.root();
     let is_sweep = folder.earlier().is_some_and(|m| m.kind == RunKind::Sweep);
     if !is_sweep || !root.join(SWEEP_JSON).is_file() {
@@ -294,15 +314,15 @@ fn resume_state(
         });
     }
     let runs = root.join(RUNS);
-    drop_partial_line(&runs)?;
+    let complete = complete_length(&runs)?;
     let mut done = HashSet::new();
     let mut check = RecordCheck::new(provenance);
-    for_each_line(&runs, |line, rec, _| {
+    for_each_line_within(&runs, complete.unwrap_or(u64::MAX), |line, rec, _| {
         check.check(provenance.shard, &runs, line, &rec)?;
         done.insert(rec.run);
         Ok(())
     })?;
-    Ok(done)
+    Ok((done, complete))
 }
 
 /// A sweep that stopped before it finished (killed, or failed) is not started over without
@@ -359,4 +379,28 @@ pub(super) fn write_page(
     })?;
     folder.write_atomic(PAGE, html.as_bytes())?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_manifest_that_cannot_be_written_does_not_hide_the_error_that_stopped_the_sweep() {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("o");
+        let mut folder = OutputFolder::open(&out, RunKind::Sweep, Vec::new(), false).unwrap();
+        folder
+            .declare(vec![RUNS.into()], Vec::new(), Vec::new(), &[])
+            .unwrap();
+        // As a full disk would: the manifest's folder cannot take a file.
+        std::fs::remove_dir_all(out.join(".stationarm")).unwrap();
+        std::fs::write(out.join(".stationarm"), b"").unwrap();
+        let cause = io_at(out.join(RUNS))(std::io::Error::other("No space left on device"));
+        let e = failed(&mut folder, cause).to_string();
+        assert!(
+            e.contains("runs.jsonl") && e.contains("No space left on device"),
+            "{e}"
+        );
+    }
 }

@@ -2,9 +2,11 @@
 //! a line at a time within [`RECORD_LINE_LIMIT`], so a file ending in NUL bytes or grown
 //! without bound is never read whole. A line longer than the limit, one cut short (no newline
 //! at its end: what a kill leaves) or one that is not a record is an error naming the file and
-//! the line; `--resume` first drops a cut-short last line ([`drop_partial_line`]).
+//! the line. `--resume` reads the records up to the last newline ([`complete_length`],
+//! [`for_each_line_within`]) and, only once it accepted them, drops a cut-short last line
+//! ([`truncate_to`]).
 
-use std::fs::OpenOptions;
+use std::fs::{File, OpenOptions};
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::os::unix::fs::OpenOptionsExt;
 use std::path::Path;
@@ -17,10 +19,19 @@ use crate::input_file::{next_line, open_regular, InputFileError, Line, Links, RE
 /// skipped).
 pub fn for_each_line(
     path: &Path,
+    f: impl FnMut(usize, RunRecord, &[u8]) -> Result<(), SweepError>,
+) -> Result<(), SweepError> {
+    for_each_line_within(path, u64::MAX, f)
+}
+
+/// [`for_each_line`] over the first `len` bytes of `path` only.
+pub fn for_each_line_within(
+    path: &Path,
+    len: u64,
     mut f: impl FnMut(usize, RunRecord, &[u8]) -> Result<(), SweepError>,
 ) -> Result<(), SweepError> {
     let file = open_regular(path, Links::Refuse)?;
-    let mut reader = BufReader::new(file);
+    let mut reader = BufReader::new(file.take(len));
     let bad = |line: usize, message: String| SweepError::BadRecord {
         path: path.to_path_buf(),
         line,
@@ -53,37 +64,24 @@ pub fn for_each_line(
     Ok(())
 }
 
-/// Truncates `path` after its last newline: a line cut short by a kill, and NUL bytes a crash
-/// left after it, are dropped. Reads the file backwards a block at a time; a last line longer
-/// than [`RECORD_LINE_LIMIT`] that is not all NUL bytes is an error. Never follows a link.
-pub fn drop_partial_line(path: &Path) -> Result<(), SweepError> {
+/// The length of `path` up to and with its last newline (`None`: no file): what is left once a
+/// line cut short by a kill, and NUL bytes a crash left after it, are dropped. Reads the file
+/// backwards a block at a time, never writing; a last line longer than [`RECORD_LINE_LIMIT`]
+/// that is not all NUL bytes is an error. Never follows a link.
+pub fn complete_length(path: &Path) -> Result<Option<u64>, SweepError> {
     const BLOCK: u64 = 1 << 16;
-    let mut f = match OpenOptions::new()
-        .read(true)
-        .write(true)
-        .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_CLOEXEC)
-        .open(path)
-    {
-        Ok(f) => f,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
-        Err(e) if e.raw_os_error() == Some(libc::ELOOP) => {
-            return Err(InputFileError::Link { path: path.into() }.into())
-        }
-        Err(e) => return Err(io_at(path)(e)),
+    let Some(mut f) = open_runs(path, false)? else {
+        return Ok(None);
     };
-    let meta = f.metadata().map_err(io_at(path))?;
-    if !meta.is_file() {
-        return Err(InputFileError::NotRegular { path: path.into() }.into());
-    }
-    let len = meta.len();
+    let len = f.metadata().map_err(io_at(path))?.len();
     let (mut end, mut only_nul) = (len, true);
-    let keep = loop {
+    loop {
         let start = end.saturating_sub(BLOCK);
         let mut block = vec![0u8; (end - start) as usize];
         f.seek(SeekFrom::Start(start)).map_err(io_at(path))?;
         f.read_exact(&mut block).map_err(io_at(path))?;
         if let Some(i) = block.iter().rposition(|&b| b == b'\n') {
-            break start + i as u64 + 1;
+            return Ok(Some(start + i as u64 + 1));
         }
         only_nul &= block.iter().all(|&b| b == 0);
         if !only_nul && len - start > RECORD_LINE_LIMIT {
@@ -92,19 +90,70 @@ pub fn drop_partial_line(path: &Path) -> Result<(), SweepError> {
             ))));
         }
         if start == 0 {
-            break 0;
+            return Ok(Some(0));
         }
         end = start;
+    }
+}
+
+/// Cuts `path` to `len` bytes if it is longer. Never follows a link.
+pub fn truncate_to(path: &Path, len: u64) -> Result<(), SweepError> {
+    let Some(f) = open_runs(path, true)? else {
+        return Ok(());
     };
-    if keep < len {
-        f.set_len(keep).map_err(io_at(path))?;
+    if f.metadata().map_err(io_at(path))?.len() > len {
+        f.set_len(len).map_err(io_at(path))?;
     }
     Ok(())
+}
+
+/// Opens `runs.jsonl` (`None`: not there) when it is a regular file, never through a link.
+fn open_runs(path: &Path, write: bool) -> Result<Option<File>, SweepError> {
+    let f = match OpenOptions::new()
+        .read(true)
+        .write(write)
+        .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_CLOEXEC)
+        .open(path)
+    {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) if e.raw_os_error() == Some(libc::ELOOP) => {
+            return Err(InputFileError::Link { path: path.into() }.into())
+        }
+        Err(e) => return Err(io_at(path)(e)),
+    };
+    if !f.metadata().map_err(io_at(path))?.is_file() {
+        return Err(InputFileError::NotRegular { path: path.into() }.into());
+    }
+    Ok(Some(f))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// What a resume does once it accepted the records.
+    fn drop_partial_line(path: &Path) -> Result<(), SweepError> {
+        match complete_length(path)? {
+            Some(len) => truncate_to(path, len),
+            None => Ok(()),
+        }
+    }
+
+    #[test]
+    fn the_complete_records_are_read_without_the_cut_short_line_and_nothing_is_written() {
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("runs.jsonl");
+        let bytes = b"not a record\n{\"cut".to_vec();
+        std::fs::write(&p, &bytes).unwrap();
+        assert_eq!(complete_length(&p).unwrap(), Some(13));
+        assert_eq!(std::fs::read(&p).unwrap(), bytes);
+        let err = for_each_line_within(&p, 13, |_, _, _| Ok(())).unwrap_err();
+        assert!(err.to_string().contains("line 1"), "{err}");
+        std::fs::write(&p, b"\n\n{\"cut").unwrap();
+        for_each_line_within(&p, 2, |_, _, _| panic!("a record")).unwrap();
+        assert_eq!(complete_length(&tmp.path().join("none")).unwrap(), None);
+    }
 
     #[test]
     fn a_cut_short_line_and_nul_bytes_after_it_are_dropped() {

@@ -6,13 +6,16 @@
 //! or folder as it is, `strippath` keeping only the file name; the last `<compiler>` setting
 //! wins for the whole model. An `<asset><model file>` is a model of its own, its files found
 //! from its own folder.
+//!
+//! `load_mjcf` opens each of them before MuJoCo does (a FIFO, a device or a directory refused
+//! by name), and a sweep hashes them into its provenance.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use xml::reader::{EventReader, XmlEvent};
 
-use super::error::SweepError;
+use super::error::ModelError;
 use crate::input_file::{read_bounded, Links, MODEL_LIMIT};
 
 /// A file a model references.
@@ -48,8 +51,9 @@ const TEXTURE_FILES: [&str; 7] = [
 const MESH_DIR_ELEMENTS: [&str; 4] = ["mesh", "hfield", "skin", "flexcomp"];
 
 /// Every file the model at `model` reads, includes first, in the order the model names them,
-/// each once. A file that cannot be read or parsed is an error naming it.
-pub fn model_files(model: &Path) -> Result<Vec<Referenced>, SweepError> {
+/// each once. A model or an included file that cannot be read or parsed is an error naming it
+/// (an included one with the file that includes it); the other files are not opened here.
+pub fn model_files(model: &Path) -> Result<Vec<Referenced>, ModelError> {
     let mut out = Vec::new();
     collect_model(model, Path::new(""), &mut out, 0)?;
     let mut seen = std::collections::HashSet::new();
@@ -63,9 +67,9 @@ fn collect_model(
     prefix: &Path,
     out: &mut Vec<Referenced>,
     depth: usize,
-) -> Result<(), SweepError> {
+) -> Result<(), ModelError> {
     if depth > 16 {
-        return Err(SweepError::Model {
+        return Err(ModelError::Xml {
             path: model.to_path_buf(),
             message: "models nested more than 16 deep (an <asset><model> cycle?)".into(),
         });
@@ -73,7 +77,16 @@ fn collect_model(
     let dir = model.parent().unwrap_or(Path::new("")).to_path_buf();
     let mut elements = Vec::new();
     let mut included = vec![model.to_path_buf()];
-    assemble(model, &dir, prefix, &mut elements, &mut included, out)?;
+    let bytes = read_bounded(model, MODEL_LIMIT, Links::Follow).map_err(ModelError::File)?;
+    assemble(
+        model,
+        &bytes,
+        &dir,
+        prefix,
+        &mut elements,
+        &mut included,
+        out,
+    )?;
     let dirs = AssetDirs::of(&elements);
     for e in &elements {
         let attrs: &[&str] = match e.name.as_str() {
@@ -104,21 +117,21 @@ fn collect_model(
     Ok(())
 }
 
-/// Reads `file` and the files it includes into `elements`, in document order.
+/// Reads `file` (its `bytes`) and the files it includes into `elements`, in document order.
 fn assemble(
     file: &Path,
+    bytes: &[u8],
     dir: &Path,
     prefix: &Path,
     elements: &mut Vec<Element>,
     included: &mut Vec<PathBuf>,
     out: &mut Vec<Referenced>,
-) -> Result<(), SweepError> {
-    let bytes = read_bounded(file, MODEL_LIMIT, Links::Follow)?;
-    let bad = |message: String| SweepError::Model {
+) -> Result<(), ModelError> {
+    let bad = |message: String| ModelError::Xml {
         path: file.to_path_buf(),
         message,
     };
-    for event in EventReader::new(&bytes[..]) {
+    for event in EventReader::new(bytes) {
         let event = event.map_err(|e| bad(e.to_string()))?;
         let XmlEvent::StartElement {
             name, attributes, ..
@@ -150,8 +163,14 @@ fn assemble(
         }
         included.push(r.resolved.clone());
         let next = r.resolved.clone();
+        let text = read_bounded(&next, MODEL_LIMIT, Links::Follow).map_err(|source| {
+            ModelError::Referenced {
+                by: file.to_path_buf(),
+                source,
+            }
+        })?;
         out.push(r);
-        assemble(&next, dir, prefix, elements, included, out)?;
+        assemble(&next, &text, dir, prefix, elements, included, out)?;
     }
     Ok(())
 }
