@@ -43,6 +43,16 @@ pub fn plant(dir: &Path, rel: &str, text: &str) {
     fs::write(p, text).unwrap();
 }
 
+/// [`snapshot`] with the folder lock's content left out (its presence kept): the holder record
+/// a run writes into `.stationarm/lock` is the output folder's own business, not a result.
+pub fn snapshot_but_lock(dir: &Path) -> BTreeMap<String, String> {
+    let mut s = snapshot(dir);
+    if let Some(lock) = s.get_mut(".stationarm/lock") {
+        *lock = "the lock".into();
+    }
+    s
+}
+
 /// Every entry under `dir`, links not followed: its kind and, for a file, its SHA-256.
 pub fn snapshot(dir: &Path) -> BTreeMap<String, String> {
     let mut out = BTreeMap::new();

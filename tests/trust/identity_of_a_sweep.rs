@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use crate::common::{self, fails, walk};
+use crate::folder_fixtures::snapshot_but_lock;
 
 /// A scenario of its own on a copy of the shipped model whose `<visual>` section is an
 /// included file (`parts/visual.xml`), so a test can edit the model and what it includes.
@@ -138,6 +139,13 @@ fn a_model_or_an_included_file_edited_between_a_kill_and_resume_is_refused_namin
             out.to_str().unwrap(),
         ])
     };
+    // As a kill leaves it: a line cut short, which a refused resume must keep.
+    fs::OpenOptions::new()
+        .append(true)
+        .open(out.join("runs.jsonl"))
+        .and_then(|mut f| std::io::Write::write_all(&mut f, b"{\"run\":"))
+        .unwrap();
+    let folder = snapshot_but_lock(&out);
     let included = dir.path().join("parts/visual.xml");
     let before = fs::read_to_string(&included).unwrap();
     fs::write(
@@ -150,6 +158,11 @@ fn a_model_or_an_included_file_edited_between_a_kill_and_resume_is_refused_namin
         err.contains("parts/visual.xml") && err.contains("changed"),
         "{err}"
     );
+    assert_eq!(
+        snapshot_but_lock(&out),
+        folder,
+        "the refused resume changed its folder"
+    );
     fs::write(&included, &before).unwrap();
     let model = dir.path().join("m.xml");
     let text = fs::read_to_string(&model).unwrap();
@@ -160,6 +173,11 @@ fn a_model_or_an_included_file_edited_between_a_kill_and_resume_is_refused_namin
     .unwrap();
     let err = resume(&out);
     assert!(err.contains("m.xml") && err.contains("changed"), "{err}");
+    assert_eq!(
+        snapshot_but_lock(&out),
+        folder,
+        "the refused resume changed its folder"
+    );
 }
 
 #[test]
@@ -276,18 +294,58 @@ fn resume_and_merge_refuse_a_duplicated_record_and_a_run_beyond_the_sweep() {
             out.to_str().unwrap(),
         ])
     };
+    let folder = snapshot_but_lock(&dup);
     let err = resume(&dup);
     assert!(
         err.contains("line 4") && err.contains("second time"),
         "{err}"
     );
+    assert_eq!(
+        snapshot_but_lock(&dup),
+        folder,
+        "the refused resume changed its folder"
+    );
     let beyond = copy_of_base(dir.path(), "beyond");
     edit_record(&beyond, 0, |r| r["run"] = serde_json::json!(99));
+    // A line cut short by a kill: a resume refused for an earlier line must not drop it.
+    let runs = beyond.join("runs.jsonl");
+    let text = fs::read_to_string(&runs).unwrap();
+    fs::write(&runs, text + "{\"run\":2,\"se").unwrap();
+    let folder = snapshot_but_lock(&beyond);
     let err = resume(&beyond);
     assert!(
         err.contains("line 1") && err.contains("run 99 is beyond the sweep's 3 runs"),
         "{err}"
     );
+    assert_eq!(
+        snapshot_but_lock(&beyond),
+        folder,
+        "the refused resume changed its folder"
+    );
+}
+
+#[test]
+fn replay_with_options_that_change_the_run_is_refused_not_replayed_on_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let other = dir.path().join("other.xml");
+    fs::copy(common::model_path(), &other).unwrap();
+    let run = format!("{}/runs.jsonl:0", base().display());
+    for (flag, value) in [
+        ("--model", other.to_str().unwrap()),
+        ("--route", "s0,s1"),
+        ("--start", "s1"),
+        ("--goal", "s2"),
+        ("--start-foot", "b"),
+        ("--profile", "quintic"),
+        ("--transfer", "blend"),
+        ("--planning-budget", "5"),
+    ] {
+        let err = fails(&["--replay", &run, flag, value, "--no-render"]);
+        assert!(
+            err.contains("--replay") && err.contains(flag) && err.contains("cannot be used"),
+            "{flag}: {err}"
+        );
+    }
 }
 
 #[test]

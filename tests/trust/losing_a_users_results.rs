@@ -2,13 +2,14 @@
 //! changes nothing on disk: every check that can be made without running (camera names, frame
 //! sizes against the model's off-screen buffer, every range, the route) comes before the output
 //! folder is opened. A sweep that stopped before it finished is not started over without
-//! `--force`.
+//! `--force`, and a sweep whose model or route cannot work is refused before it replaces the
+//! folder's earlier sweep.
 
 use std::fs;
 use std::path::Path;
 
 use crate::common::{self, fails, walk};
-use crate::folder_fixtures::{earlier_walk, snapshot};
+use crate::folder_fixtures::{earlier_walk, snapshot, snapshot_but_lock};
 
 /// `walk ARGS -o out` fails naming `needle`, and `out` is as it was, byte for byte.
 fn refused_before_the_folder_is_touched(out: &Path, args: &[&str], needle: &str) {
@@ -79,13 +80,70 @@ fn a_killed_sweep_rerun_without_resume_is_refused_and_keeps_its_runs() {
         text.replace("\"state\": \"complete\"", "\"state\": \"running\""),
     )
     .unwrap();
-    let runs = fs::read(out.join("runs.jsonl")).unwrap();
+    let before = snapshot_but_lock(&out);
     let err = fails(&args);
     assert!(
         err.contains("stopped before it finished (2 runs on disk)")
             && err.contains("pass --resume to continue it, or --force to start over"),
         "{err}"
     );
-    assert_eq!(fs::read(out.join("runs.jsonl")).unwrap(), runs);
+    assert_eq!(
+        snapshot_but_lock(&out),
+        before,
+        "the refused sweep changed its folder"
+    );
     walk().args(args).arg("--force").assert().success();
+}
+
+/// A scenario of its own on the shipped model with `from` replaced by `to`.
+fn broken_model_scenario(dir: &Path, from: &str, to: &str) -> std::path::PathBuf {
+    let xml = fs::read_to_string(common::model_path()).unwrap();
+    assert!(xml.contains(from), "the shipped model has no `{from}`");
+    fs::write(dir.join("arm.xml"), xml.replace(from, to)).unwrap();
+    let scenario = dir.join("broken.toml");
+    fs::write(&scenario, "model = \"arm.xml\"\n").unwrap();
+    scenario
+}
+
+#[test]
+fn a_sweep_of_a_model_that_cannot_work_leaves_the_finished_sweep_in_its_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let sweep = |scenario: &Path, extra: &[&str]| {
+        let mut args = vec!["sweep", "--scenario", scenario.to_str().unwrap()];
+        args.extend(["--runs", "2", "--threads", "2", "-o", out.to_str().unwrap()]);
+        args.extend(extra);
+        args.iter().map(|a| a.to_string()).collect::<Vec<_>>()
+    };
+    let shipped = common::root().join("scenarios/default.toml");
+    walk().args(sweep(&shipped, &[])).assert().success();
+    let before = snapshot_but_lock(&out);
+    let geared = broken_model_scenario(
+        dir.path(),
+        r#"<position kp="40" kv="2.5" inheritrange="1"/>"#,
+        r#"<position kp="40" kv="2.5" inheritrange="1" gear="2"/>"#,
+    );
+    let args = sweep(&geared, &[]);
+    let err = fails(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(err.contains("actuator `shoulder_roll` can hold"), "{err}");
+    assert_eq!(
+        snapshot_but_lock(&out),
+        before,
+        "the refused sweep replaced the finished one"
+    );
+    let unknown = dir.path().join("unknown.toml");
+    let model = common::model_path();
+    let text = format!(
+        "model = {:?}\n[start]\nsocket = \"nowhere\"\n",
+        model.display().to_string()
+    );
+    fs::write(&unknown, text).unwrap();
+    let args = sweep(&unknown, &[]);
+    let err = fails(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(err.contains("nowhere"), "{err}");
+    assert_eq!(
+        snapshot_but_lock(&out),
+        before,
+        "the refused sweep replaced the finished one"
+    );
 }

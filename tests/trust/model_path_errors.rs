@@ -1,5 +1,7 @@
 //! `--model` that is not a regular file: a directory, `/dev/zero`, a FIFO are refused by kind
-//! before MuJoCo opens them (a FIFO never blocks), not reported as a file that does not exist.
+//! before MuJoCo opens them (a FIFO never blocks), not reported as a file that does not exist;
+//! so are the files the model reads (an `<include>` that is a FIFO, a mesh linked to
+//! `/dev/zero`), named with the model that reads them.
 
 use std::path::Path;
 use std::time::Duration;
@@ -70,5 +72,56 @@ fn a_model_path_that_does_not_exist_still_says_so() {
     assert!(
         e.contains("no/such/model.xml") && e.contains("does not exist"),
         "{e}"
+    );
+}
+
+fn mkfifo(path: &Path) {
+    let c = std::ffi::CString::new(path.to_str().unwrap()).unwrap();
+    // SAFETY: a valid, NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+}
+
+/// A copy of the shipped model in `dir` with `extra` added just inside `<mujoco>`.
+fn model_with(dir: &Path, extra: &str) -> std::path::PathBuf {
+    let xml = std::fs::read_to_string(common::model_path()).unwrap();
+    let at = xml.find("<mujoco").unwrap();
+    let at = at + xml[at..].find('>').unwrap() + 1;
+    let model = dir.join("arm.xml");
+    std::fs::write(&model, format!("{}\n{extra}\n{}", &xml[..at], &xml[at..])).unwrap();
+    model
+}
+
+#[test]
+fn an_included_file_that_is_a_fifo_does_not_block_the_walk() {
+    let dir = tempfile::tempdir().unwrap();
+    mkfifo(&dir.path().join("parts.xml"));
+    let model = model_with(dir.path(), r#"<include file="parts.xml"/>"#);
+    let e = refused(&model);
+    assert_eq!(
+        e,
+        format!(
+            "Error: `{}` is not a regular file (referenced by {})",
+            dir.path().join("parts.xml").display(),
+            model.display()
+        )
+    );
+}
+
+#[test]
+fn a_mesh_linked_to_dev_zero_is_not_read_until_memory_runs_out() {
+    let dir = tempfile::tempdir().unwrap();
+    std::os::unix::fs::symlink("/dev/zero", dir.path().join("zero.stl")).unwrap();
+    let model = model_with(
+        dir.path(),
+        r#"<asset><mesh name="zero" file="zero.stl"/></asset>"#,
+    );
+    let e = refused(&model);
+    assert_eq!(
+        e,
+        format!(
+            "Error: `{}` is not a regular file (referenced by {})",
+            dir.path().join("zero.stl").display(),
+            model.display()
+        )
     );
 }

@@ -74,8 +74,10 @@ pub struct SweepArgs {
     /// (JOB_COMPLETION_INDEX, SLURM_ARRAY_TASK_ID) are errors naming the variables.
     #[arg(long)]
     pub shard: Option<String>,
-    /// Number of shards when the index comes from JOB_COMPLETION_INDEX or a Slurm array (then
-    /// it must equal SLURM_ARRAY_TASK_COUNT).
+    /// Number of shards when the index comes from JOB_COMPLETION_INDEX or a Slurm array. In a
+    /// Slurm array it must equal SLURM_ARRAY_TASK_COUNT (with --shard too), and with --shard I/N
+    /// it must equal N; to rerun some shards of a sweep as an array of their own, give each
+    /// task --shard $SLURM_ARRAY_TASK_ID/N without --shards.
     #[arg(long)]
     pub shards: Option<usize>,
     /// Worker threads (default: one per core).
@@ -154,8 +156,16 @@ pub struct WalkArgs {
     #[arg(long, default_value = DEFAULT_SCENARIO)]
     pub scenario: PathBuf,
     /// Replay one run of a sweep as a walk: DIR/runs.jsonl:INDEX (the sweep's scenario, with
-    /// that run's perturbation).
-    #[arg(long, conflicts_with = "scenario")]
+    /// that run's perturbation). The run is what the sweep ran: the options that would change
+    /// it (--scenario, --model, --route, --start, --goal, --start-foot, --profile, --transfer,
+    /// --planning-budget) cannot be given with it.
+    #[arg(
+        long,
+        conflicts_with_all = [
+            "scenario", "model", "route", "start", "goal", "start_foot", "profile",
+            "transfer", "planning_budget",
+        ]
+    )]
     pub replay: Option<String>,
     /// MJCF model of the station and the arm (overrides the scenario's `model`).
     #[arg(long)]
