@@ -183,10 +183,13 @@ pub(crate) mod tests {
         }
     }
 
+    /// A change to a provenance.
+    type Edit = fn(&mut Provenance);
+
     #[test]
     fn every_number_out_of_its_range_is_named() {
         assert_eq!(sample().check_ranges(), Ok(()));
-        let cases: [(&str, fn(&mut Provenance)); 11] = [
+        let cases: [(&str, Edit); 11] = [
             ("runs", |p| p.runs = u64::MAX),
             ("runs", |p| p.runs = 0),
             ("shard", |p| p.shard = Shard { index: 0, count: 0 }),

@@ -41,7 +41,10 @@ pub enum Command {
     /// found as MuJoCo finds them) and the D-H table. A sweep that stopped before it finished
     /// is continued only with --resume (refused if a setting or a file differs, naming it; its
     /// records checked: index in the sweep and the shard, once, seed derived from the sweep's)
-    /// and started over only with --force. Shard settings are all or nothing (see --shard).
+    /// and started over only with --force; a refused resume leaves the folder as it was. The
+    /// walk is loaded and planned once before the folder is opened, so a model or a route that
+    /// cannot work is refused with the folder untouched. Shard settings are all or nothing (see
+    /// --shard).
     Sweep(SweepArgs),
     /// Combine the shards of a sweep into one runs.jsonl and summary.json.
     ///
