@@ -327,7 +327,10 @@ mod tests {
         // /proc files say they are empty and are not.
         let status = Path::new("/proc/self/status");
         let err = read_bounded(status, 10, Links::Follow).unwrap_err();
-        assert!(matches!(err, InputFileError::TooLarge { limit: 10, .. }), "{err}");
+        assert!(
+            matches!(err, InputFileError::TooLarge { limit: 10, .. }),
+            "{err}"
+        );
         assert!(read_bounded(status, 1 << 16, Links::Follow).unwrap().len() > 10);
     }
 
