@@ -116,7 +116,8 @@ impl InputFileError {
 /// Opens `path` for reading when it is a regular file: without blocking on a FIFO, and without
 /// following a link at the path itself when `links` is [`Links::Refuse`].
 pub fn open_regular(path: &Path, links: Links) -> Result<File, InputFileError> {
-    let mut flags = libc::O_NONBLOCK | libc::O_CLOEXEC;
+    // std opens every file close-on-exec already.
+    let mut flags = libc::O_NONBLOCK;
     if links == Links::Refuse {
         flags |= libc::O_NOFOLLOW;
     }
@@ -149,7 +150,6 @@ fn classify(path: &Path, e: std::io::Error) -> InputFileError {
         std::io::ErrorKind::NotFound | std::io::ErrorKind::NotADirectory => {
             InputFileError::Missing { path }
         }
-        std::io::ErrorKind::IsADirectory => InputFileError::Directory { path },
         // O_NOFOLLOW on a link fails with ELOOP.
         _ if e.raw_os_error() == Some(libc::ELOOP) => InputFileError::Link { path },
         _ => InputFileError::Io { path, source: e },
@@ -332,6 +332,15 @@ mod tests {
             "{err}"
         );
         assert!(read_bounded(status, 1 << 16, Links::Follow).unwrap().len() > 10);
+    }
+
+    #[test]
+    fn an_os_error_other_than_a_link_is_said_as_it_is() {
+        let tmp = tempfile::tempdir().unwrap();
+        let long = tmp.path().join("n".repeat(300));
+        let err = read_bounded(&long, 10, Links::Refuse).unwrap_err();
+        assert!(matches!(err, InputFileError::Io { .. }), "{err}");
+        assert!(err.to_string().contains("File name too long"), "{err}");
     }
 
     #[test]
