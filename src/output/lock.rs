@@ -100,3 +100,75 @@ impl FolderLock {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn holder(pid: u32) -> Holder {
+        Holder {
+            pid,
+            started: "2026-01-01T00:00:00Z".into(),
+        }
+    }
+
+    #[test]
+    fn a_held_folder_names_its_claimed_holder_and_a_released_one_is_free_with_its_record() {
+        let tmp = tempfile::tempdir().unwrap();
+        let meta = tmp.path();
+        let (mut lock, previous, created) = acquire(meta, meta).unwrap();
+        assert!(created && previous.is_none());
+        lock.claim(&holder(4242)).unwrap();
+        match acquire(meta, meta) {
+            Err(OutputError::InUse { pid, started, .. }) => {
+                assert_eq!((pid, started.as_str()), (4242, "2026-01-01T00:00:00Z"))
+            }
+            other => panic!("not refused as in use: {other:?}"),
+        }
+        drop(lock);
+        let (_lock, previous, created) = acquire(meta, meta).unwrap();
+        assert!(!created);
+        assert_eq!(previous, Some(holder(4242)));
+        let text = std::fs::read_to_string(meta.join("lock")).unwrap();
+        assert!(
+            text.contains("4242"),
+            "acquiring alone rewrites nothing: {text}"
+        );
+    }
+
+    #[test]
+    fn a_claim_replaces_a_longer_record_whole() {
+        let tmp = tempfile::tempdir().unwrap();
+        let meta = tmp.path();
+        std::fs::write(meta.join("lock"), "x".repeat(500)).unwrap();
+        let (mut lock, previous, _) = acquire(meta, meta).unwrap();
+        assert_eq!(previous, None, "an unreadable record is no holder");
+        lock.claim(&holder(7)).unwrap();
+        let text = std::fs::read_to_string(meta.join("lock")).unwrap();
+        assert_eq!(serde_json::from_str::<Holder>(&text).unwrap(), holder(7));
+    }
+
+    #[test]
+    fn a_link_a_fifo_or_an_endless_file_where_the_lock_belongs_is_refused_or_read_within_bounds() {
+        let tmp = tempfile::tempdir().unwrap();
+        let meta = tmp.path();
+        std::os::unix::fs::symlink("/dev/zero", meta.join("lock")).unwrap();
+        assert!(matches!(
+            acquire(meta, meta),
+            Err(OutputError::Symlink { .. })
+        ));
+        std::fs::remove_file(meta.join("lock")).unwrap();
+        let c = std::ffi::CString::new(meta.join("lock").to_str().unwrap()).unwrap();
+        // SAFETY: a valid, NUL-terminated path.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+        assert!(matches!(
+            acquire(meta, meta),
+            Err(OutputError::NotAFile { .. })
+        ));
+        std::fs::remove_file(meta.join("lock")).unwrap();
+        let f = std::fs::File::create(meta.join("lock")).unwrap();
+        f.set_len(1 << 30).unwrap();
+        let (_lock, previous, _) = acquire(meta, meta).unwrap();
+        assert_eq!(previous, None, "read within {HOLDER_LIMIT} bytes");
+    }
+}
