@@ -36,7 +36,9 @@ fn open_lock_file(path: &Path) -> Result<File, OutputError> {
         .write(true)
         .create(true)
         .truncate(false)
-        .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_CLOEXEC)
+        // std opens every file close-on-exec already; O_NONBLOCK keeps a device node from
+        // blocking the open (a FIFO opened read-write does not block on Linux either way).
+        .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK)
         .open(path)
         .map_err(|e| match e.raw_os_error() {
             Some(libc::ELOOP) => OutputError::Symlink { path: path.into() },
