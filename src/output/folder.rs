@@ -561,6 +561,34 @@ mod tests {
     }
 
     #[test]
+    fn another_kind_of_runs_folder_is_refused_naming_the_command_that_made_it() {
+        for (kind, command) in [
+            (RunKind::Walk, "`walk`"),
+            (RunKind::Sweep, "`walk sweep`"),
+            (RunKind::Merge, "`walk merge`"),
+        ] {
+            let tmp = tempfile::tempdir().unwrap();
+            let mut out = OutputFolder::open(tmp.path(), kind, Vec::new(), false).unwrap();
+            out.declare(strings(&["report.json"]), vec![], vec![], &[])
+                .unwrap();
+            fs::write(tmp.path().join("report.json"), "{}").unwrap();
+            out.finish(RunState::Complete).unwrap();
+            drop(out);
+            let other = if kind == RunKind::Walk {
+                RunKind::Sweep
+            } else {
+                RunKind::Walk
+            };
+            let err = OutputFolder::open(tmp.path(), other, Vec::new(), false).unwrap_err();
+            assert!(
+                err.to_string()
+                    .contains(&format!("holds the outputs of {command}")),
+                "{err}"
+            );
+        }
+    }
+
+    #[test]
     fn with_force_a_users_file_among_the_frames_stays() {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path();
