@@ -31,7 +31,7 @@ fn one_line(text: &str) -> String {
 }
 
 /// Compiles an MJCF file. The path and every file the model reads are checked first
-/// ([`check_referenced`]): a directory, a FIFO or a device is refused by kind before MuJoCo
+/// (`check_referenced`): a directory, a FIFO or a device is refused by kind before MuJoCo
 /// opens it (opening a FIFO to look never blocks).
 pub fn load_mjcf(path: &Path) -> Result<MjModel, ModelError> {
     crate::sim::install_log_handler();
