@@ -118,3 +118,46 @@ impl Manifest {
         self.dirs.iter().any(|d| d == rel)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frames() -> Sequence {
+        Sequence {
+            dir: "frames".into(),
+            prefix: "frame_".into(),
+            digits: 6,
+            suffix: ".png".into(),
+        }
+    }
+
+    #[test]
+    fn a_sequence_holds_its_numbered_names_only() {
+        let s = frames();
+        assert!(s.matches("frames/frame_000042.png"));
+        for other in [
+            "frames/frame_00042.png",
+            "frames/frame_0000042.png",
+            "frames/frame_abcdef.png",
+            "frames/frame_00004x.png",
+            "frames/notes.txt",
+            "plots/frame_000042.png",
+            "framesx/frame_000042.png",
+            "frame_000042.png",
+        ] {
+            assert!(!s.matches(other), "{other}");
+        }
+    }
+
+    #[test]
+    fn a_manifest_lists_its_files_and_numbered_files_and_nothing_else() {
+        let mut m = Manifest::empty();
+        m.files = vec!["report.json".into()];
+        m.sequences = vec![frames()];
+        m.dirs = vec!["frames".into()];
+        assert!(m.lists("report.json") && m.lists("frames/frame_000001.png"));
+        assert!(!m.lists("thesis.txt") && !m.lists("frames") && !m.lists("report.json.bak"));
+        assert!(m.lists_dir("frames") && !m.lists_dir("plots") && !m.lists_dir("report.json"));
+    }
+}
