@@ -76,6 +76,16 @@ fn a_route_of_millions_of_sockets_is_refused_at_once() {
         "--scenario",
         &scenario(&dir, &format!("[goal]\nroute = [{}]\n", route.join(","))),
     ]);
+    // Millions of sockets make a scenario larger than any scenario is read.
+    assert!(err.contains("is larger than 1048576 bytes"), "{err}");
+    // A hundred thousand fit the file's limit and are refused by the route's range.
+    let err = fails(&[
+        "--scenario",
+        &scenario(
+            &dir,
+            &format!("[goal]\nroute = [{}]\n", route[..100_000].join(",")),
+        ),
+    ]);
     assert!(
         err.contains("key `goal.route`") && err.contains("must list 1 to 1000"),
         "{err}"
