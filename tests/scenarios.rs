@@ -152,8 +152,5 @@ fn missing_scenario_file() {
     let err = Scenario::load(std::path::Path::new("no/such.toml"))
         .unwrap_err()
         .to_string();
-    assert!(
-        err.starts_with("scenario no/such.toml: cannot read it"),
-        "{err}"
-    );
+    assert!(err == "scenario no/such.toml: does not exist", "{err}");
 }

@@ -193,6 +193,11 @@ mod tests {
             "frames/../fN.png",
         );
         refused(&|m| m.sequences[0].suffix = "/x".into(), "frames/frame_N/x");
+        refused(&|m| m.sequences[0].prefix = "a\0".into(), "frames/a\0N.png");
+        refused(
+            &|m| m.sequences[0].suffix = "\\b".into(),
+            "frames/frame_N\\b",
+        );
         refused(&|m| m.sequences[0].digits = 0, "frames/frame_N.png");
         refused(&|m| m.sequences[0].digits = 21, "frames/frame_N.png");
     }

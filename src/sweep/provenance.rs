@@ -187,6 +187,37 @@ pub(crate) mod tests {
     type Edit = fn(&mut Provenance);
 
     #[test]
+    fn the_first_difference_is_named_with_both_values_and_the_shard_is_not_one() {
+        let a = sample();
+        assert_eq!(a.difference(&a.clone()), None);
+        let mut other_shard = a.clone();
+        other_shard.shard = Shard { index: 1, count: 2 };
+        assert_eq!(a.difference(&other_shard), None, "shards of one sweep");
+        let mut seed = a.clone();
+        seed.seed = 6;
+        assert_eq!(
+            a.difference(&seed),
+            Some(("seed".into(), "5".into(), "6".into()))
+        );
+        let file = |sha: &str| crate::sweep::ContentFile {
+            path: "m.xml".into(),
+            sha256: sha.into(),
+        };
+        let (mut x, mut y) = (a.clone(), seed);
+        x.files = vec![file("aa")];
+        y.files = vec![file("bb")];
+        assert_eq!(
+            x.difference(&y),
+            Some((
+                "file m.xml".into(),
+                "SHA-256 aa".into(),
+                "SHA-256 bb".into()
+            )),
+            "a file's content comes before any other field"
+        );
+    }
+
+    #[test]
     fn every_number_out_of_its_range_is_named() {
         assert_eq!(sample().check_ranges(), Ok(()));
         let cases: [(&str, Edit); 11] = [
