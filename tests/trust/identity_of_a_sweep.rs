@@ -294,34 +294,25 @@ fn resume_and_merge_refuse_a_duplicated_record_and_a_run_beyond_the_sweep() {
             out.to_str().unwrap(),
         ])
     };
-    let folder = snapshot(&dup);
-    let err = resume(&dup);
-    assert!(
-        err.contains("line 4") && err.contains("second time"),
-        "{err}"
-    );
-    assert_eq!(
-        snapshot(&dup),
-        folder,
-        "the refused resume changed its folder"
-    );
+    // A resume of `out` is refused saying each of `needles`, and its folder is as it was.
+    let refused_unchanged = |out: &Path, needles: &[&str]| {
+        let folder = snapshot(out);
+        let err = resume(out);
+        assert!(needles.iter().all(|n| err.contains(n)), "{err}");
+        assert_eq!(
+            snapshot(out),
+            folder,
+            "the refused resume changed its folder"
+        );
+    };
+    refused_unchanged(&dup, &["line 4", "second time"]);
     let beyond = copy_of_base(dir.path(), "beyond");
     edit_record(&beyond, 0, |r| r["run"] = serde_json::json!(99));
     // A line cut short by a kill: a resume refused for an earlier line must not drop it.
     let runs = beyond.join("runs.jsonl");
     let text = fs::read_to_string(&runs).unwrap();
     fs::write(&runs, text + "{\"run\":2,\"se").unwrap();
-    let folder = snapshot(&beyond);
-    let err = resume(&beyond);
-    assert!(
-        err.contains("line 1") && err.contains("run 99 is beyond the sweep's 3 runs"),
-        "{err}"
-    );
-    assert_eq!(
-        snapshot(&beyond),
-        folder,
-        "the refused resume changed its folder"
-    );
+    refused_unchanged(&beyond, &["line 1", "run 99 is beyond the sweep's 3 runs"]);
 }
 
 #[test]
