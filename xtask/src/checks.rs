@@ -1,5 +1,5 @@
-//! The habits CI keeps: formatting, clippy with warnings denied, the docs building without
-//! warnings, and the pure crate staying free of MuJoCo.
+//! The habits CI keeps: the pinned toolchain, formatting, clippy with warnings denied, the docs
+//! building without warnings, the pure crate staying free of MuJoCo, and `cargo deny`.
 
 use std::process::Command;
 
@@ -9,6 +9,7 @@ use crate::cargo;
 
 /// Runs every check.
 pub fn all() -> Result<()> {
+    crate::toolchain::check()?;
     cargo(&["fmt", "--all", "--", "--check"], &[]).context("formatting: run `cargo fmt --all`")?;
     cargo(
         &[
@@ -22,7 +23,8 @@ pub fn all() -> Result<()> {
         &[],
     )?;
     doc()?;
-    pure_core()
+    pure_core()?;
+    crate::deny::check()
 }
 
 /// `cargo doc --no-deps` with rustdoc's warnings denied.

@@ -2,14 +2,17 @@
 //!
 //! - `cargo xtask provision`: fetch MuJoCo 3.17.0 and the Debian packages a walk needs.
 //! - `cargo xtask walk [--] [ARGS]`: provision, then run the `walk` binary (release).
-//! - `cargo xtask test [ARGS]`: provision (with the tests' packages), check formatting,
-//!   clippy, the docs and the pure crate's dependencies, then run every test.
+//! - `cargo xtask test [ARGS]`: provision (with the tests' packages), check the pinned
+//!   toolchain, formatting, clippy, the docs, the pure crate's dependencies and `cargo deny`,
+//!   then run every test.
 //! - `cargo xtask bench [ARGS]`: provision, then print the benchmark figures (release build).
 //! - `cargo xtask mutants [ARGS]`: mutation testing of the safety-critical files.
 
 mod checks;
+mod deny;
 mod mutants;
 mod provision;
+mod toolchain;
 
 use std::process::{Command, ExitCode};
 
@@ -23,12 +26,15 @@ Tasks:
   provision       install what a walk needs (MuJoCo 3.17.0, Mesa EGL, fonts, ffmpeg); idempotent
   walk [ARGS]     provision, then `cargo run --release --bin walk -- ARGS` (a leading `--` is
                   dropped, so `cargo xtask walk -- --video` and `cargo xtask walk --video` agree)
-  test [ARGS]     provision (also Chromium and Slurm for the tests), then cargo fmt --check,
-                  cargo clippy --workspace --all-targets -D warnings, cargo doc --no-deps with
-                  warnings denied, the check that stationarm-kinematics does not depend on
-                  mujoco-rs, and `cargo test --workspace ARGS`
+  test [ARGS]     provision (also Chromium and Slurm for the tests), then check that the
+                  compiler is the one rust-toolchain.toml pins, cargo fmt --check, cargo clippy
+                  --workspace --all-targets -D warnings, cargo doc --no-deps with warnings
+                  denied, the check that stationarm-kinematics does not depend on mujoco-rs,
+                  cargo deny (licences, duplicate versions, sources; installed if missing),
+                  and `cargo test --workspace ARGS`
   bench [ARGS]    provision, then `cargo run --release --bin bench -- ARGS` (--quick: shorter):
-                  each goal of issue 11 as a ratio measured in the same run
+                  each figure beside its goal, measured in the same run
+                  (docs/performance.md says what each line means)
   mutants [ARGS]  cargo-mutants (installed if missing) on the safety-critical files
 ";
 
