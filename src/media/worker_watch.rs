@@ -312,6 +312,32 @@ mod tests {
     }
 
     #[test]
+    fn a_dropped_watchdog_stops_and_lets_go_of_its_workers() {
+        let child = Arc::new(Mutex::new(
+            std::process::Command::new("true").spawn().unwrap(),
+        ));
+        let watch = Arc::new(Watch::new());
+        let worker = Watched {
+            who: "render worker 1".into(),
+            child: Arc::clone(&child),
+            watch: Arc::clone(&watch),
+            stderr: PipeTail::drain(None::<std::process::ChildStderr>),
+        };
+        let error: ErrorSlot = Arc::new(Mutex::new(None));
+        let dog = Watchdog::start(vec![worker], T, error);
+        assert_eq!(
+            Arc::strong_count(&watch),
+            2,
+            "the watchdog's thread holds the worker"
+        );
+        drop(dog);
+        // Dropping joins the thread, which drops its workers: nothing watches them any more.
+        assert_eq!(Arc::strong_count(&watch), 1);
+        assert_eq!(Arc::strong_count(&child), 1);
+        child.lock().unwrap().wait().unwrap();
+    }
+
+    #[test]
     fn a_worker_that_does_not_exit_is_overdue_until_done() {
         let w = Watch::new();
         w.ready();

@@ -200,6 +200,28 @@ mod tests {
         );
         refused(&|m| m.sequences[0].digits = 0, "frames/frame_N.png");
         refused(&|m| m.sequences[0].digits = 21, "frames/frame_N.png");
+        let mut widest = manifest();
+        widest.sequences[0].digits = MAX_DIGITS;
+        assert!(
+            check_manifest(&widest, path).is_ok(),
+            "20 digits are allowed"
+        );
+    }
+
+    #[test]
+    fn a_path_through_a_file_is_an_error_not_a_path_still_to_create() {
+        let tmp = tempfile::tempdir().unwrap();
+        fs::write(tmp.path().join("report.json"), "{}").unwrap();
+        assert_eq!(
+            resolve(tmp.path(), "plots/a.png").unwrap(),
+            tmp.path().join("plots/a.png"),
+            "what does not exist yet is fine"
+        );
+        let err = resolve(tmp.path(), "report.json/a.png").unwrap_err();
+        assert!(
+            err.to_string().contains("report.json/a.png"),
+            "the error names the path: {err}"
+        );
     }
 
     #[test]
