@@ -417,7 +417,7 @@ mod tests {
     }
 
     #[test]
-    fn issue_8_a_section_header_with_a_trailing_comment_keeps_the_line() {
+    fn a_section_header_with_a_trailing_comment_keeps_the_line() {
         let e = parse("[output]   # what the run writes\nwidth = 320\nfps = -1\n").unwrap_err();
         assert_eq!(
             (e.key.as_deref(), e.line),

@@ -1,5 +1,5 @@
-//! `bench`: the figures of issue 11, each measured now and printed beside its goal as a ratio
-//! measured in the same run (run it with `cargo xtask bench`; `--quick` for a shorter run).
+//! `bench`: the project's performance figures, each measured now and printed beside its goal
+//! (as a ratio measured in the same run where the goal is one) (run it with `cargo xtask bench`; `--quick` for a shorter run).
 //! Timings are wall-clock and noisy on shared machines: compare the ratios within one run.
 
 mod frames;
@@ -41,7 +41,8 @@ pub fn goal(name: &str, measured: f64, goal: f64, at_least: bool, unit: &str) {
 }
 
 const HELP: &str = "\
-bench: the figures of issue 11, each beside its goal (run it with `cargo xtask bench`)
+bench: stationarm's performance figures, each measured now beside its goal (run it with
+`cargo xtask bench`; docs/performance.md says what each line means)
 
 Usage: bench [--quick] [--only SECTION]...
 

@@ -139,7 +139,7 @@ pub fn report(quick: bool) -> Result<f64> {
         "x",
     );
     goal(
-        "in-process walk / bare loop of an arm at rest (as the issue first measured)",
+        "in-process walk / bare loop of an arm at rest",
         walk / bare,
         1.2,
         false,
