@@ -282,4 +282,21 @@ mod tests {
             Err(OutputError::NotAFile { .. })
         ));
     }
+
+    #[test]
+    fn the_first_numbered_file_by_name_is_the_one_named() {
+        let tmp = tempfile::tempdir().unwrap();
+        let root = tmp.path();
+        fs::create_dir_all(root.join("frames")).unwrap();
+        let s = manifest().sequences[0].clone();
+        assert_eq!(check_sequence(root, &s).unwrap(), None, "none there");
+        for n in [3, 7, 0, 5, 1, 6, 2, 4] {
+            fs::write(root.join(format!("frames/frame_{n:06}.png")), "").unwrap();
+        }
+        fs::write(root.join("frames/a_user_file.png"), "").unwrap();
+        assert_eq!(
+            check_sequence(root, &s).unwrap().as_deref(),
+            Some("frames/frame_000000.png")
+        );
+    }
 }

@@ -99,4 +99,29 @@ mod tests {
         drop(created);
         assert!(dir.exists(), "kept");
     }
+
+    #[test]
+    fn only_the_missing_folders_are_recorded_and_an_empty_folder_that_was_there_stays() {
+        let tmp = tempfile::tempdir().unwrap();
+        let theirs = tmp.path().join("theirs");
+        fs::create_dir(&theirs).unwrap();
+        let mut created = CreatedPaths::default();
+        created.folders_missing_up_to(&theirs.join("x/y"));
+        let recorded: Vec<&Path> = created.paths.iter().map(|(p, _)| p.as_path()).collect();
+        assert_eq!(recorded, [theirs.join("x"), theirs.join("x/y")]);
+        fs::create_dir_all(theirs.join("x/y")).unwrap();
+        drop(created);
+        assert!(!theirs.join("x").exists());
+        assert!(theirs.is_dir(), "an empty folder the run found stays");
+
+        let mut relative = CreatedPaths::default();
+        relative.folders_missing_up_to(Path::new("no-such-folder-here/a"));
+        let recorded: Vec<&Path> = relative.paths.iter().map(|(p, _)| p.as_path()).collect();
+        assert_eq!(
+            recorded,
+            [Path::new("no-such-folder-here"), Path::new("no-such-folder-here/a")],
+            "a relative path's empty last ancestor is not a folder"
+        );
+        relative.keep();
+    }
 }
