@@ -101,6 +101,26 @@ mod tests {
     }
 
     #[test]
+    fn a_created_file_replaced_by_a_link_or_a_folder_stays() {
+        let tmp = tempfile::tempdir().unwrap();
+        let theirs = tmp.path().join("theirs.txt");
+        fs::write(&theirs, "mine").unwrap();
+        let (link, folder) = (tmp.path().join("lock"), tmp.path().join("report.json"));
+        let mut created = CreatedPaths::default();
+        created.file(link.clone());
+        created.file(folder.clone());
+        std::os::unix::fs::symlink(&theirs, &link).unwrap();
+        fs::create_dir(&folder).unwrap();
+        drop(created);
+        assert!(
+            link.is_symlink(),
+            "no longer what the run created: the link stays"
+        );
+        assert!(folder.is_dir());
+        assert_eq!(fs::read_to_string(&theirs).unwrap(), "mine");
+    }
+
+    #[test]
     fn only_the_missing_folders_are_recorded_and_an_empty_folder_that_was_there_stays() {
         let tmp = tempfile::tempdir().unwrap();
         let theirs = tmp.path().join("theirs");
@@ -119,7 +139,10 @@ mod tests {
         let recorded: Vec<&Path> = relative.paths.iter().map(|(p, _)| p.as_path()).collect();
         assert_eq!(
             recorded,
-            [Path::new("no-such-folder-here"), Path::new("no-such-folder-here/a")],
+            [
+                Path::new("no-such-folder-here"),
+                Path::new("no-such-folder-here/a")
+            ],
             "a relative path's empty last ancestor is not a folder"
         );
         relative.keep();

@@ -460,6 +460,14 @@ mod tests {
             check_path(Path::new("/")),
             Err(OutputError::RootPath { .. })
         ));
+        let up_to_root = tmp
+            .path()
+            .join("../".repeat(tmp.path().components().count()));
+        assert!(
+            matches!(check_path(&up_to_root), Err(OutputError::RootPath { .. })),
+            "a path that climbs to the root is the root: {}",
+            up_to_root.display()
+        );
         assert!(matches!(
             check_path(&file),
             Err(OutputError::NotAFolder { .. })
