@@ -1,0 +1,264 @@
+//! The `walk` binary as a user runs it: bad input gets one line `Error: ...`, exit code 1, no
+//! panic and no backtrace; `--no-render` runs the default walk; `--help`, `--list-cameras`,
+//! the one-line summary off a terminal; `--video` through a stand-in ffmpeg.
+
+use crate::support::{self, fails, walk};
+use predicates::prelude::*;
+
+#[test]
+fn missing_model_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = fails(&[
+        "--model",
+        "no/such/model.xml",
+        "-o",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("no/such/model.xml") && err.contains("does not exist"),
+        "{err}"
+    );
+}
+
+#[test]
+fn malformed_model_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.xml");
+    std::fs::write(&bad, "<mujoco><worldbody><body></mujoco>").unwrap();
+    let err = fails(&[
+        "--model",
+        bad.to_str().unwrap(),
+        "-o",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("could not load model") && err.contains("bad.xml"),
+        "{err}"
+    );
+}
+
+#[test]
+fn model_without_the_arm() {
+    let dir = tempfile::tempdir().unwrap();
+    let bare = dir.path().join("bare.xml");
+    std::fs::write(
+        &bare,
+        "<mujoco><worldbody><geom size='1'/></worldbody></mujoco>",
+    )
+    .unwrap();
+    let err = fails(&[
+        "--model",
+        bare.to_str().unwrap(),
+        "-o",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("model has no keyframe named `home`")
+            || err.contains("model has no body named `foot_a`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn unknown_camera() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = fails(&[
+        "--camera",
+        "nope",
+        "-o",
+        dir.path().join("o").to_str().unwrap(),
+        "--route",
+        "s0,s1",
+    ]);
+    assert!(
+        err.contains("unknown camera `nope`") && err.contains("overview") && err.contains("follow"),
+        "{err}"
+    );
+}
+
+#[test]
+fn unknown_socket() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = fails(&[
+        "--route",
+        "s0,s9",
+        "--no-render",
+        "-o",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("unknown socket `s9`") && err.contains("s0, s1"),
+        "{err}"
+    );
+}
+
+#[test]
+fn zero_frame_rate() {
+    let err = fails(&["--fps", "0"]);
+    assert!(err.contains("--fps must be in (0, 1000]"), "{err}");
+}
+
+#[test]
+fn not_a_number() {
+    let err = fails(&["--fps", "fast"]);
+    assert!(
+        err.contains("--fps") && err.starts_with("Error: invalid value"),
+        "{err}"
+    );
+}
+
+#[test]
+fn output_folder_cannot_be_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a_file");
+    std::fs::write(&file, "not a folder").unwrap();
+    let err = fails(&["--no-render", "-o", file.join("walk").to_str().unwrap()]);
+    assert!(
+        err.contains("cannot write output") && err.contains("a_file"),
+        "{err}"
+    );
+}
+
+#[test]
+fn frame_size_beyond_the_offscreen_buffer() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = fails(&[
+        "--width",
+        "5000",
+        "--route",
+        "s0,s1",
+        "-o",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
+    assert!(err.contains("frame size 5000x480"), "{err}");
+}
+
+#[test]
+fn no_render_walk_prints_the_landing_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    walk()
+        .args(["--no-render", "-o", out.to_str().unwrap()])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("s0 -> s1").and(predicate::str::contains("s1 -> s2")))
+        .stdout(predicate::str::contains("report:"));
+    assert!(out.join("report.json").is_file() && out.join("telemetry.csv").is_file());
+    assert!(!out.join("frames").exists());
+}
+
+#[test]
+fn help_describes_the_options() {
+    walk().arg("--help").assert().success().stdout(
+        predicate::str::contains("--no-render")
+            .and(predicate::str::contains("--camera"))
+            .and(predicate::str::contains("--replay")),
+    );
+}
+
+#[test]
+fn list_cameras_includes_the_virtual_cameras() {
+    walk().arg("--list-cameras").assert().success().stdout(
+        predicate::str::contains("overview")
+            .and(predicate::str::contains("follow"))
+            .and(predicate::str::contains("route"))
+            .and(predicate::str::contains("auto")),
+    );
+}
+
+#[test]
+fn not_a_terminal_gets_one_summary_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = walk()
+        .args(["--no-render", "-o", dir.path().join("o").to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(out.status.success());
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with("walked 2 steps"), "{stderr}");
+}
+
+#[test]
+fn video_pipes_raw_frames_to_ffmpeg() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    // A stand-in ffmpeg: stores what it is fed in the output file (its last argument).
+    let fake = dir.path().join("ffmpeg");
+    std::fs::write(
+        &fake,
+        "#!/bin/sh\nfor a; do last=\"$a\"; done\ncat > \"$last\"\n",
+    )
+    .unwrap();
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    // And a stand-in ffprobe beside it that takes the raw file for a video.
+    let probe = dir.path().join("ffprobe");
+    std::fs::write(&probe, "#!/bin/sh\necho video\n").unwrap();
+    std::fs::set_permissions(&probe, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let out = dir.path().join("out");
+    walk()
+        .env("FFMPEG", &fake)
+        .args([
+            "--route",
+            "s0,s1",
+            "--fps",
+            "2",
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "--quality",
+            "draft",
+        ])
+        .args(["--video", "--no-plots", "-o", out.to_str().unwrap()])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("video:"));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let frames = report["frames"].as_u64().unwrap();
+    let video = std::fs::metadata(out.join("walk.mp4")).unwrap().len();
+    assert_eq!(
+        video,
+        frames * 64 * 48 * 3,
+        "every frame piped once, raw RGB"
+    );
+    assert!(!out.join("plots").exists());
+}
+
+#[test]
+fn no_route_is_reported_before_motion() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("walled.toml");
+    let model = support::model_path();
+    std::fs::write(
+        &scenario,
+        format!(
+            "model = {:?}\nsockets = [\"s0\", \"s3\", \"s4\"]\n[goal]\nsocket = \"s4\"\n",
+            model.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let err = fails(&[
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--no-render",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("no route from s0 to s4") && err.contains("reachable from s0: s0, s3"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing is written when no route exists");
+}
+
+#[test]
+fn bad_scenario_names_file_key_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "[output]\nfps = \"fast\"\n").unwrap();
+    let err = fails(&["--scenario", bad.to_str().unwrap()]);
+    assert!(err.contains("bad.toml, line 2, key `output.fps`"), "{err}");
+}

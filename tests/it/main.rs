@@ -1,0 +1,38 @@
+//! The integration tests of stationarm, one binary (it links MuJoCo once): one module per
+//! behaviour, named after it, and `support`, what they share. The tests run as threads of one
+//! process, so none changes what the process shares (its environment, its current folder) or
+//! writes to a fixed path; each works in a temporary folder of its own and gives a child process
+//! its own environment.
+//!
+//! Run one module with `cargo test --test it MODULE::`, e.g.
+//! `cargo test --test it trust::hangs_of_children::`.
+
+mod support;
+
+mod arm_never_dropped;
+mod bring_your_own_arm;
+mod clearance_and_contacts;
+mod code_map_is_true;
+mod command_line;
+mod examples_run;
+mod executor_refuses_unsafe_steps;
+mod failures_end_cleanly;
+mod fk_matches_mujoco;
+mod frames_pipeline;
+mod frames_show_the_arm;
+mod ik_roundtrip;
+mod landing_within_tolerance;
+mod one_foot_always_latched;
+mod one_run_per_folder;
+mod planner_never_panics;
+mod report_pages_load_in_a_browser;
+mod runaway_settings_refused;
+mod runs_keep_what_they_did_not_write;
+mod same_seed_same_telemetry;
+mod scenario_files;
+mod sharded_sweeps_merge_byte_for_byte;
+mod sweeps_land_within_tolerance;
+mod sweeps_resume_merge_and_replay;
+mod trust;
+mod video_is_h264_mp4;
+mod walks_anywhere_on_the_station;

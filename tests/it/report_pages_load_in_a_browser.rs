@@ -1,0 +1,521 @@
+//! The report pages in a real browser: a short walk's `report.html` and a 4-run sweep's load in
+//! headless Chromium without console errors or missing files; the DOM holds one step row per
+//! step with its landing figures, the plots, one socket mark per socket in each station view,
+//! a key frame per step; the screenshot is not blank. The sweep's page shows the success rate,
+//! the histograms and, judged strictly, the failures with their replay commands. Without a
+//! Chromium the browser checks print `SKIPPED: <why>` (the page's own checks still run).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use stationarm::config::{FrameSettings, Goal, Scenario, WalkConfig};
+use stationarm::exec::run_walk;
+use stationarm::media::Quality;
+use stationarm::output::page::walk_folder_page;
+use stationarm::output::WalkReport;
+use stationarm::sweep::{run_sweep, summarize, Bounds, Judgement, Shard, SweepConfig};
+use stationarm::sweep::{sweep_page, SweepPageInput};
+
+use crate::support;
+
+/// Where Chromium is, installing Debian's package when missing and root (as `cargo xtask
+/// test`'s provisioning does); `Err(why)` when it cannot be had.
+fn chromium() -> Result<PathBuf, String> {
+    let found = || {
+        std::env::var_os("CHROMIUM")
+            .map(PathBuf::from)
+            .into_iter()
+            .chain(["/usr/bin/chromium", "/usr/bin/chromium-browser"].map(PathBuf::from))
+            .find(|p| p.is_file())
+    };
+    if let Some(p) = found() {
+        return Ok(p);
+    }
+    let root = Command::new("id")
+        .arg("-u")
+        .output()
+        .is_ok_and(|o| o.stdout.starts_with(b"0\n"));
+    if !root {
+        return Err(
+            "no chromium at /usr/bin/chromium (or $CHROMIUM), and not root to install it".into(),
+        );
+    }
+    eprintln!("installing chromium: apt-get install -y --no-install-recommends chromium");
+    let status = Command::new("apt-get")
+        .args(["install", "-y", "--no-install-recommends", "chromium"])
+        .env("DEBIAN_FRONTEND", "noninteractive")
+        .stdout(Stdio::null())
+        .status();
+    found().ok_or_else(|| {
+        format!("no chromium, and `apt-get install chromium` did not provide one ({status:?})")
+    })
+}
+
+/// What one headless Chromium run gave.
+struct BrowserRun {
+    stdout: String,
+    stderr: String,
+    wall: Duration,
+}
+
+/// Runs headless Chromium on `page` with `args` (a fresh profile, nothing from the network),
+/// logging the console to stderr; killed after 90 s.
+fn browse(exe: &Path, page: &Path, args: &[String]) -> BrowserRun {
+    let profile = tempfile::tempdir().unwrap();
+    let url = format!("file://{}", page.canonicalize().unwrap().display());
+    let mut cmd = Command::new(exe);
+    cmd.args([
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-quic",
+        "--no-first-run",
+    ])
+    .args([
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+    ])
+    .args(["--enable-logging=stderr", "--v=0", "--hide-scrollbars"])
+    .arg(format!("--user-data-dir={}", profile.path().display()))
+    .args(args)
+    .arg(&url)
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped());
+    let start = Instant::now();
+    let child = cmd.spawn().unwrap();
+    let id = child.id();
+    let watchdog = std::thread::spawn(move || {
+        std::thread::sleep(Duration::from_secs(90));
+        let _ = Command::new("kill").arg(id.to_string()).status();
+    });
+    let out = child.wait_with_output().unwrap();
+    let wall = start.elapsed();
+    drop(watchdog);
+    BrowserRun {
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        wall,
+    }
+}
+
+/// The console messages (the pages have no script: any is an error), uncaught exceptions and
+/// failed loads Chromium logged.
+fn console_errors(stderr: &str) -> Vec<&str> {
+    stderr
+        .lines()
+        .filter(|l| {
+            l.contains(":CONSOLE")
+                || l.contains("Uncaught")
+                || l.contains("Failed to load resource")
+                || l.contains("ERR_FILE_NOT_FOUND")
+        })
+        .filter(|l| !l.contains("stationarm-probe: ok"))
+        .collect()
+}
+
+/// A test-only script appended to a copy of a page: once loaded, it lists the images and
+/// videos that did not load in `<body data-broken="…">` and logs them as console errors.
+const PROBE: &str = "<script>window.addEventListener('load', () => {
+  const bad = [...document.images].filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.getAttribute('src'))
+    .concat([...document.querySelectorAll('video')].filter(v => v.error).map(v => v.getAttribute('src')));
+  document.body.setAttribute('data-broken', bad.join(' '));
+  document.body.setAttribute('data-images', String(document.images.length));
+  if (bad.length) { console.error('broken: ' + bad.join(' ')); } else { console.log('stationarm-probe: ok'); }
+});</script>";
+
+/// What loading a page gave: the DOM as Chromium built it, what did not load, the console.
+struct Loaded {
+    dom: String,
+    broken: Vec<String>,
+    images: usize,
+    errors: Vec<String>,
+    wall: Duration,
+}
+
+/// Loads `page` in Chromium (`--dump-dom`), through a probing copy beside it.
+fn load(exe: &Path, page: &Path) -> Loaded {
+    let html = std::fs::read_to_string(page).unwrap();
+    let probe = page.with_extension("probe.html");
+    std::fs::write(
+        &probe,
+        html.replacen("</body>", &format!("{PROBE}</body>"), 1),
+    )
+    .unwrap();
+    let run = browse(exe, &probe, &["--dump-dom".to_string()]);
+    std::fs::remove_file(&probe).unwrap();
+    assert!(
+        run.stdout.contains("</html>"),
+        "no DOM dumped; stderr: {}",
+        run.stderr
+    );
+    let attr = |name: &str| {
+        let from = &run.stdout[run
+            .stdout
+            .find(&format!(" {name}=\""))
+            .unwrap_or_else(|| panic!("no {name}: the probe did not run"))
+            + name.len()
+            + 3..];
+        from[..from.find('"').unwrap()].to_string()
+    };
+    Loaded {
+        broken: attr("data-broken")
+            .split_whitespace()
+            .map(str::to_string)
+            .collect(),
+        images: attr("data-images").parse().unwrap(),
+        errors: console_errors(&run.stderr)
+            .into_iter()
+            .map(str::to_string)
+            .collect(),
+        dom: run.stdout,
+        wall: run.wall,
+    }
+}
+
+/// The slice of `html` from the first `start` to the next `end` after it.
+fn between<'a>(html: &'a str, start: &str, end: &str) -> &'a str {
+    let from = html
+        .find(start)
+        .unwrap_or_else(|| panic!("no `{start}` in the page"));
+    let rest = &html[from..];
+    &rest[..rest.find(end).unwrap_or(rest.len())]
+}
+
+/// The text of every `<td>` of a table row, tags removed.
+fn cells(row: &str) -> Vec<String> {
+    row.split("<td")
+        .skip(1)
+        .map(|c| strip_tags(&c[c.find('>').unwrap() + 1..c.find("</td>").unwrap()]))
+        .collect()
+}
+
+fn strip_tags(html: &str) -> String {
+    let mut out = String::new();
+    let mut in_tag = false;
+    for c in html.chars() {
+        match c {
+            '<' => in_tag = true,
+            '>' => in_tag = false,
+            c if !in_tag => out.push(c),
+            _ => {}
+        }
+    }
+    out.replace("&amp;", "&")
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+}
+
+/// Every `src="…"` of `html`.
+fn sources(html: &str) -> Vec<String> {
+    html.split("src=\"")
+        .skip(1)
+        .map(|s| s[..s.find('"').unwrap()].to_string())
+        .collect()
+}
+
+/// No script, nothing from the network, every referenced file there.
+fn check_self_contained(html: &str, dir: &Path) {
+    let external = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
+    assert!(!html.contains("<script"), "a script");
+    assert!(
+        !external.contains("http://") && !external.contains("https://"),
+        "a network reference"
+    );
+    for src in sources(html) {
+        assert!(
+            dir.join(&src).is_file(),
+            "the page refers to {src}, which does not exist"
+        );
+    }
+}
+
+fn short_walk(dir: &Path) -> WalkReport {
+    let mut cfg = WalkConfig::new(support::model_path());
+    cfg.goal = Goal::Route(vec!["s1".into()]);
+    cfg.output.dir = Some(dir.to_path_buf());
+    cfg.output.frames = Some(FrameSettings {
+        fps: 2.0,
+        width: 96,
+        height: 72,
+        quality: Some(Quality::Draft),
+        ..FrameSettings::default()
+    });
+    let report = run_walk(&cfg).unwrap();
+    if !dir.join("report.html").is_file() {
+        // Until the walk writes its page itself.
+        let t = Instant::now();
+        let page = walk_folder_page(dir, &report, None);
+        eprintln!("page built in {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
+        std::fs::write(dir.join("report.html"), page).unwrap();
+    }
+    report
+}
+
+/// Checks the walk page's DOM as Chromium built it.
+fn check_walk_dom(dom: &str, report: &WalkReport) {
+    let body = between(dom, "<table class=\"steps\">", "</table>");
+    let body = between(body, "<tbody>", "</tbody>");
+    let rows: Vec<&str> = body.split("<tr>").skip(1).collect();
+    assert_eq!(rows.len(), report.steps.len(), "one table row per step");
+    for (row, step) in rows.iter().zip(&report.steps) {
+        let c = cells(row);
+        assert_eq!(c[0], step.index.to_string());
+        assert!(
+            c[1].starts_with(&format!("{} → {}", step.from, step.to)),
+            "{}",
+            c[1]
+        );
+        for (text, want) in [
+            (&c[2], step.landing_position_error_mm),
+            (&c[3], step.landing_orientation_error_deg),
+        ] {
+            let got: f64 = text
+                .parse()
+                .unwrap_or_else(|_| panic!("landing figure `{text}` is not a number"));
+            assert!(
+                (got - want).abs() <= 0.006 * want.abs() + 1e-12,
+                "landing figure {got} for {want}"
+            );
+        }
+    }
+    for plot in report.plots.iter().filter(|p| p.ends_with(".svg")) {
+        assert!(
+            dom.contains(&format!("<img src=\"{plot}\"")),
+            "no <img> of {plot}"
+        );
+    }
+    assert!(report.plots.iter().any(|p| p.ends_with("landing.svg")));
+    for view in ["station-top", "station-side"] {
+        let svg = between(dom, &format!("id=\"{view}\""), "</svg>");
+        assert_eq!(
+            svg.matches("data-socket=").count(),
+            report.sockets.len(),
+            "{view}: one mark per socket"
+        );
+        assert!(
+            svg.contains("class=\"track track-b\""),
+            "{view}: no track of the swing foot"
+        );
+    }
+    let frames = between(dom, "<div class=\"frames\">", "</div>");
+    assert_eq!(
+        frames.matches("<img src=\"frames/frame_").count(),
+        report.steps.len(),
+        "a key frame per step"
+    );
+    let last = format!("frames/frame_{:06}.png", report.frames - 1);
+    assert!(
+        frames.contains(&last),
+        "the last step's key frame is not the last frame {last}"
+    );
+}
+
+/// Checks a screenshot: many colours, and no uniform band in the page's lower part (steps
+/// table, key frames, plots).
+fn check_screenshot(png_path: &Path) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(png_path).unwrap(),
+    ));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let (w, h) = (info.width as usize, info.height as usize);
+    assert_eq!((w, h), (1280, 2000));
+    let pixel = |x: usize, y: usize| {
+        let i = (y * w + x) * channels;
+        [buf[i], buf[i + 1], buf[i + 2]]
+    };
+    let mut colours = std::collections::HashSet::new();
+    for y in (0..h).step_by(2) {
+        for x in (0..w).step_by(2) {
+            colours.insert(pixel(x, y));
+        }
+    }
+    assert!(
+        colours.len() > 200,
+        "only {} distinct colours: blank page?",
+        colours.len()
+    );
+    for band in (800..h).step_by(300) {
+        let mut seen = std::collections::HashSet::new();
+        for y in band..(band + 300).min(h) {
+            for x in (160..w - 160).step_by(3) {
+                seen.insert(pixel(x, y));
+            }
+        }
+        assert!(
+            seen.len() > 20,
+            "rows {band}..{}: {} colours, a uniform region",
+            band + 300,
+            seen.len()
+        );
+    }
+}
+
+#[test]
+fn a_walks_page_loads_in_chromium_with_its_table_plots_station_and_frames() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("walk");
+    let report = short_walk(&dir);
+    let page = dir.join("report.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    check_self_contained(&html, &dir);
+    let exe = match chromium() {
+        Ok(exe) => exe,
+        Err(why) => {
+            println!("SKIPPED: {why}");
+            eprintln!("SKIPPED: {why}");
+            return;
+        }
+    };
+    let loaded = load(&exe, &page);
+    eprintln!(
+        "chromium --dump-dom: {:.2} s, page {} bytes, {} images",
+        loaded.wall.as_secs_f64(),
+        html.len(),
+        loaded.images
+    );
+    assert_eq!(
+        loaded.broken,
+        Vec::<String>::new(),
+        "images that did not load"
+    );
+    assert_eq!(loaded.errors, Vec::<String>::new(), "console errors");
+    assert!(
+        loaded.images > report.steps.len(),
+        "{} images",
+        loaded.images
+    );
+    check_walk_dom(&loaded.dom, &report);
+    let shot = tmp.path().join("shot.png");
+    let run = browse(
+        &exe,
+        &page,
+        &[
+            format!("--screenshot={}", shot.display()),
+            "--window-size=1280,2000".into(),
+        ],
+    );
+    assert!(shot.is_file(), "no screenshot; stderr: {}", run.stderr);
+    assert_eq!(
+        console_errors(&run.stderr),
+        Vec::<&str>::new(),
+        "console errors"
+    );
+    check_screenshot(&shot);
+}
+
+#[test]
+fn the_browser_check_sees_a_missing_image() {
+    let exe = match chromium() {
+        Ok(exe) => exe,
+        Err(why) => {
+            println!("SKIPPED: {why}");
+            return;
+        }
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let page = tmp.path().join("broken.html");
+    std::fs::write(
+        &page,
+        "<!DOCTYPE html><html><body><img src=\"plots/missing.svg\"></body></html>",
+    )
+    .unwrap();
+    let loaded = load(&exe, &page);
+    assert_eq!(
+        loaded.broken,
+        ["plots/missing.svg"],
+        "a missing image went unnoticed"
+    );
+    assert!(
+        !loaded.errors.is_empty(),
+        "its console error went unnoticed"
+    );
+}
+
+fn sweep_config(out: &Path) -> SweepConfig {
+    let path = support::root().join("scenarios/default.toml");
+    let scenario = Scenario::load(&path).unwrap();
+    SweepConfig {
+        walk: scenario.walk,
+        scenario: path,
+        scenario_sha256: scenario.sha256,
+        runs: 4,
+        seed: 2026,
+        bounds: Bounds {
+            socket_mm: 3.0,
+            socket_deg: 2.0,
+            joint_deg: 0.0,
+            gain: 0.0,
+        },
+        shard: Shard::ALL,
+        threads: 2,
+        tolerance_mm: 0.5,
+        tolerance_deg: 0.2,
+        out: out.to_path_buf(),
+        force: false,
+        resume: false,
+        command_line: vec![],
+    }
+}
+
+#[test]
+fn a_sweeps_page_shows_the_success_rate_histograms_and_failures_with_replays() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("sweep dir");
+    let outcome = run_sweep(&sweep_config(&out), &|_, _| {}).unwrap();
+    let runs = out.join("runs.jsonl");
+    let input = |summary| SweepPageInput {
+        summary,
+        runs_jsonl: &runs,
+        replay_dir: "sweep dir",
+        notes: &[],
+        merged: false,
+    };
+    let page = sweep_page(&input(&outcome.summary)).unwrap();
+    let rate = format!("{:.1} %", outcome.summary.success_rate * 100.0);
+    assert!(page.contains(&rate), "no success rate {rate}");
+    assert_eq!(
+        page.matches("<svg class=\"hist\"").count(),
+        5,
+        "five histograms"
+    );
+    // Judged at a tolerance no run meets, every run fails: the causes and the replays show.
+    let strict = Judgement {
+        tolerance_mm: 1e-9,
+        tolerance_deg: 0.2,
+        clearance_mm: outcome.summary.clearance_mm,
+    };
+    let summary = summarize(&runs, outcome.summary.provenance.clone(), &strict).unwrap();
+    let page = sweep_page(&input(&summary)).unwrap();
+    let file = out.join("report.html");
+    std::fs::write(&file, &page).unwrap();
+    let dom = match chromium() {
+        Ok(exe) => {
+            let loaded = load(&exe, &file);
+            assert_eq!(loaded.errors, Vec::<String>::new(), "console errors");
+            loaded.dom
+        }
+        Err(why) => {
+            println!("SKIPPED: Chromium check of the sweep page: {why}");
+            page
+        }
+    };
+    assert!(dom.contains("0.0 %"), "no success rate of 0 %");
+    let causes = between(&dom, "<table class=\"causes\">", "</table>");
+    assert!(
+        causes.contains("out_of_tolerance") && cells(between(causes, "<tbody>", "</tr>"))[1] == "4",
+        "{causes}"
+    );
+    let failed = between(&dom, "<table class=\"failed\">", "</table>");
+    for run in 0..4 {
+        assert!(
+            failed.contains(&format!("walk --replay 'sweep dir/runs.jsonl:{run}'")),
+            "no replay of run {run}: {failed}"
+        );
+    }
+    assert!(dom.matches("<svg class=\"hist\"").count() == 5 && dom.contains("class=\"failed\""));
+}

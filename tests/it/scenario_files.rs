@@ -1,0 +1,156 @@
+//! Scenario files: every shipped scenario loads; `scenarios/default.toml` spells out every key
+//! with exactly the built-in defaults (one source of truth); README's scenario reference lists
+//! every range the code enforces; bad scenarios are refused with the file, the key and the
+//! line, before anything runs.
+
+use std::collections::BTreeSet;
+
+use stationarm::config::{bounds, Scenario, ScenarioFile, WalkConfig};
+
+use crate::support;
+
+#[test]
+fn every_shipped_scenario_loads() {
+    let dir = support::root().join("scenarios");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            assert!(
+                s.walk.model.is_file(),
+                "{}: model {} missing",
+                path.display(),
+                s.walk.model.display()
+            );
+            n += 1;
+        }
+    }
+    assert!(n >= 3, "only {n} scenarios shipped");
+}
+
+/// Dotted keys of a TOML table.
+fn keys(value: &toml::Value, prefix: &str, out: &mut BTreeSet<String>) {
+    if let toml::Value::Table(t) = value {
+        for (k, v) in t {
+            let key = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            if v.is_table() {
+                keys(v, &key, out);
+            } else {
+                out.insert(key);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_default_scenario_file_and_the_built_in_defaults_cannot_drift() {
+    let path = support::root().join("scenarios/default.toml");
+    let scenario = Scenario::load(&path).unwrap();
+    // Every value equals the built-in default (the whole config compared).
+    let mut expected = WalkConfig::new(scenario.walk.model.clone());
+    expected.output.dir = scenario.walk.output.dir.clone();
+    expected.output.frames = Some(scenario.frames.clone());
+    assert_eq!(
+        scenario.walk, expected,
+        "scenarios/default.toml differs from WalkConfig::new"
+    );
+    assert_eq!(
+        scenario.frames,
+        stationarm::config::FrameSettings::default()
+    );
+    // And every key the format has a default for is spelled out, nothing more.
+    let written = ScenarioFile::from_config(&expected, "m.xml".into(), true);
+    let mut want = BTreeSet::new();
+    keys(&toml::Value::try_from(&written).unwrap(), "", &mut want);
+    let mut have = BTreeSet::new();
+    keys(
+        &std::fs::read_to_string(&path)
+            .unwrap()
+            .parse::<toml::Value>()
+            .unwrap(),
+        "",
+        &mut have,
+    );
+    assert_eq!(
+        have, want,
+        "keys of scenarios/default.toml (left) against the defaults (right)"
+    );
+}
+
+#[test]
+fn readme_lists_every_range_the_code_enforces() {
+    let readme = std::fs::read_to_string(support::root().join("README.md")).unwrap();
+    for r in bounds::RANGES {
+        let row = format!(
+            "| `{}` | {} | {} |",
+            r.key,
+            r.describe().trim_start_matches("in "),
+            r.unit
+        );
+        assert!(
+            readme.contains(&row),
+            "README's scenario reference lacks the row\n{row}"
+        );
+    }
+}
+
+fn write(dir: &tempfile::TempDir, text: &str) -> std::path::PathBuf {
+    let path = dir.path().join("bad.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn bad_scenarios_name_file_key_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "[output]\nfps = \"fast\"\n",
+            "line 2, key `output.fps`: invalid type: string \"fast\", expected f64",
+        ),
+        (
+            "[start]\nfoot = \"c\"\n",
+            "line 2, key `start.foot`: unknown variant `c`, expected `a` or `b`",
+        ),
+        (
+            "[goal]\nsocket = \"s4\"\nroute = [\"s1\"]\n",
+            "line 2, key `goal.socket`: give either",
+        ),
+        (
+            "[step]\njoint_velocity_rad_s = -1.0\n",
+            "line 2, key `step.joint_velocity_rad_s`: must be in [0.01, 10] rad/s, got -1",
+        ),
+        (
+            "[stepp]\nlift_m = 0.1\n",
+            "line 1, key `stepp`: unknown field `stepp`",
+        ),
+        (
+            "[output] # the outputs\nwidth = 0\n",
+            "line 2, key `output.width`: must be in [1, 8192] px, got 0",
+        ),
+        ("[step\n", "line 1"),
+    ];
+    for (text, expected) in cases {
+        let path = write(&dir, text);
+        let err = Scenario::load(&path).unwrap_err().to_string();
+        assert!(
+            err.starts_with(&format!("scenario {}", path.display())),
+            "{err}"
+        );
+        assert!(err.contains(expected), "for {text:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+}
+
+#[test]
+fn missing_scenario_file() {
+    let err = Scenario::load(std::path::Path::new("no/such.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(err == "scenario no/such.toml: does not exist", "{err}");
+}

@@ -1,0 +1,81 @@
+//! `--video` with ffmpeg at hand writes `walk.mp4`: H.264, yuv420p, one video frame per PNG
+//! frame, at the frames' size — decoded by `ffprobe` to check. `cargo xtask test` provisions
+//! Debian's ffmpeg; without it this test fails saying so (the APNG fallback has its own test in
+//! `pipeline.rs`).
+
+use std::process::Command;
+
+use stationarm::config::{FrameSettings, Goal, WalkConfig};
+use stationarm::exec::run_walk;
+use stationarm::media::Quality;
+
+use crate::support;
+
+/// `ffprobe`'s view of the first video stream: frames decoded, width, height, codec, pixels.
+fn probe(path: &std::path::Path) -> (usize, u32, u32, String, String) {
+    let out = Command::new("ffprobe")
+        .args([
+            "-v",
+            "error",
+            "-select_streams",
+            "v:0",
+            "-count_frames",
+            "-show_entries",
+            "stream=nb_read_frames,width,height,codec_name,pix_fmt",
+            "-of",
+            "default=noprint_wrappers=1",
+        ])
+        .arg(path)
+        .output()
+        .expect("no ffprobe on PATH: run `cargo xtask provision` (it installs Debian's ffmpeg)");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let field = |k: &str| {
+        text.lines()
+            .find_map(|l| l.strip_prefix(&format!("{k}=")))
+            .unwrap_or_else(|| panic!("ffprobe gave no {k}: {text}"))
+            .to_string()
+    };
+    (
+        field("nb_read_frames").parse().unwrap(),
+        field("width").parse().unwrap(),
+        field("height").parse().unwrap(),
+        field("codec_name"),
+        field("pix_fmt"),
+    )
+}
+
+#[test]
+fn video_is_an_h264_mp4_with_one_frame_per_png_frame() {
+    assert!(
+        stationarm::media::find_ffmpeg().is_some(),
+        "no ffmpeg on PATH: run `cargo xtask provision` (it installs Debian's ffmpeg)"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let mut cfg = WalkConfig::new(support::model_path());
+    cfg.goal = Goal::Route(vec!["s1".into()]);
+    cfg.output.dir = Some(out.clone());
+    cfg.output.video = true;
+    cfg.output.plots = false;
+    cfg.output.frames = Some(FrameSettings {
+        fps: 4.0,
+        width: 96,
+        height: 72,
+        quality: Some(Quality::Draft),
+        ..FrameSettings::default()
+    });
+    let report = run_walk(&cfg).unwrap();
+    assert_eq!(report.video.as_deref(), Some("walk.mp4"));
+    assert_eq!(report.animation, None);
+    let pngs = std::fs::read_dir(out.join("frames")).unwrap().count();
+    assert_eq!(pngs, report.frames);
+    let (frames, width, height, codec, pixels) = probe(&out.join("walk.mp4"));
+    assert_eq!(frames, report.frames, "video frames against PNG frames");
+    assert_eq!((width, height), (96, 72));
+    assert_eq!((codec.as_str(), pixels.as_str()), ("h264", "yuv420p"));
+}
