@@ -1,4 +1,4 @@
-//! Issue 8, clean failures: a failing standard output ends with exit code 1 (quietly for a
+//! Failures end cleanly: a failing standard output ends with exit code 1 (quietly for a
 //! closed pipe), never a panic; MuJoCo's warnings reach the user through our error and no
 //! `MUJOCO_LOG.TXT` is written; every error has one form, `Error: ...`.
 

@@ -3,7 +3,7 @@
 //! writes, pixel for pixel, numbered in order; a worker that dies stops the walk with an error
 //! naming it, without a hang; a worker refuses input that is not a setup; frames of an
 //! unchanged scene are written without rendering again and equal the rendered ones; plots are
-//! written; without an ffmpeg the video falls back to an animated PNG.
+//! written.
 
 use std::path::Path;
 
@@ -14,7 +14,7 @@ use stationarm::output::WalkReport;
 
 use crate::support;
 
-fn walk(out: &Path, contexts: usize, video: bool) -> WalkReport {
+fn walk(out: &Path, contexts: usize) -> WalkReport {
     let mut cfg = WalkConfig::new(support::model_path());
     cfg.goal = Goal::Route(vec!["s1".into()]);
     cfg.output.dir = Some(out.to_path_buf());
@@ -27,7 +27,6 @@ fn walk(out: &Path, contexts: usize, video: bool) -> WalkReport {
         contexts,
         ..FrameSettings::default()
     });
-    cfg.output.video = video;
     run_walk(&cfg).unwrap()
 }
 
@@ -35,8 +34,8 @@ fn walk(out: &Path, contexts: usize, video: bool) -> WalkReport {
 fn two_contexts_write_the_frames_of_one_pixel_for_pixel() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("two"), dir.path().join("one"));
-    let ra = walk(&a, 2, false);
-    let rb = walk(&b, 1, false);
+    let ra = walk(&a, 2);
+    let rb = walk(&b, 1);
     let expected = (ra.sim_time_s * 4.0 + 1e-9).floor() as usize + 1;
     assert_eq!(
         ra.frames, expected,
@@ -79,28 +78,6 @@ fn two_contexts_write_the_frames_of_one_pixel_for_pixel() {
             "{plot} not in the report"
         );
     }
-}
-
-#[test]
-fn video_without_ffmpeg_falls_back_to_an_animated_png() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("run");
-    std::env::set_var("FFMPEG", dir.path().join("no-ffmpeg"));
-    let report = walk(&out, 1, true);
-    std::env::remove_var("FFMPEG");
-    assert_eq!(report.video, None);
-    assert_eq!(report.animation.as_deref(), Some("walk.apng"));
-    assert!(
-        report.notes.iter().any(|n| n.contains("no ffmpeg found")),
-        "{:?}",
-        report.notes
-    );
-    let bytes = std::fs::read(out.join("walk.apng")).unwrap();
-    assert!(bytes.len() > 1000);
-    assert!(
-        bytes.windows(4).any(|w| w == b"acTL"),
-        "walk.apng has no animation chunk"
-    );
 }
 
 #[test]

@@ -34,5 +34,5 @@ mod sharded_sweeps_merge_byte_for_byte;
 mod sweeps_land_within_tolerance;
 mod sweeps_resume_merge_and_replay;
 mod trust;
-mod video_is_h264_mp4;
+mod video_is_an_mp4_or_an_animated_png;
 mod walks_anywhere_on_the_station;

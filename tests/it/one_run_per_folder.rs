@@ -1,6 +1,6 @@
-//! Issue 8, two runs in one folder: the second fails at once naming the holder and touches
-//! nothing; a run killed at any moment leaves a folder the next run recognises and replaces,
-//! and its `report.json` is complete or absent.
+//! One run per folder: a second run into a held folder fails at once naming the holder and
+//! touches nothing; a run killed at any moment leaves a folder the next run recognises and
+//! replaces, and its `report.json` is complete or absent.
 
 use std::fs;
 use std::time::{Duration, Instant};

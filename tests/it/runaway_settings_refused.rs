@@ -1,6 +1,6 @@
-//! Issue 8, runaway: every rate, duration, size, speed and count is checked against its
+//! No runaway run: every rate, duration, size, speed and count is checked against its
 //! documented range before any work; the output is estimated and refused beyond the limits;
-//! planning has a budget. Each test is one case the issue reproduced, named after it.
+//! planning has a budget. Each test is one such case, named after it.
 
 use crate::support::{self, fails};
 

@@ -1,5 +1,5 @@
-//! Issue 8, data loss: a run never deletes or overwrites a path it did not write. Each test is
-//! one case the issue reproduced on the old main, named after its symptom.
+//! No data loss: a run never deletes or overwrites a path it did not write. Each test is one
+//! case of a user's files beside or under the output folder, named after its symptom.
 
 use std::fs;
 use std::path::Path;

@@ -3,8 +3,8 @@
 //! The golden hash below is the SHA-256 of `telemetry.csv` of the default walk on a station
 //! perturbed with seed 7 (sockets up to 3 mm / 2 deg, encoder bias up to 0.2 deg, gains ±10 %).
 //! A deliberate change of the physics, the planner or the telemetry format changes it: run
-//! `cargo test --test determinism -- --nocapture`, check the walk still lands (the other tests),
-//! and paste the printed hash here, saying why in the commit.
+//! `cargo test --test it same_seed_same_telemetry -- --nocapture`, check the walk still lands
+//! (the other tests), and paste the printed hash here, saying why in the commit.
 
 use sha2::{Digest, Sha256};
 use stationarm::config::WalkConfig;

@@ -322,7 +322,7 @@ impl Cluster {
         let [ctld_port, slurmd_port] = free_ports();
         let path = |p: &str| root.join(p).display().to_string();
         let conf = format!(
-            "# Throw-away single-node cluster of tests/slurm_cluster.rs.\n\
+            "# Throw-away single-node cluster of the stationarm tests.\n\
              ClusterName=stationarm-test\n\
              SlurmctldHost={node}(127.0.0.1)\n\
              SlurmctldPort={ctld_port}\n\

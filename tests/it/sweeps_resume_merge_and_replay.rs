@@ -1,4 +1,4 @@
-//! Issue 8, sweeps you can trust and resume: each run is on disk as soon as it finishes; a
+//! Sweeps you can trust and resume: each run is on disk as soon as it finishes; a
 //! killed sweep resumes to the summary of an uninterrupted one; the provenance is recorded and
 //! merges of different sweeps are refused; missing runs are reported; tolerances are checked
 //! and a different one is said; the scenario's `[perturb]` is used; every run can be replayed;

@@ -1,7 +1,6 @@
 //! `--video` with ffmpeg at hand writes `walk.mp4`: H.264, yuv420p, one video frame per PNG
-//! frame, at the frames' size — decoded by `ffprobe` to check. `cargo xtask test` provisions
-//! Debian's ffmpeg; without it this test fails saying so (the APNG fallback has its own test in
-//! `pipeline.rs`).
+//! frame, at the frames' size — decoded by `ffprobe` to check (`cargo xtask test` provisions
+//! Debian's ffmpeg); without an ffmpeg it writes `walk.apng`, an animated PNG, and says so.
 
 use std::process::Command;
 
@@ -78,4 +77,38 @@ fn video_is_an_h264_mp4_with_one_frame_per_png_frame() {
     assert_eq!(frames, report.frames, "video frames against PNG frames");
     assert_eq!((width, height), (96, 72));
     assert_eq!((codec.as_str(), pixels.as_str()), ("h264", "yuv420p"));
+}
+
+#[test]
+fn video_without_ffmpeg_falls_back_to_an_animated_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    // `$FFMPEG` naming no file: no ffmpeg, whatever PATH holds (the child's environment only).
+    support::walk()
+        .env("FFMPEG", dir.path().join("no-ffmpeg"))
+        .args([
+            "--route", "s0,s1", "--fps", "4", "--width", "96", "--height", "72",
+        ])
+        .args(["--quality", "draft", "--render-contexts", "1", "--video"])
+        .args(["--no-plots", "--no-page", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(out.join("report.json")).unwrap();
+    let report: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(report["video"], serde_json::Value::Null);
+    assert_eq!(report["animation"], "walk.apng");
+    let notes = report["notes"].as_array().unwrap();
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.as_str().is_some_and(|n| n.contains("no ffmpeg found"))),
+        "{notes:?}"
+    );
+    let bytes = std::fs::read(out.join("walk.apng")).unwrap();
+    assert!(bytes.len() > 1000);
+    assert!(
+        bytes.windows(4).any(|w| w == b"acTL"),
+        "walk.apng has no animation chunk"
+    );
 }
