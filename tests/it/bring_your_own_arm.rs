@@ -20,13 +20,9 @@ const JOINTS: [&str; 7] = [
     "wrist_roll",
 ];
 
-fn stationarm_xml() -> String {
-    std::fs::read_to_string(support::model_path()).unwrap()
-}
-
 /// The stationarm renamed (joints j1…j7, servos m1…m7, feet left/right) with 10 % longer booms.
 fn other_arm() -> String {
-    let mut xml = stationarm_xml();
+    let mut xml = support::shipped_xml();
     for (i, j) in JOINTS.iter().enumerate() {
         xml = xml.replace(
             &format!("<joint name=\"{j}\""),
@@ -124,7 +120,7 @@ fn load_error(xml: &str, spec: &ArmSpec) -> String {
 
 #[test]
 fn a_slide_joint_on_the_path_is_refused_naming_it() {
-    let xml = stationarm_xml().replace(
+    let xml = support::shipped_xml().replace(
         "<joint name=\"elbow_pitch\" axis=\"0 1 0\"",
         "<joint name=\"elbow_pitch\" type=\"slide\" axis=\"0 1 0\"",
     );
@@ -137,7 +133,7 @@ fn a_slide_joint_on_the_path_is_refused_naming_it() {
 
 #[test]
 fn a_joint_without_an_actuator_is_refused_naming_it() {
-    let xml = stationarm_xml()
+    let xml = support::shipped_xml()
         .replace(
             "<position name=\"wrist_yaw\" joint=\"wrist_yaw\" class=\"arm\"/>",
             "",
@@ -155,7 +151,7 @@ fn a_joint_without_an_actuator_is_refused_naming_it() {
 
 #[test]
 fn actuators_are_matched_by_their_joint_not_their_name() {
-    let xml = stationarm_xml().replace(
+    let xml = support::shipped_xml().replace(
         "<position name=\"elbow_pitch\" joint=\"elbow_pitch\"",
         "<position name=\"the_big_motor\" joint=\"elbow_pitch\"",
     );
@@ -166,7 +162,7 @@ fn actuators_are_matched_by_their_joint_not_their_name() {
 
 #[test]
 fn a_branch_off_the_path_is_a_second_path_and_refused() {
-    let xml = stationarm_xml().replace(
+    let xml = support::shipped_xml().replace(
         "<geom name=\"elbow_housing\"",
         "<body name=\"camera\" pos=\"0 0.03 0\"><joint name=\"camera_pan\" axis=\"0 0 1\"/><geom type=\"sphere\" size=\"0.005\"/></body>\n              <geom name=\"elbow_housing\"",
     );
@@ -180,7 +176,7 @@ fn a_branch_off_the_path_is_a_second_path_and_refused() {
 #[test]
 fn an_arm_of_five_joints_needs_a_task_that_five_joints_can_do() {
     // Wrist yaw and roll made rigid: five hinges remain.
-    let xml = stationarm_xml()
+    let xml = support::shipped_xml()
         .replace(
             "<joint name=\"wrist_yaw\" axis=\"1 0 0\" range=\"-120 120\"/>",
             "",

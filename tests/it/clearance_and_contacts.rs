@@ -130,7 +130,7 @@ fn foot_b_at(dir: &std::path::Path, t: f64) -> [f64; 3] {
 /// where foot B passes 4 s into the default walk; planning sees it where the model puts it,
 /// far away.
 fn model_with_debris(dir: &std::path::Path) -> std::path::PathBuf {
-    let xml = std::fs::read_to_string(support::model_path()).unwrap();
+    let xml = support::shipped_xml();
     let meet = foot_b_at(dir, 4.0);
     let start = format!("{} {} {}", meet[0], meet[1] + 0.4, meet[2]);
     let xml = xml

@@ -181,20 +181,8 @@ fn not_a_terminal_gets_one_summary_line() {
 
 #[test]
 fn video_pipes_raw_frames_to_ffmpeg() {
-    use std::os::unix::fs::PermissionsExt;
     let dir = tempfile::tempdir().unwrap();
-    // A stand-in ffmpeg: stores what it is fed in the output file (its last argument).
-    let fake = dir.path().join("ffmpeg");
-    std::fs::write(
-        &fake,
-        "#!/bin/sh\nfor a; do last=\"$a\"; done\ncat > \"$last\"\n",
-    )
-    .unwrap();
-    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
-    // And a stand-in ffprobe beside it that takes the raw file for a video.
-    let probe = dir.path().join("ffprobe");
-    std::fs::write(&probe, "#!/bin/sh\necho video\n").unwrap();
-    std::fs::set_permissions(&probe, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let fake = support::children::fake_ffmpeg(dir.path());
     let out = dir.path().join("out");
     walk()
         .env("FFMPEG", &fake)

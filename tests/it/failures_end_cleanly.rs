@@ -71,9 +71,7 @@ fn a_negative_frame_rate_is_a_range_error_not_an_unexpected_argument() {
 fn a_mujoco_warning_is_reported_through_our_error_and_leaves_no_log_file() {
     // The shipped model with servos a billion times too stiff: unstable at the first step.
     let dir = tempfile::tempdir().unwrap();
-    let xml = std::fs::read_to_string(support::model_path())
-        .unwrap()
-        .replace("kp=\"40\"", "kp=\"1e9\"");
+    let xml = support::shipped_xml().replace("kp=\"40\"", "kp=\"1e9\"");
     assert!(xml.contains("kp=\"1e9\""));
     let model = dir.path().join("unstable.xml");
     std::fs::write(&model, xml).unwrap();

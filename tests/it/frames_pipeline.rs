@@ -12,7 +12,7 @@ use stationarm::exec::run_walk;
 use stationarm::media::{frame_name, read_png, Quality};
 use stationarm::output::WalkReport;
 
-use crate::support;
+use crate::support::{self, children};
 
 fn walk(out: &Path, contexts: usize) -> WalkReport {
     let mut cfg = WalkConfig::new(support::model_path());
@@ -167,27 +167,10 @@ fn walk_binary(out: &Path, contexts: &str, ffmpeg: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
 }
 
-/// A stand-in ffmpeg that stores the raw frames it is fed in its output file, with a stand-in
-/// ffprobe beside it that takes that file for a video.
-fn fake_ffmpeg(dir: &Path) -> std::path::PathBuf {
-    use std::os::unix::fs::PermissionsExt;
-    let fake = dir.join("ffmpeg");
-    std::fs::write(
-        &fake,
-        "#!/bin/sh\nfor a; do last=\"$a\"; done\ncat > \"$last\"\n",
-    )
-    .unwrap();
-    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
-    let probe = dir.join("ffprobe");
-    std::fs::write(&probe, "#!/bin/sh\necho video\n").unwrap();
-    std::fs::set_permissions(&probe, std::fs::Permissions::from_mode(0o755)).unwrap();
-    fake
-}
-
 #[test]
 fn worker_processes_write_the_frames_and_video_of_one_context_pixel_for_pixel() {
     let dir = tempfile::tempdir().unwrap();
-    let ffmpeg = fake_ffmpeg(dir.path());
+    let ffmpeg = children::fake_ffmpeg(dir.path());
     let (a, b) = (dir.path().join("two"), dir.path().join("one"));
     let ra = walk_binary(&a, "2", &ffmpeg);
     let rb = walk_binary(&b, "1", &ffmpeg);
@@ -257,25 +240,10 @@ fn a_worker_that_dies_stops_the_walk_with_an_error_naming_it() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // Find a worker: a child process of the walk running with the worker argument.
+    // Find a worker of the walk.
     let started = Instant::now();
     let worker = loop {
-        let found = std::fs::read_dir("/proc").unwrap().flatten().find_map(|e| {
-            let pid: u32 = e.file_name().to_str()?.parse().ok()?;
-            let stat = std::fs::read_to_string(e.path().join("stat")).ok()?;
-            let ppid: u32 = stat
-                .rsplit(')')
-                .next()?
-                .split_whitespace()
-                .nth(1)?
-                .parse()
-                .ok()?;
-            let cmdline = std::fs::read(e.path().join("cmdline")).ok()?;
-            let is_worker = cmdline
-                .split(|b| *b == 0)
-                .any(|a| a == stationarm::media::WORKER_ARG.as_bytes());
-            (ppid == walk.id() && is_worker).then_some(pid)
-        });
+        let found = children::workers_of(walk.id()).first().copied();
         if let Some(pid) = found {
             break pid;
         }

@@ -32,9 +32,7 @@ fn a_foot_is_released_only_while_the_other_holds() {
 fn a_model_that_starts_with_no_foot_latched_is_refused_before_it_can_step() {
     // The shipped model with every weld off: nothing would hold the arm. (That `Sim::step`
     // itself refuses with no foot latched is a unit test of `sim`: no public call leads there.)
-    let xml = std::fs::read_to_string(support::model_path())
-        .unwrap()
-        .replace("active=\"true\"", "active=\"false\"");
+    let xml = support::shipped_xml().replace("active=\"true\"", "active=\"false\"");
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("unheld.xml");
     std::fs::write(&path, xml).unwrap();

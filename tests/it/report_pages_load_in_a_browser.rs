@@ -9,12 +9,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use stationarm::config::{FrameSettings, Goal, Scenario, WalkConfig};
+use stationarm::config::{FrameSettings, Goal, WalkConfig};
 use stationarm::exec::run_walk;
 use stationarm::media::Quality;
 use stationarm::output::page::walk_folder_page;
 use stationarm::output::WalkReport;
-use stationarm::sweep::{run_sweep, summarize, Bounds, Judgement, Shard, SweepConfig};
+use stationarm::sweep::{run_sweep, summarize, Judgement};
 use stationarm::sweep::{sweep_page, SweepPageInput};
 
 use crate::support;
@@ -436,37 +436,11 @@ fn the_browser_check_sees_a_missing_image() {
     );
 }
 
-fn sweep_config(out: &Path) -> SweepConfig {
-    let path = support::root().join("scenarios/default.toml");
-    let scenario = Scenario::load(&path).unwrap();
-    SweepConfig {
-        walk: scenario.walk,
-        scenario: path,
-        scenario_sha256: scenario.sha256,
-        runs: 4,
-        seed: 2026,
-        bounds: Bounds {
-            socket_mm: 3.0,
-            socket_deg: 2.0,
-            joint_deg: 0.0,
-            gain: 0.0,
-        },
-        shard: Shard::ALL,
-        threads: 2,
-        tolerance_mm: 0.5,
-        tolerance_deg: 0.2,
-        out: out.to_path_buf(),
-        force: false,
-        resume: false,
-        command_line: vec![],
-    }
-}
-
 #[test]
 fn a_sweeps_page_shows_the_success_rate_histograms_and_failures_with_replays() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("sweep dir");
-    let outcome = run_sweep(&sweep_config(&out), &|_, _| {}).unwrap();
+    let outcome = run_sweep(&support::sweep_config(4, &out), &|_, _| {}).unwrap();
     let runs = out.join("runs.jsonl");
     let input = |summary| SweepPageInput {
         summary,

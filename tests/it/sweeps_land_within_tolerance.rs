@@ -4,34 +4,15 @@
 
 use std::path::{Path, PathBuf};
 
-use stationarm::config::Scenario;
-use stationarm::sweep::{merge, run_sweep, Bounds, MergeConfig, Shard, SweepConfig};
+use stationarm::sweep::{merge, run_sweep, MergeConfig, Shard, SweepConfig};
 
 use crate::support;
 
+/// The tests' sweep of `runs` runs, shard `shard` of it, into `out`.
 fn config(runs: u64, shard: Shard, out: &Path) -> SweepConfig {
-    let path = support::root().join("scenarios/default.toml");
-    let scenario = Scenario::load(&path).unwrap();
     SweepConfig {
-        walk: scenario.walk,
-        scenario: path,
-        scenario_sha256: scenario.sha256,
-        runs,
-        seed: 2026,
-        bounds: Bounds {
-            socket_mm: 3.0,
-            socket_deg: 2.0,
-            joint_deg: 0.0,
-            gain: 0.0,
-        },
         shard,
-        threads: 2,
-        tolerance_mm: 0.5,
-        tolerance_deg: 0.2,
-        out: out.to_path_buf(),
-        force: false,
-        resume: false,
-        command_line: vec![],
+        ..support::sweep_config(runs, out)
     }
 }
 

@@ -10,31 +10,14 @@ use std::path::{Path, PathBuf};
 use crate::support::{self, fails, walk};
 use predicates::prelude::*;
 use stationarm::config::Scenario;
-use stationarm::sweep::{run_sweep, Bounds, Judgement, RunRecord, Shard, SweepConfig};
+use stationarm::sweep::{run_sweep, Judgement, RunRecord, SweepConfig};
 
+/// The tests' sweep of `runs` runs into `out`: seed 77, one thread.
 fn config(runs: u64, out: &Path) -> SweepConfig {
-    let path = support::root().join("scenarios/default.toml");
-    let scenario = Scenario::load(&path).unwrap();
     SweepConfig {
-        walk: scenario.walk,
-        scenario: path,
-        scenario_sha256: scenario.sha256,
-        runs,
         seed: 77,
-        bounds: Bounds {
-            socket_mm: 3.0,
-            socket_deg: 2.0,
-            joint_deg: 0.0,
-            gain: 0.0,
-        },
-        shard: Shard::ALL,
         threads: 1,
-        tolerance_mm: 0.5,
-        tolerance_deg: 0.2,
-        out: out.to_path_buf(),
-        force: false,
-        resume: false,
-        command_line: vec![],
+        ..support::sweep_config(runs, out)
     }
 }
 

@@ -1,5 +1,5 @@
-//! Output folders as an earlier run (or a colleague's tarball) left them, written by hand, and
-//! a snapshot of a tree to prove a command changed nothing.
+//! Output folders as an earlier run (or a colleague's tarball) left them, written by hand; a
+//! snapshot of a tree to prove a command changed nothing; a folder copied; a FIFO made.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -66,4 +66,25 @@ pub fn snapshot(dir: &Path) -> BTreeMap<String, String> {
         }
     }
     out
+}
+
+/// Copies the folder `from` to `to`, recursively (files and folders only).
+pub fn copy_dir(from: &Path, to: &Path) {
+    fs::create_dir_all(to).unwrap();
+    for entry in fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_dir(&entry.path(), &target);
+        } else {
+            fs::copy(entry.path(), target).unwrap();
+        }
+    }
+}
+
+/// Makes a FIFO at `path`.
+pub fn mkfifo(path: &Path) {
+    let c = std::ffi::CString::new(path.to_str().unwrap()).unwrap();
+    // SAFETY: a valid, NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
 }

@@ -6,150 +6,17 @@
 //! here runs under a deadline of its own, so a hang fails the test instead of holding the
 //! suite.
 
-use std::os::unix::fs::PermissionsExt;
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
-use crate::support;
-
-/// How long any `walk` here may take before the test calls it hung.
-pub(crate) const HUNG: Duration = Duration::from_secs(60);
-
-/// A scenario on the shipped model, one step, small draft frames, with `child_timeout_s`.
-pub(crate) fn scenario(dir: &Path, child_timeout_s: f64) -> PathBuf {
-    scenario_at(dir, child_timeout_s, 8.0)
-}
-
-/// [`scenario`] with `fps` frames per simulated second.
-fn scenario_at(dir: &Path, child_timeout_s: f64, fps: f64) -> PathBuf {
-    let path = dir.join("scenario.toml");
-    let text = format!(
-        "model = {:?}\n[goal]\nroute = [\"s1\"]\n[output]\nfps = {fps:?}\nwidth = 64\nheight = 48\n\
-         quality = \"draft\"\nplots = false\npage = false\nchild_timeout_s = {child_timeout_s:?}\n",
-        support::model_path().display().to_string()
-    );
-    std::fs::write(&path, text).unwrap();
-    path
-}
-
-/// An executable shell script `name` in `dir`.
-pub(crate) fn script(dir: &Path, name: &str, body: &str) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, format!("#!/bin/sh\n{body}\n")).unwrap();
-    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
-    path
-}
-
-/// The real ffmpeg (or ffprobe) on PATH; the tests that need one say so when it is missing.
-pub(crate) fn installed(tool: &str) -> PathBuf {
-    std::env::var_os("PATH")
-        .and_then(|p| {
-            std::env::split_paths(&p)
-                .map(|d| d.join(tool))
-                .find(|p| p.is_file())
-        })
-        .unwrap_or_else(|| panic!("no {tool} on PATH: run `cargo xtask provision`"))
-}
-
-/// `walk` with `args` and the environment `env`, started (its output piped).
-pub(crate) fn start_walk(args: &[&str], env: &[(&str, &Path)]) -> Child {
-    let mut cmd = Command::new(assert_cmd::cargo::cargo_bin("walk"));
-    cmd.args(args)
-        .env("RUST_BACKTRACE", "1")
-        .env_remove("FFMPEG")
-        .env_remove("FFPROBE")
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
-    for (k, v) in env {
-        cmd.env(k, v);
-    }
-    cmd.spawn().unwrap()
-}
-
-/// Waits for `child` at most [`HUNG`]; kills it and fails the test past that.
-pub(crate) fn bounded(mut child: Child) -> (Output, Duration) {
-    let t = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if t.elapsed() > HUNG {
-            let _ = child.kill();
-            let out = child.wait_with_output().unwrap();
-            panic!(
-                "walk hung for {HUNG:?}: {}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let took = t.elapsed();
-    (child.wait_with_output().unwrap(), took)
-}
-
-/// `walk --scenario SCENARIO -o OUT --video` with `ffmpeg`, run to its end (bounded).
-pub(crate) fn walk_with_ffmpeg(
-    scenario: &Path,
-    out: &Path,
-    ffmpeg: &Path,
-    env: &[(&str, &Path)],
-) -> (Output, Duration) {
-    let mut all = vec![("FFMPEG", ffmpeg)];
-    all.extend_from_slice(env);
-    let args = [
-        "--scenario",
-        scenario.to_str().unwrap(),
-        "--video",
-        "--render-contexts",
-        "1",
-        "-o",
-        out.to_str().unwrap(),
-    ];
-    bounded(start_walk(&args, &all))
-}
-
-/// The one `Error: ` line of a failed run (exit code 1, no panic); see `support::fails_in`.
-pub(crate) fn error_line(out: &Output) -> String {
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    let lines: Vec<&str> = stderr
-        .lines()
-        .filter(|l| !l.starts_with("walked "))
-        .collect();
-    assert_eq!(lines.len(), 1, "not one line: {stderr}");
-    assert!(lines[0].starts_with("Error: "), "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    lines[0].to_string()
-}
+use crate::support::children::{
+    bounded, scenario, scenario_at, script, start_walk, walk_with_ffmpeg, workers_of, HUNG,
+};
+use crate::support::{self, one_error_line};
 
 /// Whether process `pid` is gone (exited and reaped).
 fn gone(pid: u32) -> bool {
     !Path::new(&format!("/proc/{pid}")).exists()
-}
-
-/// The render worker processes of `parent`.
-fn workers_of(parent: u32) -> Vec<u32> {
-    let mut out = Vec::new();
-    for entry in std::fs::read_dir("/proc").unwrap().flatten() {
-        let Some(pid) = entry
-            .file_name()
-            .to_str()
-            .and_then(|n| n.parse::<u32>().ok())
-        else {
-            continue;
-        };
-        let stat = std::fs::read_to_string(entry.path().join("stat")).unwrap_or_default();
-        // pid (comm) state ppid ...: comm may hold spaces, so read after the last ')'.
-        let ppid = stat
-            .rsplit_once(')')
-            .and_then(|(_, rest)| rest.split_whitespace().nth(1))
-            .and_then(|p| p.parse::<u32>().ok());
-        let cmdline = std::fs::read(entry.path().join("cmdline")).unwrap_or_default();
-        let is_worker = String::from_utf8_lossy(&cmdline).contains(stationarm::media::WORKER_ARG);
-        if ppid == Some(parent) && is_worker {
-            out.push(pid);
-        }
-    }
-    out
 }
 
 /// Sends `signal` to `pid`.
@@ -223,7 +90,7 @@ fn stop_a_worker(frames: usize) -> Option<Stopped> {
         return None;
     };
     let took = at.elapsed();
-    let line = error_line(&output);
+    let line = one_error_line(&output);
     assert!(took < Duration::from_secs(30), "the walk took {took:?}");
     let finished = Instant::now();
     while !gone(pid) && finished.elapsed() < Duration::from_secs(5) {
@@ -294,8 +161,12 @@ fn a_render_worker_stopped_before_it_is_ready_hangs_the_walk_for_ever() {
 
 #[test]
 fn an_ffmpeg_flooding_its_stderr_before_reading_deadlocks_the_walk() {
+    let Some(real) = support::on_path("ffmpeg") else {
+        return support::prerequisite_missing(
+            "no ffmpeg on PATH to stand behind the flooding one (`cargo xtask provision` installs Debian's)",
+        );
+    };
     let dir = tempfile::tempdir().unwrap();
-    let real = installed("ffmpeg");
     // 256 KiB on stderr before it reads a byte: a pipe holds 64 KiB.
     let ffmpeg = script(
         dir.path(),
@@ -331,7 +202,7 @@ fn an_ffmpeg_that_never_reads_blocks_the_first_frame_for_ever() {
     );
     let out = dir.path().join("out");
     let (output, took) = walk_with_ffmpeg(&scenario(dir.path(), 1.0), &out, &ffmpeg, &[]);
-    let line = error_line(&output);
+    let line = one_error_line(&output);
     assert!(
         line.contains(&format!("ffmpeg ({})", ffmpeg.display()))
             && line.contains("took no byte of frame")
@@ -357,7 +228,7 @@ fn an_ffmpeg_that_never_exits_after_its_input_hangs_the_walk_at_the_end() {
     let ffmpeg = script(dir.path(), "ffmpeg", "cat > /dev/null\nexec sleep 120");
     let out = dir.path().join("out");
     let (output, took) = walk_with_ffmpeg(&scenario(dir.path(), 1.0), &out, &ffmpeg, &[]);
-    let line = error_line(&output);
+    let line = one_error_line(&output);
     assert!(
         line.contains("ffmpeg (")
             && line.contains("did not exit within 1 s")
@@ -387,7 +258,7 @@ fn a_failing_ffmpeg_hides_what_it_said_and_repeats_the_os_error() {
         &early,
         &[],
     );
-    let line = error_line(&output);
+    let line = one_error_line(&output);
     assert!(
         line.contains("stopped taking frames")
             && line.contains("exit status: 3")
@@ -401,7 +272,7 @@ fn a_failing_ffmpeg_hides_what_it_said_and_repeats_the_os_error() {
         &late,
         &[],
     );
-    let line = error_line(&output);
+    let line = one_error_line(&output);
     assert!(
         line.contains("failed (exit status: 1)")
             && line.ends_with("its standard error ends: first line | x264 [error]: broken"),

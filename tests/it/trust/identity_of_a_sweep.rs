@@ -6,15 +6,14 @@
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
-use crate::support::folders::snapshot;
+use crate::support::folders::{copy_dir, snapshot};
 use crate::support::{self, fails, walk};
 
 /// A scenario of its own on a copy of the shipped model whose `<visual>` section is an
 /// included file (`parts/visual.xml`), so a test can edit the model and what it includes.
 fn own_model(dir: &Path) -> PathBuf {
-    let text = fs::read_to_string(support::model_path()).unwrap();
+    let text = support::shipped_xml();
     let (start, end) = (
         text.find("  <visual>").unwrap(),
         text.find("</visual>").unwrap() + "</visual>".len(),
@@ -50,39 +49,24 @@ fn sweep(scenario: &Path, out: &Path, runs: u32, extra: &[&str]) {
         .success();
 }
 
-/// A finished 3-run sweep of the shipped scenario, made once per test binary (in the target
-/// folder's space for tests); tests work on copies.
-fn base() -> &'static Path {
-    static BASE: OnceLock<PathBuf> = OnceLock::new();
-    BASE.get_or_init(|| {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("trust_sweep_base");
-        if dir.exists() {
-            fs::remove_dir_all(&dir).unwrap();
-        }
-        let scenario = support::root().join("scenarios/default.toml");
-        sweep(&scenario, &dir, 3, &[]);
-        dir
-    })
+/// A finished 3-run sweep of the shipped scenario (seed 5) in `dir/base`, for a test to copy
+/// and edit.
+fn finished_sweep(dir: &Path) -> PathBuf {
+    let out = dir.join("base");
+    sweep(
+        &support::root().join("scenarios/default.toml"),
+        &out,
+        3,
+        &[],
+    );
+    out
 }
 
-/// A copy of the base sweep's folder in `dir`.
-fn copy_of_base(dir: &Path, name: &str) -> PathBuf {
+/// A copy of the folder `sweep` in `dir/name`.
+fn copy_of(sweep: &Path, dir: &Path, name: &str) -> PathBuf {
     let to = dir.join(name);
-    copy_dir(base(), &to);
+    copy_dir(sweep, &to);
     to
-}
-
-pub fn copy_dir(from: &Path, to: &Path) {
-    fs::create_dir_all(to).unwrap();
-    for entry in fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_dir(&entry.path(), &target);
-        } else {
-            fs::copy(entry.path(), target).unwrap();
-        }
-    }
 }
 
 /// Edits line `n` (from 0) of `dir/runs.jsonl` as JSON.
@@ -213,7 +197,8 @@ fn merge_and_replay_refuse_a_sweep_whose_model_changed_naming_the_file() {
 #[test]
 fn merge_refuses_an_edited_seed_and_a_success_turned_into_a_failure_naming_the_line() {
     let dir = tempfile::tempdir().unwrap();
-    let seed = copy_of_base(dir.path(), "seed");
+    let base = finished_sweep(dir.path());
+    let seed = copy_of(&base, dir.path(), "seed");
     edit_record(&seed, 1, |r| r["seed"] = serde_json::json!(12345));
     let err = merge_of(&seed, &dir.path().join("m1"), &[]);
     assert!(
@@ -222,7 +207,7 @@ fn merge_refuses_an_edited_seed_and_a_success_turned_into_a_failure_naming_the_l
     );
     let err = fails(&["--replay", &format!("{}/runs.jsonl:0", seed.display())]);
     assert!(err.contains("line 2") && err.contains("seed"), "{err}");
-    let judged = copy_of_base(dir.path(), "judged");
+    let judged = copy_of(&base, dir.path(), "judged");
     let text = fs::read_to_string(judged.join("runs.jsonl")).unwrap();
     let n = text
         .lines()
@@ -239,7 +224,8 @@ fn merge_refuses_an_edited_seed_and_a_success_turned_into_a_failure_naming_the_l
 #[test]
 fn merge_verify_catches_an_edited_number_that_the_record_checks_cannot() {
     let dir = tempfile::tempdir().unwrap();
-    let edited = copy_of_base(dir.path(), "edited");
+    let base = finished_sweep(dir.path());
+    let edited = copy_of(&base, dir.path(), "edited");
     edit_record(&edited, 2, |r| {
         let v = r["peak_latch_force_n"].as_f64().unwrap();
         r["peak_latch_force_n"] = serde_json::json!(v * (1.0 + 1e-12));
@@ -258,7 +244,7 @@ fn merge_verify_catches_an_edited_number_that_the_record_checks_cannot() {
     );
     assert!(!dir.path().join("m").exists(), "a refused merge wrote");
     walk()
-        .args(["merge", base().to_str().unwrap(), "--verify", "3", "-o"])
+        .args(["merge", base.to_str().unwrap(), "--verify", "3", "-o"])
         .arg(dir.path().join("ok"))
         .assert()
         .success()
@@ -268,7 +254,8 @@ fn merge_verify_catches_an_edited_number_that_the_record_checks_cannot() {
 #[test]
 fn resume_and_merge_refuse_a_duplicated_record_and_a_run_beyond_the_sweep() {
     let dir = tempfile::tempdir().unwrap();
-    let dup = copy_of_base(dir.path(), "dup");
+    let base = finished_sweep(dir.path());
+    let dup = copy_of(&base, dir.path(), "dup");
     let runs = dup.join("runs.jsonl");
     let text = fs::read_to_string(&runs).unwrap();
     let first = text.lines().next().unwrap().to_string();
@@ -306,7 +293,7 @@ fn resume_and_merge_refuse_a_duplicated_record_and_a_run_beyond_the_sweep() {
         );
     };
     refused_unchanged(&dup, &["line 4", "second time"]);
-    let beyond = copy_of_base(dir.path(), "beyond");
+    let beyond = copy_of(&base, dir.path(), "beyond");
     edit_record(&beyond, 0, |r| r["run"] = serde_json::json!(99));
     // A line cut short by a kill: a resume refused for an earlier line must not drop it.
     let runs = beyond.join("runs.jsonl");
@@ -318,9 +305,10 @@ fn resume_and_merge_refuse_a_duplicated_record_and_a_run_beyond_the_sweep() {
 #[test]
 fn replay_with_options_that_change_the_run_is_refused_not_replayed_on_them() {
     let dir = tempfile::tempdir().unwrap();
+    let base = finished_sweep(dir.path());
     let other = dir.path().join("other.xml");
     fs::copy(support::model_path(), &other).unwrap();
-    let run = format!("{}/runs.jsonl:0", base().display());
+    let run = format!("{}/runs.jsonl:0", base.display());
     for (flag, value) in [
         ("--model", other.to_str().unwrap()),
         ("--route", "s0,s1"),

@@ -148,7 +148,7 @@ fn a_refused_run_leaves_the_locks_record_of_the_last_holder() {
 
 /// A scenario of its own on the shipped model with `from` replaced by `to`.
 fn broken_model_scenario(dir: &Path, from: &str, to: &str) -> std::path::PathBuf {
-    let xml = fs::read_to_string(support::model_path()).unwrap();
+    let xml = support::shipped_xml();
     assert!(xml.contains(from), "the shipped model has no `{from}`");
     fs::write(dir.join("arm.xml"), xml.replace(from, to)).unwrap();
     let scenario = dir.join("broken.toml");

@@ -19,13 +19,9 @@ const HOME_QPOS: &str = r#"qpos="0 0 0.115 1 0 0 0  0 0 0.5235988 1.7453293 0.87
 const FOOT_B_SITE: &str = r#"<site name="foot_b_latch" type="box""#;
 const FOOT_A_SITE: &str = r#"<site name="foot_a_latch" type="box""#;
 
-fn shipped_xml() -> String {
-    std::fs::read_to_string(support::model_path()).unwrap()
-}
-
 /// The shipped model with `from` replaced by `to` (which must be there).
 fn edited(from: &str, to: &str) -> String {
-    let xml = shipped_xml();
+    let xml = support::shipped_xml();
     assert!(xml.contains(from), "the shipped model has no `{from}`");
     xml.replace(from, to)
 }
@@ -229,7 +225,7 @@ fn a_flipped_latch_site_on_the_base_foot_is_not_a_home_inside_the_hull() {
 
 #[test]
 fn a_model_with_no_latch_active_at_start_is_refused() {
-    let e = load_error(&shipped_xml().replace(r#"active="true""#, r#"active="false""#));
+    let e = load_error(&support::shipped_xml().replace(r#"active="true""#, r#"active="false""#));
     one_line(&e);
     assert!(
         e.starts_with("no latch weld is active at start: exactly one must be"),

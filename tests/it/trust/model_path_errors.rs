@@ -6,7 +6,7 @@
 use std::path::Path;
 use std::time::Duration;
 
-use crate::support;
+use crate::support::{self, folders::mkfifo};
 
 /// `walk --model <model> --no-render -o <tmp>`: one line `Error: ...`, exit 1, within seconds
 /// (a FIFO opened to read would block for ever), the output folder not created.
@@ -53,9 +53,7 @@ fn a_model_path_that_is_a_device_is_not_read_until_memory_runs_out() {
 fn a_model_path_that_is_a_fifo_does_not_block_the_walk() {
     let dir = tempfile::tempdir().unwrap();
     let fifo = dir.path().join("model.xml");
-    let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
-    // SAFETY: a valid, NUL-terminated path.
-    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+    mkfifo(&fifo);
     let e = refused(&fifo);
     assert_eq!(
         e,
@@ -75,15 +73,9 @@ fn a_model_path_that_does_not_exist_still_says_so() {
     );
 }
 
-fn mkfifo(path: &Path) {
-    let c = std::ffi::CString::new(path.to_str().unwrap()).unwrap();
-    // SAFETY: a valid, NUL-terminated path.
-    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
-}
-
 /// A copy of the shipped model in `dir` with `extra` added just inside `<mujoco>`.
 fn model_with(dir: &Path, extra: &str) -> std::path::PathBuf {
-    let xml = std::fs::read_to_string(support::model_path()).unwrap();
+    let xml = support::shipped_xml();
     let at = xml.find("<mujoco").unwrap();
     let at = at + xml[at..].find('>').unwrap() + 1;
     let model = dir.join("arm.xml");

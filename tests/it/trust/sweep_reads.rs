@@ -7,7 +7,7 @@ use std::fs;
 use std::io::Write;
 use std::path::Path;
 
-use super::identity_of_a_sweep::copy_dir;
+use crate::support::folders::copy_dir;
 use crate::support::{self, fails, walk};
 
 fn sweep(out: &Path, extra: &[&str]) {

@@ -7,13 +7,7 @@ use std::os::unix::fs::symlink;
 use std::time::{Duration, Instant};
 
 use crate::support::fails;
-use crate::support::folders::{earlier_walk, snapshot};
-
-fn mkfifo(path: &std::path::Path) {
-    let c = std::ffi::CString::new(path.to_str().unwrap()).unwrap();
-    // SAFETY: a valid, NUL-terminated path.
-    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
-}
+use crate::support::folders::{earlier_walk, mkfifo, snapshot};
 
 /// `walk ARGS` fails naming `needle` within a few seconds (no read until memory runs out, no
 /// block on a FIFO).

@@ -6,9 +6,10 @@
 
 use std::path::Path;
 
-use super::hangs_of_children::{
-    bounded, error_line, installed, scenario, script, start_walk, walk_with_ffmpeg,
+use crate::support::children::{
+    bounded, scenario, script, start_walk, walk_with_ffmpeg, RAW_FFMPEG,
 };
+use crate::support::{self, one_error_line};
 
 fn report(out: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
@@ -17,10 +18,6 @@ fn report(out: &Path) -> serde_json::Value {
 fn frames(out: &Path) -> usize {
     std::fs::read_dir(out.join("frames")).map_or(0, |d| d.count())
 }
-
-/// A stand-in ffmpeg that writes the bytes it is fed to its output file (its last argument):
-/// not a video any ffprobe reads.
-const RAW: &str = "for a; do last=\"$a\"; done\ncat > \"$last\"";
 
 /// The notes of `report`.
 fn notes(report: &serde_json::Value) -> Vec<&str> {
@@ -68,7 +65,7 @@ fn an_ffmpeg_that_exits_0_without_writing_is_reported_as_having_written_walk_mp4
     // The folder gives a note (a stopped run replaced) that the failed video must not drop.
     plant_a_stopped_walk(&scenario, &out);
     let (output, _) = walk_with_ffmpeg(&scenario, &out, &ffmpeg, &[]);
-    let line = error_line(&output);
+    let line = one_error_line(&output);
     assert!(
         line.contains(&format!("ffmpeg ({})", ffmpeg.display()))
             && line.contains("but wrote no walk.mp4")
@@ -106,9 +103,13 @@ fn an_ffmpeg_that_exits_0_without_writing_is_reported_as_having_written_walk_mp4
 
 #[test]
 fn a_file_ffprobe_cannot_read_is_reported_as_the_video() {
+    let Some(ffprobe) = support::on_path("ffprobe") else {
+        return support::prerequisite_missing(
+            "no ffprobe on PATH to read the stand-in's file (`cargo xtask provision` installs Debian's ffmpeg)",
+        );
+    };
     let dir = tempfile::tempdir().unwrap();
-    let ffmpeg = script(dir.path(), "ffmpeg", RAW);
-    let ffprobe = installed("ffprobe");
+    let ffmpeg = script(dir.path(), "ffmpeg", RAW_FFMPEG);
     let out = dir.path().join("out");
     let (output, _) = walk_with_ffmpeg(
         &scenario(dir.path(), 20.0),
@@ -116,7 +117,7 @@ fn a_file_ffprobe_cannot_read_is_reported_as_the_video() {
         &ffmpeg,
         &[("FFPROBE", &ffprobe)],
     );
-    let line = error_line(&output);
+    let line = one_error_line(&output);
     assert!(
         line.contains(&format!("ffmpeg ({})", ffmpeg.display()))
             && line.contains(&format!(
@@ -132,7 +133,7 @@ fn a_file_ffprobe_cannot_read_is_reported_as_the_video() {
 #[test]
 fn without_ffprobe_an_unchecked_video_is_reported_as_if_checked() {
     let dir = tempfile::tempdir().unwrap();
-    let ffmpeg = script(dir.path(), "ffmpeg", RAW);
+    let ffmpeg = script(dir.path(), "ffmpeg", RAW_FFMPEG);
     let none = dir.path().join("no-ffprobe");
     let out = dir.path().join("out");
     let (output, _) = walk_with_ffmpeg(

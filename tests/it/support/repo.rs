@@ -1,0 +1,40 @@
+//! The repository's files the tests read: its root, the shipped models and their scenarios.
+
+use std::path::PathBuf;
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The shipped stationarm model.
+pub fn model_path() -> PathBuf {
+    root().join("models/stationarm.xml")
+}
+
+/// The shipped stationarm model's MJCF text (for tests that edit a copy).
+pub fn shipped_xml() -> String {
+    std::fs::read_to_string(model_path()).unwrap()
+}
+
+/// Every shipped arm model with the arm spec its scenario gives (each test that must hold for
+/// any arm runs over these).
+pub fn models() -> Vec<(PathBuf, stationarm::model::ArmSpec)> {
+    model_scenarios()
+        .iter()
+        .map(|s| {
+            let w = stationarm::config::Scenario::load(s).unwrap().walk;
+            (w.model, w.arm)
+        })
+        .collect()
+}
+
+/// Each shipped model's own scenario.
+pub fn model_scenarios() -> Vec<PathBuf> {
+    let mut out = vec![root().join("scenarios/default.toml")];
+    let second = root().join("scenarios/longreach.toml");
+    if second.exists() {
+        out.push(second);
+    }
+    out
+}

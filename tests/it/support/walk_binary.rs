@@ -1,0 +1,45 @@
+//! The `walk` binary as a test runs it, and the one shape of its failures: exit code 1, one
+//! line on stderr starting `Error: `, no panic and no backtrace.
+
+use std::path::Path;
+use std::process::Output;
+
+/// The `walk` binary.
+pub fn walk() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("walk").unwrap()
+}
+
+/// The one `Error: ` line of a failed run of `walk`, checking the failure's shape (the summary
+/// line `walked ...` aside).
+pub fn one_error_line(out: &Output) -> String {
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let lines: Vec<&str> = stderr
+        .trim_end()
+        .lines()
+        .filter(|l| !l.starts_with("walked "))
+        .collect();
+    assert_eq!(lines.len(), 1, "not one line: {stderr}");
+    assert!(lines[0].starts_with("Error: "), "{stderr}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("backtrace"),
+        "{stderr}"
+    );
+    lines[0].to_string()
+}
+
+/// Runs `walk` with `args` in `cwd` (or here), `RUST_BACKTRACE=1` so that a panic would show,
+/// and returns its [`one_error_line`].
+pub fn fails_in(cwd: Option<&Path>, args: &[&str]) -> String {
+    let mut cmd = walk();
+    if let Some(d) = cwd {
+        cmd.current_dir(d);
+    }
+    let out = cmd.args(args).env("RUST_BACKTRACE", "1").output().unwrap();
+    one_error_line(&out)
+}
+
+/// [`fails_in`] here.
+pub fn fails(args: &[&str]) -> String {
+    fails_in(None, args)
+}
