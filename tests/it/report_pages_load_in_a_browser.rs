@@ -3,7 +3,8 @@
 //! step with its landing figures, the plots, one socket mark per socket in each station view,
 //! a key frame per step; the screenshot is not blank. The sweep's page shows the success rate,
 //! the histograms and, judged strictly, the failures with their replay commands. Without a
-//! Chromium the browser checks print `SKIPPED: <why>` (the page's own checks still run).
+//! Chromium the browser checks are a missing prerequisite (`support::prerequisite_missing`: a
+//! failure under CI, a recorded skip elsewhere); the page's own checks still run.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -19,37 +20,19 @@ use stationarm::sweep::{sweep_page, SweepPageInput};
 
 use crate::support;
 
-/// Where Chromium is, installing Debian's package when missing and root (as `cargo xtask
-/// test`'s provisioning does); `Err(why)` when it cannot be had.
+/// Where Chromium is: `$CHROMIUM`, else Debian's (`cargo xtask test` provisions it); `Err(why)`
+/// when there is none.
 fn chromium() -> Result<PathBuf, String> {
-    let found = || {
-        std::env::var_os("CHROMIUM")
-            .map(PathBuf::from)
-            .into_iter()
-            .chain(["/usr/bin/chromium", "/usr/bin/chromium-browser"].map(PathBuf::from))
-            .find(|p| p.is_file())
-    };
-    if let Some(p) = found() {
-        return Ok(p);
-    }
-    let root = Command::new("id")
-        .arg("-u")
-        .output()
-        .is_ok_and(|o| o.stdout.starts_with(b"0\n"));
-    if !root {
-        return Err(
-            "no chromium at /usr/bin/chromium (or $CHROMIUM), and not root to install it".into(),
-        );
-    }
-    eprintln!("installing chromium: apt-get install -y --no-install-recommends chromium");
-    let status = Command::new("apt-get")
-        .args(["install", "-y", "--no-install-recommends", "chromium"])
-        .env("DEBIAN_FRONTEND", "noninteractive")
-        .stdout(Stdio::null())
-        .status();
-    found().ok_or_else(|| {
-        format!("no chromium, and `apt-get install chromium` did not provide one ({status:?})")
-    })
+    std::env::var_os("CHROMIUM")
+        .map(PathBuf::from)
+        .into_iter()
+        .chain(["/usr/bin/chromium", "/usr/bin/chromium-browser"].map(PathBuf::from))
+        .find(|p| p.is_file())
+        .ok_or_else(|| {
+            "no chromium at /usr/bin/chromium (or $CHROMIUM): `cargo xtask test` provisions \
+             Debian's"
+                .to_string()
+        })
 }
 
 /// What one headless Chromium run gave.
@@ -365,11 +348,7 @@ fn a_walks_page_loads_in_chromium_with_its_table_plots_station_and_frames() {
     check_self_contained(&html, &dir);
     let exe = match chromium() {
         Ok(exe) => exe,
-        Err(why) => {
-            println!("SKIPPED: {why}");
-            eprintln!("SKIPPED: {why}");
-            return;
-        }
+        Err(why) => return support::prerequisite_missing(&why),
     };
     let loaded = load(&exe, &page);
     eprintln!(
@@ -412,10 +391,7 @@ fn a_walks_page_loads_in_chromium_with_its_table_plots_station_and_frames() {
 fn the_browser_check_sees_a_missing_image() {
     let exe = match chromium() {
         Ok(exe) => exe,
-        Err(why) => {
-            println!("SKIPPED: {why}");
-            return;
-        }
+        Err(why) => return support::prerequisite_missing(&why),
     };
     let tmp = tempfile::tempdir().unwrap();
     let page = tmp.path().join("broken.html");
@@ -474,7 +450,7 @@ fn a_sweeps_page_shows_the_success_rate_histograms_and_failures_with_replays() {
             loaded.dom
         }
         Err(why) => {
-            println!("SKIPPED: Chromium check of the sweep page: {why}");
+            support::prerequisite_missing(&format!("the sweep page's browser check: {why}"));
             page
         }
     };
