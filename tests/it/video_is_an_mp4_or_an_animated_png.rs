@@ -2,17 +2,18 @@
 //! frame, at the frames' size — decoded by `ffprobe` to check (`cargo xtask test` provisions
 //! Debian's ffmpeg); without an ffmpeg it writes `walk.apng`, an animated PNG, and says so.
 
+use std::path::Path;
 use std::process::Command;
 
 use stationarm::config::{FrameSettings, Goal, WalkConfig};
 use stationarm::exec::run_walk;
-use stationarm::media::Quality;
+use stationarm::media::{find_ffmpeg, Quality};
 
 use crate::support;
 
 /// `ffprobe`'s view of the first video stream: frames decoded, width, height, codec, pixels.
-fn probe(path: &std::path::Path) -> (usize, u32, u32, String, String) {
-    let out = Command::new("ffprobe")
+fn probe(ffprobe: &Path, path: &Path) -> (usize, u32, u32, String, String) {
+    let out = Command::new(ffprobe)
         .args([
             "-v",
             "error",
@@ -26,7 +27,7 @@ fn probe(path: &std::path::Path) -> (usize, u32, u32, String, String) {
         ])
         .arg(path)
         .output()
-        .expect("no ffprobe on PATH: run `cargo xtask provision` (it installs Debian's ffmpeg)");
+        .unwrap();
     assert!(
         out.status.success(),
         "{}",
@@ -50,10 +51,11 @@ fn probe(path: &std::path::Path) -> (usize, u32, u32, String, String) {
 
 #[test]
 fn video_is_an_h264_mp4_with_one_frame_per_png_frame() {
-    assert!(
-        stationarm::media::find_ffmpeg().is_some(),
-        "no ffmpeg on PATH: run `cargo xtask provision` (it installs Debian's ffmpeg)"
-    );
+    let (Some(_), Some(ffprobe)) = (find_ffmpeg(), support::on_path("ffprobe")) else {
+        return support::prerequisite_missing(
+            "no ffmpeg or no ffprobe on PATH (`cargo xtask provision` installs Debian's ffmpeg)",
+        );
+    };
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("run");
     let mut cfg = WalkConfig::new(support::model_path());
@@ -73,7 +75,7 @@ fn video_is_an_h264_mp4_with_one_frame_per_png_frame() {
     assert_eq!(report.animation, None);
     let pngs = std::fs::read_dir(out.join("frames")).unwrap().count();
     assert_eq!(pngs, report.frames);
-    let (frames, width, height, codec, pixels) = probe(&out.join("walk.mp4"));
+    let (frames, width, height, codec, pixels) = probe(&ffprobe, &out.join("walk.mp4"));
     assert_eq!(frames, report.frames, "video frames against PNG frames");
     assert_eq!((width, height), (96, 72));
     assert_eq!((codec.as_str(), pixels.as_str()), ("h264", "yuv420p"));
