@@ -4,7 +4,8 @@
 //! - `cargo xtask walk [--] [ARGS]`: provision, then run the `walk` binary (release).
 //! - `cargo xtask test [ARGS]`: provision (with the tests' packages), check the pinned
 //!   toolchain, formatting, clippy, the docs, the pure crate's dependencies and `cargo deny`,
-//!   then run every test.
+//!   then run every test; at the end, the tests skipped for a missing prerequisite and the
+//!   task's wall time.
 //! - `cargo xtask bench [ARGS]`: provision, then print the benchmark figures (release build).
 //! - `cargo xtask mutants [ARGS]`: mutation testing of the safety-critical files.
 
@@ -12,9 +13,12 @@ mod checks;
 mod deny;
 mod mutants;
 mod provision;
+mod summary;
 mod toolchain;
 
+use std::path::Path;
 use std::process::{Command, ExitCode};
+use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use provision::Purpose;
@@ -31,7 +35,9 @@ Tasks:
                   --workspace --all-targets -D warnings, cargo doc --no-deps with warnings
                   denied, the check that stationarm-kinematics does not depend on mujoco-rs,
                   cargo deny (licences, duplicate versions, sources; installed if missing),
-                  and `cargo test --workspace ARGS`
+                  and `cargo test --workspace ARGS`; then prints the tests skipped for a
+                  missing prerequisite (Chromium, Slurm, ffmpeg: under CI, with `CI` set, each
+                  fails instead) and the task's wall time, passed or failed
   bench [ARGS]    provision, then `cargo run --release --bin bench -- ARGS` (--quick: shorter):
                   each figure beside its goal, measured in the same run
                   (docs/performance.md says what each line means)
@@ -40,7 +46,7 @@ Tasks:
 
 fn main() -> ExitCode {
     match run() {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(err) => {
             eprintln!("Error: {err:#}");
             ExitCode::FAILURE
@@ -56,28 +62,31 @@ fn task_args(rest: Vec<String>) -> Vec<String> {
     }
 }
 
-fn run() -> Result<()> {
+fn run() -> Result<ExitCode> {
     let mut args = std::env::args().skip(1);
     let task = args.next();
     let rest = task_args(args.collect());
-    match task.as_deref() {
+    if task.as_deref() == Some("test") {
+        return Ok(test(&rest));
+    }
+    other_task(task.as_deref(), &rest).map(|()| ExitCode::SUCCESS)
+}
+
+/// The tasks but `test`.
+fn other_task(task: Option<&str>, rest: &[String]) -> Result<()> {
+    match task {
         Some("provision") => provision::provision(Purpose::Run),
         Some("walk") => {
             provision::provision(Purpose::Run)?;
-            cargo(&["run", "--release", "--bin", "walk", "--"], &rest)
-        }
-        Some("test") => {
-            provision::provision(Purpose::Test)?;
-            checks::all()?;
-            cargo(&["test", "--workspace"], &rest)
+            cargo(&["run", "--release", "--bin", "walk", "--"], rest)
         }
         Some("bench") => {
             provision::provision(Purpose::Run)?;
-            cargo(&["run", "--release", "--bin", "bench", "--"], &rest)
+            cargo(&["run", "--release", "--bin", "bench", "--"], rest)
         }
         Some("mutants") => {
             provision::provision(Purpose::Test)?;
-            mutants::run(&rest)
+            mutants::run(rest)
         }
         Some("-h" | "--help" | "help") | None => {
             print!("{HELP}");
@@ -87,13 +96,52 @@ fn run() -> Result<()> {
     }
 }
 
+/// `cargo xtask test ARGS`: provisions, runs the checks and the tests, then reports the skips
+/// and the wall time (after the error, if any); the exit code.
+fn test(args: &[String]) -> ExitCode {
+    let started = Instant::now();
+    let skips = summary::skips_file();
+    let outcome = summary::clear(&skips)
+        .and_then(|()| provision::provision(Purpose::Test))
+        .and_then(|()| checks::all())
+        .and_then(|()| {
+            cargo_with(
+                &["test", "--workspace"],
+                args,
+                &[(summary::SKIPS_VAR, &skips)],
+            )
+        });
+    if let Err(err) = &outcome {
+        eprintln!("Error: {err:#}");
+    }
+    let recorded = std::fs::read_to_string(&skips).unwrap_or_default();
+    print!(
+        "{}",
+        summary::summary(&recorded, outcome.is_ok(), started.elapsed())
+    );
+    if outcome.is_ok() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
 /// Runs `cargo FIXED... EXTRA...` from the workspace root and fails when it fails.
 pub fn cargo(fixed: &[&str], extra: &[String]) -> Result<()> {
+    cargo_with(fixed, extra, &[])
+}
+
+/// [`cargo`] with the variables `env` set for it.
+fn cargo_with(fixed: &[&str], extra: &[String], env: &[(&str, &Path)]) -> Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(&cargo)
-        .current_dir(provision::project_root())
+    let mut cmd = Command::new(&cargo);
+    cmd.current_dir(provision::project_root())
         .args(fixed)
-        .args(extra)
+        .args(extra);
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    let status = cmd
         .status()
         .with_context(|| format!("could not start `{cargo}`"))?;
     if !status.success() {

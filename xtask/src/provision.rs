@@ -32,8 +32,10 @@ const RUN_PACKAGES: &[&str] = &[
     "ffmpeg",
 ];
 
-/// What the tests need besides: headless Chromium (the report page is loaded in a real
-/// browser) and Slurm with munge (a single-node cluster runs a sharded sweep).
+/// What the tests need besides [`RUN_PACKAGES`] (whose ffmpeg and ffprobe the MP4 and
+/// child-process tests use): headless Chromium (the report pages are loaded in a real browser)
+/// and Slurm with MUNGE (a single-node cluster runs a sharded sweep). No test installs
+/// anything; one whose program is missing fails under CI and is a reported skip elsewhere.
 const TEST_PACKAGES: &[&str] = &["chromium", "slurm-wlm", "munge"];
 
 /// The workspace root (the folder above `xtask/`).
