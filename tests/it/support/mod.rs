@@ -1,0 +1,16 @@
+//! What the integration tests share: the repository's paths and shipped models, the `walk`
+//! binary and the shape of its failures, child processes run under a deadline, output folders
+//! written by hand, a sweep's configuration, and what a test does when a program it needs is
+//! missing.
+
+pub mod children;
+pub mod folders;
+mod prerequisites;
+mod repo;
+mod sweeps;
+mod walk_binary;
+
+pub use prerequisites::{on_path, prerequisite_missing};
+pub use repo::{model_path, model_scenarios, models, root, shipped_xml};
+pub use sweeps::sweep_config;
+pub use walk_binary::{fails, fails_in, one_error_line, walk};
