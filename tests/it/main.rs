@@ -7,6 +7,9 @@
 //! Run one module with `cargo test --test it MODULE::`, e.g.
 //! `cargo test --test it trust::hangs_of_children::`.
 
+// Test code unwraps: a panic is a failing test with its message.
+#![allow(clippy::unwrap_used)]
+
 mod support;
 
 mod arm_never_dropped;

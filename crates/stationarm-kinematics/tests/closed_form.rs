@@ -2,6 +2,9 @@
 //! branches, the redundant seven-joint solve against the numeric solver, continuity along a
 //! Cartesian line, the success rate on 10,000 random poses, and (ignored) timings.
 
+// Test code unwraps: a panic is a failing test with its message.
+#![allow(clippy::unwrap_used)]
+
 use nalgebra::{DMatrix, Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -1,5 +1,8 @@
 //! Regression tests of the numeric IK, each named after the symptom it guards against.
 
+// Test code unwraps: a panic is a failing test with its message.
+#![allow(clippy::unwrap_used)]
+
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stationarm_kinematics::{fixtures, pose_error, IkError, IkSolver};

@@ -2,6 +2,9 @@
 //! random joint vectors within limits) solved for the full 6-D pose from other random joint
 //! vectors, with the default options, from either end of the arm.
 
+// Test code unwraps: a panic is a failing test with its message.
+#![allow(clippy::unwrap_used)]
+
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stationarm_kinematics::{fixtures, pose_error, Chain, IkSolver};

@@ -1,6 +1,9 @@
 //! IK tasks other than the full pose: position only, position plus a tool axis, weighted rows,
 //! and tasks with more equations than the chain has joints.
 
+// Test code unwraps: a panic is a failing test with its message.
+#![allow(clippy::unwrap_used)]
+
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

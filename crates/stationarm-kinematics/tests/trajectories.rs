@@ -5,6 +5,9 @@
 //! blends' properties, the Cartesian lines' refusals (out of reach, a joint jump: each saying
 //! where) and shortest grids, and the typed errors and runaway guards.
 
+// Test code unwraps: a panic is a failing test with its message.
+#![allow(clippy::unwrap_used)]
+
 mod common;
 
 use common::*;
