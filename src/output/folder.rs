@@ -597,6 +597,21 @@ mod tests {
     }
 
     #[test]
+    fn a_bookkeeping_folder_that_is_a_file_is_refused_naming_it() {
+        let tmp = tempfile::tempdir().unwrap();
+        fs::write(tmp.path().join(META_DIR), "mine").unwrap();
+        for force in [false, true] {
+            let err =
+                OutputFolder::open(tmp.path(), RunKind::Walk, Vec::new(), force).unwrap_err();
+            assert!(
+                matches!(&err, OutputError::NotAFolder { path } if path.ends_with(META_DIR)),
+                "{err}"
+            );
+        }
+        assert_eq!(fs::read_to_string(tmp.path().join(META_DIR)).unwrap(), "mine");
+    }
+
+    #[test]
     fn with_force_a_users_file_among_the_frames_stays() {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path();
