@@ -569,6 +569,26 @@ mod tests {
     }
 
     #[test]
+    fn a_listed_file_already_gone_is_no_obstacle_to_replacing_the_run() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path();
+        earlier_run(dir, &["report.json", "walk.mp4"], &["frames"]);
+        fs::remove_file(dir.join("walk.mp4")).unwrap();
+        let mut out = OutputFolder::open(dir, RunKind::Walk, Vec::new(), false).unwrap();
+        out.declare(
+            strings(&["report.json"]),
+            vec![frames()],
+            strings(&["frames"]),
+            &[],
+        )
+        .unwrap();
+        assert!(
+            !dir.join("report.json").exists(),
+            "the earlier report removed"
+        );
+    }
+
+    #[test]
     fn another_kind_of_runs_folder_is_refused_naming_the_command_that_made_it() {
         for (kind, command) in [
             (RunKind::Walk, "`walk`"),
@@ -601,14 +621,16 @@ mod tests {
         let tmp = tempfile::tempdir().unwrap();
         fs::write(tmp.path().join(META_DIR), "mine").unwrap();
         for force in [false, true] {
-            let err =
-                OutputFolder::open(tmp.path(), RunKind::Walk, Vec::new(), force).unwrap_err();
+            let err = OutputFolder::open(tmp.path(), RunKind::Walk, Vec::new(), force).unwrap_err();
             assert!(
                 matches!(&err, OutputError::NotAFolder { path } if path.ends_with(META_DIR)),
                 "{err}"
             );
         }
-        assert_eq!(fs::read_to_string(tmp.path().join(META_DIR)).unwrap(), "mine");
+        assert_eq!(
+            fs::read_to_string(tmp.path().join(META_DIR)).unwrap(),
+            "mine"
+        );
     }
 
     #[test]
