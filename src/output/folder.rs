@@ -12,7 +12,7 @@ use std::fs;
 use std::io::Write;
 use std::path::{Component, Path, PathBuf};
 
-use super::confine::{check_manifest, check_sequence, resolve};
+use super::confine::{check_sequence, resolve};
 use super::created_paths::CreatedPaths;
 use super::error::{io_at, OutputError};
 use super::lock::{acquire, FolderLock, Holder};
@@ -85,11 +85,7 @@ fn read_manifest(dir: &Path) -> Result<Option<Manifest>, OutputError> {
             })
         }
     };
-    let Ok(manifest) = serde_json::from_str::<Manifest>(&text) else {
-        return Ok(None);
-    };
-    check_manifest(&manifest, &path)?;
-    Ok(Some(manifest))
+    Manifest::parse(&text, &path)
 }
 
 /// The first entry under `dir` (relative, `/`-separated) that `earlier` does not list; folders

@@ -4,7 +4,12 @@
 //! output and kept up to date, so a run killed at any moment leaves a folder the next run
 //! recognises and replaces exactly.
 
+use std::path::Path;
+
 use serde::{Deserialize, Serialize};
+
+use super::confine::check_manifest;
+use super::error::OutputError;
 
 /// The kind of run that owns a folder.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -108,6 +113,19 @@ impl Manifest {
         }
     }
 
+    /// A manifest's text, read as a folder reads its `.stationarm/manifest.json` (`path`, named
+    /// in errors): `None` when it is not a manifest (then nothing in the folder is taken for this
+    /// tool's), refused when an entry is outside the folder (absolute, with `..`, a `.` or an
+    /// empty part, a NUL or a backslash, into `.stationarm`, or a sequence of no digits or more
+    /// than 20); else every entry is a relative path of plain names inside the folder.
+    pub fn parse(text: &str, path: &Path) -> Result<Option<Manifest>, OutputError> {
+        let Ok(manifest) = serde_json::from_str::<Manifest>(text) else {
+            return Ok(None);
+        };
+        check_manifest(&manifest, path)?;
+        Ok(Some(manifest))
+    }
+
     /// Whether `rel` is one of this run's files.
     pub fn lists(&self, rel: &str) -> bool {
         self.files.iter().any(|f| f == rel) || self.sequences.iter().any(|s| s.matches(rel))
@@ -148,6 +166,30 @@ mod tests {
         ] {
             assert!(!s.matches(other), "{other}");
         }
+    }
+
+    #[test]
+    fn a_manifest_text_is_one_not_one_or_refused_for_an_entry_outside_its_folder() {
+        let path = Path::new("/x/.stationarm/manifest.json");
+        let text = |files: &str| {
+            format!(
+                r#"{{"program":"t","kind":"walk","command":[],"started":"","pid":1,
+                "state":"complete","files":{files},"sequences":[],"dirs":[]}}"#
+            )
+        };
+        let m = Manifest::parse(&text(r#"["report.json"]"#), path).unwrap();
+        assert_eq!(m.map(|m| m.files), Some(vec!["report.json".to_string()]));
+        for not_one in ["", "{}", "[1]", "report.json", r#"{"program":"t"}"#] {
+            assert!(
+                Manifest::parse(not_one, path).unwrap().is_none(),
+                "{not_one}"
+            );
+        }
+        let err = Manifest::parse(&text(r#"["../victim.txt"]"#), path).unwrap_err();
+        assert!(
+            matches!(&err, OutputError::BadManifestEntry { entry, .. } if entry == "../victim.txt"),
+            "{err}"
+        );
     }
 
     #[test]
