@@ -28,6 +28,7 @@ pub use provenance::{Bounds, Provenance, SWEEP_JSON};
 pub use record::{Judgement, RunRecord};
 pub use replay::{check_content, find_run, ReplayTarget};
 pub use run::{perturbation, run_one, run_sweep, SweepConfig, SweepOutcome, PAGE, RUNS, SUMMARY};
+pub use runs_file::finished_runs;
 pub use seed::run_seed;
 pub use shard::Shard;
 pub use summary::{for_each_record, summarize, Distribution, LowDistribution, Summary};

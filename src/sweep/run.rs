@@ -22,8 +22,7 @@ use super::content::first_change;
 use super::error::{io_at, SweepError};
 use super::provenance::{Bounds, Provenance, SWEEP_JSON};
 use super::record::{Judgement, RunRecord};
-use super::record_check::RecordCheck;
-use super::runs_file::{complete_length, for_each_line_within, truncate_to};
+use super::runs_file::{finished_runs, truncate_to};
 use super::seed::run_seed;
 use super::summary::{summarize, Summary};
 use super::Shard;
@@ -313,16 +312,7 @@ fn resume_state(
             theirs: theirs.shard_text(),
         });
     }
-    let runs = root.join(RUNS);
-    let complete = complete_length(&runs)?;
-    let mut done = HashSet::new();
-    let mut check = RecordCheck::new(provenance);
-    for_each_line_within(&runs, complete.unwrap_or(u64::MAX), |line, rec, _| {
-        check.check(provenance.shard, &runs, line, &rec)?;
-        done.insert(rec.run);
-        Ok(())
-    })?;
-    Ok((done, complete))
+    finished_runs(&root.join(RUNS), provenance)
 }
 
 /// A sweep that stopped before it finished (killed, or failed) is not started over without

@@ -4,15 +4,18 @@
 //! at its end: what a kill leaves) or one that is not a record is an error naming the file and
 //! the line. `--resume` reads the records up to the last newline ([`complete_length`],
 //! [`for_each_line_within`]) and, only once it accepted them, drops a cut-short last line
-//! ([`truncate_to`]).
+//! ([`truncate_to`]); [`finished_runs`] is what it reads.
 
+use std::collections::HashSet;
 use std::fs::{File, OpenOptions};
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::os::unix::fs::OpenOptionsExt;
 use std::path::Path;
 
 use super::error::{io_at, SweepError};
+use super::provenance::Provenance;
 use super::record::RunRecord;
+use super::record_check::RecordCheck;
 use crate::input_file::{next_line, open_regular, InputFileError, Line, Links, RECORD_LINE_LIMIT};
 
 /// Calls `f(line, record, bytes)` for every record of `path` (line from 1, blank lines
@@ -62,6 +65,26 @@ pub fn for_each_line_within(
         f(n, rec, &bytes)?;
     }
     Ok(())
+}
+
+/// The runs a sweep's `runs.jsonl` (`path`) finished, as `--resume` reads them: the records up
+/// to its last newline (a line cut short by a kill, and NUL bytes after it, are not read), each
+/// checked against the sweep `provenance` describes, in its shard (`RecordCheck`); and that
+/// length (`None`: no file, an error then). Nothing is written. A record that is not the
+/// sweep's is an error naming the file and the line.
+pub fn finished_runs(
+    path: &Path,
+    provenance: &Provenance,
+) -> Result<(HashSet<u64>, Option<u64>), SweepError> {
+    let complete = complete_length(path)?;
+    let mut done = HashSet::new();
+    let mut check = RecordCheck::new(provenance);
+    for_each_line_within(path, complete.unwrap_or(u64::MAX), |line, rec, _| {
+        check.check(provenance.shard, path, line, &rec)?;
+        done.insert(rec.run);
+        Ok(())
+    })?;
+    Ok((done, complete))
 }
 
 /// The length of `path` up to and with its last newline (`None`: no file): what is left once a
@@ -153,6 +176,60 @@ mod tests {
         std::fs::write(&p, b"\n\n{\"cut").unwrap();
         for_each_line_within(&p, 2, |_, _, _| panic!("a record")).unwrap();
         assert_eq!(complete_length(&tmp.path().join("none")).unwrap(), None);
+    }
+
+    fn record(run: u64) -> String {
+        let rec = RunRecord {
+            run,
+            seed: crate::sweep::run_seed(5, run),
+            completed: false,
+            success: false,
+            steps: 0,
+            failed_step: Some(0),
+            failure: Some("planning".into()),
+            error: None,
+            max_landing_position_mm: None,
+            max_landing_orientation_deg: None,
+            peak_latch_force_n: None,
+            peak_latch_torque_nm: None,
+            min_clearance_mm: None,
+            min_self_clearance_mm: None,
+            unexpected_contacts: 0,
+        };
+        serde_json::to_string(&rec).unwrap() + "\n"
+    }
+
+    #[test]
+    fn the_finished_runs_are_the_checked_records_before_the_cut_short_line() {
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("runs.jsonl");
+        let provenance = crate::sweep::provenance::tests::sample();
+        let complete = record(0) + "\n" + &record(2);
+        let bytes = complete.clone() + "{\"run\":1,";
+        std::fs::write(&p, &bytes).unwrap();
+        let (done, len) = finished_runs(&p, &provenance).unwrap();
+        assert_eq!(done, HashSet::from([0, 2]));
+        assert_eq!(len, Some(complete.len() as u64));
+        assert_eq!(
+            std::fs::read(&p).unwrap(),
+            bytes.as_bytes(),
+            "nothing written"
+        );
+        std::fs::write(&p, record(0) + &record(3)).unwrap();
+        let err = finished_runs(&p, &provenance).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                SweepError::OutOfSweep {
+                    line: 2,
+                    run: 3,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        let err = finished_runs(&tmp.path().join("none"), &provenance).unwrap_err();
+        assert!(err.to_string().contains("does not exist"), "{err}");
     }
 
     #[test]
