@@ -16,7 +16,7 @@
 use std::ops::Range;
 use std::path::Path;
 
-use libfuzzer_sys::arbitrary::{self, Arbitrary};
+use libfuzzer_sys::arbitrary::{Result, Unstructured};
 use libfuzzer_sys::fuzz_target;
 use stationarm::model::{ArmSpec, ArmTask};
 use stationarm::sim::Sim;
@@ -88,14 +88,14 @@ const FACTORS: &[f64] = &[
     f64::INFINITY,
 ];
 
-#[derive(Debug, Arbitrary)]
+#[derive(Debug)]
 enum Value {
     Listed(u8),
     Number(f64),
     Text(String),
 }
 
-#[derive(Debug, Arbitrary)]
+#[derive(Debug)]
 enum Edit {
     /// One byte replaced.
     Byte { at: u16, value: u8 },
@@ -117,11 +117,80 @@ enum Edit {
     Repeat { element: u16 },
 }
 
-#[derive(Debug, Arbitrary)]
+/// What the input asks: the IK task, whether to check the D-H table, the edits (at most 16).
+#[derive(Debug)]
 struct Input {
-    task: u8,
+    task: ArmTask,
     check_dh: bool,
     edits: Vec<Edit>,
+}
+
+// Decoded by hand (no `derive(Arbitrary)`: its `syn` features would differ between the
+// workspace's builds and the root package's, so each would build its own copy of most crates).
+fn value(u: &mut Unstructured) -> Result<Value> {
+    Ok(match u.int_in_range(0..=2u8)? {
+        0 => Value::Listed(u.arbitrary()?),
+        1 => Value::Number(u.arbitrary()?),
+        _ => Value::Text(u.arbitrary()?),
+    })
+}
+
+fn edit(u: &mut Unstructured) -> Result<Edit> {
+    Ok(match u.int_in_range(0..=8u8)? {
+        0 => Edit::Byte {
+            at: u.arbitrary()?,
+            value: u.arbitrary()?,
+        },
+        1 => Edit::Insert {
+            at: u.arbitrary()?,
+            text: u.arbitrary()?,
+        },
+        2 => Edit::Remove {
+            at: u.arbitrary()?,
+            len: u.arbitrary()?,
+        },
+        3 => Edit::Set {
+            attr: u.arbitrary()?,
+            value: value(u)?,
+        },
+        4 => Edit::Scale {
+            attr: u.arbitrary()?,
+            factor: u.arbitrary()?,
+        },
+        5 => Edit::Copy {
+            from: u.arbitrary()?,
+            to: u.arbitrary()?,
+        },
+        6 => Edit::Swap {
+            a: u.arbitrary()?,
+            b: u.arbitrary()?,
+        },
+        7 => Edit::Drop {
+            element: u.arbitrary()?,
+        },
+        _ => Edit::Repeat {
+            element: u.arbitrary()?,
+        },
+    })
+}
+
+fn input(data: &[u8]) -> Result<Input> {
+    let mut u = Unstructured::new(data);
+    let task = match u.int_in_range(0..=2u8)? {
+        0 => ArmTask::Pose,
+        1 => ArmTask::Position,
+        _ => ArmTask::PositionAxis,
+    };
+    let check_dh = u.arbitrary()?;
+    let mut edits = Vec::new();
+    while !u.is_empty() && edits.len() < 16 {
+        edits.push(edit(&mut u)?);
+    }
+    Ok(Input {
+        task,
+        check_dh,
+        edits,
+    })
 }
 
 /// The spans of every attribute value (between the quotes of `="..."`).
@@ -250,17 +319,16 @@ fn apply(text: &mut Vec<u8>, edit: &Edit) {
     }
 }
 
-fuzz_target!(|input: Input| {
+fuzz_target!(|data: &[u8]| {
+    let Ok(input) = input(data) else {
+        return;
+    };
     let mut text = MODEL.as_bytes().to_vec();
-    for edit in input.edits.iter().take(16) {
+    for edit in &input.edits {
         apply(&mut text, edit);
     }
     let spec = ArmSpec {
-        task: match input.task % 3 {
-            0 => ArmTask::Pose,
-            1 => ArmTask::Position,
-            _ => ArmTask::PositionAxis,
-        },
+        task: input.task,
         dh: input.check_dh.then(|| Path::new(DH_TABLE).to_path_buf()),
         ..ArmSpec::default()
     };
