@@ -8,9 +8,12 @@
 //!   task's wall time.
 //! - `cargo xtask bench [ARGS]`: provision, then print the benchmark figures (release build).
 //! - `cargo xtask mutants [ARGS]`: mutation testing of the safety-critical files.
+//! - `cargo xtask fuzz TARGET [SECONDS]`: one fuzz target under `cargo +nightly fuzz run`
+//!   (`cargo xtask test` builds every target, before the tests).
 
 mod checks;
 mod deny;
+mod fuzz;
 mod mutants;
 mod provision;
 mod summary;
@@ -42,6 +45,9 @@ Tasks:
                   each figure beside its goal, measured in the same run
                   (docs/performance.md says what each line means)
   mutants [ARGS]  cargo-mutants (installed if missing) on the safety-critical files
+  fuzz TARGET [SECONDS]
+                  `cargo +nightly fuzz run TARGET` for SECONDS (60), seeded from fuzz/seeds/
+                  (cargo-fuzz installed if missing); `cargo xtask test` builds every target
 ";
 
 fn main() -> ExitCode {
@@ -84,6 +90,7 @@ fn other_task(task: Option<&str>, rest: &[String]) -> Result<()> {
             provision::provision(Purpose::Run)?;
             cargo(&["run", "--release", "--bin", "bench", "--"], rest)
         }
+        Some("fuzz") => fuzz::run(rest),
         Some("mutants") => {
             provision::provision(Purpose::Test)?;
             mutants::run(rest)
@@ -104,6 +111,7 @@ fn test(args: &[String]) -> ExitCode {
     let outcome = summary::clear(&skips)
         .and_then(|()| provision::provision(Purpose::Test))
         .and_then(|()| checks::all())
+        .and_then(|()| fuzz::build())
         .and_then(|()| {
             cargo_with(
                 &["test", "--workspace"],
