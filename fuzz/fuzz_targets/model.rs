@@ -25,68 +25,18 @@ const MODEL: &str = include_str!("../../models/stationarm.xml");
 const DH_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/stationarm.dh.toml");
 
 /// Values an attribute may be given: edges of numbers, names the conventions use, lists.
+#[rustfmt::skip]
 const VALUES: &[&str] = &[
-    "",
-    " ",
-    "0",
-    "-0",
-    "1",
-    "-1",
-    "0.5",
-    "1e-9",
-    "1e9",
-    "1e308",
-    "-1e308",
-    "1e-320",
-    "nan",
-    "inf",
-    "-inf",
-    "0 0 0",
-    "1 0 0",
-    "0 0 1",
-    "0 0 0 0",
-    "1 0 0 0",
-    "-180 180",
-    "0 0",
-    "1 1",
-    "-1e9 1e9",
-    "true",
-    "false",
-    "a",
-    "b",
-    "foot_a",
-    "foot_b",
-    "foot_a_latch",
-    "socket_s0",
-    "socket_s0_latch",
-    "weld_a_s0",
-    "weld_b_s1",
-    "home",
-    "root",
-    "shoulder_roll",
-    "hinge",
-    "slide",
-    "ball",
-    "free",
-    "box",
-    "sphere",
-    "radian",
-    "degree",
+    "", " ", "0", "-0", "1", "-1", "0.5", "1e-9", "1e9", "1e308", "-1e308", "1e-320", "nan",
+    "inf", "-inf", "0 0 0", "1 0 0", "0 0 1", "0 0 0 0", "1 0 0 0", "-180 180", "0 0", "1 1",
+    "-1e9 1e9", "true", "false", "a", "b", "foot_a", "foot_b", "foot_a_latch", "socket_s0",
+    "socket_s0_latch", "weld_a_s0", "weld_b_s1", "home", "root", "shoulder_roll", "hinge",
+    "slide", "ball", "free", "box", "sphere", "radian", "degree",
 ];
 
 /// Factors a value's numbers are multiplied by.
-const FACTORS: &[f64] = &[
-    0.0,
-    -1.0,
-    0.5,
-    2.0,
-    10.0,
-    1e-3,
-    1e3,
-    1e9,
-    f64::NAN,
-    f64::INFINITY,
-];
+#[rustfmt::skip]
+const FACTORS: &[f64] = &[0.0, -1.0, 0.5, 2.0, 10.0, 1e-3, 1e3, 1e9, f64::NAN, f64::INFINITY];
 
 #[derive(Debug)]
 enum Value {
