@@ -22,7 +22,13 @@ pub fn check() -> Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(&cargo)
         .current_dir(crate::provision::project_root())
-        .args(["deny", "--workspace", "--offline", "--all-features", "check"])
+        .args([
+            "deny",
+            "--workspace",
+            "--offline",
+            "--all-features",
+            "check",
+        ])
         .args(&checks)
         .status()
         .context("could not run cargo deny")?;
