@@ -244,6 +244,20 @@ pub(crate) mod tests {
             let (named, why) = p.check_ranges().unwrap_err();
             assert_eq!(named, field, "{why}");
         }
+        let mut largest_seed = sample();
+        largest_seed.seed = bounds::MAX_SEED;
+        assert_eq!(largest_seed.check_ranges(), Ok(()), "2^53 - 1 is a seed");
+        let mut past_the_last = sample();
+        past_the_last.shard = Shard { index: 2, count: 2 };
+        let (_, why) = past_the_last.check_ranges().unwrap_err();
+        assert!(why.ends_with("got 2/2"), "the shard as I/N: {why}");
+    }
+
+    #[test]
+    fn a_shard_reads_index_slash_count() {
+        let mut p = sample();
+        p.shard = Shard { index: 1, count: 4 };
+        assert_eq!(p.shard_text(), "1/4");
     }
 
     #[test]
