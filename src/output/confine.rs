@@ -285,18 +285,23 @@ mod tests {
 
     #[test]
     fn the_first_numbered_file_by_name_is_the_one_named() {
-        let tmp = tempfile::tempdir().unwrap();
-        let root = tmp.path();
-        fs::create_dir_all(root.join("frames")).unwrap();
         let s = manifest().sequences[0].clone();
-        assert_eq!(check_sequence(root, &s).unwrap(), None, "none there");
-        for n in [3, 7, 0, 5, 1, 6, 2, 4] {
-            fs::write(root.join(format!("frames/frame_{n:06}.png")), "").unwrap();
+        // Several sets, so that the folder's listing order (a hash order on ext4) cannot
+        // happen to put the first name first in all of them.
+        for start in [0, 1, 2, 3, 10, 20] {
+            let tmp = tempfile::tempdir().unwrap();
+            let root = tmp.path();
+            fs::create_dir_all(root.join("frames")).unwrap();
+            assert_eq!(check_sequence(root, &s).unwrap(), None, "none there");
+            for n in [3, 7, 0, 5, 1, 6, 2, 4] {
+                let name = format!("frames/frame_{:06}.png", start + n);
+                fs::write(root.join(name), "").unwrap();
+            }
+            fs::write(root.join("frames/a_user_file.png"), "").unwrap();
+            assert_eq!(
+                check_sequence(root, &s).unwrap(),
+                Some(format!("frames/frame_{start:06}.png"))
+            );
         }
-        fs::write(root.join("frames/a_user_file.png"), "").unwrap();
-        assert_eq!(
-            check_sequence(root, &s).unwrap().as_deref(),
-            Some("frames/frame_000000.png")
-        );
     }
 }
