@@ -4,6 +4,7 @@ use std::path::Path;
 
 use crate::config::WalkConfig;
 use crate::sim::Sim;
+use crate::sweep::RunRecord;
 
 /// Path of the shipped model.
 pub const SHIPPED_MODEL: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/models/stationarm.xml");
@@ -21,4 +22,25 @@ pub fn shipped_xml() -> String {
 /// The default walk's configuration on the shipped model.
 pub fn shipped_config() -> WalkConfig {
     WalkConfig::new(SHIPPED_MODEL.into())
+}
+
+/// The record of run `run` of a sweep seeded 5 that failed in planning, as `runs.jsonl` holds it.
+pub fn failed_run(run: u64) -> RunRecord {
+    RunRecord {
+        run,
+        seed: crate::sweep::run_seed(5, run),
+        completed: false,
+        success: false,
+        steps: 0,
+        failed_step: Some(0),
+        failure: Some("planning".into()),
+        error: None,
+        max_landing_position_mm: None,
+        max_landing_orientation_deg: None,
+        peak_latch_force_n: None,
+        peak_latch_torque_nm: None,
+        min_clearance_mm: None,
+        min_self_clearance_mm: None,
+        unexpected_contacts: 0,
+    }
 }

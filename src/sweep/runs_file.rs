@@ -179,23 +179,7 @@ mod tests {
     }
 
     fn record(run: u64) -> String {
-        let rec = RunRecord {
-            run,
-            seed: crate::sweep::run_seed(5, run),
-            completed: false,
-            success: false,
-            steps: 0,
-            failed_step: Some(0),
-            failure: Some("planning".into()),
-            error: None,
-            max_landing_position_mm: None,
-            max_landing_orientation_deg: None,
-            peak_latch_force_n: None,
-            peak_latch_torque_nm: None,
-            min_clearance_mm: None,
-            min_self_clearance_mm: None,
-            unexpected_contacts: 0,
-        };
+        let rec = crate::test_support::failed_run(run);
         serde_json::to_string(&rec).unwrap() + "\n"
     }
 

@@ -181,23 +181,7 @@ mod tests {
         let mut check = RecordCheck::new(&p);
         let shard = Shard { index: 1, count: 2 };
         for run in (1..200).step_by(2) {
-            let rec = super::super::RunRecord {
-                run,
-                seed: super::super::run_seed(5, run),
-                completed: false,
-                success: false,
-                steps: 0,
-                failed_step: None,
-                failure: None,
-                error: None,
-                max_landing_position_mm: None,
-                max_landing_orientation_deg: None,
-                peak_latch_force_n: None,
-                peak_latch_torque_nm: None,
-                min_clearance_mm: None,
-                min_self_clearance_mm: None,
-                unexpected_contacts: 0,
-            };
+            let rec = crate::test_support::failed_run(run);
             check
                 .check(shard, std::path::Path::new("r"), 1, &rec)
                 .unwrap();
