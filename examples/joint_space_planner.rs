@@ -13,7 +13,7 @@ use stationarm::exec::run_walk_with;
 use stationarm::kinematics::trajectory::{PointToPoint, Profile};
 use stationarm::planner::{
     along_axis, joint_limits, pre_approach_pose, straight_line, ClearanceProbe, Phase, PlanError,
-    PlannedStep, StepPlan, StepPlanner, StepQuery,
+    PlannedStep, StepPlanner, StepQuery,
 };
 
 /// Lift-off, a synchronised joint move, approach.
@@ -72,7 +72,8 @@ impl StepPlanner for JointSpace {
             },
         ];
         Ok(PlannedStep {
-            plan: StepPlan { phases, q_goal },
+            phases,
+            q_goal,
             pre_approach_q: q_pre,
             via_height_m: 0.0,
         })

@@ -9,7 +9,8 @@
 use std::path::{Component, Path};
 
 use libfuzzer_sys::fuzz_target;
-use stationarm::output::{Manifest, META_DIR};
+use stationarm::output::file_names::META_DIR;
+use stationarm::output::Manifest;
 
 /// Whether `rel`, joined to the folder, names a path inside it and outside the tool's
 /// bookkeeping (stated with `std::path`, apart from the library's own check).

@@ -8,7 +8,7 @@
 //! a hang, unbounded memory or MuJoCo ending the process.
 //!
 //! MuJoCo's compiler reports its errors to the loader, which returns them; the library's log
-//! handler (`sim::install_log_handler`) only prints an error MuJoCo raises outside the
+//! handler (`model::install_log_handler`) only prints an error MuJoCo raises outside the
 //! compiler, after which mujoco-rs ends the process: libFuzzer reports that as a crash ("fuzz
 //! target exited").
 #![no_main]

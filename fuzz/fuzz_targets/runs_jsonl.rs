@@ -11,9 +11,10 @@
 use std::path::Path;
 
 use libfuzzer_sys::fuzz_target;
+use stationarm::output::file_names::SWEEP_JSON;
 use stationarm::sweep::{
     finished_runs, summarize, sweep_page, Bounds, Distribution, Judgement, LowDistribution,
-    Provenance, Shard, SweepPageInput, SWEEP_JSON,
+    Provenance, Shard, SweepPageInput,
 };
 
 /// The sweep the records are checked against: 1000 runs, the odd ones in this shard.

@@ -31,7 +31,7 @@ pub struct Docking {
     pub captured: bool,
 }
 
-/// Position error (mm) and orientation error (deg) between two latch frames.
+/// Position error (mm) and orientation error (deg) between two latch sites.
 pub fn landing_error(foot: &Isometry3<f64>, socket: &Isometry3<f64>) -> (f64, f64) {
     let d = (foot.translation.vector - socket.translation.vector).norm() * 1000.0;
     let a = (socket.rotation.inverse() * foot.rotation)
@@ -40,7 +40,7 @@ pub fn landing_error(foot: &Isometry3<f64>, socket: &Isometry3<f64>) -> (f64, f6
     (d, a)
 }
 
-/// The orientation error (deg) of a latch frame against a socket's, judged on what `task`
+/// The orientation error (deg) of a latch site against a socket's, judged on what `task`
 /// controls: the whole turn for `pose`, the angle between the z axes for `position_axis` (free
 /// about the axis: a foot landed turned half round about it is on its socket), and for
 /// `position`, which controls none of it, the whole turn as landed.
@@ -51,7 +51,7 @@ pub fn orientation_error_deg(task: ArmTask, foot: &Isometry3<f64>, socket: &Isom
     }
 }
 
-/// Angle between two latch frames' z axes, rad.
+/// Angle between two latch sites' z axes, rad.
 fn axis_angle(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
     let (za, zb) = (
         a.rotation * nalgebra::Vector3::z(),
@@ -162,7 +162,7 @@ fn capture_check(
     )
 }
 
-/// The approach corrected to `goal` (the socket as seen, in the base frame), from `q_now`:
+/// The approach corrected to `goal` (the socket as seen, relative to the base foot's latch site), from `q_now`:
 /// straight from here when the line can be followed; otherwise after a joint-space move —
 /// clear of the station by the safety margins along its whole path — to an IK branch of the
 /// corrected pre-approach pose from which it can (closest branch first). `None`: no way found.

@@ -1,9 +1,10 @@
 //! Why a walk failed: a typed variant per failure, causes kept as sources.
 
+use super::output_estimate::TooMuchOutput;
 use crate::config::ConfigError;
 use crate::media::{RenderError, VideoError};
 use crate::model::{Foot, ModelError};
-use crate::output::{OutputError, PlotError, TooMuchOutput, WalkReport};
+use crate::output::{OutputError, PlotError, WalkReport};
 use crate::planner::PlanError;
 use crate::sim::SimError;
 

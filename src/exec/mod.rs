@@ -7,8 +7,9 @@
 mod dock;
 mod error;
 mod monitor;
-mod outputs;
+mod output_estimate;
 mod progress;
+mod recording;
 mod route;
 mod runner;
 mod step_exec;
@@ -17,6 +18,6 @@ mod walk;
 pub use dock::{landing_error, Docking};
 pub use error::{error_chain, join_causes, WalkError, WalkFailure};
 pub use monitor::StepWatch;
-pub use outputs::{FRAMES, PAGE, PLOTS, REPORT, TELEMETRY};
+pub use output_estimate::{check_estimate, estimate, OutputEstimate, TooMuchOutput};
 pub use progress::{Progress, ProgressEvent};
 pub use walk::{plan_walk, run_walk, run_walk_with, WalkPlan};

@@ -157,7 +157,7 @@ impl<'a> Runner<'a> {
         self.sim.set_command(q_model);
         let index = self.status.step;
         self.sim
-            .step()
+            .step_physics()
             .map_err(|source| WalkError::Stopped { index, source })?;
         let with_clearance = self.clearance.due(self.sim.time());
         let touched = self.watch.contacts.len();

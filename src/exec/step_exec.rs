@@ -55,7 +55,7 @@ pub struct StepJob<'a> {
     pub nominal: &'a CheckedStep,
     /// The stance it was planned from.
     pub nominal_stance: &'a Stance,
-    /// The base foot's latch frame as believed, world.
+    /// The base foot's latch site as believed, world.
     pub base_pose: &'a Isometry3<f64>,
 }
 
@@ -178,7 +178,7 @@ fn move_and_dock(
         .sim
         .release(swing)
         .map_err(|source| WalkError::Stopped { index, source })?;
-    let Some((approach, before)) = step.planned.plan.phases.split_last() else {
+    let Some((approach, before)) = step.planned.phases.split_last() else {
         return Err(WalkError::Plan {
             index,
             from: runner.sim.sockets()[stance.base_socket].name.clone(),

@@ -1,5 +1,5 @@
 //! A whole walk: checks the settings, loads the model, plans every step on nominal poses
-//! before any motion, opens the outputs, runs each step (re-planned from the measured state,
+//! before any motion, opens its recording (the output folder), runs each step (re-planned from the measured state,
 //! checked, monitored), and writes the report — also when a step fails, saying what failed, at
 //! which step, and which foot held the arm.
 //!
@@ -11,18 +11,16 @@ use std::time::Instant;
 
 use nalgebra::{Isometry3, Vector3};
 
-use super::outputs::{self, Outputs};
+use super::output_estimate::{check_estimate, estimate};
 use super::progress::{Progress, ProgressEvent};
+use super::recording::{self, Recording};
 use super::route::plan_route;
 use super::runner::Runner;
 use super::step_exec::{execute_step, StepJob};
 use super::{error_chain, WalkError, WalkFailure};
 use crate::config::{validate, WalkConfig};
 use crate::model::chain_order;
-use crate::output::{
-    check_estimate, estimate, ArmReport, FailureReport, SocketReport, StepReport, StepSpan,
-    WalkReport,
-};
+use crate::output::{ArmReport, FailureReport, SocketReport, StepReport, StepSpan, WalkReport};
 use crate::planner::{PlannedRoute, SearchPlanner, Stance, StepContext, StepPlanner};
 use crate::sim::Sim;
 use stationarm_kinematics::IkSolver;
@@ -61,7 +59,7 @@ pub fn run_walk_with(
     )
     .map_err(WalkError::from)?;
     let mut report = skeleton(cfg, &sim, planner, &start, &route, planning_time_s);
-    let mut outputs = outputs::open(cfg, route.len())?;
+    let mut recording = recording::open(cfg, route.len())?;
     let result = walk_and_write(
         cfg,
         sim,
@@ -69,7 +67,7 @@ pub fn run_walk_with(
         &ctx,
         &start,
         &route,
-        outputs.as_mut(),
+        recording.as_mut(),
         progress,
         &mut report,
         total_time,
@@ -84,8 +82,8 @@ pub fn run_walk_with(
             holding_socket: e.2.map(|(_, s)| report.sockets[s].name.clone()),
         });
     }
-    if let Some(o) = outputs.as_mut() {
-        if let Err(e) = outputs::write_report(o, &report) {
+    if let Some(o) = recording.as_mut() {
+        if let Err(e) = recording::write_report(o, &report) {
             if result.is_none() {
                 return Err(WalkFailure {
                     error: e,
@@ -144,7 +142,7 @@ pub fn plan_walk(cfg: &WalkConfig, planner: &dyn StepPlanner) -> Result<WalkPlan
             .chain(route.iter().map(|s| s.target))
             .map(name)
             .collect(),
-        step_durations_s: route.iter().map(|s| s.planned.plan.duration()).collect(),
+        step_durations_s: route.iter().map(|s| s.planned.duration()).collect(),
         planning_time_s: t.elapsed().as_secs_f64(),
     })
 }
@@ -186,10 +184,7 @@ fn prepare(cfg: &WalkConfig) -> Result<(Sim, Stance), WalkError> {
 /// Simulated time the planned walk takes (without capture retries), s.
 fn planned_time(cfg: &WalkConfig, route: &PlannedRoute) -> f64 {
     let per_step = cfg.capture.look_s + cfg.step.settle_s + cfg.step.hold_s;
-    route
-        .iter()
-        .map(|s| s.planned.plan.duration() + per_step)
-        .sum()
+    route.iter().map(|s| s.planned.duration() + per_step).sum()
 }
 
 /// The report before any step ran.
@@ -238,7 +233,7 @@ fn skeleton(
         animation: None,
         plots: Vec::new(),
         page: (cfg.output.page && cfg.output.dir.is_some())
-            .then(|| super::outputs::PAGE.to_string()),
+            .then(|| crate::output::file_names::PAGE.to_string()),
         notes: Vec::new(),
         sim_time_s: 0.0,
         wall_time_s: 0.0,
@@ -258,7 +253,7 @@ fn walk_and_write(
     ctx: &StepContext<'_>,
     start: &Stance,
     route: &PlannedRoute,
-    outputs: Option<&mut Outputs>,
+    recording: Option<&mut Recording>,
     progress: &mut dyn FnMut(&ProgressEvent),
     report: &mut WalkReport,
     total_time: f64,
@@ -269,16 +264,16 @@ fn walk_and_write(
             .find_map(|f| sim.latched(f).map(|s| (f, s)))
     };
     let setup = |sim: &mut Sim| -> Result<_, WalkError> {
-        match outputs.as_deref() {
+        match recording.as_deref() {
             Some(o) => Ok((
-                Some(outputs::telemetry(o, sim)?),
-                outputs::pipeline(o, sim, cfg, start, route)?,
+                Some(recording::telemetry(o, sim)?),
+                recording::pipeline(o, sim, cfg, start, route)?,
             )),
             None => Ok((None, None)),
         }
     };
     // The folder's notes hold whatever becomes of the walk (its pipeline failing included).
-    if let Some(o) = outputs.as_deref() {
+    if let Some(o) = recording.as_deref() {
         report.notes.extend(o.notes.iter().cloned());
     }
     let (telemetry, pipeline) = match setup(&mut sim) {
@@ -317,15 +312,15 @@ fn walk_and_write(
                 report.camera = Some(c.clone());
                 report.fps = f.fps;
             }
-            if let Some(o) = outputs {
-                if let Err(e) = outputs::write_media(o, cfg, report, &names, &samples, &spans) {
+            if let Some(o) = recording {
+                if let Err(e) = recording::write_media(o, cfg, report, &names, &samples, &spans) {
                     failure = failure.or(Some((runner.status.step, e, held)));
                 }
             }
         }
         Err(e) => {
             // What the stopped pipeline wrote is on disk: the report counts it.
-            report.frames = outputs.as_deref().map_or(0, outputs::frames_on_disk);
+            report.frames = recording.as_deref().map_or(0, recording::frames_on_disk);
             failure = failure.or(Some((runner.status.step, e, held)));
         }
     }

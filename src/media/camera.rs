@@ -151,7 +151,7 @@ fn fixed_sees(model: &MjModel, id: usize, points: &[Vector3<f64>], aspect: f64) 
     let worst = points
         .iter()
         .map(|p| {
-            let v = rot.transpose() * (p - pos); // camera frame: x right, y up, looking along -z
+            let v = rot.transpose() * (p - pos); // camera coordinates: x right, y up, looking along -z
             let depth = -v.z;
             if depth <= 0.0 {
                 f64::INFINITY

@@ -7,6 +7,7 @@
 
 mod camera;
 mod child_watch;
+mod frame_job;
 mod pipeline;
 mod png_file;
 mod quality;
@@ -21,9 +22,9 @@ pub use camera::{
     camera_names, check_camera_name, resolve_camera, CameraChoice, Framing, AUTO_CAMERA,
     FOLLOW_CAMERA, PREFERRED_CAMERA, ROUTE_CAMERA,
 };
+pub use frame_job::PipelineSettings;
 pub use pipeline::{
-    default_contexts, frame_name, rounded_state, FramePipeline, PipelineSettings, PipelineStats,
-    STATE_RESOLUTION,
+    default_contexts, rounded_state, FramePipeline, PipelineStats, STATE_RESOLUTION,
 };
 pub use png_file::{encode_png, read_png, write_png};
 pub use quality::{PngCompression, Quality};

@@ -23,24 +23,19 @@
 //!   of any of them is returned there, and later submissions fail fast.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
 use mujoco_rs::prelude::*;
 
-use super::camera::CameraChoice;
+use super::frame_job::{store, Done, ErrorSlot, PipelineSettings};
 use super::png_file::{encode_png, write_file};
 use super::render::{FrameState, Renderer};
 use super::video::FfmpegPipe;
 use super::worker::{worker_processes_enabled, WorkerPool};
-use super::{PngCompression, RenderError};
-
-/// The file name of frame `index`.
-pub fn frame_name(index: usize) -> String {
-    format!("frame_{index:06}.png")
-}
+use super::RenderError;
+use crate::output::file_names::frame_name;
 
 /// Resolution of the state a frame shows, in `qpos` units (m, rad).
 pub const STATE_RESOLUTION: f64 = 1e-5;
@@ -56,47 +51,6 @@ pub fn rounded_state(qpos: &[f64]) -> Vec<f64> {
 /// processes on a software rasteriser, threads on a GPU: [`FramePipeline::new`]).
 pub fn default_contexts() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get().min(2))
-}
-
-/// What the pipeline renders and writes.
-#[derive(Debug, Clone)]
-pub struct PipelineSettings {
-    /// Folder the frames go into (it must exist).
-    pub dir: PathBuf,
-    /// Frame size, px.
-    pub width: u32,
-    /// Frame size, px.
-    pub height: u32,
-    /// The camera.
-    pub camera: CameraChoice,
-    /// PNG compression.
-    pub compression: PngCompression,
-    /// Renderers, each with its GL context (1: render on the calling thread).
-    pub contexts: usize,
-    /// Skip rendering a frame whose state equals the previous one's.
-    pub reuse_unchanged: bool,
-    /// How long a render worker process may go without progress (ready after its setup, a
-    /// frame answered, its exit after its input ended) before it is killed and the pipeline
-    /// fails naming it.
-    pub child_timeout: std::time::Duration,
-}
-
-/// A frame on its way to the collector.
-pub(super) enum Done {
-    /// Rendered: RGB pixels and, when a render thread encoded it, the PNG bytes.
-    Image { rgb: Vec<u8>, png: Option<Vec<u8>> },
-    /// The same picture as the previous frame.
-    Repeat,
-}
-
-/// The first error of any thread or worker.
-pub(super) type ErrorSlot = Arc<Mutex<Option<RenderError>>>;
-
-/// Keeps `e` unless an error is there already.
-pub(super) fn store(slot: &ErrorSlot, e: RenderError) {
-    if let Ok(mut s) = slot.lock() {
-        s.get_or_insert(e);
-    }
 }
 
 /// Counts of what the pipeline did.

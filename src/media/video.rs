@@ -16,8 +16,8 @@ use std::time::{Duration, Instant};
 
 use super::child_watch::{kill, wait_until, PipeTail};
 
-use super::pipeline::frame_name;
 use super::png_file::read_png;
+use crate::output::file_names::frame_name;
 
 /// Errors of the video outputs.
 #[derive(Debug, thiserror::Error)]

@@ -48,7 +48,7 @@ use serde::{Deserialize, Serialize};
 
 use super::camera::CameraChoice;
 use super::child_watch::{kill, wait_until, PipeTail};
-use super::pipeline::{store, Done, ErrorSlot, PipelineSettings};
+use super::frame_job::{store, Done, ErrorSlot, PipelineSettings};
 use super::png_file::encode_png;
 use super::render::{FrameState, Renderer};
 use super::worker_watch::{Watch, Watchdog, Watched};
@@ -69,7 +69,7 @@ pub fn run_worker_if_asked() -> Option<ExitCode> {
     if std::env::args_os().nth(1).as_deref() != Some(OsStr::new(WORKER_ARG)) {
         return None;
     }
-    crate::sim::install_log_handler();
+    crate::model::install_log_handler();
     // Standard output as a plain file: Rust's `Stdout` flushes at every newline byte.
     let out = std::io::stdout().as_fd().try_clone_to_owned();
     let Ok(out) = out.map(std::fs::File::from) else {

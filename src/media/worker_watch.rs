@@ -17,7 +17,7 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use super::child_watch::{kill, PipeTail};
-use super::pipeline::{store, ErrorSlot};
+use super::frame_job::{store, ErrorSlot};
 use super::RenderError;
 
 /// The least time a worker is given from its start to its ready answer (exec, model load, GL

@@ -3,7 +3,7 @@
 
 use mujoco_rs::prelude::*;
 
-use super::kinematic_path::name_of;
+use super::kinematic_path::element_name;
 use super::ModelError;
 
 /// The position servo of one arm joint.
@@ -34,7 +34,7 @@ pub fn servos(model: &MjModel, joints: &[usize]) -> Result<Vec<Servo>, ModelErro
     joints
         .iter()
         .map(|&j| {
-            let joint = name_of(model, MjtObjBase::mjOBJ_JOINT, j, "joint");
+            let joint = element_name(model, MjtObjBase::mjOBJ_JOINT, j, "joint");
             let on_joint: Vec<usize> = (0..nu)
                 .filter(|&a| trntype[a] == MjtTrn::mjTRN_JOINT && trnid[a][0] as usize == j)
                 .collect();
@@ -44,7 +44,7 @@ pub fn servos(model: &MjModel, joints: &[usize]) -> Result<Vec<Servo>, ModelErro
                 many => {
                     let actuators = many
                         .iter()
-                        .map(|&a| name_of(model, MjtObjBase::mjOBJ_ACTUATOR, a, "actuator"))
+                        .map(|&a| element_name(model, MjtObjBase::mjOBJ_ACTUATOR, a, "actuator"))
                         .collect::<Vec<_>>()
                         .join(", ");
                     return Err(ModelError::AmbiguousActuator { joint, actuators });
@@ -53,7 +53,7 @@ pub fn servos(model: &MjModel, joints: &[usize]) -> Result<Vec<Servo>, ModelErro
             let gear = model.actuator_gear()[actuator][0];
             if !is_position_servo(model, actuator) || gear == 0.0 || !gear.is_finite() {
                 return Err(ModelError::NotAPositionServo {
-                    actuator: name_of(model, MjtObjBase::mjOBJ_ACTUATOR, actuator, "actuator"),
+                    actuator: element_name(model, MjtObjBase::mjOBJ_ACTUATOR, actuator, "actuator"),
                     joint,
                 });
             }

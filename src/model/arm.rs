@@ -9,7 +9,7 @@ use stationarm_kinematics::{Chain, IkSolver};
 
 use super::actuators::{servos, Servo};
 use super::conventions::FeetNames;
-use super::kinematic_path::{self, name_of};
+use super::kinematic_path::{self, element_name};
 use super::sockets::id;
 use super::{dh_check, home_range, latch_site, mirror, servo_reach, Foot, ModelError};
 
@@ -110,7 +110,7 @@ impl Arm {
             })
         };
         let feet = [foot(Foot::A)?, foot(Foot::B)?];
-        let path = kinematic_path::derive(model, feet[0].site, feet[1].site)?;
+        let path = kinematic_path::derive_path(model, feet[0].site, feet[1].site)?;
         if spec.task == ArmTask::Pose && path.chain.dof() < 6 {
             return Err(ModelError::TooFewJoints {
                 joints: path.chain.dof(),
@@ -151,7 +151,7 @@ impl Arm {
         self.joints.len()
     }
 
-    /// The chain from `base`'s latch frame to the other foot's (joint values in chain order:
+    /// The chain from `base`'s latch site to the other foot's (joint values in chain order:
     /// model order for foot A, reversed for foot B).
     pub fn chain(&self, base: Foot) -> &Chain {
         &self.chains[base.index()]
@@ -229,7 +229,7 @@ fn arm_joints(model: &MjModel, ids: &[usize]) -> Result<Vec<ArmJoint>, ModelErro
         .iter()
         .zip(servos)
         .map(|(&j, servo)| ArmJoint {
-            name: name_of(model, MjtObjBase::mjOBJ_JOINT, j, "joint"),
+            name: element_name(model, MjtObjBase::mjOBJ_JOINT, j, "joint"),
             id: j,
             qpos_adr: model.jnt_qposadr()[j] as usize,
             dof_adr: model.jnt_dofadr()[j] as usize,

@@ -6,7 +6,7 @@
 //!   socket axis (outward normal of the hull);
 //! - the feet are bodies `foot_<a>` / `foot_<b>` with sites `foot_<a>_latch` /
 //!   `foot_<b>_latch` (`<a>`, `<b>` default to `a`, `b`; a scenario's `[arm]` section renames
-//!   them); a foot's latch frame coincides with a socket's when docked;
+//!   them); a foot's latch site coincides with a socket's when docked;
 //! - one weld `weld_<foot>_<socket>` per (foot, socket) pair, body1 = socket, body2 = foot;
 //! - one position actuator per arm joint, bound to it by its `joint` attribute;
 //! - a keyframe `home` holding the arm's start posture with foot A as base.

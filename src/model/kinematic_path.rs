@@ -6,7 +6,7 @@
 //! order, a hinge `j` as `T(jnt_pos) · R(jnt_axis, q − qpos0) · T(−jnt_pos)` (mj_kinematics in
 //! engine_core_smooth.c). Walking from foot A up to the lowest common ancestor of the two feet
 //! inverts those transforms (the axis negated, joints in reverse order); walking down to foot B
-//! applies them. The result is a [`Chain`] from foot A's latch frame to foot B's whose joint
+//! applies them. The result is a [`Chain`] from foot A's latch site to foot B's whose joint
 //! values are MuJoCo's qpos of the same joints, so `chain.fk(q)` equals MuJoCo's relative pose
 //! of the two sites (a test checks it to 1e-9 for every shipped model).
 
@@ -19,7 +19,7 @@ use super::ModelError;
 /// The arm as the model's tree holds it.
 #[derive(Debug, Clone)]
 pub struct KinematicPath {
-    /// Foot A's latch frame to foot B's; joint values are MuJoCo's qpos.
+    /// Foot A's latch site to foot B's; joint values are MuJoCo's qpos.
     pub chain: Chain,
     /// MuJoCo joint ids, in chain order (foot A to foot B).
     pub joints: Vec<usize>,
@@ -41,7 +41,7 @@ fn iso(pos: &[f64; 3], quat: &[f64; 4]) -> Isometry3<f64> {
 }
 
 /// Name of an element, or `<kind><id>` when it has none.
-pub(crate) fn name_of(model: &MjModel, kind: MjtObjBase, id: usize, label: &str) -> String {
+pub(crate) fn element_name(model: &MjModel, kind: MjtObjBase, id: usize, label: &str) -> String {
     model
         .id_to_name(kind, id)
         .map_or_else(|| format!("{label}{id}"), str::to_string)
@@ -117,7 +117,7 @@ fn cross_joint(
     j: usize,
     forward: bool,
 ) -> Result<(), ModelError> {
-    let name = name_of(model, MjtObjBase::mjOBJ_JOINT, j, "joint");
+    let name = element_name(model, MjtObjBase::mjOBJ_JOINT, j, "joint");
     let kind = match model.jnt_type()[j] {
         MjtJoint::mjJNT_HINGE => None,
         MjtJoint::mjJNT_SLIDE => Some("slide"),
@@ -155,7 +155,11 @@ fn cross_joint(
 }
 
 /// Reads the path between two latch sites (foot A's, foot B's) from a compiled model.
-pub fn derive(model: &MjModel, site_a: usize, site_b: usize) -> Result<KinematicPath, ModelError> {
+pub fn derive_path(
+    model: &MjModel,
+    site_a: usize,
+    site_b: usize,
+) -> Result<KinematicPath, ModelError> {
     let site_body = model.site_bodyid();
     let (body_a, body_b) = (site_body[site_a] as usize, site_body[site_b] as usize);
     let up_a = ancestors(model, body_a);
@@ -163,8 +167,8 @@ pub fn derive(model: &MjModel, site_a: usize, site_b: usize) -> Result<Kinematic
     let lca = up_b.iter().copied().find(|b| up_a.contains(b)).unwrap_or(0);
     if lca == 0 {
         return Err(ModelError::FeetNotConnected {
-            a: name_of(model, MjtObjBase::mjOBJ_BODY, body_a, "body"),
-            b: name_of(model, MjtObjBase::mjOBJ_BODY, body_b, "body"),
+            a: element_name(model, MjtObjBase::mjOBJ_BODY, body_a, "body"),
+            b: element_name(model, MjtObjBase::mjOBJ_BODY, body_b, "body"),
         });
     }
     let site = |s: usize| iso(&model.site_pos()[s], &model.site_quat()[s]);
@@ -224,14 +228,14 @@ fn check_tree(
         .find(|&j| model.jnt_type()[j] == MjtJoint::mjJNT_FREE);
     let Some(free) = free else {
         return Err(ModelError::NotFloating {
-            body: name_of(model, MjtObjBase::mjOBJ_BODY, root, "body"),
+            body: element_name(model, MjtObjBase::mjOBJ_BODY, root, "body"),
         });
     };
     for j in 0..model.ffi().njnt as usize {
         let in_arm = arm_body[model.jnt_bodyid()[j] as usize];
         if in_arm && j != free && !path.contains(&j) {
             return Err(ModelError::Branch {
-                joint: name_of(model, MjtObjBase::mjOBJ_JOINT, j, "joint"),
+                joint: element_name(model, MjtObjBase::mjOBJ_JOINT, j, "joint"),
             });
         }
     }
@@ -271,7 +275,7 @@ fn check_loops(model: &MjModel, arm_body: &[bool]) -> Result<(), ModelError> {
         };
         if closes {
             return Err(ModelError::ClosedLoop {
-                name: name_of(model, MjtObjBase::mjOBJ_EQUALITY, e, "equality"),
+                name: element_name(model, MjtObjBase::mjOBJ_EQUALITY, e, "equality"),
             });
         }
     }

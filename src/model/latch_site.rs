@@ -1,4 +1,4 @@
-//! The feet's latch sites checked against the conventions: a foot's latch frame coincides with
+//! The feet's latch sites checked against the conventions: a foot's latch site coincides with
 //! a socket's when docked, and a socket's z axis is the hull's outward normal, so a foot's z
 //! axis points into the arm. A flipped site would dock the arm into the hull (foot A) or land
 //! the foot upside down (foot B).

@@ -14,7 +14,7 @@
 
 use mujoco_rs::prelude::*;
 
-use super::kinematic_path::name_of;
+use super::kinematic_path::element_name;
 use super::{ArmJoint, ModelError};
 
 /// How far short of a joint's limit a servo may stop, rad (MuJoCo's `inheritrange` arithmetic
@@ -52,7 +52,7 @@ pub fn check(model: &MjModel, joints: &[ArmJoint]) -> Result<(), ModelError> {
         let covers = held.0 <= range.0 + TOLERANCE && held.1 >= range.1 - TOLERANCE;
         if !covers {
             return Err(ModelError::ServoReach {
-                actuator: name_of(model, MjtObjBase::mjOBJ_ACTUATOR, a, "actuator"),
+                actuator: element_name(model, MjtObjBase::mjOBJ_ACTUATOR, a, "actuator"),
                 joint: joint.name.clone(),
                 held: degrees(held),
                 range: degrees(range),

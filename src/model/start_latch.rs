@@ -3,7 +3,7 @@
 
 use mujoco_rs::prelude::*;
 
-use super::kinematic_path::name_of;
+use super::kinematic_path::element_name;
 use super::{Foot, ModelError, Socket};
 
 /// The one latch active at start, `(foot, socket index)`, or the error naming the active
@@ -24,7 +24,7 @@ pub fn check(model: &MjModel, sockets: &[Socket]) -> Result<(Foot, usize), Model
                 .iter()
                 .map(|&(f, s)| {
                     let w = sockets[s].welds[f.index()];
-                    name_of(model, MjtObjBase::mjOBJ_EQUALITY, w, "equality")
+                    element_name(model, MjtObjBase::mjOBJ_EQUALITY, w, "equality")
                 })
                 .collect(),
         }),

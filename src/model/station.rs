@@ -34,7 +34,7 @@ fn one_line(text: &str) -> String {
 /// (`check_referenced`): a directory, a FIFO or a device is refused by kind before MuJoCo
 /// opens it (opening a FIFO to look never blocks).
 pub fn load_mjcf(path: &Path) -> Result<MjModel, ModelError> {
-    crate::sim::install_log_handler();
+    super::install_log_handler();
     match open_regular(path, Links::Follow) {
         Ok(_) => {}
         Err(e) if e.is_missing() => {
@@ -79,7 +79,7 @@ fn check_referenced(path: &Path) -> Result<(), ModelError> {
 
 /// Compiles MJCF text (tests and fixtures).
 pub fn load_mjcf_str(xml: &str) -> Result<MjModel, ModelError> {
-    crate::sim::install_log_handler();
+    super::install_log_handler();
     MjModel::from_xml_string(xml).map_err(|e| ModelError::Load {
         path: PathBuf::from("<string>"),
         message: one_line(&e.to_string()),

@@ -13,7 +13,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use super::error::{io_at, OutputError};
-use super::folder::META_DIR;
+use super::file_names::META_DIR;
 use super::manifest::{Manifest, Sequence};
 
 /// The most digits a numbered sequence may have.

@@ -15,12 +15,10 @@ use std::path::{Component, Path, PathBuf};
 use super::confine::{check_sequence, resolve};
 use super::created_paths::CreatedPaths;
 use super::error::{io_at, OutputError};
+use super::file_names::{LOCK, MANIFEST, META_DIR};
 use super::lock::{acquire, FolderLock, Holder};
 use super::manifest::{Manifest, RunKind, RunState, Sequence};
 use crate::input_file::{read_text_bounded, Links, MANIFEST_LIMIT};
-
-/// The folder of the tool's own bookkeeping inside an output folder.
-pub const META_DIR: &str = ".stationarm";
 
 /// An output folder this run holds.
 #[derive(Debug)]
@@ -74,7 +72,7 @@ fn check_meta(dir: &Path) -> Result<(), OutputError> {
 /// than [`MANIFEST_LIMIT`], or lists a path outside the folder.
 fn read_manifest(dir: &Path) -> Result<Option<Manifest>, OutputError> {
     check_meta(dir)?;
-    let path = dir.join(META_DIR).join("manifest.json");
+    let path = dir.join(META_DIR).join(MANIFEST);
     let text = match read_text_bounded(&path, MANIFEST_LIMIT, Links::Refuse) {
         Ok(text) => text,
         Err(e) if e.is_missing() => return Ok(None),
@@ -172,7 +170,7 @@ impl OutputFolder {
         fs::create_dir_all(&meta).map_err(io_at(&meta))?;
         let (lock, previous, lock_created) = acquire(dir, &meta)?;
         if lock_created {
-            created.file(meta.join("lock"));
+            created.file(meta.join(LOCK));
         }
         // Under the lock: the folder as the last holder left it.
         let earlier = match read_manifest(dir).and_then(|m| refuse(m.as_ref()).map(|()| m)) {
@@ -235,12 +233,12 @@ impl OutputFolder {
     fn write_manifest(&self) -> Result<(), OutputError> {
         let text =
             serde_json::to_string_pretty(&self.manifest).map_err(|e| OutputError::Encode {
-                file: "manifest.json".into(),
+                file: MANIFEST.into(),
                 message: e.to_string(),
             })?;
         write_atomically(
             &self.root,
-            &self.root.join(META_DIR).join("manifest.json"),
+            &self.root.join(META_DIR).join(MANIFEST),
             text.as_bytes(),
         )
     }
@@ -819,7 +817,7 @@ mod tests {
                 let (files, dirs) = (place(&files, &v), place(&dirs, &v));
                 let seq = place(&[seq], &v).remove(0);
                 fs::write(
-                    out.join(META_DIR).join("manifest.json"),
+                    out.join(META_DIR).join(MANIFEST),
                     manifest_text(&files, &dirs, &seq),
                 )
                 .unwrap();

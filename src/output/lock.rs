@@ -69,7 +69,7 @@ pub fn acquire(
     folder: &Path,
     meta: &Path,
 ) -> Result<(FolderLock, Option<Holder>, bool), OutputError> {
-    let path = meta.join("lock");
+    let path = meta.join(super::file_names::LOCK);
     let existed = std::fs::symlink_metadata(&path).is_ok();
     let file = open_lock_file(&path)?;
     match file.try_lock() {

@@ -7,7 +7,7 @@
 mod confine;
 mod created_paths;
 mod error;
-mod estimate;
+pub mod file_names;
 mod folder;
 mod lock;
 mod manifest;
@@ -17,8 +17,7 @@ mod report;
 mod telemetry;
 
 pub use error::OutputError;
-pub use estimate::{check as check_estimate, estimate, OutputEstimate, TooMuchOutput};
-pub use folder::{write_atomically, OutputFolder, META_DIR};
+pub use folder::{write_atomically, OutputFolder};
 pub use lock::Holder;
 pub use manifest::{Manifest, RunKind, RunState, Sequence};
 pub use page::{walk_folder_page, walk_page, WalkPageInput};

@@ -7,6 +7,8 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::file_names::{step_plot_stem, LANDING_PLOT_STEM, PLOT_EXTENSIONS};
+
 /// One sample for plotting: measured and commanded joint positions, velocities and
 /// accelerations, model order.
 #[derive(Debug, Clone, PartialEq)]
@@ -276,16 +278,14 @@ fn write_both(
 
 /// The plot files [`write_plots`] writes for `steps` steps, relative to its folder.
 pub fn plot_files(steps: usize) -> Vec<String> {
-    let mut out = Vec::new();
-    for k in 1..=steps {
-        for ext in ["svg", "png"] {
-            out.push(format!("step_{k:02}_joints.{ext}"));
-        }
-    }
+    let mut stems: Vec<String> = (1..=steps).map(step_plot_stem).collect();
     if steps > 0 {
-        out.extend(["landing.svg".to_string(), "landing.png".to_string()]);
+        stems.push(LANDING_PLOT_STEM.to_string());
     }
-    out
+    stems
+        .iter()
+        .flat_map(|stem| PLOT_EXTENSIONS.map(|ext| format!("{stem}.{ext}")))
+        .collect()
 }
 
 /// Writes `step_NN_joints.{svg,png}` for every step and `landing.{svg,png}` into `dir`
@@ -298,7 +298,7 @@ pub fn write_plots(
 ) -> Result<Vec<PathBuf>, PlotError> {
     let mut out = Vec::new();
     for span in spans {
-        let stem = format!("step_{:02}_joints", span.index);
+        let stem = step_plot_stem(span.index);
         out.extend(write_both(
             dir,
             &stem,
@@ -310,7 +310,7 @@ pub fn write_plots(
     if !spans.is_empty() {
         out.extend(write_both(
             dir,
-            "landing",
+            LANDING_PLOT_STEM,
             SIZE,
             |a| draw_landing(a, spans),
             |a| draw_landing(a, spans),

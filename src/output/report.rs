@@ -49,7 +49,7 @@ pub struct StepReport {
     pub duration_s: f64,
     /// Distance between the swing foot's and the socket's latch origins before latching, mm.
     pub landing_position_error_mm: f64,
-    /// Angle between the two latch frames before latching, deg, judged on what the arm's task
+    /// Angle between the two latch sites before latching, deg, judged on what the arm's task
     /// controls (`position_axis`: the angle between their z axes, free about them).
     pub landing_orientation_error_deg: f64,
     /// Largest distance of the base foot's latch origin from its socket's during the step, mm.

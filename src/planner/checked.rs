@@ -8,15 +8,17 @@
 //! Architecture invariant: every step that moves the arm went through [`plan_checked`].
 
 use nalgebra::Isometry3;
-use stationarm_kinematics::IkSolver;
 
 use super::clearance_probe::ClearanceProbe;
 use super::magnet::fit_to_magnet;
+use super::planned_step::PlannedStep;
 use super::stance::Stance;
+use super::step_context::StepContext;
 use super::step_geometry::limit_violation;
-use super::step_planner::{PlannedStep, StepPlanner, StepQuery};
+use super::step_planner::StepPlanner;
+use super::step_query::StepQuery;
 use super::PlanError;
-use crate::config::{MagnetSettings, SafetySettings, StepSettings};
+use crate::config::{SafetySettings, StepSettings};
 use crate::model::{chain_order, ArmTask};
 use crate::sim::{Clearance, Sim};
 
@@ -35,21 +37,6 @@ pub struct CheckedStep {
     pub slowdown: f64,
     /// The socket it docks on.
     pub target: usize,
-}
-
-/// What planning one step needs besides the planner.
-#[derive(Debug, Clone, Copy)]
-pub struct StepContext<'a> {
-    /// Step geometry and timing.
-    pub step: &'a StepSettings,
-    /// Clearance requirements.
-    pub safety: &'a SafetySettings,
-    /// Latch capacity.
-    pub magnet: &'a MagnetSettings,
-    /// The IK solver.
-    pub solver: &'a IkSolver,
-    /// Full pose or position-only docking.
-    pub task: ArmTask,
 }
 
 /// Plans the step from `stance` to socket `target` (the base foot believed at `base_pose`),
@@ -80,7 +67,7 @@ pub fn plan_checked(
             let mut probe = ClearanceProbe::new(sim, stance.base, *base_pose);
             let planned = planner.plan_step(&query, &mut probe)?;
             verify(&query, &planned, ctx.task)?;
-            let (clearance, travel) = probe.along(&planned.plan, &query.q, ctx.safety.sample_dt_s);
+            let (clearance, travel) = probe.along(&planned, &query.q, ctx.safety.sample_dt_s);
             check_clearance(&clearance, ctx.safety, &probe)?;
             Ok((planned, clearance, travel))
         };
@@ -90,7 +77,7 @@ pub fn plan_checked(
         base: stance.base.other(),
         base_socket: target,
         swing_socket: Some(stance.base_socket),
-        q: chain_order(stance.base, &planned.plan.q_goal),
+        q: chain_order(stance.base, &planned.q_goal),
     };
     Ok(CheckedStep {
         planned,
@@ -137,7 +124,7 @@ const DOCKING: (f64, f64) = (1e-4, 1e-3);
 fn verify(query: &StepQuery<'_>, step: &PlannedStep, task: ArmTask) -> Result<(), PlanError> {
     let unusable = |reason: String| Err(PlanError::Unusable { reason });
     let n = query.chain.dof();
-    let phases = &step.plan.phases;
+    let phases = &step.phases;
     if phases.is_empty() {
         return unusable("it has no phases".into());
     }
@@ -169,9 +156,7 @@ fn verify(query: &StepQuery<'_>, step: &PlannedStep, task: ArmTask) -> Result<()
         }
         at = t.position(t.duration());
     }
-    if let Some((phase, joint, t)) =
-        limit_violation(&step.plan, query.chain, query.safety.sample_dt_s)
-    {
+    if let Some((phase, joint, t)) = limit_violation(step, query.chain, query.safety.sample_dt_s) {
         return unusable(format!(
             "joint `{joint}` leaves its limits {t:.2} s into the {phase} phase"
         ));

@@ -7,7 +7,7 @@ use std::collections::HashMap;
 
 use nalgebra::Isometry3;
 
-use super::step_geometry::StepPlan;
+use super::planned_step::PlannedStep;
 use crate::model::{chain_order, Foot};
 use crate::sim::{Clearance, Sim};
 
@@ -67,7 +67,7 @@ impl<'s> ClearanceProbe<'s> {
 
     /// The configurations along `plan` from `q_start`: every phase sampled every `dt` seconds
     /// (at least once), its end included, and the joint travel (rad, sum of |Δq|).
-    fn samples(plan: &StepPlan, q_start: &[f64], dt: f64) -> (Vec<Vec<f64>>, f64) {
+    fn samples(plan: &PlannedStep, q_start: &[f64], dt: f64) -> (Vec<Vec<f64>>, f64) {
         let mut out = Vec::new();
         let mut travel = 0.0;
         let mut prev = q_start.to_vec();
@@ -88,7 +88,7 @@ impl<'s> ClearanceProbe<'s> {
     /// minimum over the samples, with its pair) and its joint travel (rad, sum of |Δq|),
     /// starting from `q_start`: every phase sampled every `dt` seconds (at least once), its end
     /// included.
-    pub fn along(&mut self, plan: &StepPlan, q_start: &[f64], dt: f64) -> (Clearance, f64) {
+    pub fn along(&mut self, plan: &PlannedStep, q_start: &[f64], dt: f64) -> (Clearance, f64) {
         let (samples, travel) = Self::samples(plan, q_start, dt);
         let worst = samples.iter().fold(NONE, |w, q| w.min_each(&self.at(q)));
         (worst, travel)
@@ -101,7 +101,7 @@ impl<'s> ClearanceProbe<'s> {
     /// after a few measurements.
     pub fn clears(
         &mut self,
-        plan: &StepPlan,
+        plan: &PlannedStep,
         q_start: &[f64],
         dt: f64,
         margins: (f64, f64),

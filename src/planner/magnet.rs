@@ -6,9 +6,9 @@
 use nalgebra::Isometry3;
 use stationarm_kinematics::trajectory::JointTrajectory;
 
-use super::checked::StepContext;
+use super::planned_step::PlannedStep;
 use super::stance::Stance;
-use super::step_planner::PlannedStep;
+use super::step_context::StepContext;
 use super::PlanError;
 use crate::config::StepSettings;
 use crate::model::chain_order;
@@ -68,7 +68,7 @@ fn predict_load(
 ) -> Result<(f64, f64), PlanError> {
     let dt = sim.timestep();
     let base = stance.base;
-    let commands = step.plan.phases.iter().flat_map(move |phase| {
+    let commands = step.phases.iter().flat_map(move |phase| {
         let traj: &dyn JointTrajectory = phase.trajectory.as_ref();
         let n = (traj.duration() / dt).ceil() as usize;
         (1..=n).map(move |k| chain_order(base, &traj.position(k as f64 * dt)))

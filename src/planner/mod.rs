@@ -9,25 +9,30 @@ mod checked;
 mod clearance_probe;
 mod error;
 mod magnet;
+mod planned_step;
 pub mod route_search;
 mod routes;
 mod search_planner;
 mod stance;
+mod step_context;
 mod step_geometry;
 mod step_planner;
+mod step_query;
 
-pub use checked::{plan_checked, CheckedStep, StepContext};
+pub use checked::{plan_checked, CheckedStep};
 pub use clearance_probe::{ClearanceProbe, CLEARANCE_REACH};
 pub use error::PlanError;
 pub use magnet::MAX_SLOWDOWN;
+pub use planned_step::{Phase, PlannedStep};
 pub use routes::{
     plan_explicit, plan_to_goal, Budget, PlannedRoute, PlanningProgress, RouteFailure, RouteGoal,
     StepFailure,
 };
 pub use search_planner::SearchPlanner;
 pub use stance::Stance;
+pub use step_context::StepContext;
 pub use step_geometry::{
-    along_axis, joint_limits, plan_geometry, pre_approach_pose, straight_line, Phase, StepPlan,
-    StepRequest,
+    along_axis, joint_limits, plan_geometry, pre_approach_pose, straight_line,
 };
-pub use step_planner::{PlannedStep, StepPlanner, StepQuery};
+pub use step_planner::StepPlanner;
+pub use step_query::StepQuery;

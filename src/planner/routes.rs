@@ -6,9 +6,10 @@
 use std::rc::Rc;
 use std::time::Instant;
 
-use super::checked::{plan_checked, CheckedStep, StepContext};
+use super::checked::{plan_checked, CheckedStep};
 use super::route_search::{shortest_route, NoRoute};
 use super::stance::Stance;
+use super::step_context::StepContext;
 use super::step_planner::StepPlanner;
 use super::PlanError;
 use crate::sim::Sim;

@@ -5,12 +5,12 @@
 //! wide). A re-plan from a measured state tries the hinted branch and via height first.
 
 use super::clearance_probe::ClearanceProbe;
-use stationarm_kinematics::trajectory::CartesianLine;
-
+use super::planned_step::PlannedStep;
 use super::step_geometry::{
-    assemble, limit_violation, plan_approach, plan_lift, pre_approach_pose, Lift, StepRequest,
+    assemble, limit_violation, plan_approach, plan_lift, pre_approach_pose, StepPieces,
 };
-use super::step_planner::{PlannedStep, StepPlanner, StepQuery};
+use super::step_planner::StepPlanner;
+use super::step_query::StepQuery;
 use super::PlanError;
 
 /// Candidate search over IK branches and via heights, checked for clearance.
@@ -33,18 +33,18 @@ impl StepPlanner for SearchPlanner {
         if let Some(hint) = query.hint {
             let pre = pre_approach_pose(&query.base_pose, &query.target, query.step.approach_m);
             if let Ok(sol) = query.solver.track(query.chain, &pre, &hint.pre_approach_q) {
-                let req = request(query, &sol.q, hint.via_height_m);
-                let geometry = plan_lift(&req, query.step, query.solver).and_then(|lift| {
-                    let approach = plan_approach(&req, query.step, query.solver, &sol.q)?;
+                let geometry = plan_lift(query).and_then(|lift| {
+                    let approach = plan_approach(query, &sol.q)?;
                     Ok((lift, approach))
                 });
                 if let Ok((lift, approach)) = geometry {
-                    let pieces = Pieces {
+                    let pieces = StepPieces {
                         lift: &lift,
                         q_pre: &sol.q,
                         approach: &approach,
+                        via_height_m: hint.via_height_m,
                     };
-                    if let Ok(Ok((step, _))) = candidate(query, probe, &pieces, hint.via_height_m) {
+                    if let Ok(Ok((step, _))) = candidate(query, probe, &pieces) {
                         return Ok(step);
                     }
                 }
@@ -66,7 +66,7 @@ fn search(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>) -> Result<Plann
         })?;
     // The lift-off is the same for every candidate, the approach for every via height of a
     // branch: each is planned once.
-    let lift = plan_lift(&request(query, &query.q, 0.0), query.step, query.solver)?;
+    let lift = plan_lift(query)?;
     let mut chosen: Option<(PlannedStep, f64)> = None;
     let mut closest_miss: Option<Miss> = None;
     let mut last_err = None;
@@ -83,21 +83,21 @@ fn search(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>) -> Result<Plann
         if chosen.as_ref().is_some_and(|(_, travel)| bound >= *travel) {
             continue;
         }
-        let req = request(query, &branch.q, 0.0);
-        let approach = match plan_approach(&req, query.step, query.solver, &branch.q) {
+        let approach = match plan_approach(query, &branch.q) {
             Ok(a) => a,
             Err(e) => {
                 last_err = Some(e);
                 continue;
             }
         };
-        let pieces = Pieces {
-            lift: &lift,
-            q_pre: &branch.q,
-            approach: &approach,
-        };
-        for &via in &query.safety.via_heights_m {
-            match candidate(query, probe, &pieces, via) {
+        for &via_height_m in &query.safety.via_heights_m {
+            let pieces = StepPieces {
+                lift: &lift,
+                q_pre: &branch.q,
+                approach: &approach,
+                via_height_m,
+            };
+            match candidate(query, probe, &pieces) {
                 Ok(Ok((step, travel))) => {
                     if chosen.as_ref().is_none_or(|(_, t)| travel < *t) {
                         chosen = Some((step, travel));
@@ -126,47 +126,15 @@ fn search(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>) -> Result<Plann
     }
 }
 
-/// The request of a candidate through pre-approach configuration `q_pre` and a guide arc
-/// of `via_height`.
-fn request<'q>(query: &StepQuery<'q>, q_pre: &[f64], via_height: f64) -> StepRequest<'q> {
-    StepRequest {
-        chain: query.chain,
-        base: query.base_pose,
-        q_start: query.q.clone(),
-        swing_docked: query.swing_docked,
-        target: query.target,
-        pre_approach: Some(q_pre.to_vec()),
-        via_height_m: via_height,
-    }
-}
-
-/// What the candidates of one branch share: the lift-off, the pre-approach configuration and
-/// the approach from it.
-struct Pieces<'a> {
-    lift: &'a Lift,
-    q_pre: &'a [f64],
-    approach: &'a CartesianLine,
-}
-
-/// One candidate: through the branch's `pieces` and a via arc of `via_height`.
+/// One candidate: through the branch's `pieces`.
 /// `Ok(Ok((step, travel)))` when it clears, `Ok(Err(miss))` when it does not, `Err` when it
 /// cannot be planned.
 fn candidate(
     query: &StepQuery<'_>,
     probe: &mut ClearanceProbe<'_>,
-    pieces: &Pieces<'_>,
-    via_height: f64,
+    pieces: &StepPieces<'_>,
 ) -> Result<Result<(PlannedStep, f64), Miss>, PlanError> {
-    let q_pre = pieces.q_pre;
-    let req = request(query, q_pre, via_height);
-    let plan = assemble(
-        &req,
-        query.step,
-        query.solver,
-        pieces.lift,
-        q_pre,
-        pieces.approach,
-    )?;
+    let plan = assemble(query, pieces)?;
     if let Some((phase, joint, t)) = limit_violation(&plan, query.chain, query.safety.sample_dt_s) {
         // Below every clearance miss: a path that leaves the limits cannot be run at all.
         let miss = PlanError::Unusable {
@@ -176,14 +144,7 @@ fn candidate(
     }
     let margins = (query.safety.clearance_m, query.safety.self_clearance_m);
     let clearance = match probe.clears(&plan, &query.q, query.safety.sample_dt_s, margins) {
-        Ok((_, travel)) => {
-            let step = PlannedStep {
-                plan,
-                pre_approach_q: q_pre.to_vec(),
-                via_height_m: via_height,
-            };
-            return Ok(Ok((step, travel)));
-        }
+        Ok((_, travel)) => return Ok(Ok((plan, travel))),
         // The first sample found below a margin: the path comes at least this close.
         Err(blocked) => blocked,
     };

@@ -16,53 +16,10 @@ use stationarm_kinematics::trajectory::{
 };
 use stationarm_kinematics::{Chain, IkSolver};
 
+use super::planned_step::{Phase, PlannedStep};
+use super::step_query::StepQuery;
 use super::PlanError;
 use crate::config::{StepSettings, Transfer};
-
-/// One phase of a step.
-#[derive(Debug)]
-pub struct Phase {
-    /// `lift-off`, `transfer` or `approach`.
-    pub name: &'static str,
-    /// The joint trajectory, in the chain's joint order.
-    pub trajectory: Box<dyn JointTrajectory>,
-}
-
-/// A planned step, in the chain's joint order (base foot to swing foot).
-#[derive(Debug)]
-pub struct StepPlan {
-    /// Phases in order; the last is the approach.
-    pub phases: Vec<Phase>,
-    /// Joint vector at the docked pose.
-    pub q_goal: Vec<f64>,
-}
-
-impl StepPlan {
-    /// Total duration of the motion, s.
-    pub fn duration(&self) -> f64 {
-        self.phases.iter().map(|p| p.trajectory.duration()).sum()
-    }
-}
-
-/// What the geometry needs to know about one step. Poses are world poses of latch frames.
-#[derive(Debug, Clone)]
-pub struct StepRequest<'a> {
-    /// Chain from the base foot's latch frame to the swing foot's.
-    pub chain: &'a Chain,
-    /// Base foot's latch frame in the world (measured, or nominal for a dry run).
-    pub base: Isometry3<f64>,
-    /// Current joint vector in the chain's order.
-    pub q_start: Vec<f64>,
-    /// Whether the swing foot starts docked on a socket (then it lifts off along its axis).
-    pub swing_docked: bool,
-    /// Target socket's latch frame in the world.
-    pub target: Isometry3<f64>,
-    /// Joint vector (chain order) at the pre-approach pose — one of that pose's IK solutions;
-    /// `None`: the one closest to the lifted configuration.
-    pub pre_approach: Option<Vec<f64>>,
-    /// Height of the transfer's guide arc above the chord, at its middle, m.
-    pub via_height_m: f64,
-}
 
 /// Per-joint limits of `settings` for `n` joints.
 pub fn joint_limits(settings: &StepSettings, n: usize) -> Vec<JointLimits> {
@@ -76,7 +33,7 @@ pub fn joint_limits(settings: &StepSettings, n: usize) -> Vec<JointLimits> {
 }
 
 /// The pose where the final approach starts: `approach` metres out along the target socket's
-/// axis, in the base foot's latch frame.
+/// axis, in the base foot's latch site.
 pub fn pre_approach_pose(
     base: &Isometry3<f64>,
     target: &Isometry3<f64>,
@@ -94,12 +51,12 @@ fn slerp_axis(a: &Vector3<f64>, b: &Vector3<f64>, s: f64) -> Vector3<f64> {
     }
 }
 
-/// Pose `offset` metres out along a latch frame's own z axis.
+/// Pose `offset` metres out along a latch site's own z axis.
 pub fn along_axis(pose: &Isometry3<f64>, offset: f64) -> Isometry3<f64> {
     pose * Translation3::new(0.0, 0.0, offset)
 }
 
-/// A straight line of the tip from configuration `from` (chain order) to `goal` (base frame).
+/// A straight line of the tip from configuration `from` (chain order) to `goal` (relative to the base foot's latch site).
 pub fn straight_line(
     chain: &Chain,
     solver: &IkSolver,
@@ -123,7 +80,7 @@ pub fn straight_line(
 /// Where a step's path first leaves the joint limits (or stops being finite), sampled every
 /// `dt` seconds of each phase (ends included): `(phase, joint name, time into the phase s)`.
 pub fn limit_violation(
-    plan: &StepPlan,
+    plan: &PlannedStep,
     chain: &Chain,
     dt: f64,
 ) -> Option<(&'static str, String, f64)> {
@@ -154,32 +111,29 @@ pub struct Lift {
     axis: Vector3<f64>,
 }
 
-/// The lift-off of `req`: straight out along the swing foot's axis when it starts docked.
-pub fn plan_lift(
-    req: &StepRequest<'_>,
-    settings: &StepSettings,
-    solver: &IkSolver,
-) -> Result<Lift, PlanError> {
-    let chain = req.chain;
-    let start_pose = chain.fk(&req.q_start).map_err(|e| PlanError::Unusable {
+/// The lift-off of `query`: straight out along the swing foot's axis when it starts docked.
+pub fn plan_lift(query: &StepQuery<'_>) -> Result<Lift, PlanError> {
+    let (chain, settings) = (query.chain, query.step);
+    let start_pose = chain.fk(&query.q).map_err(|e| PlanError::Unusable {
         reason: e.to_string(),
     })?;
     let axis = start_pose.rotation * Vector3::z();
-    if !(req.swing_docked && settings.lift_m > 0.0) {
+    if !(query.swing_docked && settings.lift_m > 0.0) {
         return Ok(Lift {
             line: None,
-            q: req.q_start.clone(),
+            q: query.q.clone(),
             pose: start_pose,
             axis,
         });
     }
     let lifted = along_axis(&start_pose, settings.lift_m);
-    let line = straight_line(chain, solver, settings, &req.q_start, &lifted).map_err(|source| {
-        PlanError::Trajectory {
-            phase: "lift-off",
-            source,
-        }
-    })?;
+    let line =
+        straight_line(chain, query.solver, settings, &query.q, &lifted).map_err(|source| {
+            PlanError::Trajectory {
+                phase: "lift-off",
+                source,
+            }
+        })?;
     Ok(Lift {
         q: line.end().to_vec(),
         line: Some(line),
@@ -188,21 +142,16 @@ pub fn plan_lift(
     })
 }
 
-/// The target socket's latch frame in the base foot's.
-fn target_in_base(req: &StepRequest<'_>) -> Isometry3<f64> {
-    req.base.inverse() * req.target
+/// The target socket's latch site in the base foot's.
+fn target_in_base(query: &StepQuery<'_>) -> Isometry3<f64> {
+    query.base_pose.inverse() * query.target
 }
 
-/// The approach of `req` from the pre-approach configuration `q_pre`: straight down the
+/// The approach of `query` from the pre-approach configuration `q_pre`: straight down the
 /// target socket's axis to the docked pose. The same for every via height of a branch.
-pub fn plan_approach(
-    req: &StepRequest<'_>,
-    settings: &StepSettings,
-    solver: &IkSolver,
-    q_pre: &[f64],
-) -> Result<CartesianLine, PlanError> {
-    let target = target_in_base(req);
-    straight_line(req.chain, solver, settings, q_pre, &target).map_err(|e| match e {
+pub fn plan_approach(query: &StepQuery<'_>, q_pre: &[f64]) -> Result<CartesianLine, PlanError> {
+    let target = target_in_base(query);
+    straight_line(query.chain, query.solver, query.step, q_pre, &target).map_err(|e| match e {
         TrajectoryError::LineNotTrackable { source, .. } => PlanError::Unreachable {
             waypoint: "docked",
             source,
@@ -214,24 +163,38 @@ pub fn plan_approach(
     })
 }
 
-/// The step of `req` through its lift-off, a transfer over the guide arc of
-/// `req.via_height_m` to `q_pre`, and its approach.
-pub fn assemble(
-    req: &StepRequest<'_>,
-    settings: &StepSettings,
-    solver: &IkSolver,
-    lift: &Lift,
-    q_pre: &[f64],
-    approach: &CartesianLine,
-) -> Result<StepPlan, PlanError> {
-    let chain = req.chain;
-    let target = target_in_base(req);
+/// What a step is made of besides the query: its lift-off, its pre-approach configuration
+/// (one of that pose's IK solutions), the approach from there and the height of the
+/// transfer's guide arc above the chord at its middle, m.
+#[derive(Debug, Clone, Copy)]
+pub struct StepPieces<'a> {
+    /// The lift-off ([`plan_lift`]).
+    pub lift: &'a Lift,
+    /// The pre-approach configuration, chain order.
+    pub q_pre: &'a [f64],
+    /// The approach from it ([`plan_approach`]).
+    pub approach: &'a CartesianLine,
+    /// The guide arc's height, m.
+    pub via_height_m: f64,
+}
+
+/// The step of `query` through its lift-off, a transfer over the guide arc to the
+/// pre-approach configuration, and its approach.
+pub fn assemble(query: &StepQuery<'_>, pieces: &StepPieces<'_>) -> Result<PlannedStep, PlanError> {
+    let (chain, settings, solver) = (query.chain, query.step, query.solver);
+    let StepPieces {
+        lift,
+        q_pre,
+        approach,
+        via_height_m,
+    } = *pieces;
+    let target = target_in_base(query);
     let guide = Guide {
         from: lift.pose,
         to: along_axis(&target, settings.approach_m),
         from_axis: lift.axis,
         to_axis: target.rotation * Vector3::z(),
-        height: req.via_height_m,
+        height: via_height_m,
     };
     let waypoints = via_waypoints(chain, solver, settings, &guide, &lift.q, q_pre)?;
     let transfer =
@@ -254,25 +217,30 @@ pub fn assemble(
         name: "approach",
         trajectory: Box::new(approach.clone()),
     });
-    Ok(StepPlan {
+    Ok(PlannedStep {
         phases,
         q_goal: approach.end().to_vec(),
+        pre_approach_q: q_pre.to_vec(),
+        via_height_m,
     })
 }
 
-/// Plans one step. All IK is solved here, before any motion.
+/// Plans one step of `query` over a guide arc of `via_height_m`, through `pre_approach`
+/// (one of the pre-approach pose's IK solutions, chain order) or, when `None`, the solution
+/// closest to the lifted configuration. All IK is solved here, before any motion.
 pub fn plan_geometry(
-    req: &StepRequest<'_>,
-    settings: &StepSettings,
-    solver: &IkSolver,
-) -> Result<StepPlan, PlanError> {
-    let lift = plan_lift(req, settings, solver)?;
-    let pre_approach = along_axis(&target_in_base(req), settings.approach_m);
-    let q_pre = match &req.pre_approach {
-        Some(q) => q.clone(),
+    query: &StepQuery<'_>,
+    pre_approach: Option<&[f64]>,
+    via_height_m: f64,
+) -> Result<PlannedStep, PlanError> {
+    let lift = plan_lift(query)?;
+    let pre_approach_pose = along_axis(&target_in_base(query), query.step.approach_m);
+    let q_pre = match pre_approach {
+        Some(q) => q.to_vec(),
         None => {
-            solver
-                .solve(req.chain, &pre_approach, &lift.q)
+            query
+                .solver
+                .solve(query.chain, &pre_approach_pose, &lift.q)
                 .map_err(|source| PlanError::Unreachable {
                     waypoint: "pre-approach",
                     source,
@@ -280,8 +248,14 @@ pub fn plan_geometry(
                 .q
         }
     };
-    let approach = plan_approach(req, settings, solver, &q_pre)?;
-    assemble(req, settings, solver, &lift, &q_pre, &approach)
+    let approach = plan_approach(query, &q_pre)?;
+    let pieces = StepPieces {
+        lift: &lift,
+        q_pre: &q_pre,
+        approach: &approach,
+        via_height_m,
+    };
+    assemble(query, &pieces)
 }
 
 /// The transfer's guide arc: the chord from the lift-off end to the pre-approach pose, pushed

@@ -14,7 +14,7 @@ use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuat
 use super::clearance::{Clearance, GeomPairs};
 use super::perturb::{rotate_quat, Perturbation};
 use super::probe::Probe;
-use super::{log, SimError};
+use super::SimError;
 use crate::model::{load_mjcf, load_mjcf_str, Arm, ArmSpec, Foot, Socket, StationModel};
 
 /// MuJoCo 3.17's warning kinds, in `mjtWarning` order (mjtype.h).
@@ -44,9 +44,9 @@ pub struct Sim {
     warnings: [i32; WARNING_NAMES.len()],
     /// Largest distance from a joint axis to a point of the arm's geoms, m.
     pub(super) arm_extent: f64,
-    /// Wall-clock time spent inside `mj_step` by [`Sim::step`] so far.
+    /// Wall-clock time spent inside `mj_step` by [`Sim::step_physics`] so far.
     physics: Duration,
-    /// This simulation's identity among the process's (for [`super::record_steps`]).
+    /// This simulation's identity among the process's (for [`super::record_physics`]).
     id: u64,
 }
 
@@ -134,7 +134,7 @@ impl Sim {
             warnings: [0; WARNING_NAMES.len()],
             arm_extent,
             physics: Duration::ZERO,
-            id: super::replay::new_id(),
+            id: super::physics_log::new_id(),
         };
         sim.data.forward();
         sim.nominal_sockets = (0..sim.station.sockets.len())
@@ -186,7 +186,7 @@ impl Sim {
     }
 
     /// Puts the arm in its `home` posture for `foot` as base, docked and latched on `socket`:
-    /// the root is placed so the two latch frames coincide, only that weld is active, the arm
+    /// the root is placed so the two latch sites coincide, only that weld is active, the arm
     /// is at rest and the servos hold the home angles. The rest of the model starts as the
     /// `home` keyframe says (a free body may drift, as debris). Refused, changing nothing, when
     /// the posture on that socket (as drawn) touches the station or the arm itself.
@@ -242,12 +242,12 @@ impl Sim {
         iso_from(&self.data.site_xpos()[site], &self.data.site_xmat()[site])
     }
 
-    /// World pose of a foot's latch frame (as of the last step).
+    /// World pose of a foot's latch site (as of the last step).
     pub fn foot_pose(&self, foot: Foot) -> Isometry3<f64> {
         self.site_pose(self.station.arm.foot(foot).site)
     }
 
-    /// World pose of a socket's latch frame (where it really is).
+    /// World pose of a socket's latch site (where it really is).
     pub fn socket_pose(&self, socket: usize) -> Isometry3<f64> {
         self.site_pose(self.station.sockets[socket].site)
     }
@@ -374,24 +374,24 @@ impl Sim {
     /// Advances one physics step. Fails when no foot is latched (the arm would drift away),
     /// when the state stops being finite, or when MuJoCo raises a warning; the error's time is
     /// the simulated time the step reached (MuJoCo may reset its data after a warning). Inside
-    /// [`record_steps`](super::record_steps) the step's inputs are recorded.
-    pub fn step(&mut self) -> Result<(), SimError> {
+    /// [`record_physics`](super::record_physics) the step's inputs are recorded.
+    pub fn step_physics(&mut self) -> Result<(), SimError> {
         if self.latched.iter().all(Option::is_none) {
             return Err(SimError::Unheld { time: self.time() });
         }
         let time = self.time() + self.timestep();
-        super::replay::before_step(self.id, &self.data);
+        super::physics_log::before_step(self.id, &self.data);
         let started = Instant::now();
         self.data.step();
         self.physics += started.elapsed();
-        super::replay::after_step(self.id, &self.data);
+        super::physics_log::after_step(self.id, &self.data);
         let counts = self.warning_counts();
         if let Some(i) = (0..counts.len()).find(|&i| counts[i] > self.warnings[i]) {
             self.warnings = counts;
             return Err(SimError::Warning {
                 time,
                 kind: WARNING_NAMES[i],
-                message: log::take_warning(),
+                message: crate::model::take_warning(),
             });
         }
         let finite = self
@@ -406,7 +406,7 @@ impl Sim {
         Ok(())
     }
 
-    /// Wall-clock seconds [`Sim::step`] has spent inside MuJoCo's `mj_step` since the
+    /// Wall-clock seconds [`Sim::step_physics`] has spent inside MuJoCo's `mj_step` since the
     /// simulation was loaded: the physics' share of a run's time.
     pub fn physics_time(&self) -> f64 {
         self.physics.as_secs_f64()
@@ -541,7 +541,7 @@ mod tests {
         assert_eq!(sim.physics_time(), 0.0, "no step yet");
         let t = std::time::Instant::now();
         for _ in 0..200 {
-            sim.step().unwrap();
+            sim.step_physics().unwrap();
         }
         let (loop_s, after) = (t.elapsed().as_secs_f64(), sim.physics_time());
         assert!(
@@ -553,7 +553,7 @@ mod tests {
             sim.clearance_now(Foot::A, 1.0);
         }
         assert_eq!(sim.physics_time(), after);
-        sim.step().unwrap();
+        sim.step_physics().unwrap();
         assert!(sim.physics_time() > after, "it accumulates");
     }
 
@@ -565,7 +565,7 @@ mod tests {
         sim.reset_home(Foot::A, 0).unwrap();
         sim.latched = [None, None];
         let t = sim.time();
-        match sim.step() {
+        match sim.step_physics() {
             Err(SimError::Unheld { time }) => assert_eq!(time, t),
             other => panic!("expected Unheld, got {other:?}"),
         }
@@ -606,7 +606,7 @@ mod tests {
         );
         let mut fastest = 0.0f64;
         for _ in 0..3000 {
-            sim.step().unwrap();
+            sim.step_physics().unwrap();
             let (qvel, qacc) = (sim.data.qvel(), sim.data.qacc());
             for (j, (v, a)) in sim
                 .arm()

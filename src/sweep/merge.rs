@@ -13,13 +13,14 @@ use std::os::unix::fs::OpenOptionsExt;
 use std::path::{Path, PathBuf};
 
 use super::error::{io_at, SweepError};
-use super::provenance::{Provenance, SWEEP_JSON};
+use super::provenance::Provenance;
 use super::record::{Judgement, RunRecord};
 use super::record_check::RecordCheck;
-use super::run::{failed, link_or_io, write_page, PAGE, RUNS, SUMMARY};
+use super::run::{failed, link_or_io, write_page};
 use super::runs_file::for_each_line;
 use super::summary::{summarize, Summary};
 use super::Shard;
+use crate::output::file_names::{PAGE, RUNS, SUMMARY, SWEEP_JSON};
 use crate::output::{OutputFolder, RunKind, RunState};
 
 /// A merge.

@@ -8,6 +8,7 @@ use std::fmt::Write;
 use std::path::Path;
 
 use super::{for_each_record, Judgement, RunRecord, Summary, SweepError};
+use crate::output::file_names::RUNS;
 use crate::output::page::html::{document, escape, facts, fixed, notes, num, plain, table, Cell};
 use crate::output::page::svg::{histogram, Histogram};
 
@@ -481,9 +482,9 @@ fn failed_runs(input: &SweepPageInput<'_>, scan: &Scan) -> String {
     let judge = judgement(s);
     let dir = input.replay_dir.trim_end_matches('/');
     let runs = if dir.is_empty() {
-        "runs.jsonl".to_string()
+        RUNS.to_string()
     } else {
-        format!("{dir}/runs.jsonl")
+        format!("{dir}/{RUNS}")
     };
     let rows = scan.failed.iter().map(|r| {
         let error: String = why(r, &judge).chars().take(240).collect();

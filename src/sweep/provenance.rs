@@ -13,6 +13,7 @@ use super::error::SweepError;
 use super::Shard;
 use crate::config::bounds;
 use crate::input_file::{read_text_bounded, Links, SWEEP_JSON_LIMIT};
+use crate::output::file_names::SWEEP_JSON;
 
 /// The largest perturbations of a sweep, in the units of the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -57,9 +58,6 @@ pub struct Provenance {
     /// This shard.
     pub shard: Shard,
 }
-
-/// The sidecar's name.
-pub const SWEEP_JSON: &str = "sweep.json";
 
 impl Provenance {
     /// The first field in which `self` and `other` differ (the shard ignored), with both

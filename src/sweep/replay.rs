@@ -36,7 +36,7 @@ pub fn find_run(spec: &str) -> Result<ReplayTarget, SweepError> {
         .map_err(|_| fail(format!("`{index}` is not a run index")))?;
     let path = PathBuf::from(path);
     let (dir, file) = if path.is_dir() {
-        (path.clone(), path.join(super::run::RUNS))
+        (path.clone(), path.join(crate::output::file_names::RUNS))
     } else {
         (
             path.parent().unwrap_or(Path::new(".")).to_path_buf(),

@@ -20,7 +20,7 @@ use rayon::prelude::*;
 
 use super::content::first_change;
 use super::error::{io_at, SweepError};
-use super::provenance::{Bounds, Provenance, SWEEP_JSON};
+use super::provenance::{Bounds, Provenance};
 use super::record::{Judgement, RunRecord};
 use super::runs_file::{finished_runs, truncate_to};
 use super::seed::run_seed;
@@ -28,16 +28,10 @@ use super::summary::{summarize, Summary};
 use super::Shard;
 use crate::config::WalkConfig;
 use crate::exec::{plan_walk, run_walk_with};
+use crate::output::file_names::{PAGE, RUNS, SUMMARY, SWEEP_JSON};
 use crate::output::{OutputFolder, RunKind, RunState};
 use crate::planner::SearchPlanner;
 use crate::sim::Perturbation;
-
-/// The runs' file.
-pub const RUNS: &str = "runs.jsonl";
-/// The summary's file.
-pub const SUMMARY: &str = "summary.json";
-/// The sweep's report page.
-pub const PAGE: &str = "report.html";
 
 /// A sweep.
 #[derive(Debug, Clone)]

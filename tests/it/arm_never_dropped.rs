@@ -181,13 +181,13 @@ fn a_mujoco_warning_stops_the_simulation_with_one_time_and_its_message() {
     let mut sim = Sim::load(&support::model_path()).unwrap();
     sim.reset_home(Foot::A, 0).unwrap();
     for _ in 0..5 {
-        sim.step().unwrap();
+        sim.step_physics().unwrap();
     }
     let mut q = sim.command();
     q[3] = f64::NAN;
     sim.set_command(&q);
     let expected = sim.time() + sim.timestep();
-    match sim.step() {
+    match sim.step_physics() {
         Err(SimError::Warning {
             kind,
             time,

@@ -105,9 +105,9 @@ impl StepPlanner for Rogue {
         clearance: &mut ClearanceProbe<'_>,
     ) -> Result<PlannedStep, PlanError> {
         let mut step = SearchPlanner.plan_step(query, clearance)?;
-        let phases = std::mem::take(&mut step.plan.phases);
+        let phases = std::mem::take(&mut step.phases);
         if let Some(how) = self.warp {
-            step.plan.phases = phases
+            step.phases = phases
                 .into_iter()
                 .map(|mut p| {
                     if p.name == self.phase {

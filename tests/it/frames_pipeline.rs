@@ -9,7 +9,8 @@ use std::path::Path;
 
 use stationarm::config::{FrameSettings, Goal, WalkConfig};
 use stationarm::exec::run_walk;
-use stationarm::media::{frame_name, read_png, Quality};
+use stationarm::media::{read_png, Quality};
+use stationarm::output::file_names::frame_name;
 use stationarm::output::WalkReport;
 
 use crate::support::{self, children};

@@ -7,7 +7,7 @@
 use stationarm::config::{Scenario, WalkConfig};
 use stationarm::exec::run_walk;
 use stationarm::model::Foot;
-use stationarm::sim::record_steps;
+use stationarm::sim::record_physics;
 
 use crate::support;
 
@@ -15,7 +15,7 @@ fn check(scenario: &std::path::Path) -> stationarm::output::WalkReport {
     let mut cfg = Scenario::load(scenario).unwrap().walk;
     cfg.output.dir = None;
     cfg.output.frames = None;
-    let (report, log) = record_steps(|| run_walk(&cfg));
+    let (report, log) = record_physics(|| run_walk(&cfg));
     let report = report.unwrap_or_else(|e| panic!("{}: {e}", scenario.display()));
     assert!(log.steps() > 1000, "{}: steps recorded", scenario.display());
     assert!(

@@ -30,7 +30,7 @@ fn a_foot_is_released_only_while_the_other_holds() {
 
 #[test]
 fn a_model_that_starts_with_no_foot_latched_is_refused_before_it_can_step() {
-    // The shipped model with every weld off: nothing would hold the arm. (That `Sim::step`
+    // The shipped model with every weld off: nothing would hold the arm. (That `Sim::step_physics`
     // itself refuses with no foot latched is a unit test of `sim`: no public call leads there.)
     let xml = support::shipped_xml().replace("active=\"true\"", "active=\"false\"");
     let dir = tempfile::tempdir().unwrap();
@@ -77,7 +77,7 @@ fn the_held_arm_stays_put_and_latching_in_place_moves_nothing() {
         if k == 500 {
             sim.latch(Foot::A, 1);
         }
-        sim.step().unwrap();
+        sim.step_physics().unwrap();
         sim.for_each_unexpected_contact(|_, _| touched += 1);
     }
     assert_eq!(touched, 0);

@@ -6,16 +6,41 @@
 
 use nalgebra::{Isometry3, Translation3};
 use proptest::prelude::*;
-use stationarm::config::StepSettings;
+use stationarm::config::{SafetySettings, StepSettings};
 use stationarm::kinematics::{fixtures, IkOptions, IkSolver};
 use stationarm::planner::route_search::shortest_route;
-use stationarm::planner::{plan_geometry, StepRequest};
+use stationarm::planner::{plan_geometry, StepQuery};
 
 fn solver() -> IkSolver {
     IkSolver::new(IkOptions {
         max_attempts: 8,
         ..IkOptions::default()
     })
+}
+
+/// A query from the identity base, with the default settings.
+fn query<'a>(
+    chain: &'a stationarm::kinematics::Chain,
+    settings: &'a (StepSettings, SafetySettings, IkSolver),
+    q: Vec<f64>,
+    swing_docked: bool,
+    target: Isometry3<f64>,
+) -> StepQuery<'a> {
+    StepQuery {
+        chain,
+        base_pose: Isometry3::identity(),
+        q,
+        swing_docked,
+        target,
+        step: &settings.0,
+        safety: &settings.1,
+        solver: &settings.2,
+        hint: None,
+    }
+}
+
+fn settings() -> (StepSettings, SafetySettings, IkSolver) {
+    (StepSettings::default(), SafetySettings::default(), solver())
 }
 
 proptest! {
@@ -34,16 +59,9 @@ proptest! {
         let tip = chain.fk(&q_t).unwrap();
         let target = tip * Translation3::new(0.0, 0.0, 0.0);
         let q_start: Vec<f64> = q_t.iter().zip(&dq).map(|(a, d)| a + d).collect();
-        let req = StepRequest {
-            chain: &chain,
-            base: Isometry3::identity(),
-            q_start: q_start.clone(),
-            swing_docked: docked,
-            target,
-            pre_approach: None,
-            via_height_m: 0.06,
-        };
-        match plan_geometry(&req, &StepSettings::default(), &solver()) {
+        let settings = settings();
+        let req = query(&chain, &settings, q_start.clone(), docked, target);
+        match plan_geometry(&req, None, 0.06) {
             Ok(plan) => {
                 let first = plan.phases[0].trajectory.position(0.0);
                 for (a, b) in first.iter().zip(&q_start) {
@@ -107,16 +125,9 @@ fn at_least_half_of_the_drawn_poses_plan() {
         q_t[3] = q_t[3].abs().max(0.6);
         let target = chain.fk(&q_t).unwrap();
         let q_start: Vec<f64> = q_t.iter().map(|a| a + 0.1).collect();
-        let req = StepRequest {
-            chain: &chain,
-            base: Isometry3::identity(),
-            q_start,
-            swing_docked: true,
-            target,
-            pre_approach: None,
-            via_height_m: 0.06,
-        };
-        ok += usize::from(plan_geometry(&req, &StepSettings::default(), &solver()).is_ok());
+        let settings = settings();
+        let req = query(&chain, &settings, q_start, true, target);
+        ok += usize::from(plan_geometry(&req, None, 0.06).is_ok());
     }
     eprintln!("{ok}/{n} planned");
     assert!(2 * ok >= n, "only {ok} of {n} reachable poses planned");

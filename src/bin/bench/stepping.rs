@@ -11,7 +11,7 @@ use anyhow::Result;
 use mujoco_rs::prelude::*;
 use stationarm::config::WalkConfig;
 use stationarm::exec::run_walk;
-use stationarm::sim::record_steps;
+use stationarm::sim::record_physics;
 
 use crate::{goal, median, model};
 
@@ -43,7 +43,7 @@ fn bare_loop_with(steps: usize, weld: Option<&str>) -> Result<f64> {
 /// Prints the stepping figures; returns the bare loop's seconds for the walk's step count.
 pub fn report(quick: bool) -> Result<f64> {
     let cfg = WalkConfig::new(model());
-    let (first, log) = record_steps(|| run_walk(&cfg));
+    let (first, log) = record_physics(|| run_walk(&cfg));
     let first = first?;
     let steps = log.steps();
     anyhow::ensure!(

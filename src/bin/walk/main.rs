@@ -4,7 +4,7 @@
 //! quietly with exit code 1.
 
 mod cli;
-mod out;
+mod console;
 mod sweep_cmd;
 mod table;
 mod walk_cmd;
@@ -25,16 +25,16 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
             // --help and --version.
-            return match out::print(&e.render().to_string()) {
+            return match console::print(&e.render().to_string()) {
                 Ok(()) => ExitCode::SUCCESS,
-                Err(e) => out::fail(&e.into()),
+                Err(e) => console::fail(&e.into()),
             };
         }
         Err(e) => {
             let text = e.render().to_string();
             let first = text.lines().next().unwrap_or("bad arguments");
             let message = first.strip_prefix("error: ").unwrap_or(first);
-            out::error_line(&format!("Error: {message} (see walk --help)"));
+            console::error_line(&format!("Error: {message} (see walk --help)"));
             return ExitCode::FAILURE;
         }
     };
@@ -45,6 +45,6 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => out::fail(&e),
+        Err(e) => console::fail(&e),
     }
 }

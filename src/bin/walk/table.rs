@@ -3,7 +3,7 @@
 use stationarm::output::WalkReport;
 use stationarm::sweep::{Distribution, Summary};
 
-use crate::out::print;
+use crate::console::print;
 
 /// Prints the route and the per-step table.
 pub fn steps(report: &WalkReport) -> std::io::Result<()> {

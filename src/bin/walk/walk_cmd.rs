@@ -9,6 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use stationarm::config::{bounds, Goal, Scenario, WalkConfig};
 use stationarm::exec::{run_walk_with, ProgressEvent};
 use stationarm::media::{camera_names, AUTO_CAMERA, FOLLOW_CAMERA, ROUTE_CAMERA};
+use stationarm::output::file_names::{PLOTS, REPORT, TELEMETRY};
 use stationarm::planner::SearchPlanner;
 use stationarm::sim::Sim;
 use stationarm::sweep::{check_content, find_run, perturbation};
@@ -140,7 +141,7 @@ pub fn walk(args: WalkArgs) -> Result<()> {
         Err(f) => f.report.as_deref(),
     };
     if let Some(r) = report {
-        crate::out::error_line(&format!(
+        crate::console::error_line(&format!(
             "walked {} steps ({:.1} s simulated) in {:.1} s, {} frames",
             r.steps.len(),
             r.sim_time_s,
@@ -185,7 +186,7 @@ fn print_report(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> Resul
     }
     let plots = r.plots.iter().filter(|p| there(p)).count();
     if plots > 0 {
-        say!("plots: {out}/plots/ ({plots} files)")?;
+        say!("plots: {out}/{PLOTS}/ ({plots} files)")?;
     }
     if let Some(p) = r.page.as_deref().filter(|p| there(p)) {
         say!("page: {out}/{p}")?;
@@ -193,7 +194,7 @@ fn print_report(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> Resul
     for note in &r.notes {
         say!("note: {note}")?;
     }
-    let files: Vec<String> = [("report", "report.json"), ("telemetry", "telemetry.csv")]
+    let files: Vec<String> = [("report", REPORT), ("telemetry", TELEMETRY)]
         .iter()
         .filter(|(_, f)| there(f))
         .map(|(what, f)| format!("{what}: {out}/{f}"))
@@ -229,7 +230,7 @@ fn with_progress<T>(f: impl FnOnce(&mut dyn FnMut(&ProgressEvent)) -> T) -> T {
         }
         (ProgressEvent::Planning(p), None) if p.elapsed_s > next_line => {
             next_line = p.elapsed_s + 2.0;
-            crate::out::error_line(&format!(
+            crate::console::error_line(&format!(
                 "planning: {} steps evaluated in {:.0} s",
                 p.evaluated, p.elapsed_s
             ));

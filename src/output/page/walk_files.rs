@@ -6,14 +6,11 @@ use std::io;
 use std::path::Path;
 
 use super::walk_page::{walk_page, WalkPageInput};
+use crate::output::file_names::{frame_name, FRAMES, TELEMETRY};
 use crate::output::WalkReport;
 
 /// Most points of the feet's tracks a page draws.
 pub const TRACK_POINTS: usize = 1500;
-
-/// The walk's telemetry and frames folder in its output folder (as `exec` writes them).
-const TELEMETRY: &str = "telemetry.csv";
-const FRAMES: &str = "frames";
 
 /// The feet's positions in `telemetry.csv` (columns `foot_a_x` … `foot_b_z`, world, m),
 /// decimated evenly to at most `max_points` rows (the first and the last row always kept), in
@@ -77,7 +74,7 @@ pub fn key_frames(report: &WalkReport) -> Vec<(usize, String)> {
         let frame = ((end * report.fps - 1e-6).ceil() as usize)
             .saturating_sub(1)
             .min(report.frames - 1);
-        out.push((step.index, format!("{}/frame_{frame:06}.png", FRAMES)));
+        out.push((step.index, format!("{FRAMES}/{}", frame_name(frame))));
     }
     out
 }

@@ -307,7 +307,7 @@ const STEP_HEAD: [(&str, &str); 15] = [
     ),
     (
         "Landing<span class=\"u\">deg</span>",
-        "latch frames apart before latching",
+        "latch sites apart before latching",
     ),
     (
         "Base drift<span class=\"u\">mm</span>",

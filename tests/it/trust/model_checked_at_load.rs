@@ -259,7 +259,7 @@ fn position_axis_walk(perturb: Option<Perturbation>) -> stationarm::output::Walk
     run_walk(&cfg).unwrap()
 }
 
-/// Foot B's latch frame and socket `to`'s at the last row of the telemetry `csv` of a walk
+/// Foot B's latch site and socket `to`'s at the last row of the telemetry `csv` of a walk
 /// that kept foot A on `from` as `cfg` says: the arm placed at that row's joint angles, its
 /// root where `home` puts it on `from`. Checks the placed foot is where the telemetry says.
 fn foot_b_and_socket_at_end(

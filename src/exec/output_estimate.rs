@@ -62,7 +62,7 @@ pub fn estimate(out: &OutputSettings, sim_time_s: f64, joints: usize) -> OutputE
 }
 
 /// Refuses an estimate beyond the limits.
-pub fn check(
+pub fn check_estimate(
     out: &OutputSettings,
     e: &OutputEstimate,
     sim_time_s: f64,

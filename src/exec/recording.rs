@@ -1,4 +1,4 @@
-//! The walk's outputs: the folder opened and declared (only once the route is known to be
+//! The walk's recording: its output folder opened and declared (only once the route is known to be
 //! feasible, so bad input leaves no files behind), the telemetry writer, the frames pipeline and
 //! the video; at the end the animation fallback, the plots and `report.json`.
 
@@ -11,23 +11,16 @@ use crate::media::{
     PipelineSettings,
 };
 use crate::model::Foot;
+use crate::output::file_names::{
+    ANIMATION, FRAMES, FRAME_DIGITS, FRAME_PREFIX, FRAME_SUFFIX, PAGE, PLOTS, REPORT, TELEMETRY,
+    VIDEO,
+};
 use crate::output::{
     plot_files, write_plots, OutputFolder, RunKind, RunState, Sample, Sequence, StepSpan,
     TelemetryWriter, WalkReport,
 };
 use crate::planner::{PlannedRoute, Stance};
 use crate::sim::Sim;
-
-/// The report, the telemetry and the frames' folder, relative to the output folder.
-pub const REPORT: &str = "report.json";
-/// Telemetry file.
-pub const TELEMETRY: &str = "telemetry.csv";
-/// Frames folder.
-pub const FRAMES: &str = "frames";
-/// Plots folder.
-pub const PLOTS: &str = "plots";
-/// The report page.
-pub const PAGE: &str = "report.html";
 
 /// How the walk's video is written.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,7 +34,7 @@ pub enum VideoChoice {
 }
 
 /// An open output folder and what goes into it.
-pub struct Outputs {
+pub struct Recording {
     /// The folder.
     pub folder: OutputFolder,
     /// The video.
@@ -74,7 +67,7 @@ fn video_choice(cfg: &WalkConfig, notes: &mut Vec<String>) -> VideoChoice {
 }
 
 /// Opens and declares the output folder for a walk of `steps` steps (`None` without one).
-pub fn open(cfg: &WalkConfig, steps: usize) -> Result<Option<Outputs>, WalkError> {
+pub fn open(cfg: &WalkConfig, steps: usize) -> Result<Option<Recording>, WalkError> {
     let Some(dir) = &cfg.output.dir else {
         return Ok(None);
     };
@@ -104,12 +97,12 @@ pub fn open(cfg: &WalkConfig, steps: usize) -> Result<Option<Outputs>, WalkError
         files.push(PAGE.to_string());
     }
     match &video {
-        VideoChoice::Mp4(_) => files.push("walk.mp4".into()),
-        VideoChoice::Apng => files.push("walk.apng".into()),
+        VideoChoice::Mp4(_) => files.push(VIDEO.into()),
+        VideoChoice::Apng => files.push(ANIMATION.into()),
         VideoChoice::None => {}
     }
     folder.declare(files, sequences, dirs, &[])?;
-    Ok(Some(Outputs {
+    Ok(Some(Recording {
         folder,
         video,
         notes,
@@ -119,9 +112,9 @@ pub fn open(cfg: &WalkConfig, steps: usize) -> Result<Option<Outputs>, WalkError
 
 /// The numbered frames in the folder's `frames/` (counted when the pipeline stopped before it
 /// could say how many it wrote).
-pub fn frames_on_disk(outputs: &Outputs) -> usize {
+pub fn frames_on_disk(recording: &Recording) -> usize {
     let sequence = frames_sequence();
-    let Ok(dir) = outputs.folder.path(FRAMES) else {
+    let Ok(dir) = recording.folder.path(FRAMES) else {
         return 0;
     };
     let Ok(entries) = std::fs::read_dir(dir) else {
@@ -139,16 +132,16 @@ pub fn frames_on_disk(outputs: &Outputs) -> usize {
 fn frames_sequence() -> Sequence {
     Sequence {
         dir: FRAMES.into(),
-        prefix: "frame_".into(),
-        digits: 6,
-        suffix: ".png".into(),
+        prefix: FRAME_PREFIX.into(),
+        digits: FRAME_DIGITS,
+        suffix: FRAME_SUFFIX.into(),
     }
 }
 
 /// The telemetry writer.
-pub fn telemetry(outputs: &Outputs, sim: &Sim) -> Result<TelemetryWriter, WalkError> {
+pub fn telemetry(recording: &Recording, sim: &Sim) -> Result<TelemetryWriter, WalkError> {
     Ok(TelemetryWriter::create(
-        &outputs.folder.path(TELEMETRY)?,
+        &recording.folder.path(TELEMETRY)?,
         &sim.arm().joint_names(),
     )?)
 }
@@ -167,7 +160,7 @@ fn framing(sim: &Sim, start: &Stance, route: &PlannedRoute, aspect: f64) -> Fram
         let chain = sim.arm().chain(base.0);
         let base_pose = sim.nominal_socket_pose(base.1);
         points.push(sim.nominal_socket_pose(step.target).translation.vector);
-        for phase in &step.planned.plan.phases {
+        for phase in &step.planned.phases {
             let t = &phase.trajectory;
             for k in 0..=8 {
                 let q = t.position(t.duration() * f64::from(k) / 8.0);
@@ -188,7 +181,7 @@ fn framing(sim: &Sim, start: &Stance, route: &PlannedRoute, aspect: f64) -> Fram
 
 /// The frames pipeline (with the video behind it), when the walk renders.
 pub fn pipeline(
-    outputs: &Outputs,
+    recording: &Recording,
     sim: &mut Sim,
     cfg: &WalkConfig,
     start: &Stance,
@@ -207,10 +200,10 @@ pub fn pipeline(
         &framing(sim, start, route, f64::from(f.width) / f64::from(f.height)),
     )?;
     let name = camera.name().to_string();
-    let video = match &outputs.video {
+    let video = match &recording.video {
         VideoChoice::Mp4(ffmpeg) => Some(FfmpegPipe::start(
             ffmpeg,
-            &outputs.folder.path("walk.mp4")?,
+            &recording.folder.path(VIDEO)?,
             f.width,
             f.height,
             f.fps,
@@ -219,7 +212,7 @@ pub fn pipeline(
         _ => None,
     };
     let settings = PipelineSettings {
-        dir: outputs.folder.path(FRAMES)?,
+        dir: recording.folder.path(FRAMES)?,
         width: f.width,
         height: f.height,
         camera,
@@ -236,20 +229,20 @@ pub fn pipeline(
 
 /// Writes the animation fallback and the plots; fills their names into `report`.
 pub fn write_media(
-    outputs: &Outputs,
+    recording: &Recording,
     cfg: &WalkConfig,
     report: &mut WalkReport,
     names: &[String],
     samples: &[Sample],
     spans: &[StepSpan],
 ) -> Result<(), WalkError> {
-    match &outputs.video {
+    match &recording.video {
         // The pipeline finished, so ffmpeg exited 0 and its file passed the checks of
         // `FfmpegPipe::finish`; it is listed only if it is there.
         VideoChoice::Mp4(ffmpeg)
-            if report.frames > 0 && outputs.folder.path("walk.mp4")?.is_file() =>
+            if report.frames > 0 && recording.folder.path(VIDEO)?.is_file() =>
         {
-            report.video = Some("walk.mp4".into());
+            report.video = Some(VIDEO.into());
             if find_ffprobe(ffmpeg).is_none() {
                 report.notes.push(
                     "no ffprobe found (in $FFPROBE, beside ffmpeg or on PATH): walk.mp4 was not \
@@ -261,20 +254,20 @@ pub fn write_media(
         VideoChoice::Apng if report.frames > 0 => {
             let fps = cfg.output.frames.as_ref().map_or(1.0, |f| f.fps);
             write_apng(
-                &outputs.folder.path(FRAMES)?,
+                &recording.folder.path(FRAMES)?,
                 report.frames,
                 fps,
                 10.0,
-                &outputs.folder.path("walk.apng")?,
+                &recording.folder.path(ANIMATION)?,
             )?;
-            report.animation = Some("walk.apng".into());
+            report.animation = Some(ANIMATION.into());
         }
         _ => {}
     }
     if cfg.output.plots && !spans.is_empty() {
-        let dir = outputs.folder.path(PLOTS)?;
+        let dir = recording.folder.path(PLOTS)?;
         for path in write_plots(&dir, names, samples, spans)? {
-            let rel = path.strip_prefix(outputs.folder.root()).unwrap_or(&path);
+            let rel = path.strip_prefix(recording.folder.root()).unwrap_or(&path);
             report.plots.push(rel.display().to_string());
         }
     }
@@ -282,22 +275,22 @@ pub fn write_media(
 }
 
 /// Writes `report.json` whole and closes the folder's manifest.
-pub fn write_report(outputs: &mut Outputs, report: &WalkReport) -> Result<(), WalkError> {
+pub fn write_report(recording: &mut Recording, report: &WalkReport) -> Result<(), WalkError> {
     // Last but the report: telemetry, frames, plots and video are finished by now.
     if let Some(page) = &report.page {
         let html = crate::output::walk_folder_page(
-            outputs.folder.root(),
+            recording.folder.root(),
             report,
-            outputs.scenario.as_deref(),
+            recording.scenario.as_deref(),
         );
-        outputs.folder.write_atomic(page, html.as_bytes())?;
+        recording.folder.write_atomic(page, html.as_bytes())?;
     }
     let text =
         serde_json::to_string_pretty(report).map_err(|e| crate::output::OutputError::Encode {
             file: REPORT.into(),
             message: e.to_string(),
         })?;
-    outputs
+    recording
         .folder
         .write_atomic(REPORT, (text + "\n").as_bytes())?;
     let state = if report.failure.is_some() {
@@ -305,6 +298,6 @@ pub fn write_report(outputs: &mut Outputs, report: &WalkReport) -> Result<(), Wa
     } else {
         RunState::Complete
     };
-    outputs.folder.finish(state)?;
+    recording.folder.finish(state)?;
     Ok(())
 }

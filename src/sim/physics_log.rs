@@ -2,14 +2,14 @@
 //! harness's own cost is measured against (the bench), and a check that nothing but the
 //! recorded inputs drives the simulation.
 //!
-//! [`record_steps`] runs a closure with recording on for the calling thread; every
-//! [`Sim::step`](super::Sim::step) in it adds to the log: the model as it was at the first step
+//! [`record_physics`] runs a closure with recording on for the calling thread; every
+//! [`Sim::step_physics`](super::Sim::step_physics) in it adds to the log: the model as it was at the first step
 //! (a perturbed station included), the controls of every step, MuJoCo's integration state
 //! (`mjSTATE_INTEGRATION` less the controls: time, positions, velocities, activations,
 //! warm start, latches' `eq_active`, …) wherever it differs from where the previous step left
 //! it (the first step; a latch switched, a pose set), the welds' `eq_data` wherever the
 //! harness rewrote it (a latch's relative pose lives in the model), and the state after the
-//! last step. [`StepLog::replay`] steps a fresh copy of that model through the same inputs and
+//! last step. [`PhysicsLog::replay`] steps a fresh copy of that model through the same inputs and
 //! says whether it ends in the same state, bit for bit.
 //!
 //! Not recorded: model fields other than `eq_data` changed after the first step (the harness
@@ -39,7 +39,7 @@ pub(super) fn new_id() -> u64 {
 }
 
 thread_local! {
-    static LOG: RefCell<Option<StepLog>> = const { RefCell::new(None) };
+    static LOG: RefCell<Option<PhysicsLog>> = const { RefCell::new(None) };
 }
 
 /// What changed before one step besides the controls.
@@ -51,10 +51,10 @@ enum Change {
     EqData(Vec<f64>),
 }
 
-/// The inputs of every [`Sim::step`](super::Sim::step) of one simulation, and where it ended
+/// The inputs of every [`Sim::step_physics`](super::Sim::step_physics) of one simulation, and where it ended
 /// (module documentation).
 #[derive(Debug, Default)]
-pub struct StepLog {
+pub struct PhysicsLog {
     model: Option<Box<MjModel>>,
     /// Identity of the simulation stepped ([`new_id`]): a log holds one simulation's steps.
     sim_id: u64,
@@ -86,9 +86,9 @@ pub struct Replayed {
 /// and the log. Recordings nest: an inner one takes the steps made within it (the outer log
 /// then holds the state the inner steps left as a change, not those steps). The log grows with
 /// the run: the controls of every step (`nu` numbers) and a state per change.
-pub fn record_steps<T>(f: impl FnOnce() -> T) -> (T, StepLog) {
+pub fn record_physics<T>(f: impl FnOnce() -> T) -> (T, PhysicsLog) {
     let scope = Scope {
-        outer: Some(LOG.with(|l| l.borrow_mut().replace(StepLog::default()))),
+        outer: Some(LOG.with(|l| l.borrow_mut().replace(PhysicsLog::default()))),
     };
     let out = f();
     let log = LOG.with(|l| l.borrow_mut().take());
@@ -96,9 +96,9 @@ pub fn record_steps<T>(f: impl FnOnce() -> T) -> (T, StepLog) {
     (out, log.unwrap_or_default())
 }
 
-/// Puts back the recording that was on before [`record_steps`], also when its closure panics.
+/// Puts back the recording that was on before [`record_physics`], also when its closure panics.
 struct Scope {
-    outer: Option<Option<StepLog>>,
+    outer: Option<Option<PhysicsLog>>,
 }
 
 impl Drop for Scope {
@@ -109,7 +109,7 @@ impl Drop for Scope {
     }
 }
 
-/// Called by `Sim::step` (simulation `sim_id`) before `mj_step`: records this step's inputs
+/// Called by `Sim::step_physics` (simulation `sim_id`) before `mj_step`: records this step's inputs
 /// when recording.
 pub(super) fn before_step(sim_id: u64, data: &MjData<Box<MjModel>>) {
     LOG.with(|l| {
@@ -119,7 +119,7 @@ pub(super) fn before_step(sim_id: u64, data: &MjData<Box<MjModel>>) {
     });
 }
 
-/// Called by `Sim::step` after `mj_step`: records where the step left the state.
+/// Called by `Sim::step_physics` after `mj_step`: records where the step left the state.
 pub(super) fn after_step(sim_id: u64, data: &MjData<Box<MjModel>>) {
     LOG.with(|l| {
         if let Some(log) = l.borrow_mut().as_mut() {
@@ -145,7 +145,7 @@ fn eq_data_of(model: &MjModel) -> &[f64] {
     model.eq_data().as_flattened()
 }
 
-impl StepLog {
+impl PhysicsLog {
     fn before(&mut self, sim_id: u64, data: &MjData<Box<MjModel>>) {
         if self.model.is_none() {
             self.model = Some(Box::new(data.model().clone()));
@@ -235,7 +235,7 @@ fn apply(data: &mut MjData<Box<MjModel>>, change: &Change) -> Result<(), SimErro
 
 #[cfg(test)]
 mod tests {
-    use super::{record_steps, Change};
+    use super::{record_physics, Change};
     use crate::model::Foot;
     use crate::sim::{Perturbation, Sim, SimError};
     use crate::test_support::{shipped, shipped_xml};
@@ -256,7 +256,7 @@ mod tests {
             if reset && k == 3 * n / 4 {
                 sim.reset_home(Foot::A, 0).unwrap();
             }
-            sim.step().unwrap();
+            sim.step_physics().unwrap();
         }
     }
 
@@ -267,7 +267,7 @@ mod tests {
     #[test]
     fn a_replay_ends_where_the_run_did() {
         let mut sim = shipped();
-        let ((), log) = record_steps(|| drive(&mut sim, 400));
+        let ((), log) = record_physics(|| drive(&mut sim, 400));
         assert_eq!(log.steps(), 400);
         let kinds = |f: fn(&Change) -> bool| log.changes.iter().filter(|(_, c)| f(c)).count();
         // The first step, the latch, the reset: states; the latch's relative pose: eq_data.
@@ -281,12 +281,12 @@ mod tests {
     #[test]
     fn a_replay_with_other_inputs_ends_elsewhere() {
         let mut sim = shipped();
-        let ((), mut log) = record_steps(|| drive(&mut sim, 200));
+        let ((), mut log) = record_physics(|| drive(&mut sim, 200));
         log.ctrl[log.nu * 150] += 1e-3;
         assert!(!log.replay().unwrap().same_end);
         // A fresh model: the first run's latch left its relative pose in this one's.
         let mut sim = shipped();
-        let ((), mut log) = record_steps(|| drive_with(&mut sim, 200, false));
+        let ((), mut log) = record_physics(|| drive_with(&mut sim, 200, false));
         assert!(log.replay().unwrap().same_end);
         log.changes.retain(|(_, c)| !matches!(c, Change::EqData(_)));
         assert!(!log.replay().unwrap().same_end);
@@ -304,7 +304,7 @@ mod tests {
             joint_offset: 0.01,
             gain_error: 0.2,
         });
-        let ((), log) = record_steps(|| drive(&mut sim, 300));
+        let ((), log) = record_physics(|| drive(&mut sim, 300));
         assert!(log.replay().unwrap().same_end);
     }
 
@@ -316,17 +316,17 @@ mod tests {
             1,
         );
         let mut sim = Sim::from_xml_str(&xml, &Default::default()).unwrap();
-        let ((), log) = record_steps(|| drive(&mut sim, 5));
+        let ((), log) = record_physics(|| drive(&mut sim, 5));
         let e = log.replay().unwrap_err().to_string();
         assert!(e.contains("sleep"), "{e}");
     }
 
     #[test]
     fn refuses_an_empty_or_mixed_recording() {
-        let ((), empty) = record_steps(|| ());
+        let ((), empty) = record_physics(|| ());
         assert!(matches!(empty.replay(), Err(SimError::Replay(_))));
         let (mut a, mut b) = (shipped(), shipped());
-        let ((), mixed) = record_steps(|| {
+        let ((), mixed) = record_physics(|| {
             drive(&mut a, 5);
             drive(&mut b, 5);
         });
@@ -337,20 +337,20 @@ mod tests {
     #[test]
     fn recordings_nest_and_end() {
         let mut sim = shipped();
-        let (((), inner), outer) = record_steps(|| {
+        let (((), inner), outer) = record_physics(|| {
             drive(&mut sim, 10);
-            record_steps(|| drive(&mut sim, 20))
+            record_physics(|| drive(&mut sim, 20))
         });
         assert_eq!((outer.steps(), inner.steps()), (10, 20));
         // The outer log holds the state the inner steps left as a change.
         assert!(outer.replay().unwrap().same_end);
         assert!(inner.replay().unwrap().same_end);
         drive(&mut sim, 5);
-        let ((), after) = record_steps(|| ());
+        let ((), after) = record_physics(|| ());
         assert_eq!(after.steps(), 0);
         // A panic inside ends the recording too.
         let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            record_steps(|| {
+            record_physics(|| {
                 drive(&mut sim, 3);
                 panic!("inside");
             })

@@ -18,7 +18,7 @@ pub fn print(text: &str) -> std::io::Result<()> {
 #[macro_export]
 macro_rules! say {
     ($($arg:tt)*) => {
-        $crate::out::print(&format!($($arg)*))
+        $crate::console::print(&format!($($arg)*))
     };
 }
 
