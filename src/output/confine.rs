@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use super::error::{io_at, OutputError};
 use super::file_names::META_DIR;
-use super::manifest::{Manifest, Sequence};
+use super::sequence::Sequence;
 
 /// The most digits a numbered sequence may have.
 const MAX_DIGITS: usize = 20;
@@ -62,14 +62,17 @@ fn sequence_problem(s: &Sequence) -> Option<(String, &'static str)> {
     None
 }
 
-/// Refuses a manifest (read from `path`) with an entry outside its folder, naming the first.
-pub fn check_manifest(m: &Manifest, path: &Path) -> Result<(), OutputError> {
-    let bad = m
-        .files
-        .iter()
-        .chain(&m.dirs)
+/// Refuses a manifest's entries (files and folders, then sequences; the manifest read from
+/// `path`) when one is outside its folder, naming the first.
+pub fn check_entries<'a>(
+    entries: impl IntoIterator<Item = &'a String>,
+    sequences: &[Sequence],
+    path: &Path,
+) -> Result<(), OutputError> {
+    let bad = entries
+        .into_iter()
         .find_map(|e| entry_problem(e).map(|p| (e.clone(), p)))
-        .or_else(|| m.sequences.iter().find_map(sequence_problem));
+        .or_else(|| sequences.iter().find_map(sequence_problem));
     match bad {
         None => Ok(()),
         Some((entry, problem)) => Err(OutputError::BadManifestEntry {
@@ -160,6 +163,12 @@ mod tests {
         ] {
             assert_eq!(entry_problem(bad), Some(why), "{bad}");
         }
+    }
+
+    use crate::output::Manifest;
+
+    fn check_manifest(m: &Manifest, path: &Path) -> Result<(), OutputError> {
+        check_entries(m.files.iter().chain(&m.dirs), &m.sequences, path)
     }
 
     fn manifest() -> Manifest {

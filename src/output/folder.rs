@@ -17,7 +17,8 @@ use super::created_paths::CreatedPaths;
 use super::error::{io_at, OutputError};
 use super::file_names::{LOCK, MANIFEST, META_DIR};
 use super::lock::{acquire, FolderLock, Holder};
-use super::manifest::{Manifest, RunKind, RunState, Sequence};
+use super::manifest::{Manifest, RunKind, RunState};
+use super::sequence::Sequence;
 use crate::input_file::{read_text_bounded, Links, MANIFEST_LIMIT};
 
 /// An output folder this run holds.

@@ -8,8 +8,9 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::confine::check_manifest;
+use super::confine::check_entries;
 use super::error::OutputError;
+use super::sequence::Sequence;
 
 /// The kind of run that owns a folder.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -44,34 +45,6 @@ pub enum RunState {
     Complete,
     /// Stopped on an error; what it wrote is listed.
     Failed,
-}
-
-/// Numbered files in one folder: `<dir>/<prefix><digits><suffix>`.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Sequence {
-    /// Folder, relative to the output folder.
-    pub dir: String,
-    /// Name before the number.
-    pub prefix: String,
-    /// Digits of the number (zero-padded).
-    pub digits: usize,
-    /// Name after the number.
-    pub suffix: String,
-}
-
-impl Sequence {
-    /// Whether `rel` (a path relative to the output folder, `/`-separated) is in the sequence.
-    pub fn matches(&self, rel: &str) -> bool {
-        let Some(name) = rel
-            .strip_prefix(&self.dir)
-            .and_then(|r| r.strip_prefix('/'))
-        else {
-            return false;
-        };
-        name.strip_prefix(&self.prefix)
-            .and_then(|r| r.strip_suffix(&self.suffix))
-            .is_some_and(|d| d.len() == self.digits && d.bytes().all(|b| b.is_ascii_digit()))
-    }
 }
 
 /// What a run wrote into its folder.
@@ -122,7 +95,8 @@ impl Manifest {
         let Ok(manifest) = serde_json::from_str::<Manifest>(text) else {
             return Ok(None);
         };
-        check_manifest(&manifest, path)?;
+        let entries = manifest.files.iter().chain(&manifest.dirs);
+        check_entries(entries, &manifest.sequences, path)?;
         Ok(Some(manifest))
     }
 

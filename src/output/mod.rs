@@ -14,13 +14,15 @@ mod manifest;
 pub mod page;
 mod plots;
 mod report;
+mod sequence;
 mod telemetry;
 
 pub use error::OutputError;
 pub use folder::{write_atomically, OutputFolder};
 pub use lock::Holder;
-pub use manifest::{Manifest, RunKind, RunState, Sequence};
+pub use manifest::{Manifest, RunKind, RunState};
 pub use page::{walk_folder_page, walk_page, WalkPageInput};
 pub use plots::{plot_files, write_plots, PlotError, Sample, StepSpan};
 pub use report::{ArmReport, FailureReport, SocketReport, StepReport, WalkReport};
+pub use sequence::Sequence;
 pub use telemetry::{TelemetryRow, TelemetryWriter};

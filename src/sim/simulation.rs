@@ -2,7 +2,7 @@
 //! in [`super::latch`], planned-configuration probes in [`super::probe`].
 //!
 //! Architecture invariant: nothing outside `sim` holds the simulation's `MjData`; the probe and
-//! a replay (`replay.rs`) step data of their own on copies of the model, renderers draw
+//! a replayed physics log (`physics_log.rs`) step data of their own on copies of the model, renderers draw
 //! recorded states on theirs.
 
 use std::path::Path;

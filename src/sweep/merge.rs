@@ -14,10 +14,9 @@ use std::path::{Path, PathBuf};
 
 use super::error::{io_at, SweepError};
 use super::provenance::Provenance;
-use super::record::{Judgement, RunRecord};
-use super::record_check::RecordCheck;
+use super::record::Judgement;
 use super::run::{failed, link_or_io, write_page};
-use super::runs_file::for_each_line;
+use super::runs_file::scan_shards;
 use super::summary::{summarize, Summary};
 use super::Shard;
 use crate::output::file_names::{PAGE, RUNS, SUMMARY, SWEEP_JSON};
@@ -116,7 +115,7 @@ pub fn merge(cfg: &MergeConfig) -> Result<MergeOutcome, SweepError> {
         }));
     }
     let (provenance, shards) = common_provenance(&cfg.shards)?;
-    let check = scan(&cfg.shards, &shards, &provenance, |_, _, _, _| Ok(()))?;
+    let check = scan_shards(&cfg.shards, &shards, &provenance, |_, _, _, _| Ok(()))?;
     let missing = provenance.runs - check.count();
     let mut notes = Vec::new();
     if missing > 0 {
@@ -187,25 +186,6 @@ pub fn merge(cfg: &MergeConfig) -> Result<MergeOutcome, SweepError> {
     })
 }
 
-/// Calls `f(path, line, record, bytes)` for every record of every shard, each checked against
-/// the sweep; returns the check, with the runs seen.
-pub(super) fn scan(
-    dirs: &[PathBuf],
-    shards: &[Shard],
-    provenance: &Provenance,
-    mut f: impl FnMut(&Path, usize, &RunRecord, &[u8]) -> Result<(), SweepError>,
-) -> Result<RecordCheck, SweepError> {
-    let mut check = RecordCheck::new(provenance);
-    for (dir, &shard) in dirs.iter().zip(shards) {
-        let path = dir.join(RUNS);
-        for_each_line(&path, |line, rec, bytes| {
-            check.check(shard, &path, line, &rec)?;
-            f(&path, line, &rec, bytes)
-        })?;
-    }
-    Ok(check)
-}
-
 /// Streams every shard's records into `out` (checked again as they are copied).
 fn concatenate(
     dirs: &[PathBuf],
@@ -221,7 +201,7 @@ fn concatenate(
         .open(out)
         .map_err(|e| link_or_io(out, e))?;
     let mut w = BufWriter::new(file);
-    scan(dirs, shards, provenance, |_, _, _, bytes| {
+    scan_shards(dirs, shards, provenance, |_, _, _, bytes| {
         w.write_all(bytes)
             .and_then(|()| w.write_all(b"\n"))
             .map_err(io_at(out))

@@ -10,13 +10,15 @@ use std::collections::HashSet;
 use std::fs::{File, OpenOptions};
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::os::unix::fs::OpenOptionsExt;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::error::{io_at, SweepError};
 use super::provenance::Provenance;
 use super::record::RunRecord;
 use super::record_check::RecordCheck;
+use super::Shard;
 use crate::input_file::{next_line, open_regular, InputFileError, Line, Links, RECORD_LINE_LIMIT};
+use crate::output::file_names::RUNS;
 
 /// Calls `f(line, record, bytes)` for every record of `path` (line from 1, blank lines
 /// skipped).
@@ -149,6 +151,25 @@ fn open_runs(path: &Path, write: bool) -> Result<Option<File>, SweepError> {
         return Err(InputFileError::NotRegular { path: path.into() }.into());
     }
     Ok(Some(f))
+}
+
+/// Calls `f(path, line, record, bytes)` for every record of every shard, each checked against
+/// the sweep; returns the check, with the runs seen.
+pub(super) fn scan_shards(
+    dirs: &[PathBuf],
+    shards: &[Shard],
+    provenance: &Provenance,
+    mut f: impl FnMut(&Path, usize, &RunRecord, &[u8]) -> Result<(), SweepError>,
+) -> Result<RecordCheck, SweepError> {
+    let mut check = RecordCheck::new(provenance);
+    for (dir, &shard) in dirs.iter().zip(shards) {
+        let path = dir.join(RUNS);
+        for_each_line(&path, |line, rec, bytes| {
+            check.check(shard, &path, line, &rec)?;
+            f(&path, line, &rec, bytes)
+        })?;
+    }
+    Ok(check)
 }
 
 #[cfg(test)]

@@ -13,11 +13,11 @@ use rand::SeedableRng;
 use rayon::prelude::*;
 
 use super::error::SweepError;
-use super::merge::scan;
 use super::provenance::Provenance;
 use super::record_check::RecordCheck;
 use super::replay::check_content;
 use super::run::{run_one, SweepConfig};
+use super::runs_file::scan_shards;
 use super::Shard;
 use crate::config::Scenario;
 
@@ -41,7 +41,7 @@ pub fn verify(
     let runs = chosen(provenance.seed, check, k);
     let mut stored: HashMap<u64, Stored> = HashMap::new();
     let (dirs, kinds): (Vec<PathBuf>, Vec<Shard>) = shards.iter().cloned().unzip();
-    scan(&dirs, &kinds, provenance, |path, line, rec, bytes| {
+    scan_shards(&dirs, &kinds, provenance, |path, line, rec, bytes| {
         if runs.contains(&rec.run) {
             let s = Stored {
                 path: path.to_path_buf(),
