@@ -43,6 +43,15 @@ fn start_welds(active: &[String]) -> String {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ModelError {
+    /// A name in the model is not UTF-8 (MuJoCo keeps names as bytes; the harness reads them
+    /// as text).
+    #[error(
+        "the model has a name that is not UTF-8: `{name}` (each invalid byte sequence shown as �)"
+    )]
+    NameNotUtf8 {
+        /// The name as far as it reads, each invalid byte sequence replaced.
+        name: String,
+    },
     /// The model file does not exist.
     #[error("model file {path} does not exist")]
     Missing {

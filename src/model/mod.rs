@@ -24,6 +24,7 @@ mod servo_reach;
 mod sockets;
 mod start_latch;
 mod station;
+mod utf8_names;
 
 pub use actuators::Servo;
 pub use arm::{chain_order, Arm, ArmJoint, ArmSpec, ArmTask, FootIds};

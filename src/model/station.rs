@@ -89,6 +89,7 @@ pub fn load_mjcf_str(xml: &str) -> Result<MjModel, ModelError> {
 impl StationModel {
     /// Resolves the conventions on a compiled model.
     pub fn new(model: &MjModel, spec: &ArmSpec) -> Result<StationModel, ModelError> {
+        super::utf8_names::check_utf8_names(model)?;
         let home_key = id(model, "keyframe", MjtObjBase::mjOBJ_KEY, HOME_KEY)?;
         let arm = Arm::from_model(model, spec, home_key)?;
         let feet = [arm.foot(super::Foot::A).body, arm.foot(super::Foot::B).body];
