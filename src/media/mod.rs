@@ -14,6 +14,8 @@ mod quality;
 mod render;
 mod video;
 mod worker;
+mod worker_pool;
+mod worker_protocol;
 mod worker_watch;
 
 use std::path::PathBuf;
@@ -30,9 +32,9 @@ pub use png_file::{encode_png, read_png, write_png};
 pub use quality::{PngCompression, Quality};
 pub use render::{check_size, FrameState, Renderer};
 pub use video::{find_ffmpeg, find_ffprobe, write_apng, FfmpegPipe, VideoError};
-pub use worker::{
-    enable_worker_processes, run_worker_if_asked, worker_processes_enabled, WORKER_ARG,
-};
+pub use worker::run_worker_if_asked;
+pub use worker_pool::{enable_worker_processes, worker_processes_enabled};
+pub use worker_protocol::WORKER_ARG;
 pub use worker_watch::WORKER_STARTUP_ALLOWANCE;
 
 /// Errors of rendering and writing frames.

@@ -7,7 +7,7 @@
 //! - One context renders on the calling thread and the collector encodes. N contexts render
 //!   where they run in parallel, each encoding what it rendered: on a software rasteriser
 //!   (llvmpipe, which serialises the contexts of one process) in N worker processes
-//!   ([`super::worker`]) when the program enabled them, otherwise on N threads of this process,
+//!   ([`super::worker_pool`]) when the program enabled them, otherwise on N threads of this process,
 //!   each owning its GL context (a GPU's contexts do run in parallel).
 //! - Frames show the state rounded to [`STATE_RESOLUTION`] (10 µm, 10 µrad: a hundredth of a
 //!   pixel at 640×480 on the shipped scenes). A frame whose rounded state equals the previous
@@ -33,7 +33,7 @@ use super::frame_job::{store, Done, ErrorSlot, PipelineSettings};
 use super::png_file::{encode_png, write_file};
 use super::render::{FrameState, Renderer};
 use super::video::FfmpegPipe;
-use super::worker::{worker_processes_enabled, WorkerPool};
+use super::worker_pool::{worker_processes_enabled, WorkerPool};
 use super::RenderError;
 use crate::output::file_names::frame_name;
 
