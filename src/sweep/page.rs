@@ -1,21 +1,17 @@
 //! A sweep's (or a merge's) `report.html`: the success rate, the provenance, histograms of the
 //! runs' worst landing errors, peak latch loads and smallest clearance, failures by cause, and
-//! the failed runs with the command that replays each. `runs.jsonl` is streamed twice (ranges,
-//! then fixed bins), so memory does not grow with the number of runs.
+//! the failed runs with the command that replays each ([`super::failed_runs`]). `runs.jsonl` is
+//! streamed twice (ranges, then fixed bins: [`super::run_scan`]), so memory does not grow with
+//! the number of runs.
 
-use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::path::Path;
 
-use super::{for_each_record, Judgement, RunRecord, Summary, SweepError};
-use crate::output::file_names::RUNS;
+use super::failed_runs::failed_runs;
+use super::run_scan::{bin, bin_range, scan, Bins, Scan, METRICS};
+use super::{Judgement, Summary, SweepError};
 use crate::output::page::html::{document, escape, facts, fixed, notes, num, plain, table, Cell};
 use crate::output::page::svg::{histogram, Histogram};
-
-/// Failed runs listed on the page (those with the smallest indices).
-pub const LISTED_FAILURES: usize = 20;
-/// Bins of each histogram.
-const BINS: usize = 20;
 
 /// What a sweep's page is made of.
 #[derive(Debug, Clone, Copy)]
@@ -33,63 +29,6 @@ pub struct SweepPageInput<'a> {
     pub merged: bool,
 }
 
-/// A quantity of a run shown as a histogram.
-struct Metric {
-    title: &'static str,
-    unit: &'static str,
-    get: fn(&RunRecord) -> Option<f64>,
-    /// The threshold and whether a run fails above it (`true`) or below it.
-    limit: fn(&Judgement) -> Option<(f64, bool)>,
-}
-
-const METRICS: [Metric; 5] = [
-    Metric {
-        title: "worst landing position error",
-        unit: "mm",
-        get: |r| r.max_landing_position_mm,
-        limit: |j| Some((j.tolerance_mm, true)),
-    },
-    Metric {
-        title: "worst landing orientation error",
-        unit: "deg",
-        get: |r| r.max_landing_orientation_deg,
-        limit: |j| Some((j.tolerance_deg, true)),
-    },
-    Metric {
-        title: "peak latch force",
-        unit: "N",
-        get: |r| r.peak_latch_force_n,
-        limit: |_| None,
-    },
-    Metric {
-        title: "peak latch torque",
-        unit: "N·m",
-        get: |r| r.peak_latch_torque_nm,
-        limit: |_| None,
-    },
-    Metric {
-        title: "smallest clearance",
-        unit: "mm",
-        get: |r| r.min_clearance_mm,
-        limit: |j| Some((j.clearance_mm, false)),
-    },
-];
-
-/// The first pass: each metric's range, the failed runs with the smallest indices, and an
-/// example run of each cause.
-struct Scan {
-    ranges: [(f64, f64); 5],
-    failed: Vec<RunRecord>,
-    examples: BTreeMap<String, Vec<u64>>,
-}
-
-/// The second pass: each metric's bins (successful, failed runs) and the runs beyond its limit.
-struct Bins {
-    ok: [[u64; BINS]; 5],
-    failed: [[u64; BINS]; 5],
-    beyond: [u64; 5],
-}
-
 /// The page of a sweep, one self-contained HTML document (inline style and SVG, no script).
 pub fn sweep_page(input: &SweepPageInput<'_>) -> Result<String, SweepError> {
     let s = input.summary;
@@ -101,7 +40,10 @@ pub fn sweep_page(input: &SweepPageInput<'_>) -> Result<String, SweepError> {
         ("Provenance", provenance(s)),
         ("Distributions", distributions(s, &scan, &bins, &judge)),
         ("Failures by cause", causes(s, &scan)),
-        ("Failed runs", failed_runs(input, &scan)),
+        (
+            "Failed runs",
+            failed_runs(s, input.replay_dir, &scan, &judge),
+        ),
         ("Notes", notes(input.notes)),
     ];
     let mut n = 0;
@@ -122,34 +64,6 @@ pub fn sweep_page(input: &SweepPageInput<'_>) -> Result<String, SweepError> {
     ))
 }
 
-fn scan(path: &Path, judge: &Judgement) -> Result<Scan, SweepError> {
-    let mut scan = Scan {
-        ranges: [(f64::INFINITY, f64::NEG_INFINITY); 5],
-        failed: Vec::new(),
-        examples: BTreeMap::new(),
-    };
-    for_each_record(path, |r| {
-        for (range, m) in scan.ranges.iter_mut().zip(&METRICS) {
-            if let Some(v) = (m.get)(&r).filter(|v| v.is_finite()) {
-                *range = (range.0.min(v), range.1.max(v));
-            }
-        }
-        if r.judge(judge) {
-            return;
-        }
-        let examples = scan.examples.entry(cause(&r)).or_default();
-        examples.push(r.run);
-        examples.sort_unstable();
-        examples.truncate(3);
-        let at = scan.failed.partition_point(|f| f.run < r.run);
-        if at < LISTED_FAILURES {
-            scan.failed.insert(at, r);
-            scan.failed.truncate(LISTED_FAILURES);
-        }
-    })?;
-    Ok(scan)
-}
-
 /// How the summary judged its runs.
 fn judgement(s: &Summary) -> Judgement {
     Judgement {
@@ -157,53 +71,6 @@ fn judgement(s: &Summary) -> Judgement {
         tolerance_deg: s.tolerance_deg,
         clearance_mm: s.clearance_mm,
     }
-}
-
-/// Why a run failed, as the summary counts it.
-fn cause(r: &RunRecord) -> String {
-    r.failure
-        .clone()
-        .unwrap_or_else(|| "out_of_tolerance".into())
-}
-
-/// The bins' range for a metric whose values lie in `(lo, hi)`: that range, widened when all
-/// values are equal.
-fn bin_range((lo, hi): (f64, f64)) -> (f64, f64) {
-    if lo > hi {
-        (0.0, 1.0)
-    } else if hi - lo <= 1e-12 * hi.abs().max(1e-12) {
-        let pad = (hi.abs() * 0.05).max(1e-9);
-        (lo - pad, hi + pad)
-    } else {
-        (lo, hi)
-    }
-}
-
-fn bin(path: &Path, judge: &Judgement, ranges: &[(f64, f64); 5]) -> Result<Bins, SweepError> {
-    let mut bins = Bins {
-        ok: [[0; BINS]; 5],
-        failed: [[0; BINS]; 5],
-        beyond: [0; 5],
-    };
-    for_each_record(path, |r| {
-        let success = r.judge(judge);
-        for (i, m) in METRICS.iter().enumerate() {
-            let Some(v) = (m.get)(&r).filter(|v| v.is_finite()) else {
-                continue;
-            };
-            let (lo, hi) = bin_range(ranges[i]);
-            let k = (((v - lo) / (hi - lo) * BINS as f64) as usize).min(BINS - 1);
-            if success {
-                bins.ok[i][k] += 1;
-            } else {
-                bins.failed[i][k] += 1;
-            }
-            if let Some((limit, above)) = (m.limit)(judge) {
-                bins.beyond[i] += u64::from(if above { v > limit } else { v < limit });
-            }
-        }
-    })?;
-    Ok(bins)
 }
 
 fn header(input: &SweepPageInput<'_>) -> String {
@@ -417,113 +284,5 @@ fn causes(s: &Summary, scan: &Scan) -> String {
             ("e.g. runs", "the smallest run indices"),
         ],
         rows,
-    )
-}
-
-/// `text` quoted for a POSIX shell where it needs it.
-fn shell_quote(text: &str) -> String {
-    if !text.is_empty()
-        && text
-            .bytes()
-            .all(|b| b.is_ascii_alphanumeric() || b"-_./:=+@,".contains(&b))
-    {
-        text.to_string()
-    } else {
-        format!("'{}'", text.replace('\'', "'\\''"))
-    }
-}
-
-/// Why a run failed: its error, or the limits it broke.
-fn why(r: &RunRecord, judge: &Judgement) -> String {
-    if let Some(e) = &r.error {
-        return e.clone();
-    }
-    let mut broke = Vec::new();
-    if !r.completed {
-        broke.push("not every step latched".to_string());
-    }
-    match r.max_landing_position_mm {
-        Some(v) if v > judge.tolerance_mm => broke.push(format!(
-            "landed {} mm off (tolerance {})",
-            num(v),
-            plain(judge.tolerance_mm)
-        )),
-        None => broke.push("no landing".into()),
-        _ => {}
-    }
-    if let Some(v) = r
-        .max_landing_orientation_deg
-        .filter(|v| *v > judge.tolerance_deg)
-    {
-        broke.push(format!(
-            "landed {} deg off (tolerance {})",
-            num(v),
-            plain(judge.tolerance_deg)
-        ));
-    }
-    if let Some(v) = r.min_clearance_mm.filter(|v| *v < judge.clearance_mm) {
-        broke.push(format!(
-            "came within {} mm of the station (margin {})",
-            num(v),
-            plain(judge.clearance_mm)
-        ));
-    }
-    if r.unexpected_contacts > 0 {
-        broke.push(format!("{} unexpected contacts", r.unexpected_contacts));
-    }
-    broke.join("; ")
-}
-
-fn failed_runs(input: &SweepPageInput<'_>, scan: &Scan) -> String {
-    if scan.failed.is_empty() {
-        return String::new();
-    }
-    let s = input.summary;
-    let judge = judgement(s);
-    let dir = input.replay_dir.trim_end_matches('/');
-    let runs = if dir.is_empty() {
-        RUNS.to_string()
-    } else {
-        format!("{dir}/{RUNS}")
-    };
-    let rows = scan.failed.iter().map(|r| {
-        let error: String = why(r, &judge).chars().take(240).collect();
-        let opt = |v: Option<f64>| v.map_or_else(|| "–".into(), num);
-        vec![
-            Cell::num(r.run.to_string()),
-            Cell::num(r.seed.to_string()),
-            Cell::text(format!("<code>{}</code>", escape(&cause(r)))),
-            Cell::num(r.failed_step.map_or_else(|| "–".into(), |s| s.to_string())),
-            Cell::num(opt(r.max_landing_position_mm)),
-            Cell::num(opt(r.min_clearance_mm)),
-            Cell::text(escape(&error)),
-            Cell::text(format!(
-                "<code class=\"replay\">walk --replay {}</code>",
-                escape(&shell_quote(&format!("{runs}:{}", r.run)))
-            )),
-        ]
-    });
-    let head = [
-        ("Run", ""),
-        ("Seed", ""),
-        ("Cause", ""),
-        ("Step", "the step that failed"),
-        ("Landing<span class=\"u\">mm</span>", "worst"),
-        ("Clearance<span class=\"u\">mm</span>", "smallest"),
-        ("Why", ""),
-        ("Replay", "run it as a single walk"),
-    ];
-    let failed = input.summary.runs - input.summary.successes;
-    let shown = if failed as usize > scan.failed.len() {
-        format!(
-            "The {} failed runs with the smallest indices, of {failed}.",
-            scan.failed.len()
-        )
-    } else {
-        format!("All {failed} failed runs.")
-    };
-    format!(
-        "<p>{shown} Replay one as a single walk (with frames and plots) with its command.</p>\n{}",
-        table("failed", &head, rows)
     )
 }
