@@ -10,7 +10,7 @@
 use mujoco_rs::prelude::*;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 
-use super::simulation::{body_pose_of, quat_wxyz};
+use super::placement::{body_pose_of, quat_wxyz};
 use super::{Sim, SimError};
 use crate::model::Foot;
 

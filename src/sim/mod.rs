@@ -6,12 +6,14 @@
 //! `mj_step` calls and replays), planning.
 
 mod clearance;
+mod encoders;
 mod error;
 mod home_clearance;
 mod latch;
 mod motion;
 mod perturb;
 mod physics_log;
+mod placement;
 mod probe;
 mod simulation;
 

@@ -8,7 +8,7 @@ use nalgebra::Isometry3;
 
 use super::clearance::Clearance;
 use super::latch::{weld_in_place, weld_load};
-use super::simulation::place_on;
+use super::placement::place_on;
 use super::{Sim, SimError};
 use crate::model::Foot;
 

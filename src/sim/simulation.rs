@@ -1,18 +1,20 @@
 //! `Sim`: owns the model's `MjData`, places and steps the arm, measures poses. Latching lives
-//! in [`super::latch`], planned-configuration probes in [`super::probe`].
+//! in [`super::latch`], planned-configuration probes in [`super::probe`], the joints in encoder
+//! terms in [`super::encoders`], placing the arm in a data in [`super::placement`].
 //!
 //! Architecture invariant: nothing outside `sim` holds the simulation's `MjData`; the probe and
-//! a replay (`replay.rs`) step data of their own on copies of the model, renderers draw
+//! a replay (`physics_log.rs`) step data of their own on copies of the model, renderers draw
 //! recorded states on theirs.
 
 use std::path::Path;
 use std::time::{Duration, Instant};
 
 use mujoco_rs::prelude::*;
-use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use super::clearance::{Clearance, GeomPairs};
 use super::perturb::{rotate_quat, Perturbation};
+use super::placement::{iso_from, place, place_on};
 use super::probe::Probe;
 use super::SimError;
 use crate::model::{load_mjcf, load_mjcf_str, Arm, ArmSpec, Foot, Socket, StationModel};
@@ -39,7 +41,7 @@ pub struct Sim {
     /// Socket latch poses as drawn (before any perturbation), world.
     nominal_sockets: Vec<Isometry3<f64>>,
     /// Encoder bias: measured = true + bias, rad, model order.
-    bias: Vec<f64>,
+    pub(super) bias: Vec<f64>,
     /// MuJoCo's warning counters after the last step.
     warnings: [i32; WARNING_NAMES.len()],
     /// Largest distance from a joint axis to a point of the arm's geoms, m.
@@ -48,55 +50,6 @@ pub struct Sim {
     physics: Duration,
     /// This simulation's identity among the process's (for [`super::record_physics`]).
     id: u64,
-}
-
-pub(crate) fn iso_from(pos: &[f64; 3], mat: &[f64; 9]) -> Isometry3<f64> {
-    let m = Matrix3::from_row_slice(mat);
-    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m));
-    Isometry3::from_parts(Translation3::new(pos[0], pos[1], pos[2]), rot)
-}
-
-pub(crate) fn quat_wxyz(q: &UnitQuaternion<f64>) -> [f64; 4] {
-    [q.w, q.i, q.j, q.k]
-}
-
-pub(crate) fn body_pose_of(data: &MjData<Box<MjModel>>, body: usize) -> Isometry3<f64> {
-    let p = data.xpos()[body];
-    let q = data.xquat()[body];
-    Isometry3::from_parts(
-        Translation3::new(p[0], p[1], p[2]),
-        UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])),
-    )
-}
-
-/// Writes the root pose and the arm's joint values (model order, true angles) into `qpos`.
-pub(crate) fn place(data: &mut MjData<Box<MjModel>>, arm: &Arm, root: &Isometry3<f64>, q: &[f64]) {
-    let adr = arm.root_qpos();
-    let quat = quat_wxyz(&root.rotation);
-    let qpos = data.qpos_mut();
-    qpos[adr..adr + 3].copy_from_slice(root.translation.vector.as_slice());
-    qpos[adr + 3..adr + 7].copy_from_slice(&quat);
-    for (j, v) in arm.joints().iter().zip(q) {
-        qpos[j.qpos_adr] = *v;
-    }
-}
-
-/// Places the arm kinematically with `base`'s latch site at `base_pose` (world), joints at `q`.
-/// Updates the poses only (`mj_kinematics`: bodies, geoms, sites), what a distance query or a
-/// weld needs; a step or `mj_forward` computes the rest.
-pub(crate) fn place_on(
-    data: &mut MjData<Box<MjModel>>,
-    arm: &Arm,
-    base: Foot,
-    base_pose: &Isometry3<f64>,
-    q: &[f64],
-) {
-    place(data, arm, &Isometry3::identity(), q);
-    data.kinematics();
-    let site = arm.foot(base).site;
-    let root_to_base = iso_from(&data.site_xpos()[site], &data.site_xmat()[site]);
-    place(data, arm, &(base_pose * root_to_base.inverse()), q);
-    data.kinematics();
 }
 
 impl Sim {
@@ -298,69 +251,6 @@ impl Sim {
         self.data.forward();
     }
 
-    /// Measured joint angles (encoder readings, bias included), radians, model order.
-    pub fn joint_positions(&self) -> Vec<f64> {
-        let qpos = self.data.qpos();
-        self.station
-            .arm
-            .joints()
-            .iter()
-            .zip(&self.bias)
-            .map(|(j, b)| qpos[j.qpos_adr] + b)
-            .collect()
-    }
-
-    /// Measured joint rates, rad/s, model order.
-    pub fn joint_velocities(&self) -> Vec<f64> {
-        let qvel = self.data.qvel();
-        self.station
-            .arm
-            .joints()
-            .iter()
-            .map(|j| qvel[j.dof_adr])
-            .collect()
-    }
-
-    /// Joint accelerations of the last step, rad/s², model order.
-    pub fn joint_accelerations(&self) -> Vec<f64> {
-        let qacc = self.data.qacc();
-        self.station
-            .arm
-            .joints()
-            .iter()
-            .map(|j| qacc[j.dof_adr])
-            .collect()
-    }
-
-    /// Commanded joint angles, in encoder terms like [`Sim::joint_positions`], radians.
-    pub fn command(&self) -> Vec<f64> {
-        let ctrl = self.data.ctrl();
-        self.station
-            .arm
-            .joints()
-            .iter()
-            .zip(&self.bias)
-            .map(|(j, b)| ctrl[j.servo.actuator] / j.servo.gear + b)
-            .collect()
-    }
-
-    /// Sets the servos' set-points, in encoder terms, radians (model order): the servo brings
-    /// the encoder reading (not the true angle) to `q`.
-    pub fn set_command(&mut self, q: &[f64]) {
-        let ctrl = self.data.ctrl_mut();
-        for ((j, v), b) in self.station.arm.joints().iter().zip(q).zip(&self.bias) {
-            ctrl[j.servo.actuator] = (v - b) * j.servo.gear;
-        }
-    }
-
-    /// Sets the set-points in true joint angles (no encoder bias).
-    fn command_true(&mut self, q: &[f64]) {
-        let ctrl = self.data.ctrl_mut();
-        for (j, v) in self.station.arm.joints().iter().zip(q) {
-            ctrl[j.servo.actuator] = v * j.servo.gear;
-        }
-    }
-
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
         self.data.time()
@@ -476,7 +366,7 @@ mod tests {
     use super::Sim;
     use crate::model::Foot;
     use crate::sim::{Perturbation, SimError};
-    use crate::test_support::{shipped, shipped_xml};
+    use crate::test_support::shipped;
 
     fn perturbation() -> Perturbation {
         Perturbation {
@@ -578,60 +468,5 @@ mod tests {
         sim.set_visual_quality(2, 512);
         let q = &sim.model().vis().quality;
         assert_eq!((q.offsamples, q.shadowsize), (2, 512));
-    }
-
-    #[test]
-    fn the_servos_bring_the_encoder_readings_to_the_command() {
-        // Geared servos, so that the gear's side of each conversion matters.
-        let xml = shipped_xml().replace(
-            r#"<position kp="40" kv="2.5" inheritrange="1"/>"#,
-            r#"<position kp="10" kv="1.25" gear="2"/>"#,
-        );
-        let mut sim = Sim::from_xml_str(&xml, &Default::default()).unwrap();
-        sim.perturb(&perturbation());
-        let s0 = sim.socket_index("s0").unwrap();
-        sim.reset_home(Foot::A, s0).unwrap();
-        // At home the servos hold where the arm is.
-        let (held, read) = (sim.command(), sim.joint_positions());
-        assert!(
-            held.iter().zip(&read).all(|(a, b)| (a - b).abs() < 1e-12),
-            "{held:?}"
-        );
-        let target: Vec<f64> = read.iter().map(|q| q + 0.05).collect();
-        sim.set_command(&target);
-        let back = sim.command();
-        assert!(
-            target.iter().zip(&back).all(|(a, b)| (a - b).abs() < 1e-12),
-            "{back:?}"
-        );
-        let mut fastest = 0.0f64;
-        for _ in 0..3000 {
-            sim.step_physics().unwrap();
-            let (qvel, qacc) = (sim.data.qvel(), sim.data.qacc());
-            for (j, (v, a)) in sim
-                .arm()
-                .joints()
-                .iter()
-                .zip(sim.joint_velocities().iter().zip(sim.joint_accelerations()))
-            {
-                assert_eq!((*v, a), (qvel[j.dof_adr], qacc[j.dof_adr]), "{}", j.name);
-            }
-            fastest = fastest.max(
-                sim.joint_velocities()
-                    .iter()
-                    .fold(0.0, |m, v| m.max(v.abs())),
-            );
-        }
-        assert_eq!(sim.joint_velocities().len(), sim.arm().dof());
-        assert!(fastest > 0.01, "the arm moved ({fastest} rad/s)");
-        let read = sim.joint_positions();
-        let worst = read
-            .iter()
-            .zip(&target)
-            .fold(0.0f64, |m, (r, t)| m.max((r - t).abs()));
-        assert!(
-            worst < 1e-3,
-            "encoder readings {worst} rad from the command"
-        );
     }
 }

@@ -1,0 +1,142 @@
+//! The arm's joints as a real arm's controller sees them: encoder readings (true angles plus
+//! the perturbation's bias), rates and accelerations, and the servos' set-points in the same
+//! encoder terms (the gear applied).
+
+use super::simulation::Sim;
+
+impl Sim {
+    /// Measured joint angles (encoder readings, bias included), radians, model order.
+    pub fn joint_positions(&self) -> Vec<f64> {
+        let qpos = self.data.qpos();
+        self.station
+            .arm
+            .joints()
+            .iter()
+            .zip(&self.bias)
+            .map(|(j, b)| qpos[j.qpos_adr] + b)
+            .collect()
+    }
+
+    /// Measured joint rates, rad/s, model order.
+    pub fn joint_velocities(&self) -> Vec<f64> {
+        let qvel = self.data.qvel();
+        self.station
+            .arm
+            .joints()
+            .iter()
+            .map(|j| qvel[j.dof_adr])
+            .collect()
+    }
+
+    /// Joint accelerations of the last step, rad/s², model order.
+    pub fn joint_accelerations(&self) -> Vec<f64> {
+        let qacc = self.data.qacc();
+        self.station
+            .arm
+            .joints()
+            .iter()
+            .map(|j| qacc[j.dof_adr])
+            .collect()
+    }
+
+    /// Commanded joint angles, in encoder terms like [`Sim::joint_positions`], radians.
+    pub fn command(&self) -> Vec<f64> {
+        let ctrl = self.data.ctrl();
+        self.station
+            .arm
+            .joints()
+            .iter()
+            .zip(&self.bias)
+            .map(|(j, b)| ctrl[j.servo.actuator] / j.servo.gear + b)
+            .collect()
+    }
+
+    /// Sets the servos' set-points, in encoder terms, radians (model order): the servo brings
+    /// the encoder reading (not the true angle) to `q`.
+    pub fn set_command(&mut self, q: &[f64]) {
+        let ctrl = self.data.ctrl_mut();
+        for ((j, v), b) in self.station.arm.joints().iter().zip(q).zip(&self.bias) {
+            ctrl[j.servo.actuator] = (v - b) * j.servo.gear;
+        }
+    }
+
+    /// Sets the set-points in true joint angles (no encoder bias).
+    pub(super) fn command_true(&mut self, q: &[f64]) {
+        let ctrl = self.data.ctrl_mut();
+        for (j, v) in self.station.arm.joints().iter().zip(q) {
+            ctrl[j.servo.actuator] = v * j.servo.gear;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::Foot;
+    use crate::sim::{Perturbation, Sim};
+    use crate::test_support::shipped_xml;
+
+    fn perturbation() -> Perturbation {
+        Perturbation {
+            seed: 9,
+            socket_position: 0.003,
+            socket_angle: 0.03,
+            joint_offset: 0.01,
+            gain_error: 0.1,
+        }
+    }
+
+    #[test]
+    fn the_servos_bring_the_encoder_readings_to_the_command() {
+        // Geared servos, so that the gear's side of each conversion matters.
+        let xml = shipped_xml().replace(
+            r#"<position kp="40" kv="2.5" inheritrange="1"/>"#,
+            r#"<position kp="10" kv="1.25" gear="2"/>"#,
+        );
+        let mut sim = Sim::from_xml_str(&xml, &Default::default()).unwrap();
+        sim.perturb(&perturbation());
+        let s0 = sim.socket_index("s0").unwrap();
+        sim.reset_home(Foot::A, s0).unwrap();
+        // At home the servos hold where the arm is.
+        let (held, read) = (sim.command(), sim.joint_positions());
+        assert!(
+            held.iter().zip(&read).all(|(a, b)| (a - b).abs() < 1e-12),
+            "{held:?}"
+        );
+        let target: Vec<f64> = read.iter().map(|q| q + 0.05).collect();
+        sim.set_command(&target);
+        let back = sim.command();
+        assert!(
+            target.iter().zip(&back).all(|(a, b)| (a - b).abs() < 1e-12),
+            "{back:?}"
+        );
+        let mut fastest = 0.0f64;
+        for _ in 0..3000 {
+            sim.step_physics().unwrap();
+            let (qvel, qacc) = (sim.data.qvel(), sim.data.qacc());
+            for (j, (v, a)) in sim
+                .arm()
+                .joints()
+                .iter()
+                .zip(sim.joint_velocities().iter().zip(sim.joint_accelerations()))
+            {
+                assert_eq!((*v, a), (qvel[j.dof_adr], qacc[j.dof_adr]), "{}", j.name);
+            }
+            fastest = fastest.max(
+                sim.joint_velocities()
+                    .iter()
+                    .fold(0.0, |m, v| m.max(v.abs())),
+            );
+        }
+        assert_eq!(sim.joint_velocities().len(), sim.arm().dof());
+        assert!(fastest > 0.01, "the arm moved ({fastest} rad/s)");
+        let read = sim.joint_positions();
+        let worst = read
+            .iter()
+            .zip(&target)
+            .fold(0.0f64, |m, (r, t)| m.max((r - t).abs()));
+        assert!(
+            worst < 1e-3,
+            "encoder readings {worst} rad from the command"
+        );
+    }
+}
