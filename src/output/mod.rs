@@ -4,6 +4,7 @@
 //! Owns: every file a run writes, and the rule that no file this tool did not write is ever
 //! deleted or overwritten. Must not touch: MuJoCo, planning.
 
+mod admission;
 mod confine;
 mod created_paths;
 mod error;
@@ -13,6 +14,7 @@ mod lock;
 mod manifest;
 pub mod page;
 mod plots;
+mod replacement;
 mod report;
 mod telemetry;
 
