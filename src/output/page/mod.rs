@@ -9,6 +9,7 @@
 //! the page through it).
 
 pub(crate) mod html;
+mod step_table;
 pub(crate) mod svg;
 mod walk_files;
 mod walk_page;
