@@ -55,6 +55,76 @@ impl<S> Ord for Entry<S> {
     }
 }
 
+/// The search's state: every seen state's best label, the settled states, the queue.
+struct Search<S, P> {
+    /// Best known label of every seen state: (steps, travel, parent, payload).
+    best: HashMap<S, (usize, f64, Option<S>, P)>,
+    /// Settled states, in the order they were settled.
+    settled: Vec<S>,
+    done: HashMap<S, ()>,
+    heap: BinaryHeap<Entry<S>>,
+    seq: usize,
+}
+
+impl<S: Clone + Eq + Hash, P: Clone> Search<S, P> {
+    /// A search with only `start` (and its `payload`) queued.
+    fn new(start: S, payload: P) -> Self {
+        let mut search = Search {
+            best: HashMap::new(),
+            settled: Vec::new(),
+            done: HashMap::new(),
+            heap: BinaryHeap::new(),
+            seq: 0,
+        };
+        search.best.insert(start.clone(), (0, 0.0, None, payload));
+        search.heap.push(Entry {
+            steps: 0,
+            travel: 0.0,
+            state: start,
+            seq: 0,
+        });
+        search
+    }
+
+    /// The path to the settled `state` through the parents of the best labels, start first.
+    fn path_to(&self, state: S) -> Vec<(S, P)> {
+        let mut states = Vec::new();
+        let mut cur = Some(state);
+        while let Some(s) = cur {
+            let (_, _, parent, p) = self.best[&s].clone();
+            states.push((s, p));
+            cur = parent;
+        }
+        states.reverse();
+        states
+    }
+
+    /// Labels `next` through `state` with `(steps, travel)` and queues it, when that is better
+    /// than its best label so far (and it is not settled).
+    fn relax(&mut self, state: &S, next: S, label: (usize, f64), payload: P) {
+        if self.done.contains_key(&next) {
+            return;
+        }
+        let better = self
+            .best
+            .get(&next)
+            .is_none_or(|(s, t, _, _)| (label.0, label.1) < (*s, *t));
+        if better {
+            self.best.insert(
+                next.clone(),
+                (label.0, label.1, Some(state.clone()), payload),
+            );
+            self.seq += 1;
+            self.heap.push(Entry {
+                steps: label.0,
+                travel: label.1,
+                state: next,
+                seq: self.seq,
+            });
+        }
+    }
+}
+
 /// Finds the cheapest route from `start` (with `payload`) to any state where `is_goal` holds.
 /// `successors(state, payload)` lists `(next, edge cost ≥ 0, next payload)`.
 /// `max_steps` bounds the search depth.
@@ -71,42 +141,22 @@ where
     G: Fn(&S) -> bool,
     F: FnMut(&S, &P) -> Vec<(S, f64, P)>,
 {
-    // Best known label of every seen state: (steps, travel, parent, payload).
-    let mut best: HashMap<S, (usize, f64, Option<S>, P)> = HashMap::new();
-    let mut settled: Vec<S> = Vec::new();
-    let mut done: HashMap<S, ()> = HashMap::new();
-    let mut heap = BinaryHeap::new();
-    let mut seq = 0;
-    best.insert(start.clone(), (0, 0.0, None, payload));
-    heap.push(Entry {
-        steps: 0,
-        travel: 0.0,
-        state: start,
-        seq,
-    });
+    let mut search = Search::new(start, payload);
     while let Some(Entry {
         steps,
         travel,
         state,
         ..
-    }) = heap.pop()
+    }) = search.heap.pop()
     {
-        if done.contains_key(&state) {
+        if search.done.contains_key(&state) {
             continue;
         }
-        done.insert(state.clone(), ());
-        settled.push(state.clone());
+        search.done.insert(state.clone(), ());
+        search.settled.push(state.clone());
         if is_goal(&state) {
-            let mut states = Vec::new();
-            let mut cur = Some(state);
-            while let Some(s) = cur {
-                let (_, _, parent, p) = best[&s].clone();
-                states.push((s, p));
-                cur = parent;
-            }
-            states.reverse();
             return Ok(Route {
-                states,
+                states: search.path_to(state),
                 steps,
                 travel,
             });
@@ -114,31 +164,14 @@ where
         if steps >= max_steps {
             continue;
         }
-        let payload = best[&state].3.clone();
+        let payload = search.best[&state].3.clone();
         for (next, cost, next_payload) in successors(&state, &payload) {
-            if done.contains_key(&next) {
-                continue;
-            }
-            let label = (steps + 1, travel + cost);
-            let better = best
-                .get(&next)
-                .is_none_or(|(s, t, _, _)| (label.0, label.1) < (*s, *t));
-            if better {
-                best.insert(
-                    next.clone(),
-                    (label.0, label.1, Some(state.clone()), next_payload),
-                );
-                seq += 1;
-                heap.push(Entry {
-                    steps: label.0,
-                    travel: label.1,
-                    state: next,
-                    seq,
-                });
-            }
+            search.relax(&state, next, (steps + 1, travel + cost), next_payload);
         }
     }
-    Err(NoRoute { reachable: settled })
+    Err(NoRoute {
+        reachable: search.settled,
+    })
 }
 
 #[cfg(test)]
