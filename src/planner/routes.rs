@@ -137,6 +137,64 @@ pub struct RouteGoal<'a> {
     pub max_steps: usize,
 }
 
+/// The edges of a goal route's search, found on demand: each a step planned and checked from
+/// the stance its best path reached, within the budget.
+struct Edges<'a, 'b, 'c> {
+    planner: &'a dyn StepPlanner,
+    sim: &'a mut Sim,
+    ctx: &'a StepContext<'c>,
+    budget: &'a mut Budget<'b>,
+    /// The sockets steps may use.
+    allowed: &'a [usize],
+    /// Every socket's position as drawn, world, m.
+    positions: Vec<nalgebra::Vector3<f64>>,
+    /// The arm's span from a foot, m.
+    reach: f64,
+    /// The budget's error, once it ran out.
+    out_of_time: Option<PlanError>,
+    /// Stances expanded so far.
+    settled: usize,
+}
+
+impl Edges<'_, '_, '_> {
+    /// The steps from stance `k` (its `stance`), each with its travel and the stance it ends in.
+    fn from(&mut self, k: &Key, stance: &Stance) -> Vec<(Key, f64, Payload)> {
+        self.settled += 1;
+        let mut out = Vec::new();
+        for &t in self.allowed {
+            // Not where the base stands, not back where the swing foot came from, and not
+            // beyond the arm's span.
+            if t == k.0
+                || Some(t) == k.2
+                || (self.positions[t] - self.positions[k.0]).norm() > self.reach
+                || self.out_of_time.is_some()
+            {
+                continue;
+            }
+            if let Err(e) = self.budget.check() {
+                self.out_of_time = Some(e);
+                continue;
+            }
+            let base_pose = self.sim.nominal_socket_pose(k.0);
+            let step = plan_checked(
+                self.planner,
+                self.sim,
+                self.ctx,
+                stance,
+                &base_pose,
+                t,
+                None,
+            );
+            self.budget.tick(self.settled);
+            if let Ok(step) = step {
+                let next = step.next.clone();
+                out.push((next.key(), step.travel, (next, Some(Rc::new(step)))));
+            }
+        }
+        out
+    }
+}
+
 /// The shortest route (fewest steps, then least joint travel) from `start` to a stance whose
 /// base is on socket `goal.socket`, over steps between the allowed sockets. Each edge is
 /// planned on nominal socket poses from the stance its best path reached, once.
@@ -157,44 +215,26 @@ pub fn plan_to_goal(
         .map(|s| sim.nominal_socket_pose(s).translation.vector)
         .collect();
     let reach = sim.arm().chain(start.base).reach_bound();
-    let mut out_of_time: Option<PlanError> = None;
-    let mut settled = 0usize;
-    let successors = |k: &Key, (stance, _): &Payload| -> Vec<(Key, f64, Payload)> {
-        settled += 1;
-        let mut out = Vec::new();
-        for &t in allowed {
-            // Not where the base stands, not back where the swing foot came from, and not
-            // beyond the arm's span.
-            if t == k.0
-                || Some(t) == k.2
-                || (positions[t] - positions[k.0]).norm() > reach
-                || out_of_time.is_some()
-            {
-                continue;
-            }
-            if let Err(e) = budget.check() {
-                out_of_time = Some(e);
-                continue;
-            }
-            let base_pose = sim.nominal_socket_pose(k.0);
-            let step = plan_checked(planner, sim, ctx, stance, &base_pose, t, None);
-            budget.tick(settled);
-            if let Ok(step) = step {
-                let next = step.next.clone();
-                out.push((next.key(), step.travel, (next, Some(Rc::new(step)))));
-            }
-        }
-        out
+    let mut edges = Edges {
+        planner,
+        sim,
+        ctx,
+        budget,
+        allowed,
+        positions,
+        reach,
+        out_of_time: None,
+        settled: 0,
     };
     let route = shortest_route(
         start.key(),
         (start.clone(), None),
         |k| k.0 == goal,
-        successors,
+        |k: &Key, (stance, _): &Payload| edges.from(k, stance),
         max_steps,
     );
     let reachable = |e: &NoRoute<Key>| dedup(e.reachable.iter().map(|k| k.0));
-    match (route, out_of_time) {
+    match (route, edges.out_of_time) {
         (Ok(route), _) => Ok(route
             .states
             .into_iter()
