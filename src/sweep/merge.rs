@@ -120,18 +120,7 @@ pub fn merge(cfg: &MergeConfig) -> Result<MergeOutcome, SweepError> {
     let missing = provenance.runs - check.count();
     let mut notes = Vec::new();
     if missing > 0 {
-        let first = (0..provenance.runs).find(|&r| !check.seen(r)).unwrap_or(0);
-        if !cfg.allow_partial {
-            return Err(SweepError::MissingRuns {
-                missing,
-                runs: provenance.runs,
-                first,
-            });
-        }
-        notes.push(format!(
-            "partial merge: {missing} of {} runs are missing (e.g. run {first})",
-            provenance.runs
-        ));
+        notes.push(partial(cfg, &provenance, &check, missing)?);
     }
     if cfg.verify > 0 {
         let shards: Vec<(PathBuf, Shard)> =
@@ -141,6 +130,43 @@ pub fn merge(cfg: &MergeConfig) -> Result<MergeOutcome, SweepError> {
             "verified: {n} records chosen from the sweep's seed replay to their records bit for bit"
         ));
     }
+    let summary = write_merged(cfg, &shards, provenance, &mut notes)?;
+    Ok(MergeOutcome {
+        summary,
+        missing,
+        notes,
+    })
+}
+
+/// The note of a merge with `missing` runs, or the error when partial merges are not allowed.
+fn partial(
+    cfg: &MergeConfig,
+    provenance: &Provenance,
+    check: &RecordCheck,
+    missing: u64,
+) -> Result<String, SweepError> {
+    let first = (0..provenance.runs).find(|&r| !check.seen(r)).unwrap_or(0);
+    if !cfg.allow_partial {
+        return Err(SweepError::MissingRuns {
+            missing,
+            runs: provenance.runs,
+            first,
+        });
+    }
+    Ok(format!(
+        "partial merge: {missing} of {} runs are missing (e.g. run {first})",
+        provenance.runs
+    ))
+}
+
+/// The merge's folder written: `runs.jsonl` concatenated, `sweep.json`, the summary judged as
+/// `cfg` asks (noted in `notes` when not at the sweep's own tolerances), the page.
+fn write_merged(
+    cfg: &MergeConfig,
+    shards: &[Shard],
+    provenance: Provenance,
+    notes: &mut Vec<String>,
+) -> Result<Summary, SweepError> {
     let mut folder = OutputFolder::open(
         &cfg.out,
         RunKind::Merge,
@@ -154,8 +180,23 @@ pub fn merge(cfg: &MergeConfig) -> Result<MergeOutcome, SweepError> {
         &[],
     )?;
     let runs_path = folder.path(RUNS)?;
-    concatenate(&cfg.shards, &shards, &provenance, &runs_path)
+    concatenate(&cfg.shards, shards, &provenance, &runs_path)
         .map_err(|e| failed(&mut folder, e))?;
+    let judge = judgement(cfg, &provenance, notes);
+    let sweep_json =
+        serde_json::to_string_pretty(&provenance).map_err(|e| io_at(SWEEP_JSON)(e.into()))? + "\n";
+    folder.write_atomic(SWEEP_JSON, sweep_json.as_bytes())?;
+    let summary = summarize(&runs_path, provenance, &judge)?;
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| io_at(SUMMARY)(e.into()))? + "\n";
+    folder.write_atomic(SUMMARY, text.as_bytes())?;
+    write_page(&mut folder, &summary, &runs_path, &cfg.out, notes, true)?;
+    folder.finish(RunState::Complete)?;
+    Ok(summary)
+}
+
+/// The tolerances the merged summary is judged at: `cfg`'s, else the sweep's; a note in
+/// `notes` when they differ from the sweep's.
+fn judgement(cfg: &MergeConfig, provenance: &Provenance, notes: &mut Vec<String>) -> Judgement {
     let judge = Judgement {
         tolerance_mm: cfg.tolerance_mm.unwrap_or(provenance.tolerance_mm),
         tolerance_deg: cfg.tolerance_deg.unwrap_or(provenance.tolerance_deg),
@@ -172,19 +213,7 @@ pub fn merge(cfg: &MergeConfig) -> Result<MergeOutcome, SweepError> {
             provenance.tolerance_deg
         ));
     }
-    let sweep_json =
-        serde_json::to_string_pretty(&provenance).map_err(|e| io_at(SWEEP_JSON)(e.into()))? + "\n";
-    folder.write_atomic(SWEEP_JSON, sweep_json.as_bytes())?;
-    let summary = summarize(&runs_path, provenance, &judge)?;
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| io_at(SUMMARY)(e.into()))? + "\n";
-    folder.write_atomic(SUMMARY, text.as_bytes())?;
-    write_page(&mut folder, &summary, &runs_path, &cfg.out, &notes, true)?;
-    folder.finish(RunState::Complete)?;
-    Ok(MergeOutcome {
-        summary,
-        missing,
-        notes,
-    })
+    judge
 }
 
 /// Calls `f(path, line, record, bytes)` for every record of every shard, each checked against
