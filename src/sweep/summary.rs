@@ -86,56 +86,82 @@ const METRICS: [Metric; 5] = [
     |r| r.min_clearance_mm,
 ];
 
+/// The first pass's counts: runs, their outcomes, and the values of each metric.
+#[derive(Default)]
+struct Counts {
+    runs: u64,
+    successes: u64,
+    completed: u64,
+    failures: BTreeMap<String, u64>,
+    /// Runs with a value of each metric.
+    values: [u64; METRICS.len()],
+}
+
+/// Counts the records of `path`, judged by `judge`.
+fn count(path: &Path, judge: &Judgement) -> Result<Counts, SweepError> {
+    let mut c = Counts::default();
+    for_each_record(path, |r| {
+        c.runs += 1;
+        c.successes += u64::from(r.judge(judge));
+        c.completed += u64::from(r.completed);
+        if !r.judge(judge) {
+            let kind = r
+                .failure
+                .clone()
+                .unwrap_or_else(|| "out_of_tolerance".into());
+            *c.failures.entry(kind).or_insert(0) += 1;
+        }
+        for (n, m) in c.values.iter_mut().zip(METRICS) {
+            *n += u64::from(m(&r).is_some());
+        }
+    })?;
+    Ok(c)
+}
+
+/// Metric `i`'s median, 95th percentile and maximum (for the clearance, the last metric: the
+/// median, 5th percentile and minimum) over its `n` values in `path`; `None` without values.
+fn distribution(path: &Path, i: usize, n: u64) -> Result<Option<[f64; 3]>, SweepError> {
+    if n == 0 {
+        return Ok(None);
+    }
+    let low = i == 4;
+    let ranks = if low {
+        [nearest_rank(0.5, n), nearest_rank(0.05, n), 0]
+    } else {
+        [nearest_rank(0.5, n), nearest_rank(0.95, n), n - 1]
+    };
+    let mut err = None;
+    let got = select(&ranks, |f| {
+        if let Err(e) = for_each_record(path, |r| {
+            if let Some(v) = METRICS[i](&r) {
+                f(v)
+            }
+        }) {
+            err = Some(e);
+        }
+    });
+    if let Some(e) = err {
+        return Err(e);
+    }
+    Ok(Some([got[0], got[1], got[2]]))
+}
+
 /// Summarises the records of `path`, judged by `judge`.
 pub fn summarize(
     path: &Path,
     provenance: Provenance,
     judge: &Judgement,
 ) -> Result<Summary, SweepError> {
-    let (mut runs, mut successes, mut completed) = (0u64, 0u64, 0u64);
-    let mut failures = BTreeMap::new();
-    let mut counts = [0u64; METRICS.len()];
-    for_each_record(path, |r| {
-        runs += 1;
-        successes += u64::from(r.judge(judge));
-        completed += u64::from(r.completed);
-        if !r.judge(judge) {
-            let kind = r
-                .failure
-                .clone()
-                .unwrap_or_else(|| "out_of_tolerance".into());
-            *failures.entry(kind).or_insert(0) += 1;
-        }
-        for (c, m) in counts.iter_mut().zip(METRICS) {
-            *c += u64::from(m(&r).is_some());
-        }
-    })?;
+    let Counts {
+        runs,
+        successes,
+        completed,
+        failures,
+        values,
+    } = count(path, judge)?;
     let mut dists: Vec<Option<[f64; 3]>> = Vec::new();
-    for (i, &n) in counts.iter().enumerate() {
-        if n == 0 {
-            dists.push(None);
-            continue;
-        }
-        let low = i == 4;
-        let ranks = if low {
-            [nearest_rank(0.5, n), nearest_rank(0.05, n), 0]
-        } else {
-            [nearest_rank(0.5, n), nearest_rank(0.95, n), n - 1]
-        };
-        let mut err = None;
-        let got = select(&ranks, |f| {
-            if let Err(e) = for_each_record(path, |r| {
-                if let Some(v) = METRICS[i](&r) {
-                    f(v)
-                }
-            }) {
-                err = Some(e);
-            }
-        });
-        if let Some(e) = err {
-            return Err(e);
-        }
-        dists.push(Some([got[0], got[1], got[2]]));
+    for (i, &n) in values.iter().enumerate() {
+        dists.push(distribution(path, i, n)?);
     }
     let high = |d: Option<[f64; 3]>| d.map(|[median, p95, max]| Distribution { median, p95, max });
     Ok(Summary {
