@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -131,20 +132,12 @@ where
     root.present().map_err(err)
 }
 
-fn draw_panel<DB: DrawingBackend>(
-    area: DrawingArea<DB, Shift>,
-    span: &StepSpan,
-    names: &[String],
-    pts: &[&Sample],
-    quantity: Quantity,
-    caption: Option<String>,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
-where
-    DB::ErrorType: 'static,
-{
+/// The range of `quantity` over `pts`, measured and commanded, every joint; `(-1, 1)` when it
+/// has no finite value.
+fn value_range(pts: &[&Sample], joints: usize, quantity: Quantity) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for s in pts {
-        for j in 0..names.len() {
+        for j in 0..joints {
             for which in 0..2 {
                 let v = quantity.of(s, which, j);
                 if v.is_finite() {
@@ -157,6 +150,21 @@ where
     if !lo.is_finite() {
         (lo, hi) = (-1.0, 1.0);
     }
+    (lo, hi)
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: DrawingArea<DB, Shift>,
+    span: &StepSpan,
+    names: &[String],
+    pts: &[&Sample],
+    quantity: Quantity,
+    caption: Option<String>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB::ErrorType: 'static,
+{
+    let (lo, hi) = value_range(pts, names.len(), quantity);
     let pad = ((hi - lo) * 0.05).max(1.0);
     let mut builder = ChartBuilder::on(&area);
     if let Some(c) = caption {
@@ -173,6 +181,29 @@ where
         .y_desc(quantity.label())
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
+    draw_joint_lines(&mut chart, names, pts, quantity)?;
+    if matches!(quantity, Quantity::Position) {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 12))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// Each joint's line in `chart`: measured solid (labelled with its name), commanded dashed.
+fn draw_joint_lines<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    names: &[String],
+    pts: &[&Sample],
+    quantity: Quantity,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB::ErrorType: 'static,
+{
     for (j, name) in names.iter().enumerate() {
         let color = COLORS[j % COLORS.len()];
         chart
@@ -190,15 +221,6 @@ where
             4,
             color.stroke_width(1),
         ))?;
-    }
-    if matches!(quantity, Quantity::Position) {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 12))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()?;
     }
     Ok(())
 }
