@@ -70,6 +70,44 @@ pub struct FfmpegPipe {
     finished: bool,
 }
 
+/// The ffmpeg command line of [`FfmpegPipe::start`]: raw RGB `width` × `height` frames at
+/// `fps` on standard input, H.264 MP4 in `out`, standard error piped.
+fn ffmpeg_command(ffmpeg: &Path, out: &Path, width: u32, height: u32, fps: f64) -> Command {
+    let mut cmd = Command::new(ffmpeg);
+    cmd.args([
+        "-hide_banner",
+        "-loglevel",
+        "error",
+        "-y",
+        "-f",
+        "rawvideo",
+        "-pix_fmt",
+        "rgb24",
+    ])
+    .args([
+        "-s",
+        &format!("{width}x{height}"),
+        "-r",
+        &format!("{fps}"),
+        "-i",
+        "-",
+    ])
+    .args([
+        "-vf",
+        "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+        "-c:v",
+        "libx264",
+        "-pix_fmt",
+        "yuv420p",
+    ])
+    .args(["-movflags", "+faststart"])
+    .arg(out)
+    .stdin(Stdio::piped())
+    .stdout(Stdio::null())
+    .stderr(Stdio::piped());
+    cmd
+}
+
 impl FfmpegPipe {
     /// Starts `ffmpeg` writing `out` from `width` × `height` frames at `fps`, watched with
     /// the progress `timeout`. Odd sizes are padded to even ones (H.264 with yuv420p needs
@@ -86,38 +124,7 @@ impl FfmpegPipe {
             path: ffmpeg.to_path_buf(),
             message,
         };
-        let mut child = Command::new(ffmpeg)
-            .args([
-                "-hide_banner",
-                "-loglevel",
-                "error",
-                "-y",
-                "-f",
-                "rawvideo",
-                "-pix_fmt",
-                "rgb24",
-            ])
-            .args([
-                "-s",
-                &format!("{width}x{height}"),
-                "-r",
-                &format!("{fps}"),
-                "-i",
-                "-",
-            ])
-            .args([
-                "-vf",
-                "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                "-c:v",
-                "libx264",
-                "-pix_fmt",
-                "yuv420p",
-            ])
-            .args(["-movflags", "+faststart"])
-            .arg(out)
-            .stdin(Stdio::piped())
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
+        let mut child = ffmpeg_command(ffmpeg, out, width, height, fps)
             .spawn()
             .map_err(|e| fail(format!("cannot start it: {e}")))?;
         let stderr = PipeTail::drain(child.stderr.take());
