@@ -225,7 +225,6 @@ impl ScenarioFile {
     /// `cfg` in the file's layout, every key with a value (optional features left out), the
     /// model path written as `model` (already relative to the file, if the caller wants).
     pub fn from_config(cfg: &WalkConfig, model: PathBuf, render: bool) -> Self {
-        let (s, f, c) = (&cfg.step, &cfg.safety, &cfg.capture);
         let (goal_socket, route) = match &cfg.goal {
             Goal::Socket(g) => (Some(g.clone()), None),
             Goal::Route(r) => (None, Some(r.clone())),
@@ -248,34 +247,12 @@ impl ScenarioFile {
                 socket: goal_socket,
                 route,
             }),
-            step: Some(StepSection {
-                lift_m: Some(s.lift_m),
-                approach_m: Some(s.approach_m),
-                line_speed_m_s: Some(s.line_speed_m_s),
-                profile: Some(s.profile),
-                joint_velocity_rad_s: Some(s.joint_velocity_rad_s),
-                joint_acceleration_rad_s2: Some(s.joint_acceleration_rad_s2),
-                transfer: Some(s.transfer),
-                blend_acceleration_rad_s2: Some(s.blend_acceleration_rad_s2),
-                settle_s: Some(s.settle_s),
-                hold_s: Some(s.hold_s),
-            }),
+            step: Some(StepSection::from_config(cfg)),
             planning: Some(PlanningSection {
                 budget_s: Some(cfg.planning_budget_s),
             }),
-            safety: Some(SafetySection {
-                clearance_mm: Some(f.clearance_m * 1000.0),
-                self_clearance_mm: Some(f.self_clearance_m * 1000.0),
-                via_heights_m: Some(f.via_heights_m.clone()),
-            }),
-            capture: Some(CaptureSection {
-                position_mm: Some(c.position_m * 1000.0),
-                orientation_deg: Some(c.orientation_rad.to_degrees()),
-                retries: Some(c.retries),
-                correction_range_mm: Some(c.correction_range_m * 1000.0),
-                correction_range_deg: Some(c.correction_range_rad.to_degrees()),
-                look_s: Some(c.look_s),
-            }),
+            safety: Some(SafetySection::from_config(cfg)),
+            capture: Some(CaptureSection::from_config(cfg)),
             perturb: cfg.perturb.map(|p| PerturbSection {
                 seed: Some(p.seed),
                 socket_position_mm: Some(p.socket_position * 1000.0),
@@ -288,6 +265,52 @@ impl ScenarioFile {
                 torque_nm: cfg.magnet.torque_nm,
             }),
             output: Some(OutputSection::from_config(cfg, render)),
+        }
+    }
+}
+
+impl StepSection {
+    /// `cfg`'s `[step]`, every key with a value.
+    fn from_config(cfg: &WalkConfig) -> Self {
+        let s = &cfg.step;
+        StepSection {
+            lift_m: Some(s.lift_m),
+            approach_m: Some(s.approach_m),
+            line_speed_m_s: Some(s.line_speed_m_s),
+            profile: Some(s.profile),
+            joint_velocity_rad_s: Some(s.joint_velocity_rad_s),
+            joint_acceleration_rad_s2: Some(s.joint_acceleration_rad_s2),
+            transfer: Some(s.transfer),
+            blend_acceleration_rad_s2: Some(s.blend_acceleration_rad_s2),
+            settle_s: Some(s.settle_s),
+            hold_s: Some(s.hold_s),
+        }
+    }
+}
+
+impl SafetySection {
+    /// `cfg`'s `[safety]`, every key with a value.
+    fn from_config(cfg: &WalkConfig) -> Self {
+        let f = &cfg.safety;
+        SafetySection {
+            clearance_mm: Some(f.clearance_m * 1000.0),
+            self_clearance_mm: Some(f.self_clearance_m * 1000.0),
+            via_heights_m: Some(f.via_heights_m.clone()),
+        }
+    }
+}
+
+impl CaptureSection {
+    /// `cfg`'s `[capture]`, every key with a value.
+    fn from_config(cfg: &WalkConfig) -> Self {
+        let c = &cfg.capture;
+        CaptureSection {
+            position_mm: Some(c.position_m * 1000.0),
+            orientation_deg: Some(c.orientation_rad.to_degrees()),
+            retries: Some(c.retries),
+            correction_range_mm: Some(c.correction_range_m * 1000.0),
+            correction_range_deg: Some(c.correction_range_rad.to_degrees()),
+            look_s: Some(c.look_s),
         }
     }
 }
