@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use stationarm::config::{bounds, Goal, Scenario, WalkConfig};
+use stationarm::config::{bounds, FrameSettings, Goal, Scenario, WalkConfig};
 use stationarm::exec::{run_walk_with, ProgressEvent};
 use stationarm::media::{camera_names, AUTO_CAMERA, FOLLOW_CAMERA, ROUTE_CAMERA};
 use stationarm::output::file_names::{PLOTS, REPORT, TELEMETRY};
@@ -55,6 +55,30 @@ fn config(args: &WalkArgs, scenario: Scenario) -> Result<WalkConfig> {
     let mut cfg = scenario.walk;
     cfg.output.scenario = Some(scenario.path.display().to_string());
     let mut frames = scenario.frames;
+    apply_walk_options(args, &mut cfg)?;
+    if let Some(o) = &args.out {
+        cfg.output.dir = Some(o.clone());
+    }
+    cfg.output.force = args.force;
+    apply_frame_options(args, &mut frames)?;
+    if let Some(v) = args.max_frames {
+        cfg.output.max_frames = flag("--max-frames", "output.max_frames", v as f64)? as u64;
+    }
+    if let Some(v) = args.max_output_mib {
+        cfg.output.max_output_bytes =
+            (flag("--max-output-mib", "output.max_output_mib", v)? * 1048576.0) as u64;
+    }
+    cfg.output.video |= args.video;
+    cfg.output.plots &= !args.no_plots;
+    cfg.output.page &= !args.no_page;
+    cfg.output.frames = (scenario.render && !args.no_render).then_some(frames);
+    cfg.output.command_line = std::env::args().collect();
+    Ok(cfg)
+}
+
+/// The options of the walk itself: model, route or goal, start, profile, transfer, planning
+/// budget.
+fn apply_walk_options(args: &WalkArgs, cfg: &mut WalkConfig) -> Result<()> {
     if let Some(m) = &args.model {
         cfg.model = m.clone();
     }
@@ -80,10 +104,11 @@ fn config(args: &WalkArgs, scenario: Scenario) -> Result<WalkConfig> {
     if let Some(v) = args.planning_budget {
         cfg.planning_budget_s = flag("--planning-budget", "planning.budget_s", v)?;
     }
-    if let Some(o) = &args.out {
-        cfg.output.dir = Some(o.clone());
-    }
-    cfg.output.force = args.force;
+    Ok(())
+}
+
+/// The options of the frames: rate, size, renderers, camera, quality, compression.
+fn apply_frame_options(args: &WalkArgs, frames: &mut FrameSettings) -> Result<()> {
     if let Some(v) = args.fps {
         frames.fps = flag("--fps", "output.fps", v)?;
     }
@@ -103,19 +128,7 @@ fn config(args: &WalkArgs, scenario: Scenario) -> Result<WalkConfig> {
         frames.quality = args.quality;
     }
     frames.compression = args.png_compression.unwrap_or(frames.compression);
-    if let Some(v) = args.max_frames {
-        cfg.output.max_frames = flag("--max-frames", "output.max_frames", v as f64)? as u64;
-    }
-    if let Some(v) = args.max_output_mib {
-        cfg.output.max_output_bytes =
-            (flag("--max-output-mib", "output.max_output_mib", v)? * 1048576.0) as u64;
-    }
-    cfg.output.video |= args.video;
-    cfg.output.plots &= !args.no_plots;
-    cfg.output.page &= !args.no_page;
-    cfg.output.frames = (scenario.render && !args.no_render).then_some(frames);
-    cfg.output.command_line = std::env::args().collect();
-    Ok(cfg)
+    Ok(())
 }
 
 fn list_cameras(cfg: &WalkConfig) -> Result<()> {
