@@ -44,8 +44,8 @@ fn sweep_bounds(args: &SweepArgs, scenario: &Scenario) -> Result<Bounds> {
     })
 }
 
-/// Runs `walk sweep`.
-pub fn sweep(args: SweepArgs) -> Result<()> {
+/// The sweep `args` ask for, every option checked.
+fn sweep_config(args: &SweepArgs) -> Result<SweepConfig> {
     let path = resolve_scenario(args.scenario.clone());
     // Loaded from its absolute path, so the model and the files it reads are recorded as the
     // same paths whatever the working folder of a later resume, merge or replay.
@@ -63,8 +63,8 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
         Some(t) => flag("--threads", "--threads", t as f64)? as usize,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let cfg = SweepConfig {
-        bounds: sweep_bounds(&args, &scenario)?,
+    Ok(SweepConfig {
+        bounds: sweep_bounds(args, &scenario)?,
         walk: scenario.walk,
         scenario: path,
         scenario_sha256: scenario.sha256,
@@ -78,7 +78,13 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
         force: args.force,
         resume: args.resume,
         command_line: std::env::args().collect(),
-    };
+    })
+}
+
+/// Runs `walk sweep`.
+pub fn sweep(args: SweepArgs) -> Result<()> {
+    let cfg = sweep_config(&args)?;
+    let (shard, threads) = (cfg.shard, cfg.threads);
     let started = std::time::Instant::now();
     let terminal = std::io::stderr().is_terminal();
     let outcome = run_sweep(&cfg, &|done, total| {
