@@ -11,7 +11,7 @@ use anyhow::Result;
 use mujoco_rs::prelude::*;
 use stationarm::config::WalkConfig;
 use stationarm::exec::run_walk;
-use stationarm::sim::record_physics;
+use stationarm::sim::{record_physics, PhysicsLog};
 
 use crate::{goal, median, model};
 
@@ -40,17 +40,26 @@ fn bare_loop_with(steps: usize, weld: Option<&str>) -> Result<f64> {
     Ok(t.elapsed().as_secs_f64())
 }
 
-/// Prints the stepping figures; returns the bare loop's seconds for the walk's step count.
-pub fn report(quick: bool) -> Result<f64> {
-    let cfg = WalkConfig::new(model());
-    let (first, log) = record_physics(|| run_walk(&cfg));
-    let first = first?;
-    let steps = log.steps();
-    anyhow::ensure!(
-        log.replay()?.same_end,
-        "the replay of the walk's steps did not end where the walk did"
-    );
-    let reps = if quick { 3 } else { 7 };
+/// The medians of the stepping figures, s.
+#[derive(Debug, Clone, Copy)]
+struct Timings {
+    /// `run_walk` in-process.
+    walk: f64,
+    /// Its planning.
+    planning: f64,
+    /// Its own `mj_step` calls.
+    physics: f64,
+    /// A bare loop of as many steps, the arm at rest.
+    bare: f64,
+    /// The same with foot A welded.
+    latched: f64,
+    /// A bare loop replaying the walk's recorded inputs.
+    replayed: f64,
+}
+
+/// Measures each figure `reps` times, for a walk of `steps` physics steps whose inputs `log`
+/// recorded.
+fn measure(cfg: &WalkConfig, log: &PhysicsLog, steps: usize, reps: usize) -> Result<Timings> {
     let mut walk = Vec::new();
     let mut planning = Vec::new();
     let mut physics = Vec::new();
@@ -59,7 +68,7 @@ pub fn report(quick: bool) -> Result<f64> {
     let mut replayed = Vec::new();
     for _ in 0..reps {
         let t = Instant::now();
-        let r = run_walk(&cfg)?;
+        let r = run_walk(cfg)?;
         walk.push(t.elapsed().as_secs_f64());
         planning.push(r.planning_time_s);
         physics.push(r.physics_time_s);
@@ -67,14 +76,27 @@ pub fn report(quick: bool) -> Result<f64> {
         latched.push(bare_loop_with(steps, Some("weld_a_s0"))?);
         replayed.push(log.replay()?.seconds);
     }
-    let (walk, planning, physics, bare, latched, replayed) = (
-        median(walk),
-        median(planning),
-        median(physics),
-        median(bare),
-        median(latched),
-        median(replayed),
-    );
+    Ok(Timings {
+        walk: median(walk),
+        planning: median(planning),
+        physics: median(physics),
+        bare: median(bare),
+        latched: median(latched),
+        replayed: median(replayed),
+    })
+}
+
+/// Prints the in-process figures of a walk of `steps` physics steps that simulated
+/// `sim_time_s`.
+fn print_timings(t: &Timings, steps: usize, reps: usize, sim_time_s: f64) {
+    let Timings {
+        walk,
+        planning,
+        physics,
+        bare,
+        latched,
+        replayed,
+    } = *t;
     println!(
         "\n1. stepping: the default walk, --no-render, {steps} physics steps (median of {reps})"
     );
@@ -97,7 +119,7 @@ pub fn report(quick: bool) -> Result<f64> {
         "   run_walk in-process        {:>8.3} s  (planning {:.3} s, {:.0}x real time)",
         walk,
         planning,
-        first.sim_time_s / walk
+        sim_time_s / walk
     );
     println!(
         "     of which inside mj_step  {:>8.3} s  (MuJoCo's work on the moving, docking arm: {:.2}x the bare loop)",
@@ -109,6 +131,11 @@ pub fn report(quick: bool) -> Result<f64> {
         walk - physics,
         walk / physics
     );
+}
+
+/// Seconds of each of `reps` runs of the `walk` binary beside this one (`--no-render`, start-up
+/// and outputs included), printing their median; none when there is no such binary.
+fn process_times(reps: usize) -> Result<Vec<f64>> {
     let bin = std::env::current_exe()?.with_file_name("walk");
     let mut process = Vec::new();
     if bin.exists() {
@@ -131,16 +158,33 @@ pub fn report(quick: bool) -> Result<f64> {
             median(process.clone())
         );
     }
+    Ok(process)
+}
+
+/// Prints the stepping figures; returns the bare loop's seconds for the walk's step count.
+pub fn report(quick: bool) -> Result<f64> {
+    let cfg = WalkConfig::new(model());
+    let (first, log) = record_physics(|| run_walk(&cfg));
+    let first = first?;
+    let steps = log.steps();
+    anyhow::ensure!(
+        log.replay()?.same_end,
+        "the replay of the walk's steps did not end where the walk did"
+    );
+    let reps = if quick { 3 } else { 7 };
+    let t = measure(&cfg, &log, steps, reps)?;
+    print_timings(&t, steps, reps, first.sim_time_s);
+    let process = process_times(reps)?;
     goal(
         "in-process walk / bare loop replaying its own steps",
-        walk / replayed,
+        t.walk / t.replayed,
         1.2,
         false,
         "x",
     );
     goal(
         "in-process walk / bare loop of an arm at rest",
-        walk / bare,
+        t.walk / t.bare,
         1.2,
         false,
         "x",
@@ -149,9 +193,9 @@ pub fn report(quick: bool) -> Result<f64> {
         let process = median(process);
         println!(
             "   (whole process / replayed loop: {:.2}x; / bare loop at rest: {:.2}x)",
-            process / replayed,
-            process / bare
+            process / t.replayed,
+            process / t.bare
         );
     }
-    Ok(bare)
+    Ok(t.bare)
 }
