@@ -118,6 +118,50 @@ fn run_child(args: &[&str]) -> Result<(Vec<f64>, String)> {
     Ok((numbers, lines.next().unwrap_or("").to_string()))
 }
 
+/// One preset's figures: medians over its rounds.
+struct PresetFigures {
+    /// Frames per second of rendering alone, one context.
+    render: Vec<f64>,
+    /// Of the walk with one context.
+    one: Vec<f64>,
+    /// Of the walk with N renderers.
+    many: Vec<f64>,
+    /// Frames rendered and written by the last walk with N renderers.
+    counts: (f64, f64),
+    /// Each round's N-renderer walk rate over its render rate.
+    ratios: Vec<f64>,
+    /// How the first round's walks rendered (one context, N renderers).
+    how: Vec<String>,
+}
+
+/// Measures preset `name` in `rounds` interleaved rounds (llvmpipe's rate swings between runs
+/// on a shared machine): each round's ratio is taken within the round.
+fn measure_preset(name: &str, n: usize, rounds: usize) -> Result<PresetFigures> {
+    let mut f = PresetFigures {
+        render: vec![],
+        one: vec![],
+        many: vec![],
+        counts: (0.0, 0.0),
+        ratios: vec![],
+        how: vec![],
+    };
+    for _ in 0..rounds {
+        let r = run_child(&["render", name])?.0[0];
+        let (o, one_by) = run_child(&["walk", name, "1"])?;
+        let (m, many_by) = run_child(&["walk", name, &n.to_string()])?;
+        let fps = |v: &[f64]| v[0] / v[2];
+        f.render.push(r);
+        f.one.push(fps(&o));
+        f.many.push(fps(&m));
+        f.counts = (m[1], m[0]);
+        f.ratios.push(fps(&m) / r);
+        if f.how.is_empty() {
+            f.how = vec![one_by, many_by];
+        }
+    }
+    Ok(f)
+}
+
 /// Prints the frame figures.
 pub fn report(quick: bool) -> Result<()> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -139,33 +183,21 @@ pub fn report(quick: bool) -> Result<()> {
     let mut default_ratios = Vec::new();
     let mut how = Vec::new();
     for (name, _) in presets {
-        // The goal's preset in interleaved rounds (llvmpipe's rate swings between runs on a
-        // shared machine): each round's ratio is taken within the round.
         let rounds = if *name == "default" && !quick { 3 } else { 1 };
-        let (mut render, mut one, mut many, mut counts) = (vec![], vec![], vec![], (0.0, 0.0));
-        for _ in 0..rounds {
-            let r = run_child(&["render", name])?.0[0];
-            let (o, one_by) = run_child(&["walk", name, "1"])?;
-            let (m, many_by) = run_child(&["walk", name, &n.to_string()])?;
-            let fps = |v: &[f64]| v[0] / v[2];
-            render.push(r);
-            one.push(fps(&o));
-            many.push(fps(&m));
-            counts = (m[1], m[0]);
-            if *name == "default" {
-                default_ratios.push(fps(&m) / r);
-            }
-            if how.is_empty() {
-                how = vec![one_by, many_by];
-            }
+        let f = measure_preset(name, n, rounds)?;
+        if *name == "default" {
+            default_ratios = f.ratios;
+        }
+        if how.is_empty() {
+            how = f.how;
         }
         println!(
             "   {name:<9} {:>10.1} frames/s  {:>8.1} frames/s  {:>8.1} frames/s  {:>7}/{}{}",
-            median(render),
-            median(one),
-            median(many),
-            counts.0,
-            counts.1,
+            median(f.render),
+            median(f.one),
+            median(f.many),
+            f.counts.0,
+            f.counts.1,
             if rounds > 1 {
                 format!("   (medians of {rounds} rounds)")
             } else {
@@ -177,23 +209,29 @@ pub fn report(quick: bool) -> Result<()> {
         println!("   rendered by: {h}");
     }
     if !default_ratios.is_empty() {
-        if default_ratios.len() > 1 {
-            println!(
-                "   default preset, walk with {n} renderers / render rate, per round: {}",
-                default_ratios
-                    .iter()
-                    .map(|r| format!("{r:.2}x"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            );
-        }
-        goal(
-            &format!("walk with {n} renderers / one-context render rate (default preset)"),
-            median(default_ratios),
-            1.3,
-            true,
-            "x",
-        );
+        print_goal(n, default_ratios);
     }
     Ok(())
+}
+
+/// The goal's line: the default preset's walk with `n` renderers over its render rate, the
+/// median of the rounds' `ratios` (each round's listed when there were several).
+fn print_goal(n: usize, ratios: Vec<f64>) {
+    if ratios.len() > 1 {
+        println!(
+            "   default preset, walk with {n} renderers / render rate, per round: {}",
+            ratios
+                .iter()
+                .map(|r| format!("{r:.2}x"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    goal(
+        &format!("walk with {n} renderers / one-context render rate (default preset)"),
+        median(ratios),
+        1.3,
+        true,
+        "x",
+    );
 }
