@@ -83,47 +83,58 @@ fn provision_mujoco() -> Result<()> {
     let wheel_dir = deps.join("wheel");
     let wheel = wheel_dir.join(WHEEL_NAME);
     if !(wheel.is_file() && sha256_file(&wheel)? == WHEEL_SHA256) {
-        eprintln!("xtask: downloading the PyPI wheel mujoco=={MUJOCO_VERSION} ...");
-        fs::create_dir_all(&wheel_dir)?;
-        let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
-        let status = Command::new(&python)
-            .args([
-                "-m",
-                "pip",
-                "download",
-                "--quiet",
-                "--no-deps",
-                "--only-binary=:all:",
-            ])
-            .args([
-                "--platform",
-                "manylinux_2_28_x86_64",
-                "--python-version",
-                "3.11",
-            ])
-            .args(["--implementation", "cp", "--abi", "cp311"])
-            .arg(format!("mujoco=={MUJOCO_VERSION}"))
-            .arg("--dest")
-            .arg(&wheel_dir)
-            .status()
-            .with_context(|| {
-                format!("could not run `{python} -m pip` (is Python 3 with pip installed?)")
-            })?;
-        if !status.success() {
-            bail!("`pip download mujoco=={MUJOCO_VERSION}` failed ({status})");
-        }
-        let got = sha256_file(&wheel)
-            .with_context(|| format!("pip did not write {}", wheel.display()))?;
-        if got != WHEEL_SHA256 {
-            bail!(
-                "{} has SHA-256 {got}, expected {WHEEL_SHA256}",
-                wheel.display()
-            );
-        }
+        download_wheel(&wheel_dir, &wheel)?;
     }
+    extract_lib(&wheel, &lib_dir, &lib, &link)
+}
 
+/// Downloads the wheel into `wheel_dir` with pip and checks that `wheel` is it, by SHA-256.
+fn download_wheel(wheel_dir: &Path, wheel: &Path) -> Result<()> {
+    eprintln!("xtask: downloading the PyPI wheel mujoco=={MUJOCO_VERSION} ...");
+    fs::create_dir_all(wheel_dir)?;
+    let python = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+    let status = Command::new(&python)
+        .args([
+            "-m",
+            "pip",
+            "download",
+            "--quiet",
+            "--no-deps",
+            "--only-binary=:all:",
+        ])
+        .args([
+            "--platform",
+            "manylinux_2_28_x86_64",
+            "--python-version",
+            "3.11",
+        ])
+        .args(["--implementation", "cp", "--abi", "cp311"])
+        .arg(format!("mujoco=={MUJOCO_VERSION}"))
+        .arg("--dest")
+        .arg(wheel_dir)
+        .status()
+        .with_context(|| {
+            format!("could not run `{python} -m pip` (is Python 3 with pip installed?)")
+        })?;
+    if !status.success() {
+        bail!("`pip download mujoco=={MUJOCO_VERSION}` failed ({status})");
+    }
+    let got =
+        sha256_file(wheel).with_context(|| format!("pip did not write {}", wheel.display()))?;
+    if got != WHEEL_SHA256 {
+        bail!(
+            "{} has SHA-256 {got}, expected {WHEEL_SHA256}",
+            wheel.display()
+        );
+    }
+    Ok(())
+}
+
+/// Extracts the library from `wheel` into `lib_dir` as `lib` (checked by SHA-256, written
+/// through a temporary file), with `link` (`libmujoco.so`) pointing at it.
+fn extract_lib(wheel: &Path, lib_dir: &Path, lib: &Path, link: &Path) -> Result<()> {
     eprintln!("xtask: extracting {LIB_NAME} into {}", lib_dir.display());
-    let mut archive = zip::ZipArchive::new(fs::File::open(&wheel)?)
+    let mut archive = zip::ZipArchive::new(fs::File::open(wheel)?)
         .with_context(|| format!("{} is not a zip archive", wheel.display()))?;
     let mut bytes = Vec::new();
     archive
@@ -134,14 +145,14 @@ fn provision_mujoco() -> Result<()> {
     if got != LIB_SHA256 {
         bail!("{LIB_IN_WHEEL} has SHA-256 {got}, expected {LIB_SHA256}");
     }
-    fs::create_dir_all(&lib_dir)?;
+    fs::create_dir_all(lib_dir)?;
     let tmp = lib_dir.join(format!("{LIB_NAME}.tmp"));
     fs::write(&tmp, &bytes)?;
-    fs::rename(&tmp, &lib)?;
+    fs::rename(&tmp, lib)?;
     if link.symlink_metadata().is_ok() {
-        fs::remove_file(&link)?;
+        fs::remove_file(link)?;
     }
-    std::os::unix::fs::symlink(LIB_NAME, &link)?;
+    std::os::unix::fs::symlink(LIB_NAME, link)?;
     Ok(())
 }
 
