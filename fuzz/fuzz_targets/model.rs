@@ -218,43 +218,10 @@ fn apply(text: &mut Vec<u8>, edit: &Edit) {
             let end = (i + *len as usize).min(text.len());
             text.drain(i..end);
         }
-        Edit::Set { attr, value } => {
-            if let Some(span) = pick(&attributes(text), *attr) {
-                let v = match value {
-                    Value::Listed(k) => VALUES[*k as usize % VALUES.len()].to_string(),
-                    Value::Number(x) => format!("{x}"),
-                    Value::Text(t) => t.clone(),
-                };
-                text.splice(span, v.into_bytes());
-            }
-        }
-        Edit::Scale { attr, factor } => {
-            if let Some(span) = pick(&attributes(text), *attr) {
-                let v = scaled(
-                    &text[span.clone()],
-                    FACTORS[*factor as usize % FACTORS.len()],
-                );
-                text.splice(span, v);
-            }
-        }
-        Edit::Copy { from, to } => {
-            let spans = attributes(text);
-            if let (Some(a), Some(b)) = (pick(&spans, *from), pick(&spans, *to)) {
-                let v = text[a].to_vec();
-                text.splice(b, v);
-            }
-        }
-        Edit::Swap { a, b } => {
-            let spans = attributes(text);
-            if let (Some(x), Some(y)) = (pick(&spans, *a), pick(&spans, *b)) {
-                let (first, second) = if x.start <= y.start { (x, y) } else { (y, x) };
-                if first.end <= second.start {
-                    let (u, v) = (text[first.clone()].to_vec(), text[second.clone()].to_vec());
-                    text.splice(second, u);
-                    text.splice(first, v);
-                }
-            }
-        }
+        Edit::Set { attr, value } => set(text, *attr, value),
+        Edit::Scale { attr, factor } => scale(text, *attr, *factor),
+        Edit::Copy { from, to } => copy(text, *from, *to),
+        Edit::Swap { a, b } => swap(text, *a, *b),
         Edit::Drop { element } => {
             if let Some(span) = pick(&elements(text), *element) {
                 text.drain(span);
@@ -265,6 +232,51 @@ fn apply(text: &mut Vec<u8>, edit: &Edit) {
                 let copy = text[span.clone()].to_vec();
                 text.splice(span.end..span.end, copy);
             }
+        }
+    }
+}
+
+/// Attribute `attr`'s value replaced by `value`.
+fn set(text: &mut Vec<u8>, attr: u16, value: &Value) {
+    if let Some(span) = pick(&attributes(text), attr) {
+        let v = match value {
+            Value::Listed(k) => VALUES[*k as usize % VALUES.len()].to_string(),
+            Value::Number(x) => format!("{x}"),
+            Value::Text(t) => t.clone(),
+        };
+        text.splice(span, v.into_bytes());
+    }
+}
+
+/// Every number in attribute `attr`'s value multiplied by factor `factor`.
+fn scale(text: &mut Vec<u8>, attr: u16, factor: u8) {
+    if let Some(span) = pick(&attributes(text), attr) {
+        let v = scaled(
+            &text[span.clone()],
+            FACTORS[factor as usize % FACTORS.len()],
+        );
+        text.splice(span, v);
+    }
+}
+
+/// Attribute `from`'s value copied over attribute `to`'s.
+fn copy(text: &mut Vec<u8>, from: u16, to: u16) {
+    let spans = attributes(text);
+    if let (Some(a), Some(b)) = (pick(&spans, from), pick(&spans, to)) {
+        let v = text[a].to_vec();
+        text.splice(b, v);
+    }
+}
+
+/// Attributes `a`'s and `b`'s values swapped (when they do not overlap).
+fn swap(text: &mut Vec<u8>, a: u16, b: u16) {
+    let spans = attributes(text);
+    if let (Some(x), Some(y)) = (pick(&spans, a), pick(&spans, b)) {
+        let (first, second) = if x.start <= y.start { (x, y) } else { (y, x) };
+        if first.end <= second.start {
+            let (u, v) = (text[first.clone()].to_vec(), text[second.clone()].to_vec());
+            text.splice(second, u);
+            text.splice(first, v);
         }
     }
 }
