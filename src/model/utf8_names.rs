@@ -41,7 +41,10 @@ mod tests {
         // Resolving the model refuses it (mujoco-rs would panic reading the name).
         let spec = crate::model::ArmSpec::default();
         let refused = crate::model::StationModel::new(&load_mjcf(&path).unwrap(), &spec);
-        assert!(matches!(refused, Err(ModelError::NameNotUtf8 { .. })), "{refused:?}");
+        assert!(
+            matches!(refused, Err(ModelError::NameNotUtf8 { .. })),
+            "{refused:?}"
+        );
         let model = load_mjcf(&path).unwrap();
         let err = check_utf8_names(&model).unwrap_err();
         assert!(
