@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use sha2::{Digest, Sha256};
 
-use super::bounds::{check, MAX_SEED};
+use super::bounds::{check, RangeKey, MAX_SEED};
 use super::located::{key_at, line_at, line_of_key};
 use super::scenario_file::*;
 use super::walk_config::{FrameSettings, Goal, WalkConfig};
@@ -68,29 +68,25 @@ impl Reader<'_> {
     }
 
     /// `v` checked against `key`'s range.
-    fn num(&self, key: &str, v: Option<f64>) -> Result<Option<f64>, ScenarioError> {
-        v.map(|x| check(key, x).map_err(|e| self.err(key, e.to_string())))
+    fn num(&self, key: RangeKey, v: Option<f64>) -> Result<Option<f64>, ScenarioError> {
+        v.map(|x| check(key, x).map_err(|e| self.err(key.as_str(), e.to_string())))
             .transpose()
     }
 
-    fn count(&self, key: &str, v: Option<usize>) -> Result<Option<usize>, ScenarioError> {
+    fn count(&self, key: RangeKey, v: Option<usize>) -> Result<Option<usize>, ScenarioError> {
         Ok(self.num(key, v.map(|n| n as f64))?.map(|x| x as usize))
     }
 
     fn list(
         &self,
-        key: &str,
+        key: RangeKey,
         v: Option<Vec<String>>,
     ) -> Result<Option<Vec<String>>, ScenarioError> {
         if let Some(l) = &v {
             self.num(key, Some(l.len() as f64)).map_err(|_| {
                 self.err(
-                    key,
-                    format!(
-                        "must list 1 to {} names, got {}",
-                        super::bounds::range(key).max,
-                        l.len()
-                    ),
+                    key.as_str(),
+                    format!("must list 1 to {} names, got {}", key.range().max, l.len()),
                 )
             })?;
         }
@@ -130,8 +126,8 @@ impl Scenario {
         apply_capture(&r, file.capture.unwrap_or_default(), &mut walk)?;
         walk.perturb = file.perturb.map(|p| perturbation(&r, p)).transpose()?;
         let m = file.magnet.unwrap_or_default();
-        walk.magnet.force_n = r.num("magnet.force_n", m.force_n)?;
-        walk.magnet.torque_nm = r.num("magnet.torque_nm", m.torque_nm)?;
+        walk.magnet.force_n = r.num(RangeKey::MagnetForceN, m.force_n)?;
+        walk.magnet.torque_nm = r.num(RangeKey::MagnetTorqueNm, m.torque_nm)?;
         let (frames, render) = apply_output(&r, file.output.unwrap_or_default(), &mut walk)?;
         walk.output.frames = render.then(|| frames.clone());
         Ok(Scenario {
@@ -189,15 +185,15 @@ fn apply_top(
     }
     walk.arm.dh = arm.dh.map(|p| base_dir.join(p));
     walk.arm.task = arm.task.unwrap_or_default();
-    walk.sockets = r.list("sockets", file.sockets.clone())?;
-    if let Some(n) = r.count("max_steps", file.max_steps)? {
+    walk.sockets = r.list(RangeKey::Sockets, file.sockets.clone())?;
+    if let Some(n) = r.count(RangeKey::MaxSteps, file.max_steps)? {
         walk.max_steps = n;
     }
     let start = file.start.clone().unwrap_or_default();
     walk.start = start.socket.unwrap_or(walk.start.clone());
     walk.start_foot = start.foot.unwrap_or(walk.start_foot);
     let goal = file.goal.clone().unwrap_or_default();
-    walk.goal = match (goal.socket, r.list("goal.route", goal.route)?) {
+    walk.goal = match (goal.socket, r.list(RangeKey::GoalRoute, goal.route)?) {
         (Some(_), Some(_)) => {
             return Err(r.err(
                 "goal.socket",
@@ -209,7 +205,7 @@ fn apply_top(
         (None, None) => walk.goal.clone(),
     };
     let planning = file.planning.clone().unwrap_or_default();
-    if let Some(b) = r.num("planning.budget_s", planning.budget_s)? {
+    if let Some(b) = r.num(RangeKey::PlanningBudgetS, planning.budget_s)? {
         walk.planning_budget_s = b;
     }
     Ok(())
@@ -217,36 +213,36 @@ fn apply_top(
 
 fn apply_step(r: &Reader<'_>, st: StepSection, walk: &mut WalkConfig) -> Result<(), ScenarioError> {
     let s = &mut walk.step;
-    let set = |key: &str, v: Option<f64>, field: &mut f64| -> Result<(), ScenarioError> {
+    let set = |key: RangeKey, v: Option<f64>, field: &mut f64| -> Result<(), ScenarioError> {
         if let Some(x) = r.num(key, v)? {
             *field = x;
         }
         Ok(())
     };
-    set("step.lift_m", st.lift_m, &mut s.lift_m)?;
-    set("step.approach_m", st.approach_m, &mut s.approach_m)?;
+    set(RangeKey::StepLiftM, st.lift_m, &mut s.lift_m)?;
+    set(RangeKey::StepApproachM, st.approach_m, &mut s.approach_m)?;
     set(
-        "step.line_speed_m_s",
+        RangeKey::StepLineSpeedMS,
         st.line_speed_m_s,
         &mut s.line_speed_m_s,
     )?;
     set(
-        "step.joint_velocity_rad_s",
+        RangeKey::StepJointVelocityRadS,
         st.joint_velocity_rad_s,
         &mut s.joint_velocity_rad_s,
     )?;
     set(
-        "step.joint_acceleration_rad_s2",
+        RangeKey::StepJointAccelerationRadS2,
         st.joint_acceleration_rad_s2,
         &mut s.joint_acceleration_rad_s2,
     )?;
     set(
-        "step.blend_acceleration_rad_s2",
+        RangeKey::StepBlendAccelerationRadS2,
         st.blend_acceleration_rad_s2,
         &mut s.blend_acceleration_rad_s2,
     )?;
-    set("step.settle_s", st.settle_s, &mut s.settle_s)?;
-    set("step.hold_s", st.hold_s, &mut s.hold_s)?;
+    set(RangeKey::StepSettleS, st.settle_s, &mut s.settle_s)?;
+    set(RangeKey::StepHoldS, st.hold_s, &mut s.hold_s)?;
     s.profile = st.profile.unwrap_or(s.profile);
     s.transfer = st.transfer.unwrap_or(s.transfer);
     Ok(())
@@ -258,21 +254,21 @@ fn apply_safety(
     walk: &mut WalkConfig,
 ) -> Result<(), ScenarioError> {
     let s = &mut walk.safety;
-    if let Some(v) = r.num("safety.clearance_mm", sf.clearance_mm)? {
+    if let Some(v) = r.num(RangeKey::SafetyClearanceMm, sf.clearance_mm)? {
         s.clearance_m = v / 1000.0;
     }
-    if let Some(v) = r.num("safety.self_clearance_mm", sf.self_clearance_mm)? {
+    if let Some(v) = r.num(RangeKey::SafetySelfClearanceMm, sf.self_clearance_mm)? {
         s.self_clearance_m = v / 1000.0;
     }
     if let Some(v) = sf.via_heights_m {
         if v.is_empty() || v.len() > 16 {
             return Err(r.err(
-                "safety.via_heights_m",
+                RangeKey::SafetyViaHeightsM.as_str(),
                 format!("must list 1 to 16 heights, got {}", v.len()),
             ));
         }
         for h in &v {
-            r.num("safety.via_heights_m", Some(*h))?;
+            r.num(RangeKey::SafetyViaHeightsM, Some(*h))?;
         }
         s.via_heights_m = v;
     }
@@ -285,22 +281,22 @@ fn apply_capture(
     walk: &mut WalkConfig,
 ) -> Result<(), ScenarioError> {
     let s = &mut walk.capture;
-    if let Some(v) = r.num("capture.position_mm", c.position_mm)? {
+    if let Some(v) = r.num(RangeKey::CapturePositionMm, c.position_mm)? {
         s.position_m = v / 1000.0;
     }
-    if let Some(v) = r.num("capture.orientation_deg", c.orientation_deg)? {
+    if let Some(v) = r.num(RangeKey::CaptureOrientationDeg, c.orientation_deg)? {
         s.orientation_rad = v.to_radians();
     }
-    if let Some(v) = r.count("capture.retries", c.retries)? {
+    if let Some(v) = r.count(RangeKey::CaptureRetries, c.retries)? {
         s.retries = v;
     }
-    if let Some(v) = r.num("capture.correction_range_mm", c.correction_range_mm)? {
+    if let Some(v) = r.num(RangeKey::CaptureCorrectionRangeMm, c.correction_range_mm)? {
         s.correction_range_m = v / 1000.0;
     }
-    if let Some(v) = r.num("capture.correction_range_deg", c.correction_range_deg)? {
+    if let Some(v) = r.num(RangeKey::CaptureCorrectionRangeDeg, c.correction_range_deg)? {
         s.correction_range_rad = v.to_radians();
     }
-    if let Some(v) = r.num("capture.look_s", c.look_s)? {
+    if let Some(v) = r.num(RangeKey::CaptureLookS, c.look_s)? {
         s.look_s = v;
     }
     Ok(())
@@ -309,15 +305,19 @@ fn apply_capture(
 fn perturbation(r: &Reader<'_>, p: PerturbSection) -> Result<Perturbation, ScenarioError> {
     let seed = p.seed.unwrap_or(0);
     if seed > MAX_SEED {
-        return Err(r.err("perturb.seed", format!("must be below 2^53, got {seed}")));
+        return Err(r.err(
+            RangeKey::PerturbSeed.as_str(),
+            format!("must be below 2^53, got {seed}"),
+        ));
     }
-    let get = |key: &str, v: Option<f64>| Ok::<f64, ScenarioError>(r.num(key, v)?.unwrap_or(0.0));
+    let get =
+        |key: RangeKey, v: Option<f64>| Ok::<f64, ScenarioError>(r.num(key, v)?.unwrap_or(0.0));
     Ok(Perturbation {
         seed,
-        socket_position: get("perturb.socket_position_mm", p.socket_position_mm)? / 1000.0,
-        socket_angle: get("perturb.socket_angle_deg", p.socket_angle_deg)?.to_radians(),
-        joint_offset: get("perturb.joint_offset_deg", p.joint_offset_deg)?.to_radians(),
-        gain_error: get("perturb.gain_error", p.gain_error)?,
+        socket_position: get(RangeKey::PerturbSocketPositionMm, p.socket_position_mm)? / 1000.0,
+        socket_angle: get(RangeKey::PerturbSocketAngleDeg, p.socket_angle_deg)?.to_radians(),
+        joint_offset: get(RangeKey::PerturbJointOffsetDeg, p.joint_offset_deg)?.to_radians(),
+        gain_error: get(RangeKey::PerturbGainError, p.gain_error)?,
     })
 }
 
@@ -327,18 +327,18 @@ fn apply_output(
     walk: &mut WalkConfig,
 ) -> Result<(FrameSettings, bool), ScenarioError> {
     let mut f = FrameSettings::default();
-    f.fps = r.num("output.fps", o.fps)?.unwrap_or(f.fps);
+    f.fps = r.num(RangeKey::OutputFps, o.fps)?.unwrap_or(f.fps);
     f.width = r
-        .num("output.width", o.width.map(f64::from))?
+        .num(RangeKey::OutputWidth, o.width.map(f64::from))?
         .map_or(f.width, |v| v as u32);
     f.height = r
-        .num("output.height", o.height.map(f64::from))?
+        .num(RangeKey::OutputHeight, o.height.map(f64::from))?
         .map_or(f.height, |v| v as u32);
     f.contexts = r
-        .count("output.render_contexts", o.render_contexts)?
+        .count(RangeKey::OutputRenderContexts, o.render_contexts)?
         .unwrap_or(f.contexts);
     f.child_timeout_s = r
-        .num("output.child_timeout_s", o.child_timeout_s)?
+        .num(RangeKey::OutputChildTimeoutS, o.child_timeout_s)?
         .unwrap_or(f.child_timeout_s);
     f.camera = o.camera.unwrap_or(f.camera);
     if o.quality.is_some() {
@@ -355,12 +355,12 @@ fn apply_output(
         out.dir = Some(PathBuf::from("out/walk"));
     }
     out.telemetry_hz = r
-        .num("output.telemetry_hz", o.telemetry_hz)?
+        .num(RangeKey::OutputTelemetryHz, o.telemetry_hz)?
         .unwrap_or(out.telemetry_hz);
-    if let Some(v) = r.num("output.max_frames", o.max_frames.map(|v| v as f64))? {
+    if let Some(v) = r.num(RangeKey::OutputMaxFrames, o.max_frames.map(|v| v as f64))? {
         out.max_frames = v as u64;
     }
-    if let Some(v) = r.num("output.max_output_mib", o.max_output_mib)? {
+    if let Some(v) = r.num(RangeKey::OutputMaxOutputMib, o.max_output_mib)? {
         out.max_output_bytes = (v * 1048576.0) as u64;
     }
     out.video = o.video.unwrap_or(out.video);

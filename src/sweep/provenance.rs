@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::content::{first_change, ContentFile};
 use super::error::SweepError;
 use super::Shard;
-use crate::config::bounds;
+use crate::config::bounds::{self, RangeKey};
 use crate::input_file::{read_text_bounded, Links, SWEEP_JSON_LIMIT};
 use crate::output::file_names::SWEEP_JSON;
 
@@ -109,22 +109,30 @@ impl Provenance {
     pub fn check_ranges(&self) -> Result<(), (String, String)> {
         let b = &self.bounds;
         let numbers = [
-            ("runs", "--runs", self.runs as f64),
-            ("tolerance_mm", "--tolerance-mm", self.tolerance_mm),
-            ("tolerance_deg", "--tolerance-deg", self.tolerance_deg),
-            ("clearance_mm", "safety.clearance_mm", self.clearance_mm),
+            ("runs", RangeKey::Runs, self.runs as f64),
+            ("tolerance_mm", RangeKey::ToleranceMm, self.tolerance_mm),
+            ("tolerance_deg", RangeKey::ToleranceDeg, self.tolerance_deg),
+            (
+                "clearance_mm",
+                RangeKey::SafetyClearanceMm,
+                self.clearance_mm,
+            ),
             (
                 "bounds.socket_mm",
-                "perturb.socket_position_mm",
+                RangeKey::PerturbSocketPositionMm,
                 b.socket_mm,
             ),
             (
                 "bounds.socket_deg",
-                "perturb.socket_angle_deg",
+                RangeKey::PerturbSocketAngleDeg,
                 b.socket_deg,
             ),
-            ("bounds.joint_deg", "perturb.joint_offset_deg", b.joint_deg),
-            ("bounds.gain", "perturb.gain_error", b.gain),
+            (
+                "bounds.joint_deg",
+                RangeKey::PerturbJointOffsetDeg,
+                b.joint_deg,
+            ),
+            ("bounds.gain", RangeKey::PerturbGainError, b.gain),
         ];
         for (field, key, value) in numbers {
             bounds::check(key, value).map_err(|e| (field.to_string(), e.to_string()))?;

@@ -5,7 +5,8 @@
 
 use std::collections::BTreeSet;
 
-use stationarm::config::{bounds, Scenario, ScenarioFile, WalkConfig};
+use stationarm::config::bounds::RangeKey;
+use stationarm::config::{Scenario, ScenarioFile, WalkConfig};
 
 use crate::support;
 
@@ -85,7 +86,7 @@ fn the_default_scenario_file_and_the_built_in_defaults_cannot_drift() {
 #[test]
 fn readme_lists_every_range_the_code_enforces() {
     let readme = std::fs::read_to_string(support::root().join("README.md")).unwrap();
-    for r in bounds::RANGES {
+    for r in RangeKey::ALL.iter().map(|k| k.range()) {
         let row = format!(
             "| `{}` | {} | {} |",
             r.key,

@@ -3,7 +3,8 @@
 use std::io::IsTerminal;
 
 use anyhow::{bail, Result};
-use stationarm::config::{bounds, Scenario};
+use stationarm::config::bounds::{self, RangeKey};
+use stationarm::config::Scenario;
 use stationarm::sweep::{
     merge as merge_shards, run_sweep, Bounds, MergeConfig, Shard, SweepConfig,
 };
@@ -12,7 +13,7 @@ use crate::cli::{MergeArgs, SweepArgs};
 use crate::walk_cmd::resolve_scenario;
 use crate::{say, table};
 
-fn flag(flag: &str, key: &str, v: f64) -> Result<f64> {
+fn flag(flag: &str, key: RangeKey, v: f64) -> Result<f64> {
     bounds::check(key, v).map_err(|e| anyhow::anyhow!("{flag} {e}"))
 }
 
@@ -23,22 +24,22 @@ fn sweep_bounds(args: &SweepArgs, scenario: &Scenario) -> Result<Bounds> {
     Ok(Bounds {
         socket_mm: flag(
             "--socket-mm",
-            "perturb.socket_position_mm",
+            RangeKey::PerturbSocketPositionMm,
             or(args.socket_mm, p.map(|p| p.socket_position * 1000.0), 3.0),
         )?,
         socket_deg: flag(
             "--socket-deg",
-            "perturb.socket_angle_deg",
+            RangeKey::PerturbSocketAngleDeg,
             or(args.socket_deg, p.map(|p| p.socket_angle.to_degrees()), 2.0),
         )?,
         joint_deg: flag(
             "--joint-deg",
-            "perturb.joint_offset_deg",
+            RangeKey::PerturbJointOffsetDeg,
             or(args.joint_deg, p.map(|p| p.joint_offset.to_degrees()), 0.0),
         )?,
         gain: flag(
             "--gain",
-            "perturb.gain_error",
+            RangeKey::PerturbGainError,
             or(args.gain, p.map(|p| p.gain_error), 0.0),
         )?,
     })
@@ -53,14 +54,18 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
     let scenario = Scenario::load(&path)?;
     let shard =
         Shard::from_settings(args.shard.as_deref(), args.shards).map_err(anyhow::Error::msg)?;
-    flag("--runs", "--runs", args.runs as f64)?;
-    flag("--tolerance-mm", "--tolerance-mm", args.tolerance_mm)?;
-    flag("--tolerance-deg", "--tolerance-deg", args.tolerance_deg)?;
+    flag("--runs", RangeKey::Runs, args.runs as f64)?;
+    flag("--tolerance-mm", RangeKey::ToleranceMm, args.tolerance_mm)?;
+    flag(
+        "--tolerance-deg",
+        RangeKey::ToleranceDeg,
+        args.tolerance_deg,
+    )?;
     if args.seed > bounds::MAX_SEED {
         bail!("--seed must be below 2^53, got {}", args.seed);
     }
     let threads = match args.threads {
-        Some(t) => flag("--threads", "--threads", t as f64)? as usize,
+        Some(t) => flag("--threads", RangeKey::Threads, t as f64)? as usize,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let cfg = SweepConfig {
@@ -114,18 +119,18 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
 pub fn merge(args: MergeArgs) -> Result<()> {
     let tolerance_mm = args
         .tolerance_mm
-        .map(|v| flag("--tolerance-mm", "--tolerance-mm", v))
+        .map(|v| flag("--tolerance-mm", RangeKey::ToleranceMm, v))
         .transpose()?;
     let tolerance_deg = args
         .tolerance_deg
-        .map(|v| flag("--tolerance-deg", "--tolerance-deg", v))
+        .map(|v| flag("--tolerance-deg", RangeKey::ToleranceDeg, v))
         .transpose()?;
     let verify = match args.verify {
-        Some(k) => flag("--verify", "--verify", k as f64)? as u64,
+        Some(k) => flag("--verify", RangeKey::Verify, k as f64)? as u64,
         None => 0,
     };
     let threads = match args.threads {
-        Some(t) => flag("--threads", "--threads", t as f64)? as usize,
+        Some(t) => flag("--threads", RangeKey::Threads, t as f64)? as usize,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let outcome = merge_shards(&MergeConfig {

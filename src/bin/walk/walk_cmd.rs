@@ -6,7 +6,8 @@ use std::time::Instant;
 
 use anyhow::{bail, Result};
 use indicatif::{ProgressBar, ProgressStyle};
-use stationarm::config::{bounds, Goal, Scenario, WalkConfig};
+use stationarm::config::bounds::{self, RangeKey};
+use stationarm::config::{Goal, Scenario, WalkConfig};
 use stationarm::exec::{run_walk_with, ProgressEvent};
 use stationarm::media::{camera_names, AUTO_CAMERA, FOLLOW_CAMERA, ROUTE_CAMERA};
 use stationarm::output::file_names::{PLOTS, REPORT, TELEMETRY};
@@ -29,7 +30,7 @@ pub fn resolve_scenario(path: PathBuf) -> PathBuf {
 }
 
 /// A flag's value checked against its scenario key's range, the error naming the flag.
-fn flag(flag: &str, key: &str, v: f64) -> Result<f64> {
+fn flag(flag: &str, key: RangeKey, v: f64) -> Result<f64> {
     bounds::check(key, v).map_err(|e| anyhow::anyhow!("{flag} {e}"))
 }
 
@@ -78,23 +79,27 @@ fn config(args: &WalkArgs, scenario: Scenario) -> Result<WalkConfig> {
     cfg.step.profile = args.profile.unwrap_or(cfg.step.profile);
     cfg.step.transfer = args.transfer.unwrap_or(cfg.step.transfer);
     if let Some(v) = args.planning_budget {
-        cfg.planning_budget_s = flag("--planning-budget", "planning.budget_s", v)?;
+        cfg.planning_budget_s = flag("--planning-budget", RangeKey::PlanningBudgetS, v)?;
     }
     if let Some(o) = &args.out {
         cfg.output.dir = Some(o.clone());
     }
     cfg.output.force = args.force;
     if let Some(v) = args.fps {
-        frames.fps = flag("--fps", "output.fps", v)?;
+        frames.fps = flag("--fps", RangeKey::OutputFps, v)?;
     }
     if let Some(v) = args.width {
-        frames.width = flag("--width", "output.width", v as f64)? as u32;
+        frames.width = flag("--width", RangeKey::OutputWidth, v as f64)? as u32;
     }
     if let Some(v) = args.height {
-        frames.height = flag("--height", "output.height", v as f64)? as u32;
+        frames.height = flag("--height", RangeKey::OutputHeight, v as f64)? as u32;
     }
     if let Some(v) = args.render_contexts {
-        frames.contexts = flag("--render-contexts", "output.render_contexts", v as f64)? as usize;
+        frames.contexts = flag(
+            "--render-contexts",
+            RangeKey::OutputRenderContexts,
+            v as f64,
+        )? as usize;
     }
     if let Some(c) = &args.camera {
         frames.camera = c.clone();
@@ -104,11 +109,11 @@ fn config(args: &WalkArgs, scenario: Scenario) -> Result<WalkConfig> {
     }
     frames.compression = args.png_compression.unwrap_or(frames.compression);
     if let Some(v) = args.max_frames {
-        cfg.output.max_frames = flag("--max-frames", "output.max_frames", v as f64)? as u64;
+        cfg.output.max_frames = flag("--max-frames", RangeKey::OutputMaxFrames, v as f64)? as u64;
     }
     if let Some(v) = args.max_output_mib {
         cfg.output.max_output_bytes =
-            (flag("--max-output-mib", "output.max_output_mib", v)? * 1048576.0) as u64;
+            (flag("--max-output-mib", RangeKey::OutputMaxOutputMib, v)? * 1048576.0) as u64;
     }
     cfg.output.video |= args.video;
     cfg.output.plots &= !args.no_plots;
