@@ -17,8 +17,85 @@ use super::PlanError;
 #[derive(Debug, Clone, Copy, Default)]
 pub struct SearchPlanner;
 
-/// A candidate that did not clear: by how much it missed (m, negative) and why.
-type Miss = (f64, PlanError);
+/// What became of one candidate step.
+enum Candidate {
+    /// It clears the margins all along: the step and its joint travel, rad.
+    Clear {
+        /// The step.
+        step: PlannedStep,
+        /// Its joint travel (sum over joints of |Δq|), rad.
+        travel: f64,
+    },
+    /// It was planned but does not clear: by how much it missed (m, negative; `f64::MIN` for a
+    /// path that leaves the joint limits) and why.
+    Miss {
+        /// The slack of the worse margin, m.
+        by: f64,
+        /// The error it would be refused with.
+        error: PlanError,
+    },
+    /// It cannot be planned.
+    Unplannable(PlanError),
+}
+
+/// The search's best so far: the clear step of least travel, the closest miss, the last
+/// planning error — what the search answers, in that order of preference.
+#[derive(Default)]
+struct Best {
+    chosen: Option<(PlannedStep, f64)>,
+    closest_miss: Option<(f64, PlanError)>,
+    last_err: Option<PlanError>,
+}
+
+impl Best {
+    /// Whether a branch whose joint travel is at least `bound` (rad) cannot beat the step
+    /// chosen so far.
+    fn beats(&self, bound: f64) -> bool {
+        self.chosen
+            .as_ref()
+            .is_some_and(|(_, travel)| bound >= *travel)
+    }
+
+    /// Takes `candidate` into account; `true` when it cleared (the branch's later via heights
+    /// need not be tried).
+    fn offer(&mut self, candidate: Candidate) -> bool {
+        match candidate {
+            Candidate::Clear { step, travel } => {
+                if self.chosen.as_ref().is_none_or(|(_, t)| travel < *t) {
+                    self.chosen = Some((step, travel));
+                }
+                true
+            }
+            Candidate::Miss { by, error } => {
+                if self.closest_miss.as_ref().is_none_or(|(c, _)| by > *c) {
+                    self.closest_miss = Some((by, error));
+                }
+                false
+            }
+            Candidate::Unplannable(e) => {
+                self.last_err = Some(e);
+                false
+            }
+        }
+    }
+
+    /// The chosen step, or why there is none (`margin_m`: the station clearance, for the
+    /// error when nothing was even tried).
+    fn into_step(self, margin_m: f64) -> Result<PlannedStep, PlanError> {
+        match self.chosen {
+            Some((step, _)) => Ok(step),
+            None => Err(self
+                .closest_miss
+                .map(|(_, e)| e)
+                .or(self.last_err)
+                .unwrap_or(PlanError::NoClearPath {
+                    clearance_mm: f64::NAN,
+                    margin_mm: 1000.0 * margin_m,
+                    between: "no via height configured".into(),
+                })),
+        }
+    }
+}
 
 impl StepPlanner for SearchPlanner {
     fn name(&self) -> &str {
@@ -44,7 +121,7 @@ impl StepPlanner for SearchPlanner {
                         approach: &approach,
                         via_height_m: hint.via_height_m,
                     };
-                    if let Ok(Ok((step, _))) = candidate(query, probe, &pieces) {
+                    if let Candidate::Clear { step, .. } = candidate(query, probe, &pieces) {
                         return Ok(step);
                     }
                 }
@@ -67,9 +144,7 @@ fn search(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>) -> Result<Plann
     // The lift-off is the same for every candidate, the approach for every via height of a
     // branch: each is planned once.
     let lift = plan_lift(query)?;
-    let mut chosen: Option<(PlannedStep, f64)> = None;
-    let mut closest_miss: Option<Miss> = None;
-    let mut last_err = None;
+    let mut best = Best::default();
     for branch in branches.iter().take(query.safety.ik_candidates) {
         // The path passes through this branch's pre-approach configuration, so its joint travel
         // is at least the L1 distance there: a branch that cannot beat the best clear step so
@@ -80,13 +155,13 @@ fn search(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>) -> Result<Plann
             .zip(&query.q)
             .map(|(a, b)| (a - b).abs())
             .sum();
-        if chosen.as_ref().is_some_and(|(_, travel)| bound >= *travel) {
+        if best.beats(bound) {
             continue;
         }
         let approach = match plan_approach(query, &branch.q) {
             Ok(a) => a,
             Err(e) => {
-                last_err = Some(e);
+                best.offer(Candidate::Unplannable(e));
                 continue;
             }
         };
@@ -97,54 +172,37 @@ fn search(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>) -> Result<Plann
                 approach: &approach,
                 via_height_m,
             };
-            match candidate(query, probe, &pieces) {
-                Ok(Ok((step, travel))) => {
-                    if chosen.as_ref().is_none_or(|(_, t)| travel < *t) {
-                        chosen = Some((step, travel));
-                    }
-                    break;
-                }
-                Ok(Err(miss)) => {
-                    if closest_miss.as_ref().is_none_or(|(c, _)| miss.0 > *c) {
-                        closest_miss = Some(miss);
-                    }
-                }
-                Err(e) => last_err = Some(e),
+            if best.offer(candidate(query, probe, &pieces)) {
+                break;
             }
         }
     }
-    match chosen {
-        Some((step, _)) => Ok(step),
-        None => Err(closest_miss
-            .map(|(_, e)| e)
-            .or(last_err)
-            .unwrap_or(PlanError::NoClearPath {
-                clearance_mm: f64::NAN,
-                margin_mm: 1000.0 * query.safety.clearance_m,
-                between: "no via height configured".into(),
-            })),
-    }
+    best.into_step(query.safety.clearance_m)
 }
 
 /// One candidate: through the branch's `pieces`.
-/// `Ok(Ok((step, travel)))` when it clears, `Ok(Err(miss))` when it does not, `Err` when it
-/// cannot be planned.
 fn candidate(
     query: &StepQuery<'_>,
     probe: &mut ClearanceProbe<'_>,
     pieces: &StepPieces<'_>,
-) -> Result<Result<(PlannedStep, f64), Miss>, PlanError> {
-    let plan = assemble(query, pieces)?;
+) -> Candidate {
+    let plan = match assemble(query, pieces) {
+        Ok(plan) => plan,
+        Err(e) => return Candidate::Unplannable(e),
+    };
     if let Some((phase, joint, t)) = limit_violation(&plan, query.chain, query.safety.sample_dt_s) {
         // Below every clearance miss: a path that leaves the limits cannot be run at all.
-        let miss = PlanError::Unusable {
+        let error = PlanError::Unusable {
             reason: format!("joint `{joint}` leaves its limits {t:.2} s into the {phase} phase"),
         };
-        return Ok(Err((f64::MIN, miss)));
+        return Candidate::Miss {
+            by: f64::MIN,
+            error,
+        };
     }
     let margins = (query.safety.clearance_m, query.safety.self_clearance_m);
     let clearance = match probe.clears(&plan, &query.q, query.safety.sample_dt_s, margins) {
-        Ok((_, travel)) => return Ok(Ok((plan, travel))),
+        Ok((_, travel)) => return Candidate::Clear { step: plan, travel },
         // The first sample found below a margin: the path comes at least this close.
         Err(blocked) => blocked,
     };
@@ -155,7 +213,7 @@ fn candidate(
     } else {
         (clearance.self_pair, query.safety.self_clearance_m)
     };
-    let miss = PlanError::NoClearPath {
+    let error = PlanError::NoClearPath {
         clearance_mm: 1000.0 * clearance.min(),
         margin_mm: 1000.0 * margin,
         between: format!(
@@ -164,5 +222,8 @@ fn candidate(
             probe.geom_name(pair.1)
         ),
     };
-    Ok(Err((station_slack.min(self_slack), miss)))
+    Candidate::Miss {
+        by: station_slack.min(self_slack),
+        error,
+    }
 }
