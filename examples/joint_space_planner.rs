@@ -11,6 +11,7 @@
 use stationarm::config::{Goal, Scenario};
 use stationarm::exec::run_walk_with;
 use stationarm::kinematics::trajectory::{PointToPoint, Profile};
+use stationarm::model::ChainJoints;
 use stationarm::planner::{
     along_axis, joint_limits, pre_approach_pose, straight_line, ClearanceProbe, Phase, PlanError,
     PlannedStep, StepPlanner, StepQuery,
@@ -56,7 +57,7 @@ impl StepPlanner for JointSpace {
         let docked = q.base_pose.inverse() * q.target;
         let approach =
             straight_line(q.chain, q.solver, q.step, &q_pre, &docked).map_err(traj("approach"))?;
-        let q_goal = approach.end().to_vec();
+        let q_goal = ChainJoints::new(approach.end());
         let phases = vec![
             Phase {
                 name: "lift-off",
@@ -74,7 +75,7 @@ impl StepPlanner for JointSpace {
         Ok(PlannedStep {
             phases,
             q_goal,
-            pre_approach_q: q_pre,
+            pre_approach_q: ChainJoints::new(q_pre),
             via_height_m: 0.0,
         })
     }

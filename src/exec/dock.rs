@@ -11,7 +11,7 @@ use stationarm_kinematics::trajectory::{JointTrajectory, PointToPoint, Profile};
 use super::runner::Runner;
 use super::WalkError;
 use crate::config::WalkConfig;
-use crate::model::{chain_order, ArmTask, Foot};
+use crate::model::{ArmTask, ChainJoints, Foot};
 use crate::planner::{joint_limits, straight_line, ClearanceProbe, PlanError};
 
 /// How a docking went.
@@ -92,7 +92,7 @@ pub fn dock(
         let expected = Isometry3::translation(0.0, 0.0, -step.approach_m);
         let off_mm = landing_error(&seen, &expected).0;
         let off_deg = orientation_error_deg(cfg.arm.task, &seen, &expected);
-        let q_now = chain_order(base, &runner.sim.joint_positions());
+        let q_now = runner.sim.joint_positions().into_chain(base);
         let in_range = off_mm <= capture.correction_range_m * 1000.0
             && off_deg <= capture.correction_range_rad.to_degrees();
         let fk_now = chain
@@ -172,7 +172,7 @@ fn corrected_approach(
     solver: &stationarm_kinematics::IkSolver,
     base: Foot,
     base_pose: &Isometry3<f64>,
-    q_now: &[f64],
+    q_now: &ChainJoints,
     goal: &Isometry3<f64>,
 ) -> Result<Option<stationarm_kinematics::trajectory::CartesianLine>, WalkError> {
     let cfg = runner.cfg().clone();
@@ -211,7 +211,9 @@ fn move_is_clear(
     let mut probe = ClearanceProbe::new(&mut runner.sim, base, *base_pose);
     let n = (mv.duration() / safety.sample_dt_s).ceil().clamp(1.0, 1e6) as usize;
     (0..=n).all(|k| {
-        let c = probe.at(&mv.position(mv.duration() * k as f64 / n as f64));
+        let c = probe.at(&ChainJoints::new(
+            mv.position(mv.duration() * k as f64 / n as f64),
+        ));
         c.station >= safety.clearance_m && c.self_links >= safety.self_clearance_m
     })
 }
@@ -224,7 +226,7 @@ fn back_off(
     base: Foot,
 ) -> Result<(), WalkError> {
     let step = runner.cfg().step.clone();
-    let q_now = chain_order(base, &runner.sim.joint_positions());
+    let q_now = runner.sim.joint_positions().into_chain(base);
     let here = chain
         .fk(&q_now)
         .map_err(|e| plan_failed(runner, "back-off", e.to_string()))?;
@@ -260,7 +262,7 @@ mod tests {
     use super::{axis_angle, corrected_approach, landing_error, move_is_clear};
     use crate::exec::progress::Progress;
     use crate::exec::runner::Runner;
-    use crate::model::{chain_order, Foot};
+    use crate::model::{ChainJoints, Foot};
     use crate::planner::{joint_limits, straight_line, ClearanceProbe};
     use crate::sim::{Clearance, Sim};
     use crate::test_support::{shipped, shipped_config};
@@ -270,7 +272,8 @@ mod tests {
     /// agree with.
     fn along(sim: &mut Sim, base: Isometry3<f64>, mv: &PointToPoint, dt: f64) -> [Clearance; 2] {
         let mut probe = ClearanceProbe::new(sim, Foot::A, base);
-        let at = |probe: &mut ClearanceProbe<'_>, t: f64| probe.at(&mv.position(t));
+        let at =
+            |probe: &mut ClearanceProbe<'_>, t: f64| probe.at(&ChainJoints::new(mv.position(t)));
         let ends = at(&mut probe, 0.0).min_each(&at(&mut probe, mv.duration()));
         let n = ((mv.duration() / dt).ceil() as usize).max(1) * 50;
         let all = (0..=n).fold(ends, |c, k| {
@@ -321,7 +324,7 @@ mod tests {
         let cfg = shipped_config();
         let dt = cfg.safety.sample_dt_s;
         let (mut sim, pose) = at_home();
-        let home = chain_order(Foot::A, &sim.joint_positions());
+        let home = sim.joint_positions().into_chain(Foot::A);
         let limits = joint_limits(&cfg.step, home.len());
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
         let (mut free, mut blocked_inside) = (None, None);
@@ -360,15 +363,15 @@ mod tests {
     /// `corrected_approach` from home (foot A latched on s0) to `goal`, with margins
     /// (station, own links; m): what it returned (the line's start and end, chain order) and
     /// where the arm's joints are afterwards.
-    fn corrected(goal: &Isometry3<f64>, margins: (f64, f64)) -> (Option<Ends>, Vec<f64>) {
+    fn corrected(goal: &Isometry3<f64>, margins: (f64, f64)) -> (Option<Ends>, ChainJoints) {
         on_runner(margins, |runner, pose| {
             let chain = runner.sim.arm().chain(Foot::A).clone();
-            let home = chain_order(Foot::A, &runner.sim.joint_positions());
+            let home = runner.sim.joint_positions().into_chain(Foot::A);
             let solver = runner.cfg().solver();
             let line = corrected_approach(runner, &chain, &solver, Foot::A, pose, &home, goal)
                 .unwrap()
                 .map(|l| (l.position(0.0), l.end().to_vec()));
-            (line, chain_order(Foot::A, &runner.sim.joint_positions()))
+            (line, runner.sim.joint_positions().into_chain(Foot::A))
         })
     }
 
@@ -378,7 +381,7 @@ mod tests {
         let (step, solver) = (&cfg.step, cfg.solver());
         let (sim, _) = at_home();
         let chain = sim.arm().chain(Foot::A).clone();
-        let home = chain_order(Foot::A, &sim.joint_positions());
+        let home = sim.joint_positions().into_chain(Foot::A);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
         // A goal (as a corrected socket, its pre-approach pose `approach_m` out along its
         // axis) that no straight line from home reaches, but one from another branch does.

@@ -103,7 +103,7 @@ impl StepWatch {
 #[cfg(test)]
 mod tests {
     use super::StepWatch;
-    use crate::model::Foot;
+    use crate::model::{Foot, ModelJoints};
     use crate::sim::Sim;
     use crate::test_support::shipped;
 
@@ -131,7 +131,7 @@ mod tests {
         let mut sim = shipped();
         let on = sim.nominal_socket_pose(0);
         let mut drift_at = |shift: nalgebra::Translation3<f64>| {
-            sim.set_configuration(&(shift * on), &[0.0; 7]);
+            sim.set_configuration(&(shift * on), &ModelJoints::new([0.0; 7]));
             let mut watch = StepWatch::on(Foot::A, 0);
             watch.measure(&mut sim, false);
             watch.drift_mm
@@ -149,7 +149,7 @@ mod tests {
         let on = sim.nominal_socket_pose(0);
         let mut folded = None;
         for k in 0..=300 {
-            let mut q = [0.0; 7];
+            let mut q = ModelJoints::new([0.0; 7]);
             q[3] = std::f64::consts::PI * k as f64 / 300.0;
             sim.set_configuration(&on, &q);
             let c = sim.clearance_now(Foot::A, 0.05);

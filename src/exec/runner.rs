@@ -8,7 +8,7 @@ use super::progress::{Progress, ProgressEvent};
 use super::WalkError;
 use crate::config::WalkConfig;
 use crate::media::FramePipeline;
-use crate::model::{chain_order, Foot};
+use crate::model::{ChainJoints, Foot, ModelJoints};
 use crate::output::{Sample, TelemetryRow, TelemetryWriter};
 use crate::sim::Sim;
 
@@ -132,8 +132,8 @@ impl<'a> Runner<'a> {
                 };
                 writer.row(&TelemetryRow {
                     time_s: t,
-                    q: &q,
-                    q_cmd: &c,
+                    q: q.as_slice(),
+                    q_cmd: c.as_slice(),
                     latched,
                     foot_a: self.sim.foot_pose(Foot::A).translation.vector.into(),
                     foot_b: self.sim.foot_pose(Foot::B).translation.vector.into(),
@@ -153,7 +153,7 @@ impl<'a> Runner<'a> {
     }
 
     /// One physics step with set-point `q_model` (model order).
-    pub fn advance(&mut self, q_model: &[f64], cmd: Command<'_>) -> Result<(), WalkError> {
+    pub fn advance(&mut self, q_model: &ModelJoints, cmd: Command<'_>) -> Result<(), WalkError> {
         self.sim.set_command(q_model);
         let index = self.status.step;
         self.sim
@@ -190,11 +190,8 @@ impl<'a> Runner<'a> {
         let n = (traj.duration() / dt).ceil() as usize;
         for k in 1..=n {
             let t = k as f64 * dt;
-            let q = traj.position(t);
-            self.advance(
-                &chain_order(base, &q),
-                Command::Trajectory { traj, t, base },
-            )?;
+            let q = ChainJoints::new(traj.position(t)).into_model(base);
+            self.advance(&q, Command::Trajectory { traj, t, base })?;
         }
         Ok(())
     }
@@ -224,15 +221,19 @@ fn sample(sim: &Sim, cmd: Command<'_>) -> Sample {
     let (qd_cmd, qdd_cmd) = match cmd {
         Command::Hold => (vec![0.0; n], vec![0.0; n]),
         Command::Trajectory { traj, t, base } => (
-            chain_order(base, &traj.velocity(t)),
-            chain_order(base, &traj.acceleration(t)),
+            ChainJoints::new(traj.velocity(t))
+                .into_model(base)
+                .into_vec(),
+            ChainJoints::new(traj.acceleration(t))
+                .into_model(base)
+                .into_vec(),
         ),
     };
     Sample {
         t: sim.time(),
-        q: [sim.joint_positions(), sim.command()],
-        qd: [sim.joint_velocities(), qd_cmd],
-        qdd: [sim.joint_accelerations(), qdd_cmd],
+        q: [sim.joint_positions().into_vec(), sim.command().into_vec()],
+        qd: [sim.joint_velocities().into_vec(), qd_cmd],
+        qdd: [sim.joint_accelerations().into_vec(), qdd_cmd],
     }
 }
 

@@ -19,7 +19,6 @@ use super::runner::Runner;
 use super::step_exec::{execute_step, StepJob};
 use super::{error_chain, WalkError, WalkFailure};
 use crate::config::{validate, WalkConfig};
-use crate::model::chain_order;
 use crate::output::{ArmReport, FailureReport, SocketReport, StepReport, StepSpan, WalkReport};
 use crate::planner::{PlannedRoute, SearchPlanner, Stance, StepContext, StepPlanner};
 use crate::sim::Sim;
@@ -374,7 +373,7 @@ fn run_steps(
         report
             .route
             .push(runner.sim.sockets()[nominal.target].name.clone());
-        let q_latched = chain_order(base, &runner.sim.joint_positions());
+        let q_latched = runner.sim.joint_positions().into_chain(base);
         if let Ok(t) = runner.sim.arm().chain(base).fk(&q_latched) {
             believed_base *= t;
         }

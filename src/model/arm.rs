@@ -11,7 +11,7 @@ use super::actuators::{servos, Servo};
 use super::conventions::FeetNames;
 use super::kinematic_path::{self, element_name};
 use super::sockets::id;
-use super::{dh_check, home_range, latch_site, mirror, servo_reach, Foot, ModelError};
+use super::{dh_check, home_range, latch_site, mirror, servo_reach, Foot, ModelError, ModelJoints};
 
 /// What the harness asks of the arm's inverse kinematics.
 #[derive(
@@ -95,7 +95,7 @@ pub struct Arm {
     root_qpos: usize,
     root_dof: usize,
     arm_body: Vec<bool>,
-    home: [Vec<f64>; 2],
+    home: [ModelJoints; 2],
     task: ArmTask,
 }
 
@@ -124,15 +124,16 @@ impl Arm {
         let chain_a = path.chain;
         let nq = model.ffi().nq as usize;
         let key = &model.key_qpos()[home_key * nq..(home_key + 1) * nq];
-        let home_a: Vec<f64> = joints.iter().map(|j| key[j.qpos_adr]).collect();
-        home_range::check(&chain_a, &home_a)?;
-        latch_site::check(&chain_a, &home_a, &spec.feet)?;
+        let home_a: ModelJoints = joints.iter().map(|j| key[j.qpos_adr]).collect();
+        let home_a_chain = home_a.to_chain(Foot::A);
+        home_range::check(&chain_a, &home_a_chain)?;
+        latch_site::check(&chain_a, &home_a_chain, &spec.feet)?;
         let chain_b = chain_a.reversed();
         let solver = IkSolver::new(stationarm_kinematics::IkOptions {
             task: spec.task.ik_task(),
             ..Default::default()
         });
-        let home_b = mirror::home_for_b(&chain_a, &chain_b, &home_a, &solver)?;
+        let home_b = mirror::home_for_b(&chain_a, &chain_b, &home_a_chain, &solver)?;
         Ok(Arm {
             names: spec.feet.clone(),
             chains: [chain_a, chain_b],
@@ -198,7 +199,7 @@ impl Arm {
     }
 
     /// The home posture with `base` latched, model order, rad.
-    pub fn home(&self, base: Foot) -> &[f64] {
+    pub fn home(&self, base: Foot) -> &ModelJoints {
         &self.home[base.index()]
     }
 
@@ -206,21 +207,6 @@ impl Arm {
     pub fn task(&self) -> ArmTask {
         self.task
     }
-
-    /// A joint vector in chain order for `base` from model order (foot A to B), or back (the
-    /// map is its own inverse).
-    pub fn chain_order(&self, base: Foot, q: &[f64]) -> Vec<f64> {
-        chain_order(base, q)
-    }
-}
-
-/// A joint vector in chain order for `base` from model order (foot A to B), or back.
-pub fn chain_order(base: Foot, q: &[f64]) -> Vec<f64> {
-    let mut v = q.to_vec();
-    if base == Foot::B {
-        v.reverse();
-    }
-    v
 }
 
 fn arm_joints(model: &MjModel, ids: &[usize]) -> Result<Vec<ArmJoint>, ModelError> {

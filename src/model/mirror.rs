@@ -9,7 +9,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stationarm_kinematics::{Chain, IkSolver};
 
-use super::ModelError;
+use super::{ChainJoints, Foot, ModelError, ModelJoints};
 
 /// Largest pose disagreement accepted, m and rad.
 const TOLERANCE: f64 = 1e-9;
@@ -60,14 +60,14 @@ pub fn symmetry_signs(chain_a: &Chain, chain_b: &Chain) -> Option<Vec<f64>> {
 }
 
 /// The home posture for foot B as base, model order (foot A to foot B), from the keyframe's
-/// `home_a` (model order). `solver` is used only for an arm without symmetry; its task says
+/// `home_a` (chain order from foot A). `solver` is used only for an arm without symmetry; its task says
 /// which components of the pose the mirrored posture must match.
 pub fn home_for_b(
     chain_a: &Chain,
     chain_b: &Chain,
-    home_a: &[f64],
+    home_a: &ChainJoints,
     solver: &IkSolver,
-) -> Result<Vec<f64>, ModelError> {
+) -> Result<ModelJoints, ModelError> {
     let target = chain_a.fk(home_a)?;
     let guess: Vec<f64> = match symmetry_signs(chain_a, chain_b) {
         Some(signs) => home_a.iter().zip(&signs).map(|(v, s)| v * s).collect(),
@@ -96,7 +96,7 @@ pub fn home_for_b(
             sol.q
         }
     };
-    Ok(in_b_order.into_iter().rev().collect())
+    Ok(ChainJoints::new(in_b_order).into_model(Foot::B))
 }
 
 #[cfg(test)]
@@ -116,9 +116,9 @@ mod tests {
         let a = fixtures::stationarm();
         let b = a.reversed();
         use std::f64::consts::PI;
-        let home = [0.0, 0.0, PI / 6.0, 1.7453293, 0.8726646, 0.0, 0.0];
+        let home = ChainJoints::new([0.0, 0.0, PI / 6.0, 1.7453293, 0.8726646, 0.0, 0.0]);
         let m = home_for_b(&a, &b, &home, &IkSolver::default()).unwrap();
-        let rev: Vec<f64> = m.iter().rev().copied().collect();
-        assert!(pose_gap(&b.fk(&rev).unwrap(), &a.fk(&home).unwrap()) < 1e-12);
+        let from_b = m.to_chain(Foot::B);
+        assert!(pose_gap(&b.fk(&from_b).unwrap(), &a.fk(&home).unwrap()) < 1e-12);
     }
 }

@@ -19,7 +19,7 @@ use super::step_planner::StepPlanner;
 use super::step_query::StepQuery;
 use super::PlanError;
 use crate::config::{SafetySettings, StepSettings};
-use crate::model::{chain_order, ArmTask};
+use crate::model::ArmTask;
 use crate::sim::{Clearance, Sim};
 
 /// A step that passed the executor's checks.
@@ -56,7 +56,7 @@ pub fn plan_checked(
             let query = StepQuery {
                 chain: &chain,
                 base_pose: *base_pose,
-                q: chain_order(stance.base, &stance.q),
+                q: stance.q.to_chain(stance.base),
                 swing_docked: stance.swing_socket.is_some(),
                 target: sim.nominal_socket_pose(target),
                 step,
@@ -77,7 +77,7 @@ pub fn plan_checked(
         base: stance.base.other(),
         base_socket: target,
         swing_socket: Some(stance.base_socket),
-        q: chain_order(stance.base, &planned.q_goal),
+        q: planned.q_goal.to_model(stance.base),
     };
     Ok(CheckedStep {
         planned,
@@ -128,7 +128,7 @@ fn verify(query: &StepQuery<'_>, step: &PlannedStep, task: ArmTask) -> Result<()
     if phases.is_empty() {
         return unusable("it has no phases".into());
     }
-    let mut at = query.q.clone();
+    let mut at = query.q.to_vec();
     for phase in phases {
         let t = &phase.trajectory;
         if !(t.duration().is_finite() && t.duration() >= 0.0) {

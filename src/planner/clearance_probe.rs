@@ -8,7 +8,7 @@ use std::collections::HashMap;
 use nalgebra::Isometry3;
 
 use super::planned_step::PlannedStep;
-use crate::model::{chain_order, Foot};
+use crate::model::{ChainJoints, Foot};
 use crate::sim::{Clearance, Sim};
 
 /// Distances beyond this are not resolved, m.
@@ -36,12 +36,12 @@ impl<'s> ClearanceProbe<'s> {
     }
 
     /// Clearance of the arm at `q` (chain order for the base foot).
-    pub fn at(&mut self, q: &[f64]) -> Clearance {
+    pub fn at(&mut self, q: &ChainJoints) -> Clearance {
         let key: Vec<u64> = q.iter().map(|v| v.to_bits()).collect();
         if let Some(c) = self.cache.get(&key) {
             return *c;
         }
-        let q_model = chain_order(self.base, q);
+        let q_model = q.to_model(self.base);
         let c = self
             .sim
             .probe_clearance(self.base, &self.base_pose, &q_model, CLEARANCE_REACH);
@@ -67,15 +67,15 @@ impl<'s> ClearanceProbe<'s> {
 
     /// The configurations along `plan` from `q_start`: every phase sampled every `dt` seconds
     /// (at least once), its end included, and the joint travel (rad, sum of |Δq|).
-    fn samples(plan: &PlannedStep, q_start: &[f64], dt: f64) -> (Vec<Vec<f64>>, f64) {
+    fn samples(plan: &PlannedStep, q_start: &ChainJoints, dt: f64) -> (Vec<ChainJoints>, f64) {
         let mut out = Vec::new();
         let mut travel = 0.0;
-        let mut prev = q_start.to_vec();
+        let mut prev = q_start.clone();
         for phase in &plan.phases {
             let traj = &phase.trajectory;
             let n = (traj.duration() / dt).ceil().clamp(1.0, 1e6) as usize;
             for k in 1..=n {
-                let q = traj.position(traj.duration() * k as f64 / n as f64);
+                let q = ChainJoints::new(traj.position(traj.duration() * k as f64 / n as f64));
                 travel += q.iter().zip(&prev).map(|(a, b)| (a - b).abs()).sum::<f64>();
                 prev.clone_from(&q);
                 out.push(q);
@@ -88,7 +88,12 @@ impl<'s> ClearanceProbe<'s> {
     /// minimum over the samples, with its pair) and its joint travel (rad, sum of |Δq|),
     /// starting from `q_start`: every phase sampled every `dt` seconds (at least once), its end
     /// included.
-    pub fn along(&mut self, plan: &PlannedStep, q_start: &[f64], dt: f64) -> (Clearance, f64) {
+    pub fn along(
+        &mut self,
+        plan: &PlannedStep,
+        q_start: &ChainJoints,
+        dt: f64,
+    ) -> (Clearance, f64) {
         let (samples, travel) = Self::samples(plan, q_start, dt);
         let worst = samples.iter().fold(NONE, |w, q| w.min_each(&self.at(q)));
         (worst, travel)
@@ -102,7 +107,7 @@ impl<'s> ClearanceProbe<'s> {
     pub fn clears(
         &mut self,
         plan: &PlannedStep,
-        q_start: &[f64],
+        q_start: &ChainJoints,
         dt: f64,
         margins: (f64, f64),
     ) -> Result<(Clearance, f64), Clearance> {

@@ -11,7 +11,7 @@ use super::stance::Stance;
 use super::step_context::StepContext;
 use super::PlanError;
 use crate::config::StepSettings;
-use crate::model::chain_order;
+use crate::model::ChainJoints;
 use crate::sim::{Clearance, Sim};
 
 /// The most a step is slowed to keep its latch load within the magnet's capacity.
@@ -71,7 +71,7 @@ fn predict_load(
     let commands = step.phases.iter().flat_map(move |phase| {
         let traj: &dyn JointTrajectory = phase.trajectory.as_ref();
         let n = (traj.duration() / dt).ceil() as usize;
-        (1..=n).map(move |k| chain_order(base, &traj.position(k as f64 * dt)))
+        (1..=n).map(move |k| ChainJoints::new(traj.position(k as f64 * dt)).into_model(base))
     });
     sim.predict_latch_load(base, base_pose, stance.base_socket, &stance.q, commands)
         .map_err(PlanError::Prediction)

@@ -5,6 +5,8 @@
 
 use stationarm_kinematics::trajectory::JointTrajectory;
 
+use crate::model::ChainJoints;
+
 /// One phase of a step.
 #[derive(Debug)]
 pub struct Phase {
@@ -20,9 +22,9 @@ pub struct PlannedStep {
     /// Phases in order; the last is the approach.
     pub phases: Vec<Phase>,
     /// Joint vector at the docked pose.
-    pub q_goal: Vec<f64>,
+    pub q_goal: ChainJoints,
     /// The IK solution it uses at the pre-approach pose, rad.
-    pub pre_approach_q: Vec<f64>,
+    pub pre_approach_q: ChainJoints,
     /// Height of its transfer's guide arc, m (0 when it has none).
     pub via_height_m: f64,
 }

@@ -1,6 +1,6 @@
 //! Where the arm stands between steps.
 
-use crate::model::Foot;
+use crate::model::{Foot, ModelJoints};
 
 /// A stance: which foot is latched where, where the other foot rests, and the joint angles.
 #[derive(Debug, Clone, PartialEq)]
@@ -12,7 +12,7 @@ pub struct Stance {
     /// Socket the other foot rests on (`None`: in the air).
     pub swing_socket: Option<usize>,
     /// Joint angles, model order (foot A to foot B), rad.
-    pub q: Vec<f64>,
+    pub q: ModelJoints,
 }
 
 impl Stance {

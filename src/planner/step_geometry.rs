@@ -20,6 +20,7 @@ use super::planned_step::{Phase, PlannedStep};
 use super::step_query::StepQuery;
 use super::PlanError;
 use crate::config::{StepSettings, Transfer};
+use crate::model::ChainJoints;
 
 /// Per-joint limits of `settings` for `n` joints.
 pub fn joint_limits(settings: &StepSettings, n: usize) -> Vec<JointLimits> {
@@ -121,7 +122,7 @@ pub fn plan_lift(query: &StepQuery<'_>) -> Result<Lift, PlanError> {
     if !(query.swing_docked && settings.lift_m > 0.0) {
         return Ok(Lift {
             line: None,
-            q: query.q.clone(),
+            q: query.q.to_vec(),
             pose: start_pose,
             axis,
         });
@@ -219,8 +220,8 @@ pub fn assemble(query: &StepQuery<'_>, pieces: &StepPieces<'_>) -> Result<Planne
     });
     Ok(PlannedStep {
         phases,
-        q_goal: approach.end().to_vec(),
-        pre_approach_q: q_pre.to_vec(),
+        q_goal: ChainJoints::new(approach.end()),
+        pre_approach_q: ChainJoints::new(q_pre),
         via_height_m,
     })
 }

@@ -7,6 +7,7 @@ use stationarm_kinematics::{Chain, IkSolver};
 
 use super::planned_step::PlannedStep;
 use crate::config::{SafetySettings, StepSettings};
+use crate::model::ChainJoints;
 
 /// What the arm knows when it plans a step. Poses are world poses of latch sites; joint
 /// vectors are in chain order (base foot to swing foot).
@@ -17,7 +18,7 @@ pub struct StepQuery<'a> {
     /// Where the arm believes its base foot is (dead-reckoned from its joints).
     pub base_pose: Isometry3<f64>,
     /// Joint angles now (encoder readings), chain order, rad.
-    pub q: Vec<f64>,
+    pub q: ChainJoints,
     /// Whether the swing foot starts docked on a socket.
     pub swing_docked: bool,
     /// The target socket's latch pose as the station's drawing gives it.

@@ -204,7 +204,7 @@ mod tests {
     use mujoco_rs::prelude::*;
 
     use super::{apart_by_more_than, Clearance};
-    use crate::model::Foot;
+    use crate::model::{Foot, ModelJoints};
     use crate::sim::Sim;
     use crate::test_support::{shipped, shipped_xml};
 
@@ -216,7 +216,7 @@ mod tests {
                 rng.gen_range(-0.3..0.3),
                 rng.gen_range(-0.3..0.3),
             ) * UnitQuaternion::from_scaled_axis(Vector3::from_fn(|_, _| rng.gen_range(-3.0..3.0)));
-        let q: Vec<f64> = (0..sim.arm().dof())
+        let q: ModelJoints = (0..sim.arm().dof())
             .map(|_| rng.gen_range(-3.0..3.0))
             .collect();
         sim.set_configuration(&Isometry3::from(root), &q);

@@ -15,7 +15,7 @@ impl Sim {
     /// of geoms touches or overlaps, naming the closest pair.
     pub(crate) fn check_home_clear(&mut self, foot: Foot, socket: usize) -> Result<(), ModelError> {
         let pose = self.nominal_socket_pose(socket);
-        let home = self.station.arm.home(foot).to_vec();
+        let home = self.station.arm.home(foot).clone();
         let c = self.probe_clearance(foot, &pose, &home, REACH);
         let (d, (a, b)) = if c.station <= c.self_links {
             (c.station, c.station_pair)

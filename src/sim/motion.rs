@@ -102,6 +102,7 @@ mod tests {
     use rand::{Rng, SeedableRng};
 
     use super::angle_bound;
+    use crate::model::ModelJoints;
     use crate::sim::Sim;
     use crate::test_support::{shipped, shipped_xml};
 
@@ -129,9 +130,12 @@ mod tests {
     fn a_shift_of_the_whole_arm_moves_points_by_its_length_and_links_not_at_all() {
         let mut sim = shipped();
         let root = Isometry3::translation(0.1, 0.2, 0.3);
-        sim.set_configuration(&root, &Q);
+        sim.set_configuration(&root, &ModelJoints::new(Q));
         let then = sim.arm_pose();
-        sim.set_configuration(&(Translation3::new(0.03, -0.04, 0.0) * root), &Q);
+        sim.set_configuration(
+            &(Translation3::new(0.03, -0.04, 0.0) * root),
+            &ModelJoints::new(Q),
+        );
         let moved = sim.motion_since(&then);
         assert!((moved.world - 0.05).abs() < 1e-12, "{moved:?}");
         assert_eq!(moved.links, 0.0);
@@ -141,9 +145,9 @@ mod tests {
     fn turning_joints_bounds_both_motions_by_the_extent_times_the_angles_turned() {
         let mut sim = shipped();
         let root = Isometry3::translation(0.1, 0.2, 0.3);
-        sim.set_configuration(&root, &Q);
+        sim.set_configuration(&root, &ModelJoints::new(Q));
         let then = sim.arm_pose();
-        let mut q = Q;
+        let mut q = ModelJoints::new(Q);
         q[1] += 0.01;
         q[3] -= 0.02;
         sim.set_configuration(&root, &q);
@@ -165,9 +169,9 @@ mod tests {
             let draw = |rng: &mut rand_chacha::ChaCha8Rng, r: f64| -> Vec<f64> {
                 (0..7).map(|_| rng.gen_range(-r..r)).collect()
             };
-            let q0: Vec<f64> = draw(&mut rng, 2.0);
+            let q0 = ModelJoints::new(draw(&mut rng, 2.0));
             let dq = draw(&mut rng, scale);
-            let q1: Vec<f64> = q0.iter().zip(&dq).map(|(a, b)| a + b).collect();
+            let q1: ModelJoints = q0.iter().zip(&dq).map(|(a, b)| a + b).collect();
             let r0 = Isometry3::new(
                 Vector3::from_iterator(draw(&mut rng, 0.3).into_iter().take(3)),
                 Vector3::from_iterator(draw(&mut rng, 3.0).into_iter().take(3)),
@@ -253,8 +257,8 @@ mod tests {
             let rbound = sim.model().geom_rbound().to_vec();
             let mut farthest = 0.0f64;
             for k in 0..100 {
-                let q: Vec<f64> = if k == 0 {
-                    vec![0.0; 7]
+                let q: ModelJoints = if k == 0 {
+                    ModelJoints::new([0.0; 7])
                 } else {
                     (0..7).map(|_| rng.gen_range(-2.5..2.5)).collect()
                 };

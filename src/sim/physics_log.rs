@@ -236,7 +236,7 @@ fn apply(data: &mut MjData<Box<MjModel>>, change: &Change) -> Result<(), SimErro
 #[cfg(test)]
 mod tests {
     use super::{record_physics, Change};
-    use crate::model::Foot;
+    use crate::model::{Foot, ModelJoints};
     use crate::sim::{Perturbation, Sim, SimError};
     use crate::test_support::{shipped, shipped_xml};
 
@@ -248,7 +248,7 @@ mod tests {
         let home = sim.command();
         for k in 0..n {
             let s = (k as f64 / n as f64 * 6.0).sin() * 0.2;
-            let q: Vec<f64> = home.iter().map(|v| v + s).collect();
+            let q: ModelJoints = home.iter().map(|v| v + s).collect();
             sim.set_command(&q);
             if k == n / 2 {
                 sim.latch(Foot::B, 1);

@@ -10,7 +10,7 @@ use super::clearance::Clearance;
 use super::latch::{weld_in_place, weld_load};
 use super::simulation::place_on;
 use super::{Sim, SimError};
-use crate::model::Foot;
+use crate::model::{Foot, ModelJoints};
 
 /// A data for kinematic probes and load predictions, on the model as drawn.
 pub struct Probe {
@@ -33,7 +33,7 @@ impl Sim {
         &mut self,
         base: Foot,
         base_pose: &Isometry3<f64>,
-        q: &[f64],
+        q: &ModelJoints,
         reach: f64,
     ) -> Clearance {
         let (probe, station, pairs) = self.probe_parts();
@@ -50,8 +50,8 @@ impl Sim {
         base: Foot,
         base_pose: &Isometry3<f64>,
         socket: usize,
-        q_start: &[f64],
-        commands: impl Iterator<Item = Vec<f64>>,
+        q_start: &ModelJoints,
+        commands: impl Iterator<Item = ModelJoints>,
     ) -> Result<(f64, f64), SimError> {
         let (probe, station, _) = self.probe_parts();
         let data = &mut probe.data;

@@ -15,7 +15,9 @@ use super::clearance::{Clearance, GeomPairs};
 use super::perturb::{rotate_quat, Perturbation};
 use super::probe::Probe;
 use super::SimError;
-use crate::model::{load_mjcf, load_mjcf_str, Arm, ArmSpec, Foot, Socket, StationModel};
+use crate::model::{
+    load_mjcf, load_mjcf_str, Arm, ArmSpec, Foot, ModelJoints, Socket, StationModel,
+};
 
 /// MuJoCo 3.17's warning kinds, in `mjtWarning` order (mjtype.h).
 pub(crate) const WARNING_NAMES: [&str; 7] = [
@@ -70,7 +72,12 @@ pub(crate) fn body_pose_of(data: &MjData<Box<MjModel>>, body: usize) -> Isometry
 }
 
 /// Writes the root pose and the arm's joint values (model order, true angles) into `qpos`.
-pub(crate) fn place(data: &mut MjData<Box<MjModel>>, arm: &Arm, root: &Isometry3<f64>, q: &[f64]) {
+pub(crate) fn place(
+    data: &mut MjData<Box<MjModel>>,
+    arm: &Arm,
+    root: &Isometry3<f64>,
+    q: &ModelJoints,
+) {
     let adr = arm.root_qpos();
     let quat = quat_wxyz(&root.rotation);
     let qpos = data.qpos_mut();
@@ -89,7 +96,7 @@ pub(crate) fn place_on(
     arm: &Arm,
     base: Foot,
     base_pose: &Isometry3<f64>,
-    q: &[f64],
+    q: &ModelJoints,
 ) {
     place(data, arm, &Isometry3::identity(), q);
     data.kinematics();
@@ -198,7 +205,7 @@ impl Sim {
                 kind: "keyframe",
                 name: crate::model::HOME_KEY.into(),
             })?;
-        let q_home = self.station.arm.home(foot).to_vec();
+        let q_home = self.station.arm.home(foot).clone();
         self.data.forward_kinematics(); // the reset cleared every pose
         let target = self.socket_pose(socket);
         place_on(&mut self.data, &self.station.arm, foot, &target, &q_home);
@@ -223,7 +230,7 @@ impl Sim {
 
     /// Places the arm kinematically (no dynamics): root pose and joint angles (model order),
     /// then updates every pose. For cross-checks against the kinematics core.
-    pub fn set_configuration(&mut self, root: &Isometry3<f64>, q: &[f64]) {
+    pub fn set_configuration(&mut self, root: &Isometry3<f64>, q: &ModelJoints) {
         place(&mut self.data, &self.station.arm, root, q);
         self.data.forward_kinematics();
     }
@@ -299,7 +306,7 @@ impl Sim {
     }
 
     /// Measured joint angles (encoder readings, bias included), radians, model order.
-    pub fn joint_positions(&self) -> Vec<f64> {
+    pub fn joint_positions(&self) -> ModelJoints {
         let qpos = self.data.qpos();
         self.station
             .arm
@@ -311,7 +318,7 @@ impl Sim {
     }
 
     /// Measured joint rates, rad/s, model order.
-    pub fn joint_velocities(&self) -> Vec<f64> {
+    pub fn joint_velocities(&self) -> ModelJoints {
         let qvel = self.data.qvel();
         self.station
             .arm
@@ -322,7 +329,7 @@ impl Sim {
     }
 
     /// Joint accelerations of the last step, rad/s², model order.
-    pub fn joint_accelerations(&self) -> Vec<f64> {
+    pub fn joint_accelerations(&self) -> ModelJoints {
         let qacc = self.data.qacc();
         self.station
             .arm
@@ -333,7 +340,7 @@ impl Sim {
     }
 
     /// Commanded joint angles, in encoder terms like [`Sim::joint_positions`], radians.
-    pub fn command(&self) -> Vec<f64> {
+    pub fn command(&self) -> ModelJoints {
         let ctrl = self.data.ctrl();
         self.station
             .arm
@@ -346,7 +353,7 @@ impl Sim {
 
     /// Sets the servos' set-points, in encoder terms, radians (model order): the servo brings
     /// the encoder reading (not the true angle) to `q`.
-    pub fn set_command(&mut self, q: &[f64]) {
+    pub fn set_command(&mut self, q: &ModelJoints) {
         let ctrl = self.data.ctrl_mut();
         for ((j, v), b) in self.station.arm.joints().iter().zip(q).zip(&self.bias) {
             ctrl[j.servo.actuator] = (v - b) * j.servo.gear;
@@ -354,7 +361,7 @@ impl Sim {
     }
 
     /// Sets the set-points in true joint angles (no encoder bias).
-    fn command_true(&mut self, q: &[f64]) {
+    fn command_true(&mut self, q: &ModelJoints) {
         let ctrl = self.data.ctrl_mut();
         for (j, v) in self.station.arm.joints().iter().zip(q) {
             ctrl[j.servo.actuator] = v * j.servo.gear;
@@ -474,7 +481,7 @@ mod tests {
     use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
     use super::Sim;
-    use crate::model::Foot;
+    use crate::model::{Foot, ModelJoints};
     use crate::sim::{Perturbation, SimError};
     use crate::test_support::{shipped, shipped_xml};
 
@@ -597,7 +604,7 @@ mod tests {
             held.iter().zip(&read).all(|(a, b)| (a - b).abs() < 1e-12),
             "{held:?}"
         );
-        let target: Vec<f64> = read.iter().map(|q| q + 0.05).collect();
+        let target: ModelJoints = read.iter().map(|q| q + 0.05).collect();
         sim.set_command(&target);
         let back = sim.command();
         assert!(

@@ -5,7 +5,7 @@
 
 use stationarm::config::{Goal, Scenario, WalkConfig};
 use stationarm::exec::{run_walk, WalkError};
-use stationarm::model::Foot;
+use stationarm::model::{Foot, ModelJoints};
 use stationarm::planner::PlanError;
 use stationarm::sim::Sim;
 
@@ -15,7 +15,7 @@ use crate::support;
 fn the_clearance_of_the_straight_arm_on_s0_is_its_gap_to_the_socket() {
     let mut sim = Sim::load(&support::model_path()).unwrap();
     let s0 = sim.nominal_socket_pose(0);
-    let c = sim.probe_clearance(Foot::A, &s0, &[0.0; 7], 0.05);
+    let c = sim.probe_clearance(Foot::A, &s0, &ModelJoints::new([0.0; 7]), 0.05);
     // Straight up from s0 (latch at z = 0.115): the shoulder roll housing's bottom face is at
     // 0.115 + 0.025 - 0.005 = 0.135 m, socket s0's top face at 0.115 - 0.0005 = 0.1145 m; the
     // hull's top (radius 0.105) is farther, and nothing else comes closer.
@@ -41,7 +41,7 @@ fn the_clearance_of_the_straight_arm_on_s0_is_its_gap_to_the_socket() {
     );
     // The same pose, measured in the simulation's own data (the root, foot A, has its latch
     // site at its origin in this model).
-    sim.set_configuration(&s0, &[0.0; 7]);
+    sim.set_configuration(&s0, &ModelJoints::new([0.0; 7]));
     let now = sim.clearance_now(Foot::A, 0.05);
     assert!((now.station - 0.0205).abs() < 1e-6, "{}", now.station);
 }
@@ -52,7 +52,7 @@ fn beyond_reach_the_clearance_reads_the_reach_and_names_no_pair() {
     // just short of each, neither is found and no pair is named, though some pairs' bounding
     // spheres come within the reach.
     let mut sim = Sim::load(&support::model_path()).unwrap();
-    sim.set_configuration(&sim.nominal_socket_pose(0), &[0.0; 7]);
+    sim.set_configuration(&sim.nominal_socket_pose(0), &ModelJoints::new([0.0; 7]));
     let c = sim.clearance_now(Foot::A, 0.02);
     assert_eq!((c.station, c.station_pair), (0.02, (0, 0)));
     let c = sim.clearance_now(Foot::A, 0.039);
@@ -65,7 +65,7 @@ fn every_arm_measures_the_clearance_of_its_straight_pose_as_its_own_geometry_say
         let mut sim = Sim::load_with(&model, &spec).unwrap();
         for s in 0..sim.sockets().len() {
             let pose = sim.nominal_socket_pose(s);
-            let q = vec![0.0; sim.arm().dof()];
+            let q = ModelJoints::new(vec![0.0; sim.arm().dof()]);
             let c = sim.probe_clearance(Foot::A, &pose, &q, 0.05);
             // Standing straight out of a socket, the arm clears the station, and the closest
             // geom pair is the foot's neighbour above its own socket or the hull.

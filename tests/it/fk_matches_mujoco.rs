@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use stationarm::kinematics::{pose_error, DhTable};
-use stationarm::model::Foot;
+use stationarm::model::{Foot, ModelJoints};
 use stationarm::sim::Sim;
 
 use crate::support;
@@ -18,7 +18,7 @@ fn check_model(path: &std::path::Path, spec: &stationarm::model::ArmSpec) -> f64
     let mut rng = ChaCha8Rng::seed_from_u64(42);
     let mut worst: f64 = 0.0;
     for _ in 0..500 {
-        let q: Vec<f64> = a_to_b
+        let q: ModelJoints = a_to_b
             .joints()
             .iter()
             .map(|j| rng.gen_range(j.limits.0.max(-3.0)..j.limits.1.min(3.0)))
@@ -37,10 +37,9 @@ fn check_model(path: &std::path::Path, spec: &stationarm::model::ArmSpec) -> f64
         );
         sim.set_configuration(&root, &q);
         let (pa, pb) = (sim.foot_pose(Foot::A), sim.foot_pose(Foot::B));
-        let q_rev: Vec<f64> = q.iter().rev().copied().collect();
         for (measured, predicted) in [
-            (pa.inverse() * pb, a_to_b.fk(&q).unwrap()),
-            (pb.inverse() * pa, b_to_a.fk(&q_rev).unwrap()),
+            (pa.inverse() * pb, a_to_b.fk(&q.to_chain(Foot::A)).unwrap()),
+            (pb.inverse() * pa, b_to_a.fk(&q.to_chain(Foot::B)).unwrap()),
         ] {
             let e = pose_error(&predicted, &measured);
             let (p, r) = (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm());

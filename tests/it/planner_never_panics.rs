@@ -8,6 +8,7 @@ use nalgebra::{Isometry3, Translation3};
 use proptest::prelude::*;
 use stationarm::config::{SafetySettings, StepSettings};
 use stationarm::kinematics::{fixtures, IkOptions, IkSolver};
+use stationarm::model::ChainJoints;
 use stationarm::planner::route_search::shortest_route;
 use stationarm::planner::{plan_geometry, StepQuery};
 
@@ -29,7 +30,7 @@ fn query<'a>(
     StepQuery {
         chain,
         base_pose: Isometry3::identity(),
-        q,
+        q: ChainJoints::new(q),
         swing_docked,
         target,
         step: &settings.0,

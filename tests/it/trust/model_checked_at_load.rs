@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use nalgebra::Isometry3;
 use stationarm::config::{Goal, WalkConfig};
 use stationarm::exec::{landing_error, run_walk};
-use stationarm::model::{ArmTask, Foot};
+use stationarm::model::{ArmTask, Foot, ModelJoints};
 use stationarm::sim::{Perturbation, Sim, SimError};
 
 use crate::support;
@@ -275,7 +275,7 @@ fn foot_b_and_socket_at_end(
         let i = header.iter().position(|h| *h == name).unwrap();
         last[i].parse().unwrap()
     };
-    let q: Vec<f64> = header
+    let q: ModelJoints = header
         .iter()
         .filter(|h| h.starts_with("q_") && !h.starts_with("q_cmd_"))
         .map(|h| column(h))
