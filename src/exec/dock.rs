@@ -6,7 +6,8 @@
 //! still held by the base foot.
 
 use nalgebra::Isometry3;
-use stationarm_kinematics::trajectory::{JointTrajectory, PointToPoint, Profile};
+use stationarm_kinematics::trajectory::{CartesianLine, JointTrajectory, PointToPoint, Profile};
+use stationarm_kinematics::{Chain, IkSolver};
 
 use super::runner::Runner;
 use super::WalkError;
@@ -60,6 +61,16 @@ fn axis_angle(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
     za.dot(&zb).clamp(-1.0, 1.0).acos()
 }
 
+/// What a docking works with: the walk's settings, the chain from the base foot and the IK
+/// solver, the base foot and where it is believed to be (world).
+struct DockSetup<'a> {
+    cfg: &'a WalkConfig,
+    chain: &'a Chain,
+    solver: &'a IkSolver,
+    base: Foot,
+    base_pose: &'a Isometry3<f64>,
+}
+
 /// Docks the swing foot (the other of `base`, believed at `base_pose`) on socket `to`;
 /// `nominal` is the planned approach.
 pub fn dock(
@@ -70,12 +81,16 @@ pub fn dock(
     nominal: &dyn JointTrajectory,
 ) -> Result<Docking, WalkError> {
     let cfg = runner.cfg().clone();
-    let (capture, step) = (&cfg.capture, &cfg.step);
     let solver = cfg.solver();
-    let swing = base.other();
     let chain = runner.sim.arm().chain(base).clone();
-    let line =
-        |from: &[f64], goal: &Isometry3<f64>| straight_line(&chain, &solver, step, from, goal);
+    let setup = DockSetup {
+        cfg: &cfg,
+        chain: &chain,
+        solver: &solver,
+        base,
+        base_pose,
+    };
+    let retries = cfg.capture.retries;
     let mut docking = Docking {
         position_mm: f64::NAN,
         orientation_deg: f64::NAN,
@@ -84,59 +99,71 @@ pub fn dock(
         attempts: 0,
         captured: false,
     };
-    while docking.attempts <= capture.retries {
+    while docking.attempts <= retries {
         docking.attempts += 1;
-        runner.hold(capture.look_s)?;
-        // The socket as the foot sees it, against where it should be from here.
-        let seen = runner.sim.foot_pose(swing).inverse() * runner.sim.socket_pose(to);
-        let expected = Isometry3::translation(0.0, 0.0, -step.approach_m);
-        let off_mm = landing_error(&seen, &expected).0;
-        let off_deg = orientation_error_deg(cfg.arm.task, &seen, &expected);
-        let q_now = runner.sim.joint_positions().into_chain(base);
-        let in_range = off_mm <= capture.correction_range_m * 1000.0
-            && off_deg <= capture.correction_range_rad.to_degrees();
-        let fk_now = chain
-            .fk(&q_now)
-            .map_err(|e| plan_failed(runner, "correction", e.to_string()))?;
-        let corrected = if in_range {
-            corrected_approach(
-                runner,
-                &chain,
-                &solver,
-                base,
-                base_pose,
-                &q_now,
-                &(fk_now * seen),
-            )?
-        } else {
-            None
-        };
-        if docking.attempts == 1 && corrected.is_some() {
-            (docking.correction_mm, docking.correction_deg) = (off_mm, off_deg);
-        }
-        match &corrected {
-            Some(line) => runner.play(base, line)?,
-            None if docking.attempts == 1 => runner.play(base, nominal)?,
-            None => {
-                // Nothing better to aim at than where the plan said.
-                if let Ok(straight) = line(&q_now, &(fk_now * expected)) {
-                    runner.play(base, &straight)?;
-                }
-            }
-        }
-        runner.hold(step.settle_s)?;
-        let (pos_mm, ang_deg, captured) = capture_check(runner, &cfg, swing, to);
+        approach(runner, &setup, to, nominal, &mut docking)?;
+        runner.hold(cfg.step.settle_s)?;
+        let (pos_mm, ang_deg, captured) = capture_check(runner, &cfg, base.other(), to);
         (docking.position_mm, docking.orientation_deg) = (pos_mm, ang_deg);
         if captured {
             docking.captured = true;
             return Ok(docking);
         }
-        if docking.attempts > capture.retries {
+        if docking.attempts > retries {
             break;
         }
-        back_off(runner, &chain, &solver, base)?;
+        back_off(runner, &setup)?;
     }
     Ok(docking)
+}
+
+/// One approach to socket `to`: the swing foot looks at the socket from where it is; within
+/// the correction range the approach is corrected to what it sees (recorded in `docking` on
+/// the first attempt); else the first attempt plays the `nominal` approach and a later one a
+/// straight line to where the plan expected the socket.
+fn approach(
+    runner: &mut Runner<'_>,
+    setup: &DockSetup<'_>,
+    to: usize,
+    nominal: &dyn JointTrajectory,
+    docking: &mut Docking,
+) -> Result<(), WalkError> {
+    let DockSetup {
+        cfg, chain, base, ..
+    } = *setup;
+    let (capture, step) = (&cfg.capture, &cfg.step);
+    runner.hold(capture.look_s)?;
+    // The socket as the foot sees it, against where it should be from here.
+    let seen = runner.sim.foot_pose(base.other()).inverse() * runner.sim.socket_pose(to);
+    let expected = Isometry3::translation(0.0, 0.0, -step.approach_m);
+    let off_mm = landing_error(&seen, &expected).0;
+    let off_deg = orientation_error_deg(cfg.arm.task, &seen, &expected);
+    let q_now = runner.sim.joint_positions().into_chain(base);
+    let in_range = off_mm <= capture.correction_range_m * 1000.0
+        && off_deg <= capture.correction_range_rad.to_degrees();
+    let fk_now = chain
+        .fk(&q_now)
+        .map_err(|e| plan_failed(runner, "correction", e.to_string()))?;
+    let corrected = if in_range {
+        corrected_approach(runner, setup, &q_now, &(fk_now * seen))?
+    } else {
+        None
+    };
+    if docking.attempts == 1 && corrected.is_some() {
+        (docking.correction_mm, docking.correction_deg) = (off_mm, off_deg);
+    }
+    match &corrected {
+        Some(line) => runner.play(base, line)?,
+        None if docking.attempts == 1 => runner.play(base, nominal)?,
+        None => {
+            // Nothing better to aim at than where the plan said.
+            let line = straight_line(chain, setup.solver, step, &q_now, &(fk_now * expected));
+            if let Ok(straight) = line {
+                runner.play(base, &straight)?;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The landing error of foot `swing` on socket `to` (mm, deg; the orientation judged on what
@@ -168,14 +195,17 @@ fn capture_check(
 /// corrected pre-approach pose from which it can (closest branch first). `None`: no way found.
 fn corrected_approach(
     runner: &mut Runner<'_>,
-    chain: &stationarm_kinematics::Chain,
-    solver: &stationarm_kinematics::IkSolver,
-    base: Foot,
-    base_pose: &Isometry3<f64>,
+    setup: &DockSetup<'_>,
     q_now: &ChainJoints,
     goal: &Isometry3<f64>,
-) -> Result<Option<stationarm_kinematics::trajectory::CartesianLine>, WalkError> {
-    let cfg = runner.cfg().clone();
+) -> Result<Option<CartesianLine>, WalkError> {
+    let DockSetup {
+        cfg,
+        chain,
+        solver,
+        base,
+        base_pose,
+    } = *setup;
     let step = &cfg.step;
     if let Ok(line) = straight_line(chain, solver, step, q_now, goal) {
         return Ok(Some(line));
@@ -219,20 +249,22 @@ fn move_is_clear(
 }
 
 /// Missed: back off along the foot's own axis to the approach distance.
-fn back_off(
-    runner: &mut Runner<'_>,
-    chain: &stationarm_kinematics::Chain,
-    solver: &stationarm_kinematics::IkSolver,
-    base: Foot,
-) -> Result<(), WalkError> {
-    let step = runner.cfg().step.clone();
+fn back_off(runner: &mut Runner<'_>, setup: &DockSetup<'_>) -> Result<(), WalkError> {
+    let DockSetup {
+        cfg,
+        chain,
+        solver,
+        base,
+        ..
+    } = *setup;
+    let step = &cfg.step;
     let q_now = runner.sim.joint_positions().into_chain(base);
     let here = chain
         .fk(&q_now)
         .map_err(|e| plan_failed(runner, "back-off", e.to_string()))?;
     let back = here * Isometry3::translation(0.0, 0.0, step.approach_m);
     let line =
-        straight_line(chain, solver, &step, &q_now, &back).map_err(|source| WalkError::Plan {
+        straight_line(chain, solver, step, &q_now, &back).map_err(|source| WalkError::Plan {
             index: runner.status.step,
             from: "the missed socket".into(),
             to: "the back-off pose".into(),
@@ -259,7 +291,7 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use stationarm_kinematics::trajectory::{JointTrajectory, PointToPoint, Profile};
 
-    use super::{axis_angle, corrected_approach, landing_error, move_is_clear};
+    use super::{axis_angle, corrected_approach, landing_error, move_is_clear, DockSetup};
     use crate::exec::progress::Progress;
     use crate::exec::runner::Runner;
     use crate::model::{ChainJoints, Foot};
@@ -367,8 +399,16 @@ mod tests {
         on_runner(margins, |runner, pose| {
             let chain = runner.sim.arm().chain(Foot::A).clone();
             let home = runner.sim.joint_positions().into_chain(Foot::A);
-            let solver = runner.cfg().solver();
-            let line = corrected_approach(runner, &chain, &solver, Foot::A, pose, &home, goal)
+            let cfg = runner.cfg().clone();
+            let solver = cfg.solver();
+            let setup = DockSetup {
+                cfg: &cfg,
+                chain: &chain,
+                solver: &solver,
+                base: Foot::A,
+                base_pose: pose,
+            };
+            let line = corrected_approach(runner, &setup, &home, goal)
                 .unwrap()
                 .map(|l| (l.position(0.0), l.end().to_vec()));
             (line, runner.sim.joint_positions().into_chain(Foot::A))

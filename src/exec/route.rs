@@ -8,7 +8,7 @@ use super::WalkError;
 use crate::config::{Goal, MagnetSettings, WalkConfig};
 use crate::planner::{
     plan_checked, plan_explicit, plan_to_goal, Budget, PlannedRoute, RouteFailure, Stance,
-    StepContext, StepPlanner,
+    StepContext, StepPlanner, StepRequest,
 };
 use crate::sim::Sim;
 
@@ -19,6 +19,14 @@ fn names(sim: &Sim, sockets: &[usize]) -> String {
         .map(|&s| sim.sockets()[s].name.clone())
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// A route to plan: by which planner, with what its steps need, from where the walk starts.
+#[derive(Clone, Copy)]
+struct RouteJob<'a> {
+    planner: &'a dyn StepPlanner,
+    ctx: &'a StepContext<'a>,
+    start: &'a Stance,
 }
 
 /// Plans the whole route of `cfg` from `start`, reporting progress.
@@ -44,23 +52,24 @@ pub fn plan_route(
         magnet: &unlimited,
         ..*ctx
     };
+    let job = RouteJob {
+        planner,
+        ctx: &free,
+        start,
+    };
     let route = match &cfg.goal {
-        Goal::Route(list) => explicit(sim, planner, &free, start, list, &mut budget)?,
-        Goal::Socket(goal) => {
-            to_goal(sim, cfg, planner, &free, start, goal, &allowed, &mut budget)?
-        }
+        Goal::Route(list) => explicit(sim, job, list, &mut budget)?,
+        Goal::Socket(goal) => to_goal(sim, cfg, job, goal, &allowed, &mut budget)?,
     };
     if ctx.magnet.capacity().is_none() {
         return Ok(route);
     }
-    fit_route(sim, planner, ctx, start, route)
+    fit_route(sim, RouteJob { ctx, ..job }, route)
 }
 
 fn explicit(
     sim: &mut Sim,
-    planner: &dyn StepPlanner,
-    ctx: &StepContext<'_>,
-    start: &Stance,
+    job: RouteJob<'_>,
     list: &[String],
     budget: &mut Budget<'_>,
 ) -> Result<PlannedRoute, WalkError> {
@@ -68,7 +77,7 @@ fn explicit(
         .iter()
         .map(|n| sim.socket_index(n))
         .collect::<Result<_, _>>()?;
-    let mut at = start.base_socket;
+    let mut at = job.start.base_socket;
     for (k, &t) in targets.iter().enumerate() {
         if t == at {
             return Err(WalkError::StepToItself {
@@ -78,25 +87,25 @@ fn explicit(
         }
         at = t;
     }
-    plan_explicit(planner, sim, ctx, start, &targets, budget).map_err(|f| WalkError::Plan {
-        index: f.index,
-        from: sim.sockets()[f.from].name.clone(),
-        to: sim.sockets()[f.to].name.clone(),
-        source: Box::new(f.source),
+    plan_explicit(job.planner, sim, job.ctx, job.start, &targets, budget).map_err(|f| {
+        WalkError::Plan {
+            index: f.index,
+            from: sim.sockets()[f.from].name.clone(),
+            to: sim.sockets()[f.to].name.clone(),
+            source: Box::new(f.source),
+        }
     })
 }
 
-#[allow(clippy::too_many_arguments)]
 fn to_goal(
     sim: &mut Sim,
     cfg: &WalkConfig,
-    planner: &dyn StepPlanner,
-    ctx: &StepContext<'_>,
-    start: &Stance,
+    job: RouteJob<'_>,
     goal_name: &str,
     allowed: &[usize],
     budget: &mut Budget<'_>,
 ) -> Result<PlannedRoute, WalkError> {
+    let start = job.start;
     let goal = sim.socket_index(goal_name)?;
     if goal == start.base_socket {
         return Err(WalkError::AlreadyThere {
@@ -110,9 +119,9 @@ fn to_goal(
     }
     let start_name = sim.sockets()[start.base_socket].name.clone();
     plan_to_goal(
-        planner,
+        job.planner,
         sim,
-        ctx,
+        job.ctx,
         start,
         crate::planner::RouteGoal {
             socket: goal,
@@ -140,29 +149,25 @@ fn to_goal(
 /// Each step of `route` planned again within the magnet's capacity (slowed, or refused).
 fn fit_route(
     sim: &mut Sim,
-    planner: &dyn StepPlanner,
-    ctx: &StepContext<'_>,
-    start: &Stance,
+    job: RouteJob<'_>,
     route: PlannedRoute,
 ) -> Result<PlannedRoute, WalkError> {
-    let mut stance = start.clone();
+    let mut stance = job.start.clone();
     let mut out = Vec::with_capacity(route.len());
     for (k, step) in route.iter().enumerate() {
-        let base_pose = sim.nominal_socket_pose(stance.base_socket);
-        let fitted = plan_checked(
-            planner,
-            sim,
-            ctx,
-            &stance,
-            &base_pose,
-            step.target,
-            Some(&step.planned),
-        )
-        .map_err(|source| WalkError::Plan {
-            index: k + 1,
-            from: sim.sockets()[stance.base_socket].name.clone(),
-            to: sim.sockets()[step.target].name.clone(),
-            source: Box::new(source),
+        let request = StepRequest {
+            stance: &stance,
+            base_pose: sim.nominal_socket_pose(stance.base_socket),
+            target: step.target,
+            hint: Some(&step.planned),
+        };
+        let fitted = plan_checked(job.planner, sim, job.ctx, &request).map_err(|source| {
+            WalkError::Plan {
+                index: k + 1,
+                from: sim.sockets()[stance.base_socket].name.clone(),
+                to: sim.sockets()[step.target].name.clone(),
+                source: Box::new(source),
+            }
         })?;
         stance = fitted.next.clone();
         out.push(Rc::new(fitted));

@@ -9,7 +9,7 @@ use super::monitor::StepWatch;
 use super::runner::Runner;
 use super::WalkError;
 use crate::output::{StepReport, StepSpan};
-use crate::planner::{plan_checked, CheckedStep, Stance, StepContext, StepPlanner};
+use crate::planner::{plan_checked, CheckedStep, Stance, StepContext, StepPlanner, StepRequest};
 
 /// What one executed step gave.
 #[derive(Debug)]
@@ -75,15 +75,13 @@ fn replan(
         base_pose,
     } = *job;
     let nominal_base = runner.sim.nominal_socket_pose(stance.base_socket);
-    match plan_checked(
-        planner,
-        &mut runner.sim,
-        ctx,
+    let request = StepRequest {
         stance,
-        base_pose,
-        nominal.target,
-        Some(&nominal.planned),
-    ) {
+        base_pose: *base_pose,
+        target: nominal.target,
+        hint: Some(&nominal.planned),
+    };
+    match plan_checked(planner, &mut runner.sim, ctx, &request) {
         Ok(step) => Ok(Some(step)),
         Err(_) if close_to(stance, nominal_stance, base_pose, &nominal_base) => Ok(None),
         Err(source) => Err(WalkError::Plan {
@@ -109,41 +107,57 @@ pub fn execute_step(
         base_pose,
         ..
     } = *job;
-    let (base, from, to) = (stance.base, stance.base_socket, nominal.target);
-    let swing = base.other();
-    let name = |r: &Runner<'_>, s: usize| r.sim.sockets()[s].name.clone();
+    let (base, from) = (stance.base, stance.base_socket);
     // The swing foot is free to go only while the base foot holds.
     if runner.sim.latched(base) != Some(from) {
         return Err(WalkError::BaseNotLatched {
             index,
             foot: base,
-            socket: name(runner, from),
+            socket: runner.sim.sockets()[from].name.clone(),
         });
     }
     let replanned = replan(runner, planner, ctx, job)?;
     let step = replanned.as_ref().unwrap_or(nominal);
     let t0 = runner.sim.time();
     let (docking, jump_mm) = move_and_dock(runner, index, stance, base_pose, step)?;
-    let watch = std::mem::take(&mut runner.watch);
-    let report = step_report(
-        runner,
-        index,
-        stance,
+    let ran = StepRun {
         step,
-        replanned.is_some(),
-        &docking,
-        &watch,
+        replanned: replanned.is_some(),
+        docking,
+        watch: std::mem::take(&mut runner.watch),
         t0,
         jump_mm,
-    );
+    };
+    Ok(outcome(runner, job, &ran))
+}
+
+/// What running one step did.
+struct StepRun<'a> {
+    /// The step that ran (re-planned, or the nominal one).
+    step: &'a CheckedStep,
+    /// Whether it was re-planned from the measured state.
+    replanned: bool,
+    /// How its docking went.
+    docking: Docking,
+    /// Its monitors.
+    watch: StepWatch,
+    /// When it started, simulated s.
+    t0: f64,
+    /// How far latching moved the foot, mm.
+    jump_mm: f64,
+}
+
+/// The outcome of `job`'s step as `ran`: its report, its span, and its failure when the foot
+/// was not captured.
+fn outcome(runner: &Runner<'_>, job: &StepJob<'_>, ran: &StepRun<'_>) -> StepOutcome {
+    let (index, from, to) = (job.index, job.stance.base_socket, ran.step.target);
+    let swing = job.stance.base.other();
+    let name = |s: usize| runner.sim.sockets()[s].name.clone();
+    let docking = &ran.docking;
     let span = StepSpan {
         index,
-        label: format!(
-            "{} -> {} (foot {swing})",
-            name(runner, from),
-            name(runner, to)
-        ),
-        t0,
+        label: format!("{} -> {} (foot {swing})", name(from), name(to)),
+        t0: ran.t0,
         t1: runner.sim.time(),
         landing_mm: docking.position_mm,
         landing_deg: docking.orientation_deg,
@@ -151,16 +165,16 @@ pub fn execute_step(
     let failure = (!docking.captured).then(|| WalkError::NotCaptured {
         index,
         foot: swing,
-        socket: name(runner, to),
+        socket: name(to),
         position_mm: docking.position_mm,
         orientation_deg: docking.orientation_deg,
     });
-    Ok(StepOutcome {
-        report,
+    StepOutcome {
+        report: step_report(runner, job, ran),
         span,
         failure,
-        next: step.next.clone(),
-    })
+        next: ran.step.next.clone(),
+    }
 }
 
 /// Releases the swing foot, plays the step's phases up to the approach, docks, and latches
@@ -202,18 +216,17 @@ fn move_and_dock(
     Ok((docking, jump_mm))
 }
 
-#[allow(clippy::too_many_arguments)]
-fn step_report(
-    runner: &Runner<'_>,
-    index: usize,
-    stance: &Stance,
-    step: &CheckedStep,
-    replanned: bool,
-    docking: &Docking,
-    watch: &StepWatch,
-    t0: f64,
-    jump_mm: f64,
-) -> StepReport {
+/// The report of `job`'s step as `ran`.
+fn step_report(runner: &Runner<'_>, job: &StepJob<'_>, ran: &StepRun<'_>) -> StepReport {
+    let StepJob { index, stance, .. } = *job;
+    let StepRun {
+        step,
+        replanned,
+        ref docking,
+        ref watch,
+        t0,
+        jump_mm,
+    } = *ran;
     let name = |s: usize| runner.sim.sockets()[s].name.clone();
     StepReport {
         index,

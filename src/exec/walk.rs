@@ -57,21 +57,28 @@ pub fn run_walk_with(
         total_time,
     )
     .map_err(WalkError::from)?;
-    let mut report = skeleton(cfg, &sim, planner, &start, &route, planning_time_s);
-    let mut recording = recording::open(cfg, route.len())?;
-    let result = walk_and_write(
+    let walk = WalkContext {
         cfg,
-        sim,
         planner,
-        &ctx,
-        &start,
-        &route,
-        recording.as_mut(),
-        progress,
-        &mut report,
+        ctx: &ctx,
+        start: &start,
+        route: &route,
         total_time,
-    );
+    };
+    let mut report = skeleton(&walk, &sim, planning_time_s);
+    let mut recording = recording::open(cfg, route.len())?;
+    let result = walk_and_write(&walk, sim, recording.as_mut(), progress, &mut report);
     report.wall_time_s = wall.elapsed().as_secs_f64();
+    conclude(report, recording.as_mut(), result)
+}
+
+/// The end of a walk that ran: its failure, if any, in the report, and the report written.
+/// Failing to write the report is the walk's error only when the walk itself did not fail.
+fn conclude(
+    mut report: WalkReport,
+    recording: Option<&mut Recording>,
+    result: Option<Failure>,
+) -> Result<WalkReport, WalkFailure> {
     if let Some(e) = &result {
         report.failure = Some(FailureReport {
             step: e.0,
@@ -81,7 +88,7 @@ pub fn run_walk_with(
             holding_socket: e.2.map(|(_, s)| report.sockets[s].name.clone()),
         });
     }
-    if let Some(o) = recording.as_mut() {
+    if let Some(o) = recording {
         if let Err(e) = recording::write_report(o, &report) {
             if result.is_none() {
                 return Err(WalkFailure {
@@ -103,6 +110,19 @@ pub fn run_walk_with(
             report: Some(Box::new(report)),
         }),
     }
+}
+
+/// What running a planned walk reads and does not change: the settings, the planner and what
+/// its steps need, the start, the route planned on nominal poses and its simulated duration.
+#[derive(Clone, Copy)]
+struct WalkContext<'a> {
+    cfg: &'a WalkConfig,
+    planner: &'a dyn StepPlanner,
+    ctx: &'a StepContext<'a>,
+    start: &'a Stance,
+    route: &'a PlannedRoute,
+    /// Simulated time the planned walk takes (without capture retries), s.
+    total_time: f64,
 }
 
 /// A walk planned but not run.
@@ -187,14 +207,14 @@ fn planned_time(cfg: &WalkConfig, route: &PlannedRoute) -> f64 {
 }
 
 /// The report before any step ran.
-fn skeleton(
-    cfg: &WalkConfig,
-    sim: &Sim,
-    planner: &dyn StepPlanner,
-    start: &Stance,
-    route: &PlannedRoute,
-    planning_time_s: f64,
-) -> WalkReport {
+fn skeleton(walk: &WalkContext<'_>, sim: &Sim, planning_time_s: f64) -> WalkReport {
+    let WalkContext {
+        cfg,
+        planner,
+        start,
+        route,
+        ..
+    } = *walk;
     let name = |s: usize| sim.sockets()[s].name.clone();
     let arm = sim.arm();
     WalkReport {
@@ -243,63 +263,86 @@ fn skeleton(
 /// A failure: the step under way, the error, and the foot and socket that held the arm.
 type Failure = (usize, WalkError, Option<(crate::model::Foot, usize)>);
 
+/// The foot that holds the arm, and its socket (foot A first when both do).
+fn holding(sim: &Sim) -> Option<(crate::model::Foot, usize)> {
+    crate::model::Foot::BOTH
+        .into_iter()
+        .find_map(|f| sim.latched(f).map(|s| (f, s)))
+}
+
 /// Runs the steps and writes the media; fills `report`. Returns the failure, if any.
-#[allow(clippy::too_many_arguments)]
 fn walk_and_write(
-    cfg: &WalkConfig,
-    mut sim: Sim,
-    planner: &dyn StepPlanner,
-    ctx: &StepContext<'_>,
-    start: &Stance,
-    route: &PlannedRoute,
+    walk: &WalkContext<'_>,
+    sim: Sim,
     recording: Option<&mut Recording>,
     progress: &mut dyn FnMut(&ProgressEvent),
     report: &mut WalkReport,
-    total_time: f64,
 ) -> Option<Failure> {
-    let holding = |sim: &Sim| {
-        crate::model::Foot::BOTH
-            .into_iter()
-            .find_map(|f| sim.latched(f).map(|s| (f, s)))
-    };
-    let setup = |sim: &mut Sim| -> Result<_, WalkError> {
-        match recording.as_deref() {
-            Some(o) => Ok((
-                Some(recording::telemetry(o, sim)?),
-                recording::pipeline(o, sim, cfg, start, route)?,
-            )),
-            None => Ok((None, None)),
-        }
-    };
     // The folder's notes hold whatever becomes of the walk (its pipeline failing included).
     if let Some(o) = recording.as_deref() {
         report.notes.extend(o.notes.iter().cloned());
     }
-    let (telemetry, pipeline) = match setup(&mut sim) {
-        Ok(x) => x,
-        Err(e) => return Some((0, e, holding(&sim))),
+    let (mut runner, camera) = match start_runner(walk, sim, recording.as_deref(), progress) {
+        Ok(started) => started,
+        Err(failure) => return Some(failure),
     };
+    let (spans, failure) = run_steps(&mut runner, walk, report);
+    report.sim_time_s = runner.sim.time();
+    report.physics_time_s = runner.sim.physics_time();
+    let held = holding(&runner.sim);
+    let written = finish(&mut runner, walk.cfg, recording, camera, &spans, report)
+        .map(|e| (runner.status.step, e, held));
+    failure
+        .or(written)
+        .map(|(step, e, h)| (step, e, h.or(held)))
+}
+
+/// The runner of a walk over `sim`, writing telemetry and frames to `recording` (when there is
+/// one), and the name of the camera its frames use.
+fn start_runner<'a>(
+    walk: &WalkContext<'a>,
+    mut sim: Sim,
+    recording: Option<&Recording>,
+    progress: &'a mut dyn FnMut(&ProgressEvent),
+) -> Result<(Runner<'a>, Option<String>), Failure> {
+    let outputs = match recording {
+        Some(o) => recording::telemetry(o, &sim).and_then(|telemetry| {
+            let pipeline = recording::pipeline(o, &mut sim, walk.cfg, walk.start, walk.route)?;
+            Ok((Some(telemetry), pipeline))
+        }),
+        None => Ok((None, None)),
+    };
+    let (telemetry, pipeline) = outputs.map_err(|e| (0, e, holding(&sim)))?;
     let camera = pipeline.as_ref().map(|(_, name)| name.clone());
     let status = Progress {
         sim_time: 0.0,
-        total_time,
+        total_time: walk.total_time,
         frames: 0,
         step: 0,
-        steps: route.len(),
+        steps: walk.route.len(),
     };
-    let mut runner = Runner::new(
+    let runner = Runner::new(
         sim,
-        cfg,
+        walk.cfg,
         pipeline.map(|(p, _)| p),
         telemetry,
         progress,
         status,
     );
-    let (spans, mut failure) = run_steps(&mut runner, planner, ctx, start, route, report);
+    Ok((runner, camera))
+}
+
+/// Ends `runner`'s outputs (telemetry flushed, every frame waited for) and writes the media
+/// into `recording`; fills `report`'s frame counts. Returns the error, if any.
+fn finish(
+    runner: &mut Runner<'_>,
+    cfg: &WalkConfig,
+    recording: Option<&mut Recording>,
+    camera: Option<String>,
+    spans: &[StepSpan],
+    report: &mut WalkReport,
+) -> Option<WalkError> {
     let names = runner.sim.arm().joint_names();
-    report.sim_time_s = runner.sim.time();
-    report.physics_time_s = runner.sim.physics_time();
-    let held = holding(&runner.sim);
     match runner.finish() {
         Ok((stats, samples)) => {
             report.frames = stats.frames;
@@ -307,42 +350,37 @@ fn walk_and_write(
             if !stats.rendered_by.is_empty() {
                 report.frames_rendered_by = Some(stats.rendered_by);
             }
-            if let (Some(c), Some(f)) = (&camera, &cfg.output.frames) {
-                report.camera = Some(c.clone());
+            if let (Some(c), Some(f)) = (camera, &cfg.output.frames) {
+                report.camera = Some(c);
                 report.fps = f.fps;
             }
-            if let Some(o) = recording {
-                if let Err(e) = recording::write_media(o, cfg, report, &names, &samples, &spans) {
-                    failure = failure.or(Some((runner.status.step, e, held)));
-                }
-            }
+            let o = recording?;
+            recording::write_media(o, cfg, report, &names, &samples, spans).err()
         }
         Err(e) => {
             // What the stopped pipeline wrote is on disk: the report counts it.
             report.frames = recording.as_deref().map_or(0, recording::frames_on_disk);
-            failure = failure.or(Some((runner.status.step, e, held)));
+            Some(e)
         }
     }
-    failure.map(|(step, e, h)| (step, e, h.or(held)))
 }
 
 /// Runs every step in order; stops at the first failure.
 fn run_steps(
     runner: &mut Runner<'_>,
-    planner: &dyn StepPlanner,
-    ctx: &StepContext<'_>,
-    start: &Stance,
-    route: &PlannedRoute,
+    walk: &WalkContext<'_>,
     report: &mut WalkReport,
 ) -> (Vec<StepSpan>, Option<Failure>) {
+    let WalkContext {
+        planner,
+        ctx,
+        start,
+        route,
+        ..
+    } = *walk;
     let mut spans = Vec::new();
-    let holding = |r: &Runner<'_>| {
-        crate::model::Foot::BOTH
-            .into_iter()
-            .find_map(|f| r.sim.latched(f).map(|s| (f, s)))
-    };
     if let Err(e) = runner.start() {
-        return (spans, Some((0, e, holding(runner))));
+        return (spans, Some((0, e, holding(&runner.sim))));
     }
     let mut stance = start.clone();
     let mut nominal_stance = start.clone();
@@ -362,13 +400,13 @@ fn run_steps(
         };
         let outcome = match execute_step(runner, planner, ctx, &job) {
             Ok(o) => o,
-            Err(e) => return (spans, Some((index, e, holding(runner)))),
+            Err(e) => return (spans, Some((index, e, holding(&runner.sim)))),
         };
         let base = stance.base;
         push_step(report, outcome.report);
         spans.push(outcome.span);
         if let Some(e) = outcome.failure {
-            return (spans, Some((index, e, holding(runner))));
+            return (spans, Some((index, e, holding(&runner.sim))));
         }
         report
             .route

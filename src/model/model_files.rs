@@ -75,18 +75,14 @@ fn collect_model(
         });
     }
     let dir = model.parent().unwrap_or(Path::new("")).to_path_buf();
-    let mut elements = Vec::new();
-    let mut included = vec![model.to_path_buf()];
     let bytes = read_bounded(model, MODEL_LIMIT, Links::Follow).map_err(ModelError::File)?;
-    assemble(
-        model,
-        &bytes,
-        &dir,
-        prefix,
-        &mut elements,
-        &mut included,
-        out,
-    )?;
+    let mut assembly = Assembly {
+        elements: Vec::new(),
+        included: vec![model.to_path_buf()],
+        referenced: out,
+    };
+    assemble(model, &bytes, &dir, prefix, &mut assembly)?;
+    let elements = assembly.elements;
     let dirs = AssetDirs::of(&elements);
     for e in &elements {
         let attrs: &[&str] = match e.name.as_str() {
@@ -117,15 +113,22 @@ fn collect_model(
     Ok(())
 }
 
-/// Reads `file` (its `bytes`) and the files it includes into `elements`, in document order.
+/// What assembling one model gathers: its elements in document order, the files included so
+/// far (the model's own file first), and the included files as references.
+struct Assembly<'a> {
+    elements: Vec<Element>,
+    included: Vec<PathBuf>,
+    referenced: &'a mut Vec<Referenced>,
+}
+
+/// Reads `file` (its `bytes`) and the files it includes into `assembly`, in document order;
+/// includes are found from `dir`, their given paths prefixed with `prefix`.
 fn assemble(
     file: &Path,
     bytes: &[u8],
     dir: &Path,
     prefix: &Path,
-    elements: &mut Vec<Element>,
-    included: &mut Vec<PathBuf>,
-    out: &mut Vec<Referenced>,
+    assembly: &mut Assembly<'_>,
 ) -> Result<(), ModelError> {
     let bad = |message: String| ModelError::Xml {
         path: file.to_path_buf(),
@@ -144,7 +147,7 @@ fn assemble(
             .map(|a| (a.name.local_name, a.value))
             .collect();
         if name.local_name != "include" {
-            elements.push(Element {
+            assembly.elements.push(Element {
                 name: name.local_name,
                 attributes,
                 file: file.to_path_buf(),
@@ -155,13 +158,13 @@ fn assemble(
             .get("file")
             .ok_or_else(|| bad("an <include> without a file".into()))?;
         let r = reference(dir, prefix, None, false, given, file);
-        if included.contains(&r.resolved) {
+        if assembly.included.contains(&r.resolved) {
             return Err(bad(format!(
                 "includes {} a second time (MuJoCo includes a file at most once)",
                 r.given.display()
             )));
         }
-        included.push(r.resolved.clone());
+        assembly.included.push(r.resolved.clone());
         let next = r.resolved.clone();
         let text = read_bounded(&next, MODEL_LIMIT, Links::Follow).map_err(|source| {
             ModelError::Referenced {
@@ -169,8 +172,8 @@ fn assemble(
                 source,
             }
         })?;
-        out.push(r);
-        assemble(&next, &text, dir, prefix, elements, included, out)?;
+        assembly.referenced.push(r);
+        assemble(&next, &text, dir, prefix, assembly)?;
     }
     Ok(())
 }

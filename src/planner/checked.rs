@@ -39,17 +39,34 @@ pub struct CheckedStep {
     pub target: usize,
 }
 
-/// Plans the step from `stance` to socket `target` (the base foot believed at `base_pose`),
-/// checks it, fits it to the magnet.
+/// One step to plan: from where the arm stands to a socket.
+#[derive(Debug, Clone, Copy)]
+pub struct StepRequest<'a> {
+    /// Where the arm stands (joint angles measured, or planned for a later step).
+    pub stance: &'a Stance,
+    /// Where the base foot's latch site is believed to be, world.
+    pub base_pose: Isometry3<f64>,
+    /// The socket the swing foot docks on.
+    pub target: usize,
+    /// A step planned before for the same move (re-planning from the measured state): the
+    /// planner may start from it.
+    pub hint: Option<&'a PlannedStep>,
+}
+
+/// Plans `request`'s step with `planner`, checks it, fits it to the magnet.
 pub fn plan_checked(
     planner: &dyn StepPlanner,
     sim: &mut Sim,
     ctx: &StepContext<'_>,
-    stance: &Stance,
-    base_pose: &Isometry3<f64>,
-    target: usize,
-    hint: Option<&PlannedStep>,
+    request: &StepRequest<'_>,
 ) -> Result<CheckedStep, PlanError> {
+    let StepRequest {
+        stance,
+        base_pose,
+        target,
+        hint,
+    } = *request;
+    let base_pose = &base_pose;
     let plan_with =
         |sim: &mut Sim, step: &StepSettings| -> Result<(PlannedStep, Clearance, f64), PlanError> {
             let chain = sim.arm().chain(stance.base).clone();

@@ -19,7 +19,7 @@ mod step_geometry;
 mod step_planner;
 mod step_query;
 
-pub use checked::{plan_checked, CheckedStep};
+pub use checked::{plan_checked, CheckedStep, StepRequest};
 pub use clearance_probe::{ClearanceProbe, CLEARANCE_REACH};
 pub use error::PlanError;
 pub use magnet::MAX_SLOWDOWN;

@@ -6,7 +6,7 @@
 use std::rc::Rc;
 use std::time::Instant;
 
-use super::checked::{plan_checked, CheckedStep};
+use super::checked::{plan_checked, CheckedStep, StepRequest};
 use super::route_search::{shortest_route, NoRoute};
 use super::stance::Stance;
 use super::step_context::StepContext;
@@ -86,6 +86,24 @@ pub struct StepFailure {
     pub source: PlanError,
 }
 
+/// The checked step from `stance` to socket `target`, planned on the station as drawn: the
+/// base foot on its socket's nominal pose.
+fn plan_nominal(
+    planner: &dyn StepPlanner,
+    sim: &mut Sim,
+    ctx: &StepContext<'_>,
+    stance: &Stance,
+    target: usize,
+) -> Result<CheckedStep, PlanError> {
+    let request = StepRequest {
+        stance,
+        base_pose: sim.nominal_socket_pose(stance.base_socket),
+        target,
+        hint: None,
+    };
+    plan_checked(planner, sim, ctx, &request)
+}
+
 /// Plans `targets` one after the other from `start`.
 pub fn plan_explicit(
     planner: &dyn StepPlanner,
@@ -105,8 +123,7 @@ pub fn plan_explicit(
             source,
         };
         budget.check().map_err(fail)?;
-        let base_pose = sim.nominal_socket_pose(stance.base_socket);
-        let step = plan_checked(planner, sim, ctx, &stance, &base_pose, t, None).map_err(fail)?;
+        let step = plan_nominal(planner, sim, ctx, &stance, t).map_err(fail)?;
         budget.tick(k + 1);
         stance = step.next.clone();
         out.push(Rc::new(step));
@@ -176,8 +193,7 @@ pub fn plan_to_goal(
                 out_of_time = Some(e);
                 continue;
             }
-            let base_pose = sim.nominal_socket_pose(k.0);
-            let step = plan_checked(planner, sim, ctx, stance, &base_pose, t, None);
+            let step = plan_nominal(planner, sim, ctx, stance, t);
             budget.tick(settled);
             if let Ok(step) = step {
                 let next = step.next.clone();

@@ -165,20 +165,20 @@ impl UrCore {
         let rw5 = h.rotate(&self.l[5].w);
         for (i0, cs0) in roots0.into_iter().enumerate() {
             if want(i0, 2) {
-                self.solve_wrist(h, i0, (cs0, cs0.angle()), &rw5, only, &mut out);
+                self.solve_wrist((h, only), i0, (cs0, cs0.angle()), &rw5, &mut out);
             }
         }
         out
     }
 
-    /// Steps 2 and 3 for one shoulder root: wrist `q4`, then wrist roll `q5`.
+    /// Steps 2 and 3 for one shoulder root: wrist `q4`, then wrist roll `q5`. `(h, only)` is
+    /// the solve's request, as [`UrCore::solve`] takes it.
     fn solve_wrist(
         &self,
-        h: &Frame,
+        (h, only): (&Frame, Option<usize>),
         i0: usize,
         (cs0, q0): (Cs, f64),
         rw5: &Vector3<f64>,
-        only: Option<usize>,
         out: &mut Branches,
     ) {
         let r0u = rotate(&self.l[0].w, cs0, &self.u);
@@ -202,18 +202,18 @@ impl UrCore {
             let cs5 = Cs::from_unnormalised(b_perp.dot(&a_perp), w5.dot(&b_perp.cross(&a_perp)))
                 .unwrap_or(Cs { c: 1.0, s: 0.0 });
             let q045 = [q0, cs4.angle(), cs5.angle()];
-            self.solve_planar(h, [cs0, cs4, cs5], q045, label, only, out);
+            self.solve_planar((h, only), [cs0, cs4, cs5], q045, label, out);
         }
     }
 
-    /// Step 4: the planar triple for given `q0, q4, q5` (as cosine–sine pairs).
+    /// Step 4: the planar triple for given `q0, q4, q5` (as cosine–sine pairs). `(h, only)` is
+    /// the solve's request, as [`UrCore::solve`] takes it.
     fn solve_planar(
         &self,
-        h: &Frame,
+        (h, only): (&Frame, Option<usize>),
         [cs0, cs4, cs5]: [Cs; 3],
         [q0, q4, q5]: [f64; 3],
         label: usize,
-        only: Option<usize>,
         out: &mut Branches,
     ) {
         let l = &self.l;
