@@ -19,7 +19,7 @@ use super::step_planner::StepPlanner;
 use super::step_query::StepQuery;
 use super::PlanError;
 use crate::config::{SafetySettings, StepSettings};
-use crate::model::{chain_order, ArmTask};
+use crate::model::ArmTask;
 use crate::sim::{Clearance, Sim};
 
 /// A step that passed the executor's checks.
@@ -39,24 +39,41 @@ pub struct CheckedStep {
     pub target: usize,
 }
 
-/// Plans the step from `stance` to socket `target` (the base foot believed at `base_pose`),
-/// checks it, fits it to the magnet.
+/// One step to plan: from where the arm stands to a socket.
+#[derive(Debug, Clone, Copy)]
+pub struct PlanRequest<'a> {
+    /// Where the arm stands (joint angles measured, or planned for a later step).
+    pub stance: &'a Stance,
+    /// Where the base foot's latch site is believed to be, world.
+    pub base_pose: Isometry3<f64>,
+    /// The socket the swing foot docks on.
+    pub target: usize,
+    /// A step planned before for the same move (re-planning from the measured state): the
+    /// planner may start from it.
+    pub hint: Option<&'a PlannedStep>,
+}
+
+/// Plans `request`'s step with `planner`, checks it, fits it to the magnet.
 pub fn plan_checked(
     planner: &dyn StepPlanner,
     sim: &mut Sim,
     ctx: &StepContext<'_>,
-    stance: &Stance,
-    base_pose: &Isometry3<f64>,
-    target: usize,
-    hint: Option<&PlannedStep>,
+    request: &PlanRequest<'_>,
 ) -> Result<CheckedStep, PlanError> {
+    let PlanRequest {
+        stance,
+        base_pose,
+        target,
+        hint,
+    } = *request;
+    let base_pose = &base_pose;
     let plan_with =
         |sim: &mut Sim, step: &StepSettings| -> Result<(PlannedStep, Clearance, f64), PlanError> {
             let chain = sim.arm().chain(stance.base).clone();
             let query = StepQuery {
                 chain: &chain,
                 base_pose: *base_pose,
-                q: chain_order(stance.base, &stance.q),
+                q: stance.q.to_chain(stance.base),
                 swing_docked: stance.swing_socket.is_some(),
                 target: sim.nominal_socket_pose(target),
                 step,
@@ -77,7 +94,7 @@ pub fn plan_checked(
         base: stance.base.other(),
         base_socket: target,
         swing_socket: Some(stance.base_socket),
-        q: chain_order(stance.base, &planned.q_goal),
+        q: planned.q_goal.to_model(stance.base),
     };
     Ok(CheckedStep {
         planned,
@@ -128,7 +145,7 @@ fn verify(query: &StepQuery<'_>, step: &PlannedStep, task: ArmTask) -> Result<()
     if phases.is_empty() {
         return unusable("it has no phases".into());
     }
-    let mut at = query.q.clone();
+    let mut at = query.q.to_vec();
     for phase in phases {
         let t = &phase.trajectory;
         if !(t.duration().is_finite() && t.duration() >= 0.0) {

@@ -3,10 +3,11 @@
 //! encoder terms (the gear applied).
 
 use super::simulation::Sim;
+use crate::model::ModelJoints;
 
 impl Sim {
     /// Measured joint angles (encoder readings, bias included), radians, model order.
-    pub fn joint_positions(&self) -> Vec<f64> {
+    pub fn joint_positions(&self) -> ModelJoints {
         let qpos = self.data.qpos();
         self.station
             .arm
@@ -18,7 +19,7 @@ impl Sim {
     }
 
     /// Measured joint rates, rad/s, model order.
-    pub fn joint_velocities(&self) -> Vec<f64> {
+    pub fn joint_velocities(&self) -> ModelJoints {
         let qvel = self.data.qvel();
         self.station
             .arm
@@ -29,7 +30,7 @@ impl Sim {
     }
 
     /// Joint accelerations of the last step, rad/s², model order.
-    pub fn joint_accelerations(&self) -> Vec<f64> {
+    pub fn joint_accelerations(&self) -> ModelJoints {
         let qacc = self.data.qacc();
         self.station
             .arm
@@ -40,7 +41,7 @@ impl Sim {
     }
 
     /// Commanded joint angles, in encoder terms like [`Sim::joint_positions`], radians.
-    pub fn command(&self) -> Vec<f64> {
+    pub fn command(&self) -> ModelJoints {
         let ctrl = self.data.ctrl();
         self.station
             .arm
@@ -53,7 +54,7 @@ impl Sim {
 
     /// Sets the servos' set-points, in encoder terms, radians (model order): the servo brings
     /// the encoder reading (not the true angle) to `q`.
-    pub fn set_command(&mut self, q: &[f64]) {
+    pub fn set_command(&mut self, q: &ModelJoints) {
         let ctrl = self.data.ctrl_mut();
         for ((j, v), b) in self.station.arm.joints().iter().zip(q).zip(&self.bias) {
             ctrl[j.servo.actuator] = (v - b) * j.servo.gear;
@@ -61,7 +62,7 @@ impl Sim {
     }
 
     /// Sets the set-points in true joint angles (no encoder bias).
-    pub(super) fn command_true(&mut self, q: &[f64]) {
+    pub(super) fn command_true(&mut self, q: &ModelJoints) {
         let ctrl = self.data.ctrl_mut();
         for (j, v) in self.station.arm.joints().iter().zip(q) {
             ctrl[j.servo.actuator] = v * j.servo.gear;
@@ -71,7 +72,7 @@ impl Sim {
 
 #[cfg(test)]
 mod tests {
-    use crate::model::Foot;
+    use crate::model::{Foot, ModelJoints};
     use crate::sim::{Perturbation, Sim};
     use crate::test_support::shipped_xml;
 
@@ -102,7 +103,7 @@ mod tests {
             held.iter().zip(&read).all(|(a, b)| (a - b).abs() < 1e-12),
             "{held:?}"
         );
-        let target: Vec<f64> = read.iter().map(|q| q + 0.05).collect();
+        let target: ModelJoints = read.iter().map(|q| q + 0.05).collect();
         sim.set_command(&target);
         let back = sim.command();
         assert!(

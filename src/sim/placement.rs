@@ -6,7 +6,7 @@
 use mujoco_rs::prelude::*;
 use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion};
 
-use crate::model::{Arm, Foot};
+use crate::model::{Arm, Foot, ModelJoints};
 
 /// The pose of a position and a row-major rotation matrix (MuJoCo's `xpos`/`xmat`).
 pub(crate) fn iso_from(pos: &[f64; 3], mat: &[f64; 9]) -> Isometry3<f64> {
@@ -31,7 +31,12 @@ pub(crate) fn body_pose_of(data: &MjData<Box<MjModel>>, body: usize) -> Isometry
 }
 
 /// Writes the root pose and the arm's joint values (model order, true angles) into `qpos`.
-pub(crate) fn place(data: &mut MjData<Box<MjModel>>, arm: &Arm, root: &Isometry3<f64>, q: &[f64]) {
+pub(crate) fn place(
+    data: &mut MjData<Box<MjModel>>,
+    arm: &Arm,
+    root: &Isometry3<f64>,
+    q: &ModelJoints,
+) {
     let adr = arm.root_qpos();
     let quat = quat_wxyz(&root.rotation);
     let qpos = data.qpos_mut();
@@ -50,7 +55,7 @@ pub(crate) fn place_on(
     arm: &Arm,
     base: Foot,
     base_pose: &Isometry3<f64>,
-    q: &[f64],
+    q: &ModelJoints,
 ) {
     place(data, arm, &Isometry3::identity(), q);
     data.kinematics();

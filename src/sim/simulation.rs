@@ -17,7 +17,9 @@ use super::perturb::{rotate_quat, Perturbation};
 use super::placement::{iso_from, place, place_on};
 use super::probe::Probe;
 use super::SimError;
-use crate::model::{load_mjcf, load_mjcf_str, Arm, ArmSpec, Foot, Socket, StationModel};
+use crate::model::{
+    load_mjcf, load_mjcf_str, Arm, ArmSpec, Foot, ModelJoints, Socket, StationModel,
+};
 
 /// MuJoCo 3.17's warning kinds, in `mjtWarning` order (mjtype.h).
 pub(crate) const WARNING_NAMES: [&str; 7] = [
@@ -151,7 +153,7 @@ impl Sim {
                 kind: "keyframe",
                 name: crate::model::HOME_KEY.into(),
             })?;
-        let q_home = self.station.arm.home(foot).to_vec();
+        let q_home = self.station.arm.home(foot).clone();
         self.data.forward_kinematics(); // the reset cleared every pose
         let target = self.socket_pose(socket);
         place_on(&mut self.data, &self.station.arm, foot, &target, &q_home);
@@ -176,7 +178,7 @@ impl Sim {
 
     /// Places the arm kinematically (no dynamics): root pose and joint angles (model order),
     /// then updates every pose. For cross-checks against the kinematics core.
-    pub fn set_configuration(&mut self, root: &Isometry3<f64>, q: &[f64]) {
+    pub fn set_configuration(&mut self, root: &Isometry3<f64>, q: &ModelJoints) {
         place(&mut self.data, &self.station.arm, root, q);
         self.data.forward_kinematics();
     }
