@@ -286,3 +286,103 @@ fn causes(s: &Summary, scan: &Scan) -> String {
         rows,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::{summarize, Provenance, RunRecord};
+
+    /// A record of run `run`: a success, or a failure of `kind` with `error`.
+    fn record(run: u64, failure: Option<(&str, &str)>) -> String {
+        let rec = RunRecord {
+            run,
+            seed: 100 + run,
+            completed: failure.is_none(),
+            success: failure.is_none(),
+            steps: 2,
+            failed_step: failure.map(|_| 2),
+            failure: failure.map(|(k, _)| k.to_string()),
+            error: failure.map(|(_, e)| e.to_string()),
+            max_landing_position_mm: Some(0.1 + run as f64 * 0.01),
+            max_landing_orientation_deg: Some(0.01),
+            peak_latch_force_n: Some(1.0 + run as f64),
+            peak_latch_torque_nm: Some(0.1),
+            min_clearance_mm: Some(9.0 - run as f64),
+            min_self_clearance_mm: Some(20.0),
+            unexpected_contacts: 0,
+        };
+        serde_json::to_string(&rec).unwrap() + "\n"
+    }
+
+    /// The page of three runs, two failed with crafted kinds and messages, of a sweep whose
+    /// scenario and model names are crafted, with a crafted note.
+    fn crafted_page() -> String {
+        let dir = tempfile::tempdir().unwrap();
+        let runs = dir.path().join("runs.jsonl");
+        let text = record(0, None)
+            + &record(
+                1,
+                Some(("<b>kind&", "missed <script>alert(\"x\")</script> & more")),
+            )
+            + &record(2, Some(("planning", "\"quoted\" <i>")));
+        std::fs::write(&runs, text).unwrap();
+        let provenance: Provenance = serde_json::from_str(
+            r#"{"program":"stationarm <0.1>","scenario":"dir/<s>&\"q\".toml",
+            "scenario_sha256":"ab<cd>","model":"m&<1>.xml","seed":7,"runs":3,
+            "bounds":{"socket_mm":1,"socket_deg":0.5,"joint_deg":0.1,"gain":0.05},
+            "tolerance_mm":0.5,"tolerance_deg":0.2,"clearance_mm":5,
+            "shard":{"index":0,"count":1}}"#,
+        )
+        .unwrap();
+        let judge = Judgement {
+            tolerance_mm: 0.5,
+            tolerance_deg: 0.2,
+            clearance_mm: 5.0,
+        };
+        let summary = summarize(&runs, provenance, &judge).unwrap();
+        sweep_page(&SweepPageInput {
+            summary: &summary,
+            runs_jsonl: &runs,
+            replay_dir: "out/<d>&\"x\"",
+            notes: &["merged <note> & \"more\"".into()],
+            merged: true,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn crafted_names_messages_and_notes_from_runs_jsonl_come_out_escaped() {
+        let page = crafted_page();
+        for raw in [
+            "<script>",
+            "<b>kind",
+            "<i>",
+            "<s>",
+            "<note>",
+            "<d>",
+            "<0.1>",
+            "<cd>",
+            "m&<1>",
+            "\"quoted\"",
+            "& more",
+            "<d>&",
+        ] {
+            assert!(!page.contains(raw), "{raw} unescaped");
+        }
+        for escaped in [
+            "missed &lt;script&gt;alert(&quot;x&quot;)&lt;/script&gt; &amp; more",
+            "&lt;b&gt;kind&amp;",
+            "&quot;quoted&quot; &lt;i&gt;",
+            "m&amp;&lt;1&gt;.xml",
+            "merged &lt;note&gt; &amp; &quot;more&quot;",
+        ] {
+            assert!(page.contains(escaped), "no {escaped}");
+        }
+        for run in [1, 2] {
+            let replay = format!("out/&lt;d&gt;&amp;&quot;x&quot;/runs.jsonl:{run}");
+            assert!(page.contains(&replay), "no replay of run {run}");
+        }
+        assert!(page.contains("id=\"failed-runs\"") && page.contains("id=\"notes\""));
+        assert_eq!(page.matches("<svg class=\"hist\"").count(), 5);
+    }
+}

@@ -434,4 +434,65 @@ mod tests {
         );
         assert!(key_frames_section(&r, &[]).is_empty());
     }
+
+    /// The report with `<script>`, quotes and ampersands in every text it holds: a socket's
+    /// name, the route, the failure's kind and message, the camera, the video, a plot, a note.
+    fn crafted() -> WalkReport {
+        let mut r = report();
+        let evil = "<script>x\"&</script>";
+        r.sockets[1].name = evil.into();
+        r.planned_route[1] = evil.into();
+        r.route.push(evil.into());
+        r.steps[0].to = evil.into();
+        let f = r.failure.as_mut().unwrap();
+        f.kind = format!("kind{evil}");
+        f.message = format!("message{evil}");
+        f.holding_socket = Some(evil.into());
+        r.frames = 4;
+        r.fps = 2.0;
+        r.camera = Some(format!("cam{evil}"));
+        r.video = Some(format!("walk{evil}.mp4"));
+        r.plots.push(format!("plots/a{evil}.svg"));
+        r.notes.push(format!("note{evil}"));
+        r
+    }
+
+    #[test]
+    fn script_quotes_and_ampersands_in_the_report_come_out_escaped() {
+        let r = crafted();
+        let frames = [(1, "frames/frame \"<1>&.png".to_string())];
+        let page = walk_page(&WalkPageInput {
+            report: &r,
+            scenario: Some("<script>s\"&</script>.toml"),
+            feet_track: &[
+                [0.0, 0.0, 0.1, 0.2, 0.1, 0.0],
+                [0.1, 0.0, 0.1, 0.2, 0.1, 0.0],
+            ],
+            key_frames: &frames,
+        });
+        assert!(!page.contains("<script"), "a script got through");
+        assert!(
+            !page.contains("x\"&"),
+            "a quote or an ampersand got through"
+        );
+        let text = "&lt;script&gt;x&quot;&amp;&lt;/script&gt;";
+        for context in ["kind", "message", "cam", "note", ""] {
+            assert!(
+                page.contains(&format!("{context}{text}")),
+                "no {context}{text}"
+            );
+        }
+        assert!(page.contains("&lt;script&gt;s&quot;&amp;&lt;/script&gt;.toml"));
+        assert!(
+            page.contains("data-socket=\"&lt;script&gt;x&quot;&amp;&lt;/script&gt;\""),
+            "the socket's mark"
+        );
+        for src in [
+            "walk%3Cscript%3Ex%22%26%3C/script%3E.mp4",
+            "plots/a%3Cscript%3Ex%22%26%3C/script%3E.svg",
+            "frames/frame%20%22%3C1%3E%26.png",
+        ] {
+            assert!(page.contains(&format!("src=\"{src}\"")), "no src {src}");
+        }
+    }
 }
