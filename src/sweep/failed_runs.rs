@@ -1,10 +1,12 @@
 //! The failed runs on a sweep's page: the first [`super::LISTED_FAILURES`] by index, each with why it
 //! failed and the command that replays it as a single walk.
 
+use maud::{html, Markup};
+
 use super::run_scan::{cause, Scan};
 use super::{Judgement, RunRecord, Summary};
 use crate::output::file_names::RUNS;
-use crate::output::page::html::{escape, num, plain, table, Cell};
+use crate::output::page::html::{column, num, plain, table, Cell, Column};
 
 /// `text` quoted for a POSIX shell where it needs it.
 fn shell_quote(text: &str) -> String {
@@ -60,16 +62,46 @@ fn why(r: &RunRecord, judge: &Judgement) -> String {
     broke.join("; ")
 }
 
-/// The section of the failed runs of `summary`'s sweep (empty when none failed), judged by
+/// The failed runs table's columns.
+const FAILED_HEAD: [Column; 8] = [
+    column("Run", "", ""),
+    column("Seed", "", ""),
+    column("Cause", "", ""),
+    column("Step", "", "the step that failed"),
+    column("Landing", "mm", "worst"),
+    column("Clearance", "mm", "smallest"),
+    column("Why", "", ""),
+    column("Replay", "", "run it as a single walk"),
+];
+
+/// The row of failed run `r`, judged by `judge`, replayed from `runs` (the path of its
+/// `runs.jsonl` as the user named the folder).
+fn row(r: &RunRecord, judge: &Judgement, runs: &str) -> Vec<Cell> {
+    let error: String = why(r, judge).chars().take(240).collect();
+    let opt = |v: Option<f64>| v.map_or_else(|| "–".into(), num);
+    let replay = shell_quote(&format!("{runs}:{}", r.run));
+    vec![
+        Cell::num(r.run),
+        Cell::num(r.seed),
+        Cell::text(html! { code { (cause(r)) } }),
+        Cell::num(r.failed_step.map_or_else(|| "–".into(), |s| s.to_string())),
+        Cell::num(opt(r.max_landing_position_mm)),
+        Cell::num(opt(r.min_clearance_mm)),
+        Cell::text(error),
+        Cell::text(html! { code.replay { "walk --replay " (replay) } }),
+    ]
+}
+
+/// The section of the failed runs of `summary`'s sweep (none when none failed), judged by
 /// `judge`, replayed from the folder `replay_dir`.
 pub(super) fn failed_runs(
     summary: &Summary,
     replay_dir: &str,
     scan: &Scan,
     judge: &Judgement,
-) -> String {
+) -> Option<Markup> {
     if scan.failed.is_empty() {
-        return String::new();
+        return None;
     }
     let dir = replay_dir.trim_end_matches('/');
     let runs = if dir.is_empty() {
@@ -77,33 +109,7 @@ pub(super) fn failed_runs(
     } else {
         format!("{dir}/{RUNS}")
     };
-    let rows = scan.failed.iter().map(|r| {
-        let error: String = why(r, judge).chars().take(240).collect();
-        let opt = |v: Option<f64>| v.map_or_else(|| "–".into(), num);
-        vec![
-            Cell::num(r.run.to_string()),
-            Cell::num(r.seed.to_string()),
-            Cell::text(format!("<code>{}</code>", escape(&cause(r)))),
-            Cell::num(r.failed_step.map_or_else(|| "–".into(), |s| s.to_string())),
-            Cell::num(opt(r.max_landing_position_mm)),
-            Cell::num(opt(r.min_clearance_mm)),
-            Cell::text(escape(&error)),
-            Cell::text(format!(
-                "<code class=\"replay\">walk --replay {}</code>",
-                escape(&shell_quote(&format!("{runs}:{}", r.run)))
-            )),
-        ]
-    });
-    let head = [
-        ("Run", ""),
-        ("Seed", ""),
-        ("Cause", ""),
-        ("Step", "the step that failed"),
-        ("Landing<span class=\"u\">mm</span>", "worst"),
-        ("Clearance<span class=\"u\">mm</span>", "smallest"),
-        ("Why", ""),
-        ("Replay", "run it as a single walk"),
-    ];
+    let rows = scan.failed.iter().map(|r| row(r, judge, &runs));
     let failed = summary.runs - summary.successes;
     let shown = if failed as usize > scan.failed.len() {
         format!(
@@ -113,8 +119,8 @@ pub(super) fn failed_runs(
     } else {
         format!("All {failed} failed runs.")
     };
-    format!(
-        "<p>{shown} Replay one as a single walk (with frames and plots) with its command.</p>\n{}",
-        table("failed", &head, rows)
-    )
+    Some(html! {
+        p { (shown) " Replay one as a single walk (with frames and plots) with its command." }
+        (table("failed", &FAILED_HEAD, rows))
+    })
 }

@@ -4,13 +4,16 @@
 //! streamed twice (ranges, then fixed bins: [`super::run_scan`]), so memory does not grow with
 //! the number of runs.
 
-use std::fmt::Write;
 use std::path::Path;
 
+use maud::{html, Markup};
+
 use super::failed_runs::failed_runs;
-use super::run_scan::{bin, bin_range, scan, Bins, Scan, METRICS};
+use super::run_scan::{bin, bin_range, scan, Bins, Metric, Scan, METRICS};
 use super::{Judgement, Summary, SweepError};
-use crate::output::page::html::{document, escape, facts, fixed, notes, num, plain, table, Cell};
+use crate::output::page::html::{
+    column, document, facts, fixed, kpis, notes, num, plain, section, table, Cell, Column,
+};
 use crate::output::page::svg::{histogram, Histogram};
 
 /// What a sweep's page is made of.
@@ -35,33 +38,38 @@ pub fn sweep_page(input: &SweepPageInput<'_>) -> Result<String, SweepError> {
     let judge = judgement(s);
     let scan = scan(input.runs_jsonl, &judge)?;
     let bins = bin(input.runs_jsonl, &judge, &scan.ranges)?;
-    let mut body = header(input);
     let sections = [
-        ("Provenance", provenance(s)),
-        ("Distributions", distributions(s, &scan, &bins, &judge)),
-        ("Failures by cause", causes(s, &scan)),
+        ("Provenance", Some(provenance(s))),
+        (
+            "Distributions",
+            Some(distributions(s, &scan, &bins, &judge)),
+        ),
+        ("Failures by cause", Some(causes(s, &scan))),
         (
             "Failed runs",
             failed_runs(s, input.replay_dir, &scan, &judge),
         ),
         ("Notes", notes(input.notes)),
     ];
-    let mut n = 0;
-    for (title, html) in sections.iter().filter(|(_, h)| !h.is_empty()) {
-        n += 1;
-        let id = title.to_lowercase().replace(' ', "-");
-        let _ = write!(body, "<section id=\"{id}\">\n<h2><span class=\"no\">{n}</span>{title}</h2>\n{html}</section>\n");
-    }
-    let _ = writeln!(body, "<footer>Written by stationarm {}. The numbers are those of <a href=\"summary.json\">summary.json</a>, from <a href=\"runs.jsonl\">runs.jsonl</a> and <a href=\"sweep.json\">sweep.json</a>.</footer>", env!("CARGO_PKG_VERSION"));
+    let shown = sections
+        .into_iter()
+        .filter_map(|(title, body)| Some((title, body?)));
+    let body = html! {
+        (header(input))
+        @for (n, (title, body)) in (1..).zip(shown) { (section(n, title, body)) }
+        footer {
+            "Written by stationarm " (env!("CARGO_PKG_VERSION")) ". The numbers are those of "
+            a href="summary.json" { "summary.json" } ", from " a href="runs.jsonl" { "runs.jsonl" }
+            " and " a href="sweep.json" { "sweep.json" } "."
+        }
+    };
     let kind = if input.merged {
         "Merged sweep"
     } else {
         "Sweep"
     };
-    Ok(document(
-        &format!("{kind}: {} runs of {}", s.runs, s.provenance.scenario),
-        &body,
-    ))
+    let title = format!("{kind}: {} runs of {}", s.runs, s.provenance.scenario);
+    Ok(document(&title, body).into_string())
 }
 
 /// How the summary judged its runs.
@@ -73,144 +81,157 @@ fn judgement(s: &Summary) -> Judgement {
     }
 }
 
-fn header(input: &SweepPageInput<'_>) -> String {
+fn header(input: &SweepPageInput<'_>) -> Markup {
     let s = input.summary;
     let failed = s.runs - s.successes;
-    let rate_class = if failed == 0 { "big ok" } else { "big bad" };
+    let bad = |b: bool| if b { "big bad" } else { "big" };
     let kind = if input.merged {
         "merged sweep"
     } else {
         "sweep"
     };
-    let kpi = |label: &str, value: String, class: &str| {
-        format!("<div><div class=\"{class}\">{value}</div><div class=\"label\">{label}</div></div>")
-    };
-    format!(
-        "<header class=\"title\">\n<div class=\"kicker\">stationarm · {kind} report</div>\n<h1>Sweep of <span class=\"route\">{}</span></h1>\n<p class=\"lede\">{} runs on perturbed stations · model {}</p>\n</header>\n<div class=\"kpis\" id=\"success\">{}{}{}{}</div>\n<p>A run succeeds when every step latched within {} mm and {} deg, its clearance to the station never fell below {} mm, and nothing touched.</p>\n",
-        escape(Path::new(&s.provenance.scenario).file_name().map_or(s.provenance.scenario.as_str(), |f| f.to_str().unwrap_or_default())),
-        s.runs,
-        escape(&s.provenance.model),
-        kpi("success rate", format!("{} %", fixed(s.success_rate * 100.0, 1)), rate_class),
-        kpi("runs", s.runs.to_string(), "big"),
-        kpi("succeeded", s.successes.to_string(), "big"),
-        kpi("failed", failed.to_string(), if failed == 0 { "big" } else { "big bad" }),
-        plain(s.tolerance_mm),
-        plain(s.tolerance_deg),
-        plain(s.clearance_mm)
-    )
+    let scenario = Path::new(&s.provenance.scenario)
+        .file_name()
+        .map_or(s.provenance.scenario.as_str(), |f| {
+            f.to_str().unwrap_or_default()
+        });
+    let rate = html! { (fixed(s.success_rate * 100.0, 1)) " %" };
+    let figures = [
+        (
+            "success rate",
+            rate,
+            if failed == 0 { "big ok" } else { "big bad" },
+        ),
+        ("runs", html! { (s.runs) }, "big"),
+        ("succeeded", html! { (s.successes) }, "big"),
+        ("failed", html! { (failed) }, bad(failed > 0)),
+    ];
+    html! {
+        header.title {
+            div.kicker { "stationarm · " (kind) " report" }
+            h1 { "Sweep of " span.route { (scenario) } }
+            p.lede { (s.runs) " runs on perturbed stations · model " (s.provenance.model) }
+        }
+        (kpis("success", &figures))
+        p {
+            "A run succeeds when every step latched within " (plain(s.tolerance_mm)) " mm and "
+            (plain(s.tolerance_deg)) " deg, its clearance to the station never fell below "
+            (plain(s.clearance_mm)) " mm, and nothing touched."
+        }
+    }
 }
 
-fn provenance(s: &Summary) -> String {
+fn provenance(s: &Summary) -> Markup {
     let p = &s.provenance;
     let b = &p.bounds;
-    let mut judged = format!(
-        "landing ≤ {} mm and ≤ {} deg, clearance ≥ {} mm",
-        plain(s.tolerance_mm),
-        plain(s.tolerance_deg),
-        plain(s.clearance_mm)
-    );
-    if (s.tolerance_mm, s.tolerance_deg) != (p.tolerance_mm, p.tolerance_deg) {
-        let _ = write!(
-            judged,
-            " (the sweep itself used {} mm / {} deg)",
-            plain(p.tolerance_mm),
-            plain(p.tolerance_deg)
-        );
-    }
+    let judged = html! {
+        "landing ≤ " (plain(s.tolerance_mm)) " mm and ≤ " (plain(s.tolerance_deg))
+        " deg, clearance ≥ " (plain(s.clearance_mm)) " mm"
+        @if (s.tolerance_mm, s.tolerance_deg) != (p.tolerance_mm, p.tolerance_deg) {
+            " (the sweep itself used " (plain(p.tolerance_mm)) " mm / " (plain(p.tolerance_deg))
+            " deg)"
+        }
+    };
     let shard = if p.shard.count == 1 {
         "all (one shard)".to_string()
     } else {
         format!("{} ({} shards)", p.shard_text(), p.shard.count)
     };
+    let bounds = format!(
+        "sockets ±{} mm, ±{} deg · encoder bias ±{} deg · servo gain ±{} %",
+        plain(b.socket_mm),
+        plain(b.socket_deg),
+        plain(b.joint_deg),
+        plain(b.gain * 100.0)
+    );
+    let code = |s: &str| html! { code { (s) } };
     let items = [
-        ("Program", escape(&p.program)),
-        ("Scenario", format!("<code>{}</code>", escape(&p.scenario))),
-        (
-            "Scenario SHA-256",
-            format!("<code>{}</code>", escape(&p.scenario_sha256)),
-        ),
-        ("Model", format!("<code>{}</code>", escape(&p.model))),
-        ("Seed", p.seed.to_string()),
+        ("Program", html! { (p.program) }),
+        ("Scenario", code(&p.scenario)),
+        ("Scenario SHA-256", code(&p.scenario_sha256)),
+        ("Model", code(&p.model)),
+        ("Seed", html! { (p.seed) }),
         (
             "Runs",
-            format!("{} recorded of {} in the sweep", s.runs, p.runs),
+            html! { (s.runs) " recorded of " (p.runs) " in the sweep" },
         ),
-        ("Shard", shard),
-        (
-            "Perturbation bounds",
-            format!(
-                "sockets ±{} mm, ±{} deg · encoder bias ±{} deg · servo gain ±{} %",
-                plain(b.socket_mm),
-                plain(b.socket_deg),
-                plain(b.joint_deg),
-                plain(b.gain * 100.0)
-            ),
-        ),
+        ("Shard", html! { (shard) }),
+        ("Perturbation bounds", html! { (bounds) }),
         ("Success judged at", judged),
         (
             "Completed",
-            format!("{} runs latched every step", s.completed),
+            html! { (s.completed) " runs latched every step" },
         ),
     ];
     facts("facts", &items)
 }
 
-fn distributions(s: &Summary, scan: &Scan, bins: &Bins, judge: &Judgement) -> String {
-    let mut out = String::from("<div class=\"hists\">\n");
-    for (i, m) in METRICS.iter().enumerate() {
-        if scan.ranges[i].0 > scan.ranges[i].1 {
-            continue;
+fn distributions(s: &Summary, scan: &Scan, bins: &Bins, judge: &Judgement) -> Markup {
+    html! {
+        div.hists {
+            @for (i, m) in METRICS.iter().enumerate() {
+                // A metric no run has (`lo > hi`) has no histogram.
+                @if scan.ranges[i].0 <= scan.ranges[i].1 {
+                    (metric_figure(i, m, scan, bins, judge))
+                }
+            }
         }
-        let (lo, hi) = bin_range(scan.ranges[i]);
-        let limit = (m.limit)(judge);
-        let h = Histogram {
-            title: m.title,
-            unit: m.unit,
-            lo,
-            hi,
-            ok: &bins.ok[i],
-            failed: &bins.failed[i],
-            marker: limit.map(|(v, above)| {
-                (
-                    v,
-                    format!(
-                        "{} {} {}",
-                        if above { "tolerance" } else { "margin" },
-                        plain(v),
-                        m.unit
-                    ),
-                )
-            }),
-        };
-        let note = match limit {
-            Some((v, true)) => format!(
-                "{} runs above the tolerance of {} {}",
-                bins.beyond[i],
-                plain(v),
-                m.unit
-            ),
-            Some((v, false)) => format!(
-                "{} runs below the margin of {} {}",
-                bins.beyond[i],
-                plain(v),
-                m.unit
-            ),
-            None => "no limit judged".to_string(),
-        };
-        let _ = writeln!(
-            out,
-            "<figure class=\"histogram\" data-metric=\"{i}\">{}<figcaption>Per run, {} to {} {}; {note}. Blue: successful runs, red: failed.</figcaption></figure>",
-            histogram(&h),
-            num(scan.ranges[i].0),
-            num(scan.ranges[i].1),
-            escape(m.unit)
-        );
+        @if let Some(q) = quantiles(s) { (q) }
     }
-    out.push_str("</div>\n");
-    out + &quantiles(s)
 }
 
-fn quantiles(s: &Summary) -> String {
+/// The histogram of metric `i`, `m`, with its caption.
+fn metric_figure(i: usize, m: &Metric, scan: &Scan, bins: &Bins, judge: &Judgement) -> Markup {
+    let (lo, hi) = bin_range(scan.ranges[i]);
+    let limit = (m.limit)(judge);
+    let h = Histogram {
+        title: m.title,
+        unit: m.unit,
+        lo,
+        hi,
+        ok: &bins.ok[i],
+        failed: &bins.failed[i],
+        marker: limit.map(|(v, above)| {
+            let what = if above { "tolerance" } else { "margin" };
+            (v, format!("{what} {} {}", plain(v), m.unit))
+        }),
+    };
+    let note = match limit {
+        Some((v, true)) => format!(
+            "{} runs above the tolerance of {} {}",
+            bins.beyond[i],
+            plain(v),
+            m.unit
+        ),
+        Some((v, false)) => format!(
+            "{} runs below the margin of {} {}",
+            bins.beyond[i],
+            plain(v),
+            m.unit
+        ),
+        None => "no limit judged".to_string(),
+    };
+    let (first, last) = scan.ranges[i];
+    html! {
+        figure.histogram data-metric=(i) {
+            (histogram(&h))
+            figcaption {
+                "Per run, " (num(first)) " to " (num(last)) " " (m.unit) "; " (note)
+                ". Blue: successful runs, red: failed."
+            }
+        }
+    }
+}
+
+/// The quantiles table's columns.
+const QUANTILES_HEAD: [Column; 4] = [
+    column("Per run", "", ""),
+    column("Median", "", ""),
+    column("Tail", "", "95th percentile (5th for clearance)"),
+    column("Extreme", "", ""),
+];
+
+fn quantiles(s: &Summary) -> Option<Markup> {
     let high = [
         ("Worst landing position error", "mm", s.landing_position_mm),
         (
@@ -236,55 +257,46 @@ fn quantiles(s: &Summary) -> String {
         .collect();
     if let Some(c) = s.min_clearance_mm {
         rows.push(vec![
-            Cell::text("Smallest clearance (mm)".into()),
+            Cell::text("Smallest clearance (mm)"),
             Cell::num(num(c.median)),
             Cell::num(format!("p5 {}", num(c.p05))),
             Cell::num(format!("min {}", num(c.min))),
         ]);
     }
     if rows.is_empty() {
-        return String::new();
+        return None;
     }
-    let head = [
-        ("Per run", ""),
-        ("Median", ""),
-        ("Tail", "95th percentile (5th for clearance)"),
-        ("Extreme", ""),
-    ];
-    format!(
-        "<h3>Quantiles (nearest rank, from summary.json)</h3>\n{}",
-        table("quantiles", &head, rows)
-    )
+    Some(html! {
+        h3 { "Quantiles (nearest rank, from summary.json)" }
+        (table("quantiles", &QUANTILES_HEAD, rows))
+    })
 }
 
-fn causes(s: &Summary, scan: &Scan) -> String {
+/// The causes table's columns.
+const CAUSES_HEAD: [Column; 4] = [
+    column("Cause", "", ""),
+    column("Runs", "", ""),
+    column("Share", "", "of all runs"),
+    column("e.g. runs", "", "the smallest run indices"),
+];
+
+fn causes(s: &Summary, scan: &Scan) -> Markup {
     if s.failures.is_empty() {
-        return "<p>No run failed.</p>\n".into();
+        return html! { p { "No run failed." } };
     }
     let rows = s.failures.iter().map(|(kind, n)| {
         let examples = scan.examples.get(kind).map_or_else(String::new, |v| {
             v.iter().map(u64::to_string).collect::<Vec<_>>().join(", ")
         });
+        let share = fixed(*n as f64 / s.runs.max(1) as f64 * 100.0, 1);
         vec![
-            Cell::text(format!("<code>{}</code>", escape(kind))),
-            Cell::num(n.to_string()),
-            Cell::num(format!(
-                "{} %",
-                fixed(*n as f64 / s.runs.max(1) as f64 * 100.0, 1)
-            )),
+            Cell::text(html! { code { (kind) } }),
+            Cell::num(n),
+            Cell::num(format!("{share} %")),
             Cell::text(examples),
         ]
     });
-    table(
-        "causes",
-        &[
-            ("Cause", ""),
-            ("Runs", ""),
-            ("Share", "of all runs"),
-            ("e.g. runs", "the smallest run indices"),
-        ],
-        rows,
-    )
+    table("causes", &CAUSES_HEAD, rows)
 }
 
 #[cfg(test)]

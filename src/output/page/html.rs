@@ -1,27 +1,14 @@
-//! HTML building blocks of the pages: escaping, numbers for people, relative links, the page
-//! shell with its inline style, and small tables.
+//! HTML building blocks of the pages, as maud templates: numbers for people, relative links,
+//! the page shell with its inline style, facts, tables, sections, key figures and notes. Text
+//! spliced into a template is escaped by construction; only [`Markup`] (a template's output)
+//! goes in as it is.
 
 use std::fmt::Write;
 
+use maud::{html, Markup, PreEscaped, Render, DOCTYPE};
+
 /// The pages' style sheet, inlined into every page.
 const STYLE: &str = include_str!("style.css");
-
-/// `text` with the HTML special characters (`& < > " '`) replaced by entities, safe in element
-/// content and in quoted attribute values.
-pub fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
 
 /// A relative path as a URL for `src`/`href`: every byte but unreserved characters and `/`
 /// percent-encoded (so `#`, `?`, `%` and spaces in names stay part of the path).
@@ -70,134 +57,149 @@ pub fn fixed(v: f64, decimals: usize) -> String {
     }
 }
 
-/// A whole page: `title` (escaped here) and `body` (HTML) in a document with the inline style.
-pub fn document(title: &str, body: &str) -> String {
-    let mut out = String::with_capacity(body.len() + STYLE.len() + 512);
-    out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
-    out.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
-    out.push_str("<meta name=\"generator\" content=\"stationarm ");
-    out.push_str(env!("CARGO_PKG_VERSION"));
-    let _ = write!(
-        out,
-        "\">\n<title>{}</title>\n<style>\n{STYLE}</style>\n</head>\n<body>\n<main>\n",
-        escape(title)
-    );
-    out.push_str(body);
-    out.push_str("</main>\n</body>\n</html>\n");
-    out
-}
-
-/// A definition list of `(term, value HTML)` pairs.
-pub fn facts(class: &str, items: &[(&str, String)]) -> String {
-    let mut out = format!("<dl class=\"{class}\">\n");
-    for (term, value) in items {
-        let _ = writeln!(out, "<dt>{}</dt><dd>{value}</dd>", escape(term));
+/// A whole page: `title` and `body` in a document with the inline style.
+pub fn document(title: &str, body: Markup) -> Markup {
+    html! {
+        (DOCTYPE)
+        html lang="en" {
+            head {
+                meta charset="utf-8";
+                meta name="viewport" content="width=device-width, initial-scale=1";
+                meta name="generator" content=(concat!("stationarm ", env!("CARGO_PKG_VERSION")));
+                title { (title) }
+                // The crate's own style sheet, not input: written as it is.
+                style { (PreEscaped(STYLE)) }
+            }
+            body { main { (body) } }
+        }
     }
-    out.push_str("</dl>\n");
-    out
 }
 
-/// A table cell: its HTML and its class (`""` for none).
+/// A definition list of `(term, value)` pairs.
+pub fn facts(class: &str, items: &[(&str, Markup)]) -> Markup {
+    html! {
+        dl class=(class) {
+            @for (term, value) in items {
+                dt { (term) }
+                dd { (value) }
+            }
+        }
+    }
+}
+
+/// A table cell: its content and its class (`""` for none).
 pub struct Cell {
-    /// Content, HTML.
-    pub html: String,
+    /// Content.
+    pub html: Markup,
     /// Class attribute.
     pub class: &'static str,
 }
 
 impl Cell {
-    /// A number cell (right-aligned).
-    pub fn num(html: String) -> Cell {
-        Cell { html, class: "n" }
+    /// A number cell (right-aligned): `content` is text (escaped) or [`Markup`].
+    pub fn num(content: impl Render) -> Cell {
+        Cell {
+            html: content.render(),
+            class: "n",
+        }
     }
 
     /// A text cell.
-    pub fn text(html: String) -> Cell {
-        Cell { html, class: "" }
+    pub fn text(content: impl Render) -> Cell {
+        Cell {
+            html: content.render(),
+            class: "",
+        }
     }
 
     /// A cell marked bad (`bad: true`) or good.
-    pub fn flag(html: String, bad: bool) -> Cell {
+    pub fn flag(content: impl Render, bad: bool) -> Cell {
         Cell {
-            html,
+            html: content.render(),
             class: if bad { "bad" } else { "ok" },
         }
     }
 }
 
-/// A table with header cells `head` (HTML, with `title` tooltips) and `rows`; a column whose
-/// first row's cell has a class gets it on its header too (numbers align right).
-pub fn table(
-    class: &str,
-    head: &[(&str, &str)],
-    rows: impl IntoIterator<Item = Vec<Cell>>,
-) -> String {
+/// A table column's header.
+#[derive(Debug, Clone, Copy)]
+pub struct Column {
+    /// Its title.
+    pub title: &'static str,
+    /// Its unit, set small after the title (`""`: none).
+    pub unit: &'static str,
+    /// What it means, the header's tooltip (`""`: none).
+    pub tip: &'static str,
+}
+
+/// The column `title`, in `unit`, meaning `tip` (`""` for no unit, no tooltip).
+pub const fn column(title: &'static str, unit: &'static str, tip: &'static str) -> Column {
+    Column { title, unit, tip }
+}
+
+/// A table with header `head` and `rows`; a column whose first row's cell has a class gets
+/// class `n` on its header too (numbers align right).
+pub fn table(class: &str, head: &[Column], rows: impl IntoIterator<Item = Vec<Cell>>) -> Markup {
     let rows: Vec<Vec<Cell>> = rows.into_iter().collect();
-    let mut out = format!("<div class=\"scroll\"><table class=\"{class}\">\n<thead><tr>");
-    for (i, (h, tip)) in head.iter().enumerate() {
-        let align = rows.first().and_then(|r| r.get(i)).map_or("", |c| {
-            if c.class.is_empty() {
-                ""
-            } else {
-                " class=\"n\""
-            }
-        });
-        let tip = if tip.is_empty() {
-            String::new()
-        } else {
-            format!(" title=\"{}\"", escape(tip))
-        };
-        let _ = write!(out, "<th{align}{tip}>{h}</th>");
-    }
-    out.push_str("</tr></thead>\n<tbody>\n");
-    for row in rows {
-        out.push_str("<tr>");
-        for c in row {
-            if c.class.is_empty() {
-                let _ = write!(out, "<td>{}</td>", c.html);
-            } else {
-                let _ = write!(out, "<td class=\"{}\">{}</td>", c.class, c.html);
+    let align = |i: usize| {
+        rows.first()
+            .and_then(|r| r.get(i))
+            .is_some_and(|c| !c.class.is_empty())
+            .then_some("n")
+    };
+    let some = |text: &'static str| (!text.is_empty()).then_some(text);
+    html! {
+        div.scroll {
+            table class=(class) {
+                thead {
+                    tr {
+                        @for (i, c) in head.iter().enumerate() {
+                            th class=[align(i)] title=[some(c.tip)] {
+                                (c.title)
+                                @if !c.unit.is_empty() { span.u { (c.unit) } }
+                            }
+                        }
+                    }
+                }
+                tbody {
+                    @for row in &rows {
+                        tr { @for c in row { td class=[some(c.class)] { (c.html) } } }
+                    }
+                }
             }
         }
-        out.push_str("</tr>\n");
     }
-    out.push_str("</tbody>\n</table></div>\n");
-    out
 }
 
-/// A numbered section: `<section id=…><h2>N title</h2>html</section>`.
-pub fn section(n: usize, title: &str, html: &str) -> String {
+/// A numbered section: `<section id=…><h2>N title</h2>body</section>`, its id the title in
+/// lower case with dashes for spaces.
+pub fn section(n: usize, title: &str, body: Markup) -> Markup {
     let id = title.to_lowercase().replace(' ', "-");
-    format!(
-        "<section id=\"{id}\">\n<h2><span class=\"no\">{n}</span>{}</h2>\n{html}</section>\n",
-        escape(title)
-    )
+    html! {
+        section id=(id) {
+            h2 { span.no { (n) } (title) }
+            (body)
+        }
+    }
 }
 
-/// A row of key figures: `(label, value HTML, class)`.
-pub fn kpis(id: &str, items: &[(&str, String, &str)]) -> String {
-    let mut out = format!("<div class=\"kpis\" id=\"{id}\">");
-    for (label, value, class) in items {
-        let _ = write!(
-            out,
-            "<div><div class=\"{class}\">{value}</div><div class=\"label\">{}</div></div>",
-            escape(label)
-        );
+/// A row of key figures: `(label, value, class)`.
+pub fn kpis(id: &str, items: &[(&str, Markup, &str)]) -> Markup {
+    html! {
+        div.kpis id=(id) {
+            @for (label, value, class) in items {
+                div {
+                    div class=(class) { (value) }
+                    div.label { (label) }
+                }
+            }
+        }
     }
-    out.push_str("</div>\n");
-    out
 }
 
-/// A list of notes (`<ul class="notes">`), or nothing when there are none.
-pub fn notes(notes: &[String]) -> String {
-    if notes.is_empty() {
-        return String::new();
-    }
-    let items: String = notes
-        .iter()
-        .map(|n| format!("<li>{}</li>", escape(n)))
-        .collect();
-    format!("<ul class=\"notes\">{items}</ul>\n")
+/// A list of notes (`<ul class="notes">`), or none when there are none.
+pub fn notes(notes: &[String]) -> Option<Markup> {
+    (!notes.is_empty()).then(|| html! { ul.notes { @for n in notes { li { (n) } } } })
 }
 
 #[cfg(test)]
@@ -206,18 +208,53 @@ mod tests {
 
     #[test]
     fn notes_are_an_escaped_list_or_nothing() {
-        assert_eq!(notes(&[]), "");
+        assert!(notes(&[]).is_none());
         assert_eq!(
-            notes(&["a <b>".into(), "c".into()]),
-            "<ul class=\"notes\"><li>a &lt;b&gt;</li><li>c</li></ul>\n"
+            notes(&["a <b>".into(), "c".into()]).unwrap().into_string(),
+            "<ul class=\"notes\"><li>a &lt;b&gt;</li><li>c</li></ul>"
         );
     }
 
     #[test]
-    fn escapes_every_special_character() {
-        assert_eq!(
-            escape(r#"<a href="x">&'</a>"#),
-            "&lt;a href=&quot;x&quot;&gt;&amp;&#39;&lt;/a&gt;"
+    fn text_is_escaped_everywhere_and_markup_kept() {
+        let crafted = r#"<a href="x">&'</a>"#;
+        let escaped = "&lt;a href=&quot;x&quot;&gt;&amp;'&lt;/a&gt;";
+        let page = document(crafted, html! { p { (crafted) } }).into_string();
+        assert_eq!(page.matches(escaped).count(), 2, "{page}");
+        let block = section(
+            3,
+            crafted,
+            facts("facts", &[(crafted, html! { code { "c" } })]),
+        );
+        let block = block.into_string();
+        assert_eq!(block.matches(escaped).count(), 2, "{block}");
+        assert!(block.contains("<dd><code>c</code></dd>"), "{block}");
+        let cells = [Cell::text(crafted), Cell::num(html! { b { "1" } })];
+        let t = table("t", &[column(crafted, "mm", crafted)], [Vec::from(cells)]);
+        let t = t.into_string();
+        assert!(
+            t.contains(&format!(
+                "<th title=\"{escaped}\">{escaped}<span class=\"u\">mm</span></th>"
+            )),
+            "{t}"
+        );
+        assert!(
+            t.contains(&format!(
+                "<tr><td>{escaped}</td><td class=\"n\"><b>1</b></td></tr>"
+            )),
+            "{t}"
+        );
+        let k = kpis("k", &[(crafted, html! { (crafted) }, "big")]).into_string();
+        assert_eq!(k.matches(escaped).count(), 2, "{k}");
+    }
+
+    #[test]
+    fn a_column_of_numbers_aligns_its_header_right() {
+        let head = [column("a", "", ""), column("b", "", "")];
+        let t = table("t", &head, [vec![Cell::text("x"), Cell::num(1)]]).into_string();
+        assert!(
+            t.contains("<tr><th>a</th><th class=\"n\">b</th></tr>"),
+            "{t}"
         );
     }
 

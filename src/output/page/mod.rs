@@ -1,19 +1,20 @@
 //! The report pages, what a user shares: `report.html` of a walk ([`walk_page`], or
 //! [`walk_folder_page`] from a walk's folder) and the HTML and SVG pieces of a sweep's or a
-//! merge's (`crate::sweep::page`). Each
-//! is one self-contained file — inline style and inline SVG, no script, nothing from the
-//! network — that reads as a lab report and prints; frames, video and plots are referenced
-//! relative to the page. Every text that comes from a model or a user is escaped.
+//! merge's (`crate::sweep::page`). Each is one self-contained file — inline style and inline
+//! SVG, no script, nothing from the network — that reads as a lab report and prints; frames,
+//! video and plots are referenced relative to the page. The HTML is written with `maud`
+//! templates: every text spliced in (from a model, a report, `runs.jsonl`, a user's file
+//! names) is escaped by construction.
 //!
 //! Owns: the pages' HTML. Must not touch: MuJoCo, planning, the output folder (callers write
 //! the page through it).
 
 pub(crate) mod html;
+mod station_section;
 mod step_table;
 pub(crate) mod svg;
 mod walk_files;
 mod walk_page;
 
-pub use html::escape;
 pub use walk_files::{feet_track, key_frames, walk_folder_page, TRACK_POINTS};
 pub use walk_page::{walk_page, WalkPageInput};

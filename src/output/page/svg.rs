@@ -1,9 +1,15 @@
 //! Inline SVG drawings of the pages: the station seen from above (x–y) and from the side
 //! (x–z) with its sockets, their axes and the feet's tracks; histograms of a sweep's runs.
+//! Written with maud like the rest of the page. An SVG element without content is written with
+//! an empty body (`line … {}`, an explicit end tag): HTML's parser keeps a void-style `<line>`
+//! open in inline SVG. The number lists of a polyline's `points` and of the "away" cross's path
+//! `d` are built as strings (numbers only) and spliced as one attribute each.
 
-use std::fmt::Write;
+use std::fmt::{self, Write};
 
-use super::html::{escape, num};
+use maud::{html, Markup};
+
+use super::html::num;
 use crate::output::SocketReport;
 
 /// A projection of the world: the axes that go right and up on the page, and the world
@@ -54,6 +60,15 @@ const VIEW_MAX_H: f64 = 380.0;
 const MARGIN: f64 = 34.0;
 /// Length of a socket's axis arrow, SVG units.
 const ARROW: f64 = 26.0;
+
+/// An SVG coordinate or length as the drawings write it: to a tenth of a unit.
+struct Px(f64);
+
+impl fmt::Display for Px {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{:.1}", self.0)
+    }
+}
 
 /// World-to-page mapping shared by both views (one scale, so they line up in x).
 struct Frame {
@@ -111,45 +126,52 @@ impl Frame {
 
 /// The two views (top, side) of `scene`, each an `<svg class="station">` with one
 /// `<g class="socket">` per socket.
-pub fn station_views(scene: &Scene<'_>) -> [String; 2] {
+pub fn station_views(scene: &Scene<'_>) -> [Markup; 2] {
     let frame = Frame::new(scene);
     [TOP, SIDE].map(|plane| station_view(scene, &frame, plane))
 }
 
-fn station_view(scene: &Scene<'_>, frame: &Frame, plane: Plane) -> String {
+/// The feet's tracks: the foot's first column in a track row (0: A, 3: B), class and colour.
+const TRACKS: [(usize, &str, &str); 2] = [
+    (0, "track track-a", "#1f77b4"),
+    (3, "track track-b", "#d9730d"),
+];
+
+fn station_view(scene: &Scene<'_>, frame: &Frame, plane: Plane) -> Markup {
     let (w, h) = (frame.width(plane), frame.height(plane));
     let axes = ["x", "y", "z"];
-    let mut out = format!(
-        "<svg class=\"station {n}\" id=\"station-{n}\" viewBox=\"0 0 {w:.0} {h:.0}\" xmlns=\"http://www.w3.org/2000/svg\" role=\"img\" aria-label=\"{n} view of the station\">\n",
-        n = plane.name
-    );
-    let _ = writeln!(
-        out,
-        "<defs><marker id=\"arrow-{}\" viewBox=\"0 0 10 10\" refX=\"8\" refY=\"5\" markerWidth=\"7\" markerHeight=\"7\" orient=\"auto-start-reverse\"><path d=\"M0,0 L10,5 L0,10 z\" fill=\"#1d2430\"/></marker></defs>",
-        plane.name
-    );
-    out.push_str(&grid(frame, plane));
-    let _ = writeln!(
-        out,
-        "<g font-size=\"12\" font-style=\"italic\" fill=\"#5b6575\"><text x=\"{:.1}\" y=\"{:.1}\">{}</text><text x=\"{MARGIN}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text></g>",
-        w - MARGIN + 6.0,
-        h - MARGIN + 4.0,
-        axes[plane.right],
-        MARGIN - 8.0,
-        axes[plane.up]
-    );
-    if scene.track.is_empty() {
-        out.push_str(&route_line(scene, frame, plane));
+    let n = plane.name;
+    html! {
+        svg class={ "station " (n) } id={ "station-" (n) } viewBox=(format!("0 0 {w:.0} {h:.0}"))
+            xmlns="http://www.w3.org/2000/svg" role="img"
+            aria-label={ (n) " view of the station" } {
+            defs {
+                marker id={ "arrow-" (n) } viewBox="0 0 10 10" refX="8" refY="5" markerWidth="7"
+                    markerHeight="7" orient="auto-start-reverse" {
+                    path d="M0,0 L10,5 L0,10 z" fill="#1d2430" {}
+                }
+            }
+            (grid(frame, plane))
+            g font-size="12" font-style="italic" fill="#5b6575" {
+                text x=(Px(w - MARGIN + 6.0)) y=(Px(h - MARGIN + 4.0)) { (axes[plane.right]) }
+                text x=(MARGIN) y=(Px(MARGIN - 8.0)) text-anchor="middle" { (axes[plane.up]) }
+            }
+            @if scene.track.is_empty() {
+                @if let Some(points) = route_points(scene, frame, plane) {
+                    polyline.route points=(points) fill="none" stroke="#1f4e8c" stroke-width="1.5"
+                        stroke-dasharray="5 4" {}
+                }
+            }
+            @for (foot, class, colour) in TRACKS {
+                @if let Some(points) = track_points(scene.track, foot, frame, plane) {
+                    polyline class=(class) points=(points) fill="none" stroke=(colour)
+                        stroke-width="2" stroke-linejoin="round" stroke-opacity="0.85" {}
+                }
+            }
+            @for s in scene.sockets { (socket_mark(s, scene.route, frame, plane)) }
+            (socket_labels(scene.sockets, frame, plane))
+        }
     }
-    for (foot, class) in [(0, "track track-a"), (3, "track track-b")] {
-        out.push_str(&track_line(scene.track, foot, class, frame, plane));
-    }
-    for s in scene.sockets {
-        out.push_str(&socket_mark(s, scene.route, frame, plane));
-    }
-    out.push_str(&socket_labels(scene.sockets, frame, plane));
-    out.push_str("</svg>\n");
-    out
 }
 
 /// A round step of about a sixth of `span`: 1, 2 or 5 times a power of ten.
@@ -163,64 +185,70 @@ fn nice_step(span: f64) -> f64 {
         .unwrap_or(10.0 * p)
 }
 
-fn grid(frame: &Frame, plane: Plane) -> String {
-    let mut out = String::from("<g class=\"grid\" stroke=\"#e3e7ec\" stroke-width=\"1\">\n");
-    let mut labels = String::from("<g class=\"ticks\" font-size=\"10\" fill=\"#5b6575\">\n");
-    let (w, h) = (frame.width(plane), frame.height(plane));
+/// A grid line with its label: whether it is vertical (a value of the axis to the right), where
+/// it is on the page, the value as written.
+struct Tick {
+    vertical: bool,
+    at: (f64, f64),
+    text: String,
+}
+
+/// The grid lines of both axes of `plane`, at round steps.
+fn ticks(frame: &Frame, plane: Plane) -> Vec<Tick> {
+    let mut ticks = Vec::new();
     for (axis, vertical) in [(plane.right, true), (plane.up, false)] {
         let step = nice_step(frame.hi[axis] - frame.lo[axis]);
         let mut v = (frame.lo[axis] / step).ceil() * step;
         while v <= frame.hi[axis] {
             let mut p = [0.0; 3];
             p[axis] = v;
-            let (x, y) = frame.px(plane, p);
             let text = format!("{}", (v / step).round() * step);
             let text = if text.len() > 6 {
                 format!("{v:.2}")
             } else {
                 text
             };
-            if vertical {
-                let _ = writeln!(
-                    out,
-                    "<line x1=\"{x:.1}\" y1=\"{MARGIN}\" x2=\"{x:.1}\" y2=\"{:.1}\"/>",
-                    h - MARGIN
-                );
-                let _ = writeln!(
-                    labels,
-                    "<text x=\"{x:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{text}</text>",
-                    h - MARGIN + 13.0
-                );
-            } else {
-                let _ = writeln!(
-                    out,
-                    "<line x1=\"{MARGIN}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{y:.1}\"/>",
-                    w - MARGIN
-                );
-                let _ = writeln!(
-                    labels,
-                    "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{text}</text>",
-                    MARGIN - 4.0,
-                    y + 3.5
-                );
-            }
+            ticks.push(Tick {
+                vertical,
+                at: frame.px(plane, p),
+                text,
+            });
             v += step;
         }
     }
-    let _ = writeln!(
-        out,
-        "<rect x=\"{MARGIN}\" y=\"{MARGIN}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"none\" stroke=\"#c3c9d1\"/>",
-        w - 2.0 * MARGIN,
-        h - 2.0 * MARGIN
-    );
-    out.push_str("</g>\n");
-    labels.push_str("</g>\n");
-    out + &labels
+    ticks
 }
 
-/// One foot's track (`foot`: 0 for A, 3 for B) as a polyline, points closer than a pixel to
-/// the last one kept dropped.
-fn track_line(track: &[[f64; 6]], foot: usize, class: &str, frame: &Frame, plane: Plane) -> String {
+fn grid(frame: &Frame, plane: Plane) -> Markup {
+    let (w, h) = (frame.width(plane), frame.height(plane));
+    let ticks = ticks(frame, plane);
+    html! {
+        g.grid stroke="#e3e7ec" stroke-width="1" {
+            @for Tick { vertical, at: (x, y), .. } in &ticks {
+                @if *vertical {
+                    line x1=(Px(*x)) y1=(MARGIN) x2=(Px(*x)) y2=(Px(h - MARGIN)) {}
+                } @else {
+                    line x1=(MARGIN) y1=(Px(*y)) x2=(Px(w - MARGIN)) y2=(Px(*y)) {}
+                }
+            }
+            rect x=(MARGIN) y=(MARGIN) width=(Px(w - 2.0 * MARGIN)) height=(Px(h - 2.0 * MARGIN))
+                fill="none" stroke="#c3c9d1" {}
+        }
+        g.ticks font-size="10" fill="#5b6575" {
+            @for Tick { vertical, at: (x, y), text } in &ticks {
+                @if *vertical {
+                    text x=(Px(*x)) y=(Px(h - MARGIN + 13.0)) text-anchor="middle" { (text) }
+                } @else {
+                    text x=(Px(MARGIN - 4.0)) y=(Px(y + 3.5)) text-anchor="end" { (text) }
+                }
+            }
+        }
+    }
+}
+
+/// One foot's track (`foot`: 0 for A, 3 for B) as a polyline's points, points closer than a
+/// pixel to the last one kept dropped; none without a finite point.
+fn track_points(track: &[[f64; 6]], foot: usize, frame: &Frame, plane: Plane) -> Option<String> {
     let mut points = String::new();
     let mut last: Option<(f64, f64)> = None;
     for row in track {
@@ -235,18 +263,12 @@ fn track_line(track: &[[f64; 6]], foot: usize, class: &str, frame: &Frame, plane
         let _ = write!(points, "{x:.1},{y:.1} ");
         last = Some((x, y));
     }
-    if points.is_empty() {
-        return String::new();
-    }
-    let colour = if foot == 0 { "#1f77b4" } else { "#d9730d" };
-    format!(
-        "<polyline class=\"{class}\" points=\"{}\" fill=\"none\" stroke=\"{colour}\" stroke-width=\"2\" stroke-linejoin=\"round\" stroke-opacity=\"0.85\"/>\n",
-        points.trim_end()
-    )
+    (!points.is_empty()).then(|| points.trim_end().to_string())
 }
 
-/// The route as straight dashed lines from socket to socket (when there is no telemetry).
-fn route_line(scene: &Scene<'_>, frame: &Frame, plane: Plane) -> String {
+/// The route as a polyline's points from socket to socket (drawn when there is no telemetry);
+/// none for fewer than two sockets.
+fn route_points(scene: &Scene<'_>, frame: &Frame, plane: Plane) -> Option<String> {
     let points: Vec<String> = scene
         .route
         .iter()
@@ -256,66 +278,56 @@ fn route_line(scene: &Scene<'_>, frame: &Frame, plane: Plane) -> String {
             format!("{x:.1},{y:.1}")
         })
         .collect();
-    if points.len() < 2 {
-        return String::new();
-    }
+    (points.len() >= 2).then(|| points.join(" "))
+}
+
+/// The path of the × in a socket's ring at `(x, y)`: its axis points away from the viewer.
+fn cross(x: f64, y: f64) -> String {
     format!(
-        "<polyline class=\"route\" points=\"{}\" fill=\"none\" stroke=\"#1f4e8c\" stroke-width=\"1.5\" stroke-dasharray=\"5 4\"/>\n",
-        points.join(" ")
+        "M{:.1},{:.1} l2.8,2.8 m7.2,7.2 l2.8,2.8 M{:.1},{:.1} l-2.8,2.8 m-7.2,7.2 l-2.8,2.8",
+        x - 6.4,
+        y - 6.4,
+        x + 6.4,
+        y - 6.4
     )
 }
 
-fn socket_mark(s: &SocketReport, route: &[String], frame: &Frame, plane: Plane) -> String {
+fn socket_mark(s: &SocketReport, route: &[String], frame: &Frame, plane: Plane) -> Markup {
     let (x, y) = frame.px(plane, s.position);
     let on_route = route.contains(&s.name);
     let start = route.first().is_some_and(|r| *r == s.name);
     let (ax, ay) = (s.axis[plane.right], -s.axis[plane.up]);
     let towards: f64 = s.axis.iter().zip(plane.out).map(|(a, b)| a * b).sum();
-    let mut out = format!(
-        "<g class=\"socket{}\" data-socket=\"{}\"><title>{} at ({}, {}, {}) m, axis ({:.2}, {:.2}, {:.2})</title>",
-        if on_route { " visited" } else { "" },
-        escape(&s.name),
-        escape(&s.name),
-        num(s.position[0]),
-        num(s.position[1]),
-        num(s.position[2]),
-        s.axis[0],
-        s.axis[1],
-        s.axis[2]
-    );
-    if ax.hypot(ay) > 0.3 {
-        let _ = write!(
-            out,
-            "<line x1=\"{x:.1}\" y1=\"{y:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"#1d2430\" stroke-width=\"1.4\" marker-end=\"url(#arrow-{})\"/>",
-            x + ARROW * ax,
-            y + ARROW * ay,
-            plane.name
-        );
-    } else {
-        // The axis along the line of sight: ⊙ towards the viewer, ⊗ away.
-        let _ = write!(out, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"9\" fill=\"none\" stroke=\"#1d2430\" stroke-width=\"1.2\"/>");
-        if towards < 0.0 {
-            let _ = write!(
-                out,
-                "<path d=\"M{:.1},{:.1} l2.8,2.8 m7.2,7.2 l2.8,2.8 M{:.1},{:.1} l-2.8,2.8 m-7.2,7.2 l-2.8,2.8\" stroke=\"#1d2430\" stroke-width=\"1.2\"/>",
-                x - 6.4,
-                y - 6.4,
-                x + 6.4,
-                y - 6.4
-            );
-        }
-    }
+    let [px, py, pz] = s.position.map(num);
+    let [sx, sy, sz] = s.axis;
     let (fill, stroke) = if on_route {
         ("#1f4e8c", "#1f4e8c")
     } else {
         ("#ffffff", "#5b6575")
     };
-    let _ = write!(out, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"5\" fill=\"{fill}\" stroke=\"{stroke}\" stroke-width=\"1.5\"/>");
-    if start {
-        let _ = write!(out, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"12.5\" fill=\"none\" stroke=\"#1b7f4b\" stroke-width=\"2\"/>");
+    let (x, y) = (Px(x), Px(y));
+    html! {
+        g.socket.visited[on_route] data-socket=(s.name) {
+            title {
+                (s.name) (format!(" at ({px}, {py}, {pz}) m, axis ({sx:.2}, {sy:.2}, {sz:.2})"))
+            }
+            @if ax.hypot(ay) > 0.3 {
+                line x1=(x) y1=(y) x2=(Px(x.0 + ARROW * ax)) y2=(Px(y.0 + ARROW * ay))
+                    stroke="#1d2430" stroke-width="1.4"
+                    marker-end={ "url(#arrow-" (plane.name) ")" } {}
+            } @else {
+                // The axis along the line of sight: ⊙ towards the viewer, ⊗ away.
+                circle cx=(x) cy=(y) r="9" fill="none" stroke="#1d2430" stroke-width="1.2" {}
+                @if towards < 0.0 {
+                    path d=(cross(x.0, y.0)) stroke="#1d2430" stroke-width="1.2" {}
+                }
+            }
+            circle cx=(x) cy=(y) r="5" fill=(fill) stroke=(stroke) stroke-width="1.5" {}
+            @if start {
+                circle cx=(x) cy=(y) r="12.5" fill="none" stroke="#1b7f4b" stroke-width="2" {}
+            }
+        }
     }
-    out.push_str("</g>\n");
-    out
 }
 
 /// Sockets drawn at one place: the place, their names, the sum of their axes on the page.
@@ -325,9 +337,29 @@ struct Place<'a> {
     dir: (f64, f64),
 }
 
-/// The sockets' names, one label per place (sockets that coincide in this view share it),
-/// put on the side away from their axes' arrows.
-fn socket_labels(sockets: &[SocketReport], frame: &Frame, plane: Plane) -> String {
+impl Place<'_> {
+    /// Where the label goes and its anchor: on the side away from the axes' arrows.
+    fn label(&self) -> (Px, Px, &'static str) {
+        let ((x, y), (dx, dy)) = (self.at, self.dir);
+        let n = dx.hypot(dy);
+        let (ux, uy) = if n > 0.3 {
+            (-dx / n, -dy / n)
+        } else {
+            (0.7, -0.7)
+        };
+        let anchor = if ux > 0.3 {
+            "start"
+        } else if ux < -0.3 {
+            "end"
+        } else {
+            "middle"
+        };
+        (Px(x + 15.0 * ux), Px(y + 15.0 * uy + 4.0), anchor)
+    }
+}
+
+/// The places of `sockets` in this view: sockets that coincide share one.
+fn places<'a>(sockets: &'a [SocketReport], frame: &Frame, plane: Plane) -> Vec<Place<'a>> {
     let mut places: Vec<Place<'_>> = Vec::new();
     for s in sockets {
         let p = frame.px(plane, s.position);
@@ -347,35 +379,20 @@ fn socket_labels(sockets: &[SocketReport], frame: &Frame, plane: Plane) -> Strin
             }),
         }
     }
-    let mut out = String::from("<g class=\"labels\" font-size=\"12\" fill=\"#1d2430\">\n");
-    for Place {
-        at: (x, y),
-        names,
-        dir: (dx, dy),
-    } in places
-    {
-        let n = dx.hypot(dy);
-        let (ux, uy) = if n > 0.3 {
-            (-dx / n, -dy / n)
-        } else {
-            (0.7, -0.7)
-        };
-        let anchor = if ux > 0.3 {
-            "start"
-        } else if ux < -0.3 {
-            "end"
-        } else {
-            "middle"
-        };
-        let (lx, ly) = (x + 15.0 * ux, y + 15.0 * uy + 4.0);
-        let text = escape(&names.join(", "));
-        let _ = writeln!(
-            out,
-            "<text x=\"{lx:.1}\" y=\"{ly:.1}\" text-anchor=\"{anchor}\" stroke=\"#fff\" stroke-width=\"3\" paint-order=\"stroke\">{text}</text>"
-        );
+    places
+}
+
+/// The sockets' names, one label per place, put on the side away from their axes' arrows.
+fn socket_labels(sockets: &[SocketReport], frame: &Frame, plane: Plane) -> Markup {
+    html! {
+        g.labels font-size="12" fill="#1d2430" {
+            @for place in places(sockets, frame, plane) {
+                @let (x, y, anchor) = place.label();
+                text x=(x) y=(y) text-anchor=(anchor) stroke="#fff" stroke-width="3"
+                    paint-order="stroke" { (place.names.join(", ")) }
+            }
+        }
     }
-    out.push_str("</g>\n");
-    out
 }
 
 /// A histogram: counts of successful and failed runs per bin over `[lo, hi]`.
@@ -400,7 +417,7 @@ const HIST_W: f64 = 480.0;
 const HIST_H: f64 = 200.0;
 
 /// The histogram as `<svg class="hist">`, bars stacked (successes below, failures above).
-pub fn histogram(h: &Histogram<'_>) -> String {
+pub fn histogram(h: &Histogram<'_>) -> Markup {
     let (left, right, top, bottom) = (44.0, 12.0, 14.0, 34.0);
     let (pw, ph) = (HIST_W - left - right, HIST_H - top - bottom);
     let most =
@@ -410,85 +427,62 @@ pub fn histogram(h: &Histogram<'_>) -> String {
             .max()
             .unwrap_or(0)
             .max(1);
-    let bins = h.ok.len().max(1);
-    let bw = pw / bins as f64;
-    let mut out = format!(
-        "<svg class=\"hist\" viewBox=\"0 0 {HIST_W} {HIST_H}\" xmlns=\"http://www.w3.org/2000/svg\" role=\"img\" aria-label=\"histogram of {}\">\n",
-        escape(h.title)
-    );
-    let _ = writeln!(
-        out,
-        "<g stroke=\"#c3c9d1\"><line x1=\"{left}\" y1=\"{top}\" x2=\"{left}\" y2=\"{:.1}\"/><line x1=\"{left}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\"/></g>",
-        top + ph,
-        top + ph,
-        left + pw,
-        top + ph
-    );
-    for (i, (ok, failed)) in h.ok.iter().zip(h.failed).enumerate() {
-        let x = left + i as f64 * bw;
-        let (hk, hf) = (
-            *ok as f64 / most as f64 * ph,
-            *failed as f64 / most as f64 * ph,
-        );
-        if *ok > 0 {
-            let _ = writeln!(out, "<rect class=\"ok\" x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{hk:.1}\" fill=\"#1f4e8c\"><title>{ok} successful</title></rect>", x + 0.5, top + ph - hk, bw - 1.0);
-        }
-        if *failed > 0 {
-            let _ = writeln!(out, "<rect class=\"failed\" x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{hf:.1}\" fill=\"#b3261e\"><title>{failed} failed</title></rect>", x + 0.5, top + ph - hk - hf, bw - 1.0);
+    let bw = pw / h.ok.len().max(1) as f64;
+    let height = |n: u64| n as f64 / most as f64 * ph;
+    let base = Px(top + ph);
+    html! {
+        svg.hist viewBox=(format!("0 0 {HIST_W} {HIST_H}")) xmlns="http://www.w3.org/2000/svg"
+            role="img" aria-label={ "histogram of " (h.title) } {
+            g stroke="#c3c9d1" {
+                line x1=(left) y1=(top) x2=(left) y2=(base) {}
+                line x1=(left) y1=(base) x2=(Px(left + pw)) y2=(base) {}
+            }
+            @for (i, (ok, failed)) in h.ok.iter().zip(h.failed).enumerate() {
+                @let (x, hk, hf) = (Px(left + i as f64 * bw + 0.5), height(*ok), height(*failed));
+                @if *ok > 0 {
+                    rect.ok x=(x) y=(Px(top + ph - hk)) width=(Px(bw - 1.0)) height=(Px(hk))
+                        fill="#1f4e8c" { title { (ok) " successful" } }
+                }
+                @if *failed > 0 {
+                    rect.failed x=(x) y=(Px(top + ph - hk - hf)) width=(Px(bw - 1.0))
+                        height=(Px(hf)) fill="#b3261e" { title { (failed) " failed" } }
+                }
+            }
+            (hist_axes(h, most, (left, top, pw, ph)))
         }
     }
-    out.push_str(&hist_axes(h, most, (left, top, pw, ph)));
-    out.push_str("</svg>\n");
-    out
 }
 
-fn hist_axes(h: &Histogram<'_>, most: u64, (left, top, pw, ph): (f64, f64, f64, f64)) -> String {
-    let mut out = String::from("<g font-size=\"11\" fill=\"#5b6575\">\n");
-    let _ = writeln!(
-        out,
-        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{most}</text>",
-        left - 5.0,
-        top + 4.0
-    );
-    let _ = writeln!(
-        out,
-        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">0</text>",
-        left - 5.0,
-        top + ph + 4.0
-    );
-    for (f, anchor) in [(0.0, "start"), (0.5, "middle"), (1.0, "end")] {
-        let v = h.lo + f * (h.hi - h.lo);
-        let _ = writeln!(
-            out,
-            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"{anchor}\">{}</text>",
-            left + f * pw,
-            top + ph + 14.0,
-            num(v)
-        );
-    }
-    let _ = writeln!(
-        out,
-        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{} ({})</text>",
-        left + pw / 2.0,
-        top + ph + 29.0,
-        escape(h.title),
-        escape(h.unit)
-    );
-    if let Some((v, label)) = &h.marker {
-        if *v >= h.lo && *v <= h.hi && h.hi > h.lo {
-            let x = left + (v - h.lo) / (h.hi - h.lo) * pw;
-            let _ = writeln!(out, "<line x1=\"{x:.1}\" y1=\"{top}\" x2=\"{x:.1}\" y2=\"{:.1}\" stroke=\"#b3261e\" stroke-dasharray=\"4 3\"/>", top + ph);
-            let anchor = if x > left + pw * 0.7 { "end" } else { "start" };
-            let dx = if anchor == "end" { -4.0 } else { 4.0 };
-            let _ = writeln!(
-                out,
-                "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#b3261e\" text-anchor=\"{anchor}\">{}</text>",
-                x + dx,
-                top + 10.0,
-                escape(label)
-            );
+fn hist_axes(h: &Histogram<'_>, most: u64, (left, top, pw, ph): (f64, f64, f64, f64)) -> Markup {
+    let marker = h
+        .marker
+        .as_ref()
+        .filter(|(v, _)| *v >= h.lo && *v <= h.hi && h.hi > h.lo);
+    html! {
+        g font-size="11" fill="#5b6575" {
+            text x=(Px(left - 5.0)) y=(Px(top + 4.0)) text-anchor="end" { (most) }
+            text x=(Px(left - 5.0)) y=(Px(top + ph + 4.0)) text-anchor="end" { "0" }
+            @for (f, anchor) in [(0.0, "start"), (0.5, "middle"), (1.0, "end")] {
+                text x=(Px(left + f * pw)) y=(Px(top + ph + 14.0)) text-anchor=(anchor) {
+                    (num(h.lo + f * (h.hi - h.lo)))
+                }
+            }
+            text x=(Px(left + pw / 2.0)) y=(Px(top + ph + 29.0)) text-anchor="middle" {
+                (h.title) " (" (h.unit) ")"
+            }
+            @if let Some((v, label)) = marker {
+                @let x = left + (v - h.lo) / (h.hi - h.lo) * pw;
+                @let (anchor, dx) = if x > left + pw * 0.7 {
+                    ("end", -4.0)
+                } else {
+                    ("start", 4.0)
+                };
+                line x1=(Px(x)) y1=(top) x2=(Px(x)) y2=(Px(top + ph)) stroke="#b3261e"
+                    stroke-dasharray="4 3" {}
+                text x=(Px(x + dx)) y=(Px(top + 10.0)) fill="#b3261e" text-anchor=(anchor) {
+                    (label)
+                }
+            }
         }
     }
-    out.push_str("</g>\n");
-    out
 }

@@ -2,11 +2,11 @@
 //! station with its sockets and the feet's tracks, a key frame per step, the video, every
 //! step's measurements, the plots, the notes, and the failure first when there is one.
 
-use std::fmt::Write;
+use maud::{html, Markup};
 
-use super::html::{document, escape, facts, fixed, kpis, notes, num, section, table, url, Cell};
+use super::html::{document, facts, fixed, kpis, notes, num, section, url};
+use super::station_section::station;
 use super::step_table::steps;
-use super::svg::{station_views, Scene};
 use crate::output::{StepReport, WalkReport};
 
 /// What a walk's page is made of: plain data, all of it already in memory.
@@ -30,79 +30,80 @@ pub struct WalkPageInput<'a> {
 /// report's own lists.
 pub fn walk_page(input: &WalkPageInput<'_>) -> String {
     let r = input.report;
-    let mut body = header(r);
-    if let Some(f) = &r.failure {
-        body.push_str(&failure(f));
-    }
-    body.push_str(&key_figures(r));
-    let _ = write!(
-        body,
-        "<div class=\"cols\">\n{}{}</div>\n",
-        section(1, "What ran", &what_ran(input)),
-        section(2, "The arm", &arm(r))
-    );
-    let sections: [(&str, String); 6] = [
-        ("Station and route", station(input)),
+    let sections: [(&str, Option<Markup>); 6] = [
+        ("Station and route", Some(station(r, input.feet_track))),
         ("Key frames", key_frames_section(r, input.key_frames)),
         ("Video", video(r)),
-        ("Steps", steps(r)),
+        ("Steps", Some(steps(r))),
         ("Plots", plots(r)),
         ("Notes", notes(&r.notes)),
     ];
-    let shown = sections.iter().filter(|(_, h)| !h.is_empty());
-    for (n, (title, html)) in (3..).zip(shown) {
-        body.push_str(&section(n, title, html));
-    }
-    body.push_str(&footer());
-    document(&format!("Walk {}", r.route.join(" → ")), &body)
+    let shown = sections
+        .into_iter()
+        .filter_map(|(title, body)| Some((title, body?)));
+    let body = html! {
+        (header(r))
+        @if let Some(f) = &r.failure { (failure(f)) }
+        (key_figures(r))
+        div.cols {
+            (section(1, "What ran", what_ran(input)))
+            (section(2, "The arm", arm(r)))
+        }
+        @for (n, (title, body)) in (3..).zip(shown) { (section(n, title, body)) }
+        footer {
+            "Written by stationarm " (env!("CARGO_PKG_VERSION")) ". The numbers are those of "
+            a href="report.json" { "report.json" } "; the time series is "
+            a href="telemetry.csv" { "telemetry.csv" } "."
+        }
+    };
+    document(&format!("Walk {}", r.route.join(" → ")), body).into_string()
 }
 
-fn header(r: &WalkReport) -> String {
-    let route = r
-        .route
-        .iter()
-        .map(|s| escape(s))
-        .collect::<Vec<_>>()
-        .join(" → ");
+fn header(r: &WalkReport) -> Markup {
     let (badge, class) = match &r.failure {
         Some(f) => (format!("failed at step {}", f.step), "badge bad"),
         None if r.steps.iter().all(|s| s.latched) => ("complete".to_string(), "badge"),
         None => ("incomplete".to_string(), "badge bad"),
     };
-    format!(
-        "<header class=\"title\">\n<div class=\"kicker\">stationarm · walk report</div>\n<h1>Walk <span class=\"route\">{route}</span><span class=\"{class}\">{}</span></h1>\n<p class=\"lede\">{} s simulated in {} s wall clock · arm of {} joints, planner <code>{}</code> · model <code>{}</code></p>\n</header>\n",
-        escape(&badge),
-        fixed(r.sim_time_s, 1),
-        fixed(r.wall_time_s, 1),
-        r.arm.joints.len(),
-        escape(&r.arm.planner),
-        escape(&r.model)
-    )
+    html! {
+        header.title {
+            div.kicker { "stationarm · walk report" }
+            h1 { "Walk " span.route { (r.route.join(" → ")) } span class=(class) { (badge) } }
+            p.lede {
+                (fixed(r.sim_time_s, 1)) " s simulated in " (fixed(r.wall_time_s, 1))
+                " s wall clock · arm of " (r.arm.joints.len()) " joints, planner "
+                code { (r.arm.planner) } " · model " code { (r.model) }
+            }
+        }
+    }
+}
+
+/// A key figure: `v` in `unit`, `–` for none.
+fn figure(v: Option<f64>, unit: &str) -> Markup {
+    match v {
+        Some(v) => html! { (num(v)) " " small { (unit) } },
+        None => html! { "–" },
+    }
 }
 
 /// The walk's worst figures over its steps.
-fn key_figures(r: &WalkReport) -> String {
+fn key_figures(r: &WalkReport) -> Markup {
     let worst = |f: fn(&StepReport) -> f64| r.steps.iter().map(f).reduce(f64::max);
     let least = |f: fn(&StepReport) -> f64| r.steps.iter().map(f).reduce(f64::min);
-    let show = |v: Option<f64>, unit: &str| {
-        v.map_or_else(
-            || "–".into(),
-            |v| format!("{} <small>{unit}</small>", num(v)),
-        )
-    };
     let length = |v: Option<f64>| match v {
-        Some(mm) if mm.abs() < 0.1 => show(Some(mm * 1000.0), "µm"),
-        _ => show(v, "mm"),
+        Some(mm) if mm.abs() < 0.1 => figure(Some(mm * 1000.0), "µm"),
+        _ => figure(v, "mm"),
     };
     let latched = r.steps.iter().filter(|s| s.latched).count();
     let planned = r.planned_route.len().saturating_sub(1);
     let contacts: usize = r.steps.iter().map(|s| s.unexpected_contacts).sum();
+    let bad = |b: bool| if b { "big bad" } else { "big" };
     kpis(
         "key-figures",
         &[
             (
                 "steps latched",
-                format!("{latched} <small>of {planned}</small>"),
+                html! { (latched) " " small { "of " (planned) } },
                 if latched == planned {
                     "big ok"
                 } else {
@@ -116,221 +117,152 @@ fn key_figures(r: &WalkReport) -> String {
             ),
             (
                 "worst landing angle",
-                show(worst(|s| s.landing_orientation_error_deg), "deg"),
+                figure(worst(|s| s.landing_orientation_error_deg), "deg"),
                 "big",
             ),
             (
                 "smallest clearance",
-                show(least(|s| s.min_clearance_mm), "mm"),
+                figure(least(|s| s.min_clearance_mm), "mm"),
                 "big",
             ),
             (
                 "peak latch force",
-                show(worst(|s| s.peak_latch_force_n), "N"),
+                figure(worst(|s| s.peak_latch_force_n), "N"),
                 "big",
             ),
             (
                 "unexpected contacts",
-                contacts.to_string(),
-                if contacts == 0 { "big" } else { "big bad" },
+                html! { (contacts) },
+                bad(contacts > 0),
             ),
         ],
     )
 }
 
-fn failure(f: &crate::output::FailureReport) -> String {
+fn failure(f: &crate::output::FailureReport) -> Markup {
     let holding = match (&f.holding_foot, &f.holding_socket) {
-        (Some(foot), Some(s)) => format!(
-            "foot {} on socket <code>{}</code>",
-            foot.letter().to_uppercase(),
-            escape(s)
-        ),
-        (Some(foot), None) => format!("foot {}", foot.letter().to_uppercase()),
-        _ => "no foot".into(),
+        (Some(foot), Some(s)) => {
+            html! { "foot " (foot.letter().to_uppercase()) " on socket " code { (s) } }
+        }
+        (Some(foot), None) => html! { "foot " (foot.letter().to_uppercase()) },
+        _ => html! { "no foot" },
     };
     let step = if f.step == 0 {
         "before the first step moved".to_string()
     } else {
         format!("step {}", f.step)
     };
-    format!(
-        "<div class=\"failure\" id=\"failure\" role=\"alert\">\n<h2>The walk failed: {}</h2>\n{}<pre>{}</pre>\n</div>\n",
-        escape(&f.kind),
-        facts("facts", &[("Where", escape(&step)), ("Kind", format!("<code>{}</code>", escape(&f.kind))), ("Held by", holding)]),
-        escape(&f.message)
-    )
+    let items = [
+        ("Where", html! { (step) }),
+        ("Kind", html! { code { (f.kind) } }),
+        ("Held by", holding),
+    ];
+    html! {
+        div.failure #failure role="alert" {
+            h2 { "The walk failed: " (f.kind) }
+            (facts("facts", &items))
+            pre { (f.message) }
+        }
+    }
 }
 
-fn what_ran(input: &WalkPageInput<'_>) -> String {
+fn what_ran(input: &WalkPageInput<'_>) -> Markup {
     let r = input.report;
-    let code = |s: &str| format!("<code>{}</code>", escape(s));
-    let mut items = vec![
-        (
-            "Scenario",
-            input
-                .scenario
-                .map_or_else(|| "none (built-in defaults or the library)".into(), code),
-        ),
+    let code = |s: &str| html! { code { (s) } };
+    let frames = if r.frames > 0 {
+        html! {
+            (r.frames) " at " (num(r.fps)) " fps (" (r.frames_rendered)
+            " rendered, the rest unchanged)"
+            @if let Some(c) = &r.camera { ", camera " code { (c) } }
+        }
+    } else {
+        html! { "none rendered" }
+    };
+    let scenario = input
+        .scenario
+        .map_or_else(|| html! { "none (built-in defaults or the library)" }, code);
+    let items = [
+        ("Scenario", scenario),
         ("Model", code(&r.model)),
-        ("Planned route", escape(&r.planned_route.join(" → "))),
-        ("Route walked", escape(&r.route.join(" → "))),
+        ("Planned route", html! { (r.planned_route.join(" → ")) }),
+        ("Route walked", html! { (r.route.join(" → ")) }),
         (
             "Planning",
-            format!("{} s before any motion", num(r.planning_time_s)),
+            html! { (num(r.planning_time_s)) " s before any motion" },
         ),
-        ("Simulated time", format!("{} s", fixed(r.sim_time_s, 2))),
-        ("Wall clock", format!("{} s", fixed(r.wall_time_s, 2))),
+        ("Simulated time", html! { (fixed(r.sim_time_s, 2)) " s" }),
+        ("Wall clock", html! { (fixed(r.wall_time_s, 2)) " s" }),
+        ("Frames", frames),
     ];
-    if r.frames > 0 {
-        let camera = r.camera.as_deref().map_or_else(String::new, |c| {
-            format!(", camera <code>{}</code>", escape(c))
-        });
-        items.push((
-            "Frames",
-            format!(
-                "{} at {} fps ({} rendered, the rest unchanged){camera}",
-                r.frames,
-                num(r.fps),
-                r.frames_rendered
-            ),
-        ));
-    } else {
-        items.push(("Frames", "none rendered".into()));
-    }
     facts("facts", &items)
 }
 
-fn arm(r: &WalkReport) -> String {
+fn arm(r: &WalkReport) -> Markup {
     let a = &r.arm;
-    let joints: String = a
-        .joints
-        .iter()
-        .map(|j| format!("<li><code>{}</code></li>", escape(j)))
-        .collect();
-    let feet = format!(
-        "<code>foot_{}</code> (A), <code>foot_{}</code> (B)",
-        escape(&a.feet[0]),
-        escape(&a.feet[1])
-    );
     let items = [
         (
             "Joints",
-            format!(
-                "{} revolute, foot A to foot B<ol class=\"joints\">{joints}</ol>",
-                a.joints.len()
-            ),
+            html! {
+                (a.joints.len()) " revolute, foot A to foot B"
+                ol.joints { @for j in &a.joints { li { code { (j) } } } }
+            },
         ),
-        ("Feet", feet),
+        (
+            "Feet",
+            html! { code { "foot_" (a.feet[0]) } " (A), " code { "foot_" (a.feet[1]) } " (B)" },
+        ),
         (
             "Reach",
-            format!("{} m from a foot (straight-line bound)", num(a.reach_m)),
+            html! { (num(a.reach_m)) " m from a foot (straight-line bound)" },
         ),
-        ("Planner", format!("<code>{}</code>", escape(&a.planner))),
+        ("Planner", html! { code { (a.planner) } }),
     ];
     facts("facts", &items)
 }
 
-fn station(input: &WalkPageInput<'_>) -> String {
-    let r = input.report;
-    let scene = Scene {
-        sockets: &r.sockets,
-        route: &r.route,
-        track: input.feet_track,
-    };
-    let [top, side] = station_views(&scene);
-    let mut out = format!(
-        "<div class=\"views\">\n<figure>{top}<figcaption>Top view (from +z): x right, y up, m.</figcaption></figure>\n<figure>{side}<figcaption>Side view (from −y): x right, z up, m.</figcaption></figure>\n</div>\n"
-    );
-    let track = if input.feet_track.is_empty() {
-        "<span><i style=\"background:#1f4e8c\"></i>route (no telemetry: straight lines)</span>"
-    } else {
-        "<span><i style=\"background:#1f77b4\"></i>foot A's track</span><span><i style=\"background:#d9730d\"></i>foot B's track</span>"
-    };
-    let _ = writeln!(
-        out,
-        "<p class=\"legend\">{track}<span>● socket on the route</span><span>○ other socket</span><span>◎ start (green ring)</span><span>→ socket axis; ⊙ towards the viewer, × away</span></p>"
-    );
-    out.push_str("<h3>Sockets</h3>\n");
-    out.push_str(&sockets_table(r));
-    out
+/// A key frame's caption: the step, its sockets and whether it latched.
+fn frame_caption(r: &WalkReport, step: usize) -> String {
+    r.steps.iter().find(|s| s.index == step).map_or_else(
+        || format!("Step {step}"),
+        |s| {
+            let latched = if s.latched { "latched" } else { "not latched" };
+            format!("Step {step}, {} → {}: {latched}", s.from, s.to)
+        },
+    )
 }
 
-fn sockets_table(r: &WalkReport) -> String {
-    let rows = r.sockets.iter().map(|s| {
-        let visits: Vec<String> = r
-            .route
-            .iter()
-            .enumerate()
-            .filter(|(_, n)| **n == s.name)
-            .map(|(i, _)| i.to_string())
-            .collect();
-        vec![
-            Cell::text(format!("<code>{}</code>", escape(&s.name))),
-            Cell::num(fixed(s.position[0] * 1000.0, 1)),
-            Cell::num(fixed(s.position[1] * 1000.0, 1)),
-            Cell::num(fixed(s.position[2] * 1000.0, 1)),
-            Cell::num(
-                format!(
-                    "({}, {}, {})",
-                    fixed(s.axis[0], 2),
-                    fixed(s.axis[1], 2),
-                    fixed(s.axis[2], 2)
-                )
-                .replace("-0.00", "0.00"),
-            ),
-            Cell::text(if visits.is_empty() {
-                "–".into()
-            } else {
-                visits.join(", ")
-            }),
-        ]
-    });
-    let head = [
-        ("Socket", ""),
-        ("x<span class=\"u\">mm</span>", ""),
-        ("y<span class=\"u\">mm</span>", ""),
-        ("z<span class=\"u\">mm</span>", ""),
-        ("Axis", "latch z, world"),
-        ("On route at", "position in the route, 0: start"),
-    ];
-    table("sockets", &head, rows)
-}
-
-fn key_frames_section(r: &WalkReport, frames: &[(usize, String)]) -> String {
+fn key_frames_section(r: &WalkReport, frames: &[(usize, String)]) -> Option<Markup> {
     if frames.is_empty() {
-        return String::new();
+        return None;
     }
-    let mut out = String::from("<div class=\"frames\">\n");
-    for (step, path) in frames {
-        let what = r.steps.iter().find(|s| s.index == *step).map_or_else(
-            || format!("Step {step}"),
-            |s| {
-                format!(
-                    "Step {step}, {} → {}: {}",
-                    escape(&s.from),
-                    escape(&s.to),
-                    if s.latched { "latched" } else { "not latched" }
-                )
-            },
-        );
-        let _ = writeln!(
-            out,
-            "<figure class=\"key-frame\"><a href=\"{src}\"><img src=\"{src}\" alt=\"the last frame of step {step}\"></a><figcaption>{what}</figcaption></figure>",
-            src = escape(&url(path))
-        );
-    }
-    out.push_str("</div>\n<p class=\"legend\">The last frame of each step.</p>\n");
-    out
+    Some(html! {
+        div.frames {
+            @for (step, path) in frames {
+                @let src = url(path);
+                figure.key-frame {
+                    a href=(src) { img src=(src) alt={ "the last frame of step " (step) }; }
+                    figcaption { (frame_caption(r, *step)) }
+                }
+            }
+        }
+        p.legend { "The last frame of each step." }
+    })
 }
 
-fn video(r: &WalkReport) -> String {
+fn video(r: &WalkReport) -> Option<Markup> {
     if let Some(v) = &r.video {
-        let src = escape(&url(v));
-        format!("<div class=\"video\"><video src=\"{src}\" controls preload=\"metadata\"></video></div>\n<p class=\"legend\"><a href=\"{src}\">{}</a></p>\n", escape(v))
-    } else if let Some(a) = &r.animation {
-        format!("<div class=\"video\"><img src=\"{}\" alt=\"the walk, animated\"></div>\n<p class=\"legend\">An animated PNG (no ffmpeg was found for an MP4).</p>\n", escape(&url(a)))
+        let src = url(v);
+        Some(html! {
+            div.video { video src=(src) controls preload="metadata" {} }
+            p.legend { a href=(src) { (v) } }
+        })
     } else {
-        String::new()
+        r.animation.as_ref().map(|a| {
+            html! {
+                div.video { img src=(url(a)) alt="the walk, animated"; }
+                p.legend { "An animated PNG (no ffmpeg was found for an MP4)." }
+            }
+        })
     }
 }
 
@@ -347,33 +279,34 @@ fn shown_plots(r: &WalkReport) -> Vec<&str> {
     shown
 }
 
-fn plots(r: &WalkReport) -> String {
-    let shown = shown_plots(r);
-    if shown.is_empty() {
-        return String::new();
+/// A plot's caption, from its file name.
+fn plot_caption(name: &str) -> String {
+    match name.strip_prefix("step_").and_then(|n| n.split('_').next()) {
+        Some(n) => format!(
+            "Step {}: joint angles and rates, measured and commanded.",
+            n.trim_start_matches('0')
+        ),
+        None if name.starts_with("landing") => "Landing errors per step.".into(),
+        None => name.into(),
     }
-    let mut out = String::from("<div class=\"plots\">\n");
-    for p in shown {
-        let name = p.rsplit('/').next().unwrap_or(p);
-        let caption = match name.strip_prefix("step_").and_then(|n| n.split('_').next()) {
-            Some(n) => format!(
-                "Step {}: joint angles and rates, measured and commanded.",
-                n.trim_start_matches('0')
-            ),
-            None if name.starts_with("landing") => "Landing errors per step.".into(),
-            None => escape(name),
-        };
-        let _ = writeln!(out, "<figure class=\"plot\"><a href=\"{src}\"><img src=\"{src}\" alt=\"{}\"></a><figcaption>{caption}</figcaption></figure>", escape(name), src = escape(&url(p)));
-    }
-    out.push_str("</div>\n");
-    out
 }
 
-fn footer() -> String {
-    format!(
-        "<footer>Written by stationarm {}. The numbers are those of <a href=\"report.json\">report.json</a>; the time series is <a href=\"telemetry.csv\">telemetry.csv</a>.</footer>\n",
-        env!("CARGO_PKG_VERSION")
-    )
+fn plots(r: &WalkReport) -> Option<Markup> {
+    let shown = shown_plots(r);
+    if shown.is_empty() {
+        return None;
+    }
+    Some(html! {
+        div.plots {
+            @for p in shown {
+                @let (name, src) = (p.rsplit('/').next().unwrap_or(p), url(p));
+                figure.plot {
+                    a href=(src) { img src=(src) alt=(name); }
+                    figcaption { (plot_caption(name)) }
+                }
+            }
+        }
+    })
 }
 
 #[cfg(test)]
@@ -432,7 +365,7 @@ mod tests {
             shown_plots(&r),
             ["plots/step_01_joints.svg", "plots/landing.png"]
         );
-        assert!(key_frames_section(&r, &[]).is_empty());
+        assert!(key_frames_section(&r, &[]).is_none());
     }
 
     /// The report with `<script>`, quotes and ampersands in every text it holds: a socket's
