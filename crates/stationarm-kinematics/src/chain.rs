@@ -5,11 +5,7 @@
 //! gives the same arm seen from its other end, so a symmetric walking arm can use either foot
 //! as its base.
 
-use std::sync::{Arc, OnceLock};
-
 use nalgebra::{Isometry3, Matrix6xX, Point3, Unit, UnitQuaternion, Vector3};
-
-use crate::closed_form::RedundantUr;
 
 /// Why a chain cannot be built or evaluated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -79,20 +75,12 @@ impl Joint {
     }
 }
 
-/// A serial chain of revolute joints, any number of them (zero is a rigid transform).
-#[derive(Debug, Clone)]
+/// A serial chain of revolute joints, any number of them (zero is a rigid transform). Plain
+/// data: the solvers keep whatever they derive from it (the IK solver its closed-form layout).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Chain {
     base: Isometry3<f64>,
     joints: Vec<Joint>,
-    /// The closed-form solver of its layout, detected once on first use (`None`: not a layout
-    /// it knows).
-    closed_form: OnceLock<Option<Arc<RedundantUr>>>,
-}
-
-impl PartialEq for Chain {
-    fn eq(&self, other: &Self) -> bool {
-        self.base == other.base && self.joints == other.joints
-    }
 }
 
 fn iso_finite(t: &Isometry3<f64>) -> bool {
@@ -125,19 +113,7 @@ impl Chain {
                 });
             }
         }
-        Ok(Self {
-            base,
-            joints,
-            closed_form: OnceLock::new(),
-        })
-    }
-
-    /// The closed-form solver of this chain's layout, when it has one (the Tianhe layout:
-    /// [`RedundantUr::detect`]); detected on first use and kept.
-    pub fn closed_form(&self) -> Option<&RedundantUr> {
-        self.closed_form
-            .get_or_init(|| RedundantUr::detect(self).map(Arc::new))
-            .as_deref()
+        Ok(Self { base, joints })
     }
 
     /// Transform from the chain's base frame to the first joint's frame.
@@ -191,7 +167,7 @@ impl Chain {
         Ok(self.frames_unchecked(q))
     }
 
-    fn frames_unchecked(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
+    pub(crate) fn frames_unchecked(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
         let mut out = Vec::with_capacity(self.dof() + 1);
         let mut t = self.base;
         for (j, &qi) in self.joints.iter().zip(q) {
@@ -246,11 +222,7 @@ impl Chain {
             Some(last) => last.then.inverse(),
             None => self.base.inverse(),
         };
-        Chain {
-            base,
-            joints,
-            closed_form: OnceLock::new(),
-        }
+        Chain { base, joints }
     }
 
     /// Upper bound on the distance from the base origin that the tip origin can reach, metres.

@@ -30,5 +30,6 @@ pub mod trajectory;
 pub use chain::{Chain, ChainError, Joint};
 pub use dh::{DhConvention, DhError, DhRow, DhTable};
 pub use ik::{
-    pose_error, IkError, IkOptions, IkSolution, IkSolver, Task, CLOSED_FORM_FALLBACK_STARTS,
+    pose_error, IkError, IkMethod, IkOptions, IkSolution, IkSolver, Task,
+    CLOSED_FORM_FALLBACK_STARTS, POSE_TOLERANCE,
 };

@@ -105,33 +105,25 @@ pub(crate) fn rotate(w: &Vector3<f64>, cs: Cs, v: &Vector3<f64>) -> Vector3<f64>
 /// (its two roots coincide).
 const TANGENT_SLACK: f64 = 1e-12;
 
-/// Both roots of `a·cos x + b·sin x = c`, or `None` when there is none (`|c| > hypot(a, b)`)
-/// or the equation does not depend on `x`. With `a = ρ cos α`, `b = ρ sin α` it reads
-/// `cos(x − α) = c/ρ`, so `x = α ± acos(c/ρ)`; cosines and sines follow from the angle-sum
-/// formulas without any trigonometric call.
-#[cfg(test)]
-fn trig_roots(a: f64, b: f64, c: f64) -> Option<[Cs; 2]> {
-    trig_roots_with_margin(a, b, c).1
-}
-
-/// [`trig_roots`] and the margin `1 − |c|/hypot(a, b)` of the equation: positive while it has
-/// two roots, zero where they merge, negative past that (−1 when it does not depend on `x`).
+/// Both roots of `a·cos x + b·sin x = c`, or `None` when there is none (`|c| > hypot(a, b)`
+/// beyond [`TANGENT_SLACK`]) or the equation does not depend on `x`. With `a = ρ cos α`,
+/// `b = ρ sin α` it reads `cos(x − α) = c/ρ`, so `x = α ± acos(c/ρ)`; cosines and sines follow
+/// from the angle-sum formulas without any trigonometric call.
 #[inline]
-pub(crate) fn trig_roots_with_margin(a: f64, b: f64, c: f64) -> (f64, Option<[Cs; 2]>) {
+pub(crate) fn trig_roots(a: f64, b: f64, c: f64) -> Option<[Cs; 2]> {
     let rho = (a * a + b * b).sqrt();
     if rho < 1e-14 {
-        return (-1.0, None);
+        return None;
     }
     let inv = 1.0 / rho;
     let k = c * inv;
-    let margin = 1.0 - k.abs();
-    if margin < -TANGENT_SLACK {
-        return (margin, None);
+    if k.abs() > 1.0 + TANGENT_SLACK {
+        return None;
     }
     let k = k.clamp(-1.0, 1.0);
     let (ca, sa) = (a * inv, b * inv);
     let sb = (1.0 - k * k).max(0.0).sqrt();
-    let roots = [
+    Some([
         Cs {
             c: ca * k - sa * sb,
             s: sa * k + ca * sb,
@@ -140,8 +132,7 @@ pub(crate) fn trig_roots_with_margin(a: f64, b: f64, c: f64) -> (f64, Option<[Cs
             c: ca * k + sa * sb,
             s: sa * k - ca * sb,
         },
-    ];
-    (margin.max(0.0), Some(roots))
+    ])
 }
 
 /// `x` wrapped into (−π, π].

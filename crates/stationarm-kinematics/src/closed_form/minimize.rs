@@ -1,7 +1,6 @@
-//! One-dimensional minimisation and root finding without derivatives, after R. P. Brent,
-//! *Algorithms for Minimization without Derivatives*, 1973: `localmin` (ch. 5, golden-section
-//! search with parabolic interpolation), adapted to objectives that are `+∞` where infeasible,
-//! and `zero` (ch. 4, bisection with inverse quadratic interpolation).
+//! One-dimensional minimisation without derivatives: R. P. Brent's `localmin` (*Algorithms for
+//! Minimization without Derivatives*, 1973, ch. 5: golden-section search with parabolic
+//! interpolation), adapted to objectives that are `+∞` where infeasible.
 
 /// `1 − 1/φ`, the golden-section fraction.
 const GOLDEN: f64 = 0.381_966_011_250_105_1;
@@ -83,68 +82,6 @@ pub(crate) fn brent(
     (x, fx)
 }
 
-/// A root of `f` between `a` and `b`, where `f(a) = fa` and `f(b) = fb` have opposite signs
-/// (or one is zero), to an absolute tolerance `tol`; at most `max_evals` evaluations. Returns
-/// the last iterate (within `tol` of the root once converged).
-pub(crate) fn zero(
-    f: &mut impl FnMut(f64) -> f64,
-    (mut a, mut fa): (f64, f64),
-    (mut b, mut fb): (f64, f64),
-    tol: f64,
-    max_evals: usize,
-) -> f64 {
-    let (mut c, mut fc) = (a, fa);
-    let (mut d, mut e) = (b - a, b - a);
-    for _ in 0..max_evals {
-        if (fb > 0.0) == (fc > 0.0) {
-            (c, fc) = (a, fa);
-            d = b - a;
-            e = d;
-        }
-        if fc.abs() < fb.abs() {
-            (a, fa, b, fb, c, fc) = (b, fb, c, fc, b, fb);
-        }
-        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
-        let xm = 0.5 * (c - b);
-        if xm.abs() <= tol1 || fb == 0.0 {
-            break;
-        }
-        if e.abs() >= tol1 && fa.abs() > fb.abs() {
-            // Secant (a == c) or inverse quadratic interpolation, accepted when it stays well
-            // inside the bracket and shrinks fast enough.
-            let s = fb / fa;
-            let (mut p, mut q) = if a == c {
-                (2.0 * xm * s, 1.0 - s)
-            } else {
-                let (qq, r) = (fa / fc, fb / fc);
-                (
-                    s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0)),
-                    (qq - 1.0) * (r - 1.0) * (s - 1.0),
-                )
-            };
-            if p > 0.0 {
-                q = -q;
-            } else {
-                p = -p;
-            }
-            if 2.0 * p < (3.0 * xm * q - (tol1 * q).abs()).min((e * q).abs()) {
-                e = d;
-                d = p / q;
-            } else {
-                d = xm;
-                e = d;
-            }
-        } else {
-            d = xm;
-            e = d;
-        }
-        (a, fa) = (b, fb);
-        b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
-        fb = f(b);
-    }
-    b
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -166,18 +103,5 @@ mod tests {
         let g0 = g(-0.5);
         let (x, _) = brent(&mut g, (-1.0, 2.0), (-0.5, g0), 1e-10, 200);
         assert!((x - 0.1).abs() < 1e-8, "{x}");
-    }
-
-    #[test]
-    fn zero_finds_a_root_in_few_evaluations() {
-        let mut evals = 0;
-        let mut f = |x: f64| {
-            evals += 1;
-            x.powi(3) - 2.0 * x - 5.0
-        };
-        let (fa, fb) = (f(2.0), f(3.0));
-        let x = zero(&mut f, (2.0, fa), (3.0, fb), 1e-12, 100);
-        assert!((x - 2.094_551_481_542_327).abs() < 1e-11, "{x}");
-        assert!(evals < 15, "{evals}");
     }
 }

@@ -6,19 +6,18 @@
 //! each branch traces a piece of the self-motion manifold. [`RedundantUr::solve`] minimises
 //! the joint-space distance to the reference (the current configuration)
 //! `D_b(r)² = (r − r_ref)² + Σ_i (q_b,i(r) − q_ref,i)²` over `r` and `b` within the joint
-//! limits — the point the numeric solver's null-space descent converges to, when that descent
-//! starts in the right basin — by the search of `search.rs`. Joint values are taken, by whole
-//! turns, to the value within limits closest to the reference; a branch with a joint outside
-//! its limits is infeasible at that `r`.
+//! limits by the grid search of `roll_grid.rs`; from a start near the answer that is the point
+//! the numeric solver's null-space descent converges to.
 
 use nalgebra::Isometry3;
 
 use super::family::Family;
 use super::geom::{wrap_pi, Line};
-use super::search::{Cand, Search};
+use super::polish::polish;
+use super::roll_grid::RollGrid;
 use super::ur::{Oriented, UrParams};
-use super::{distance, polish, PolishTarget, POSE_TOLERANCE};
 use crate::chain::Chain;
+use crate::ik::solution::{clamp_to_limits, distance, DISTINCT, POSE_TOLERANCE};
 
 /// Seven joint values, radians, in the chain's order.
 pub type Q7 = [f64; 7];
@@ -28,13 +27,6 @@ pub type Q7 = [f64; 7];
 /// parametrisations' wrist singularities is taken without asking the second one.
 const CONFIDENT: f64 = 0.2;
 const CLEARANCE: f64 = 0.05;
-
-/// Joint-space speed `|dq/dr|` of the answer's branch above which [`RedundantUr::solve`]
-/// settles the minimum again in the other parametrisation.
-const RESETTLE_SPEED: f64 = 20.0;
-
-/// Solutions closer than this (rad) count as the same in [`RedundantUr::branches`].
-const DISTINCT: f64 = 1e-3;
 
 /// A seven-joint chain recognised as a UR-type chain plus a redundant roll (see
 /// [`RedundantUr::detect`]), with closed-form inverse kinematics that resolves the redundancy
@@ -89,31 +81,37 @@ impl RedundantUr {
         UrParams::of(&self.params[0].solver)
     }
 
-    /// The parametrisations (indices into `params`) in the order a search from `q` tries them:
-    /// first the one whose wrist roll is farthest from parallel to its parallel triple (its
-    /// wrist singularity), by `1 − |w_roll · w_u|` at `q`. `None` when `q` has the wrong
-    /// length or is not finite.
-    fn search_order(&self, chain: &Chain, q: &[f64]) -> Option<Vec<usize>> {
-        if q.len() != chain.dof() || !q.iter().all(|v| v.is_finite()) {
+    /// `q_current` brought within limits as the numeric solver does, when it has one value per
+    /// joint and it and `target` are finite.
+    fn reference(&self, chain: &Chain, target: &Isometry3<f64>, q_current: &[f64]) -> Option<Q7> {
+        let finite = target.to_homogeneous().iter().all(|v| v.is_finite())
+            && q_current.iter().all(|v| v.is_finite());
+        if q_current.len() != 7 || chain.dof() != 7 || !finite {
             return None;
         }
-        if self.params.len() == 1 {
-            return Some(vec![0]);
-        }
-        let frames = chain.frames(q).ok()?;
-        let axis = |i: usize| frames[i].rotation * chain.joints()[i].axis.into_inner();
-        let clearance = |p: &Param| 1.0 - axis(p.roll_joint).dot(&axis(p.u_joint)).abs();
+        clamp_to_limits(chain, q_current.to_vec()).try_into().ok()
+    }
+
+    /// The parametrisations (indices into `params`) in the order a search from `q` tries them:
+    /// first the one whose wrist roll is farthest from parallel to its parallel triple (its
+    /// wrist singularity), by `1 − |w_roll · w_u|` at `q`.
+    fn search_order(&self, chain: &Chain, q: &Q7) -> Vec<usize> {
         let mut order: Vec<usize> = (0..self.params.len()).collect();
-        order.sort_by(|&a, &b| clearance(&self.params[b]).total_cmp(&clearance(&self.params[a])));
-        Some(order)
+        if order.len() > 1 {
+            let frames = chain.frames_unchecked(q);
+            let axis = |i: usize| frames[i].rotation * chain.joints()[i].axis.into_inner();
+            let clearance = |p: &Param| 1.0 - axis(p.roll_joint).dot(&axis(p.u_joint)).abs();
+            order.sort_by(|&a, &b| {
+                clearance(&self.params[b]).total_cmp(&clearance(&self.params[a]))
+            });
+        }
+        order
     }
 
     /// Whether `q` is at least [`CLEARANCE`] away from the wrist singularity of every
     /// parametrisation (see [`RedundantUr::search_order`]).
     fn clear(&self, chain: &Chain, q: &Q7) -> bool {
-        let Ok(frames) = chain.frames(q) else {
-            return false;
-        };
+        let frames = chain.frames_unchecked(q);
         let axis = |i: usize| frames[i].rotation * chain.joints()[i].axis.into_inner();
         self.params
             .iter()
@@ -125,27 +123,26 @@ impl RedundantUr {
     /// [`POSE_TOLERANCE`]. `chain` must be the chain this was detected from.
     pub fn solve_at(&self, chain: &Chain, target: &Isometry3<f64>, roll: f64) -> Vec<Q7> {
         let p = &self.params[0];
-        let goal = PolishTarget::new(chain, target, Some(p.fixed));
         let h = p.h(&(target * self.home_inv), roll);
         p.solver
             .solve(&h, None)
-            .q
             .into_iter()
             .flatten()
             .filter_map(|q6| {
                 let mut q = p.insert(roll, &q6);
-                let ok = polish(&goal, &mut q) <= POSE_TOLERANCE;
+                let ok = polish(chain, target, Some(p.fixed), &mut q) <= POSE_TOLERANCE;
                 ok.then(|| p.insert(roll, &p.remove(&q).map(wrap_pi)))
             })
             .collect()
     }
 
-    /// The configuration reaching `target` (tip pose in the chain's base frame) within the
-    /// joint limits that is closest (Euclidean, radians) to `q_current` — the point of the
-    /// self-motion manifold nearest the current configuration (module documentation) — with
-    /// residuals at most [`POSE_TOLERANCE`]. `q_current` is first brought within limits as the
-    /// numeric solver does. `None` when the target is not reached, or `q_current` has the
-    /// wrong length or is not finite. `chain` must be the chain this was detected from.
+    /// A configuration reaching `target` (tip pose in the chain's base frame) within the joint
+    /// limits, as close (Euclidean, radians) to `q_current` as the grid search over the
+    /// redundant joint finds (`roll_grid.rs`: the closest point of the self-motion manifold
+    /// unless that lies in a stretch narrower than the grid), with residuals at most
+    /// [`POSE_TOLERANCE`]. `q_current` is first brought within limits as the numeric solver
+    /// does. `None` when the target is not reached, or `q_current` has the wrong length or is
+    /// not finite. `chain` must be the chain this was detected from.
     pub fn solve(
         &self,
         chain: &Chain,
@@ -154,69 +151,45 @@ impl RedundantUr {
     ) -> Option<Vec<f64>> {
         // The parametrisation suited to the current configuration first, then the other one
         // (where the first is ill-conditioned, near its singularities, the other is not),
-        // pruned by the distance found: cheap when the answer is near `q_current`.
-        let order = self.search_order(chain, q_current)?;
-        let mut best: Option<(f64, Q7, usize, f64)> = None;
-        for &which in &order {
-            let seed = best.map_or(f64::INFINITY, |b| b.0);
+        // within the distance found: cheap when the answer is near `q_current`.
+        let q_ref = self.reference(chain, target, q_current)?;
+        let mut best: Option<(f64, Q7)> = None;
+        for which in self.search_order(chain, &q_ref) {
             // A nearby answer well clear of both parametrisations' singularities needs no
             // second opinion.
-            if best.is_some_and(|b| b.0 < CONFIDENT * CONFIDENT && self.clear(chain, &b.1)) {
+            if best.is_some_and(|(d2, q)| d2 < CONFIDENT * CONFIDENT && self.clear(chain, &q)) {
                 break;
             }
-            let search = Search::new(self, chain, target, q_current, which)?;
-            let mut found: Vec<Cand> = search.closest(true, seed).into_iter().flatten().collect();
-            found.retain(|c| c.d2 < seed);
-            found.sort_by(|a, b| a.d2.total_cmp(&b.d2));
-            let mut speed = 0.0;
-            if let Some(first) = found.first_mut() {
-                (*first, speed) = search.settle(*first);
-            }
-            if let Some(q) = found.iter().find_map(|c| search.verified(c)) {
-                let d2 = search.distance2(&q);
-                if best.is_none_or(|b| d2 < b.0) {
-                    best = Some((d2, q, which, speed));
+            let bound = best.map_or(f64::INFINITY, |b| b.0);
+            let grid = RollGrid::new(self, chain, target, &q_ref, which);
+            let found = grid.closest(bound);
+            if let Some((d2, q)) = found.iter().find_map(|c| grid.verified(c)) {
+                if d2 < bound {
+                    best = Some((d2, q));
                 }
             }
         }
-        let (d2, q, which, speed) = best?;
-        if speed > RESETTLE_SPEED {
-            // Ill-conditioned there: settle the minimum again in the other parametrisation.
-            for &other in order.iter().filter(|&&o| o != which) {
-                let search = Search::new(self, chain, target, q_current, other)?;
-                let again = search.locate(&q).map(|c| search.settle(c).0);
-                if let Some(q2) = again.and_then(|c| search.verified(&c)) {
-                    if search.distance2(&q2) <= d2 {
-                        return Some(q2.to_vec());
-                    }
-                }
-            }
-        }
-        Some(q.to_vec())
+        best.map(|(_, q)| q.to_vec())
     }
 
-    /// The closest configuration of every branch: for each parametrisation and each of its
-    /// closed-form branches, the point of that branch nearest `q_current` over the whole range
-    /// of the redundant joint (within limits, verified); distinct ones only (closer than 1e-3
-    /// rad counts as the same), closest first. The first is as close as
-    /// [`RedundantUr::solve`]'s answer or closer. For a planner comparing branches; it costs a
-    /// few times a [`RedundantUr::solve`].
+    /// The closest configuration found on every branch: for each parametrisation and each of
+    /// its closed-form branches, the point of that branch the grid search finds nearest
+    /// `q_current` over the whole range of the redundant joint (within limits, verified);
+    /// distinct ones only (closer than 1e-3 rad counts as the same), closest first. For a
+    /// planner comparing branches; it costs a few times a [`RedundantUr::solve`].
     pub fn branches(
         &self,
         chain: &Chain,
         target: &Isometry3<f64>,
         q_current: &[f64],
     ) -> Vec<Vec<f64>> {
+        let Some(q_ref) = self.reference(chain, target, q_current) else {
+            return Vec::new();
+        };
         let mut all: Vec<(f64, Q7)> = Vec::new();
-        for which in self.search_order(chain, q_current).unwrap_or_default() {
-            let Some(search) = Search::new(self, chain, target, q_current, which) else {
-                continue;
-            };
-            for c in search.closest(false, f64::INFINITY).into_iter().flatten() {
-                if let Some(q) = search.verified(&search.settle(c).0) {
-                    all.push((search.distance2(&q), q));
-                }
-            }
+        for which in self.search_order(chain, &q_ref) {
+            let grid = RollGrid::new(self, chain, target, &q_ref, which);
+            all.extend(grid.per_branch().iter().filter_map(|c| grid.verified(c)));
         }
         all.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut out: Vec<Vec<f64>> = Vec::new();

@@ -32,46 +32,16 @@
 use nalgebra::{Isometry3, Vector2, Vector3};
 
 use super::frame::Frame;
-use super::geom::{atan2, rotate, trig_roots_with_margin, wrap_pi, Cs, Line};
-use super::{nearest_in_limits, polish, PolishTarget, POSE_TOLERANCE};
+use super::geom::{atan2, rotate, trig_roots, wrap_pi, Cs, Line};
+use super::polish::polish;
 use crate::chain::Chain;
+use crate::ik::solution::{distance, nearest_turn, POSE_TOLERANCE};
 
 /// Six joint values, radians, in the order of the chain they belong to.
 pub type Q6 = [f64; 6];
 
-/// The solutions of one solve, indexed by branch label.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Branches {
-    /// Joint values (`None`: no real root on that branch).
-    pub q: [Option<Q6>; 8],
-    /// Existence margin of each branch: the smallest `1 − |c|/ρ` of its three root-taking
-    /// steps (negative at the step where it fails; the branch merges with its partner where it
-    /// crosses zero).
-    pub margin: [f64; 8],
-    /// The label bit of the step that sets `margin` (4 shoulder, 2 wrist, 1 elbow): the
-    /// branch merges with branch `label ^ bit` there.
-    pub partner_bit: [u8; 8],
-}
-
-impl Branches {
-    fn none() -> Branches {
-        Branches {
-            q: [None; 8],
-            margin: [-1.0; 8],
-            partner_bit: [4; 8],
-        }
-    }
-
-    /// Records the margin of a root-taking step for the branches `label..label + span`.
-    fn step_margin(&mut self, label: usize, span: usize, margin: f64, bit: u8) {
-        for b in label..label + span {
-            if margin < self.margin[b] || bit == 4 {
-                self.margin[b] = margin;
-                self.partner_bit[b] = bit;
-            }
-        }
-    }
-}
+/// The solutions of one solve, indexed by branch label (`None`: no real root on that branch).
+pub(crate) type Branches = [Option<Q6>; 8];
 
 /// Precomputed closed form of a UR-type chain in canonical order (parallel triple at 1–3).
 #[derive(Debug, Clone, PartialEq)]
@@ -152,14 +122,12 @@ impl UrCore {
 
     /// All branches for `h = T·T(0)⁻¹` (only branch `only` when given), canonical order.
     pub(crate) fn solve(&self, h: &Frame, only: Option<usize>) -> Branches {
-        let mut out = Branches::none();
+        let mut out = [None; 8];
         let want = |label: usize, shift: u32| only.is_none_or(|o| o >> shift == label);
         // Step 1: shoulder q0 from the wrist centre's u-offset.
         let d = h.apply(&self.cw) - self.l[0].p;
         let rhs = self.k0 - self.w0u * self.l[0].w.dot(&d);
-        let (m0, roots0) = trig_roots_with_margin(self.u_perp.dot(&d), self.w0xu.dot(&d), rhs);
-        out.step_margin(0, 8, m0, 4);
-        let Some(roots0) = roots0 else {
+        let Some(roots0) = trig_roots(self.u_perp.dot(&d), self.w0xu.dot(&d), rhs) else {
             return out;
         };
         let rw5 = h.rotate(&self.l[5].w);
@@ -182,9 +150,7 @@ impl UrCore {
         out: &mut Branches,
     ) {
         let r0u = rotate(&self.l[0].w, cs0, &self.u);
-        let (m4, roots4) = trig_roots_with_margin(self.a4, self.b4, r0u.dot(rw5) - self.c4);
-        out.step_margin(4 * i0, 4, m4, 2);
-        let Some(roots4) = roots4 else {
+        let Some(roots4) = trig_roots(self.a4, self.b4, r0u.dot(rw5) - self.c4) else {
             return;
         };
         let b = h.unrotate(&r0u);
@@ -227,9 +193,7 @@ impl UrCore {
         let dv = Vector2::new(self.e1.dot(&dt), self.e2.dot(&dt));
         // Law of cosines: |x + Rot(θ2) y0| = |dv|, i.e. x·Rot(θ2)y0 = (|dv|² − |x|² − |y0|²)/2.
         let rhs = 0.5 * dv.norm_squared() - self.lc[2];
-        let (m2, roots2) = trig_roots_with_margin(self.lc[0], self.lc[1], rhs);
-        out.step_margin(label, 2, m2, 1);
-        let Some(roots2) = roots2 else {
+        let Some(roots2) = trig_roots(self.lc[0], self.lc[1], rhs) else {
             return;
         };
         for (i2, cs2) in roots2.into_iter().enumerate() {
@@ -240,12 +204,11 @@ impl UrCore {
             let reach = self.x + y;
             // Subproblem 1 in the plane: turn `reach` about axis 1 onto `dv`.
             let Some(cs1) = Cs::from_unnormalised(reach.dot(&dv), cross2(&reach, &dv)) else {
-                out.step_margin(label + i2, 1, -1.0, 1);
                 continue;
             };
             let (th1, th2) = (cs1.angle(), cs2.angle());
             let q3 = self.s3 * wrap_pi(phi - th1 - th2);
-            out.q[label + i2] = Some([q0, th1, self.s2 * th2, q3, q4, q5]);
+            out[label + i2] = Some([q0, th1, self.s2 * th2, q3, q4, q5]);
         }
     }
 }
@@ -280,7 +243,7 @@ impl Oriented {
     pub(crate) fn solve_canonical(&self, hc: &Frame, only: Option<usize>) -> Branches {
         let mut out = self.core.solve(hc, only);
         if self.flipped {
-            for q in out.q.iter_mut().flatten() {
+            for q in out.iter_mut().flatten() {
                 q.reverse();
             }
         }
@@ -348,14 +311,12 @@ impl UrLayout {
     /// out. Order: by branch label (shoulder, wrist, elbow root).
     pub fn solve_all(&self, target: &Isometry3<f64>) -> Vec<Q6> {
         let h = target * self.home_inv;
-        let goal = PolishTarget::new(&self.chain, target, None);
         self.solver
             .solve(&h, None)
-            .q
             .into_iter()
             .flatten()
             .filter_map(|mut q| {
-                let ok = polish(&goal, &mut q) <= POSE_TOLERANCE;
+                let ok = polish(&self.chain, target, None, &mut q) <= POSE_TOLERANCE;
                 ok.then(|| q.map(wrap_pi))
             })
             .collect()
@@ -369,15 +330,18 @@ impl UrLayout {
         let mut out: Vec<(f64, Q6)> = Vec::new();
         for q in self.solve_all(target) {
             let mut placed = [0.0; 6];
-            let fits = (0..6).all(|i| match nearest_in_limits(q[i], q_near[i], limits[i]) {
-                Some(v) => {
-                    placed[i] = v;
-                    true
-                }
-                None => false,
-            });
+            let fits =
+                (0..6).all(
+                    |i| match nearest_turn(limits[i].0, limits[i].1, q[i], q_near[i]) {
+                        Some(v) => {
+                            placed[i] = v;
+                            true
+                        }
+                        None => false,
+                    },
+                );
             if fits {
-                out.push((super::distance(&placed, q_near), placed));
+                out.push((distance(&placed, q_near), placed));
             }
         }
         out.sort_by(|a, b| a.0.total_cmp(&b.0));

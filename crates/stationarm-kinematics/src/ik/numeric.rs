@@ -26,9 +26,9 @@
 
 use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector6};
 
-use super::limits::{clamp_to_limits, fits, nearest_equivalent};
+use super::options::IkOptions;
+use super::solution::{clamp_to_limits, distance, fits, nearest_equivalent};
 use super::task::{Objective, Residual};
-use super::IkOptions;
 use crate::chain::Chain;
 
 /// Damping floor `λ̄` of the descent.
@@ -163,7 +163,7 @@ pub(crate) fn refine_toward(
     let acc = opts.accept_tolerance;
     let no_worse = res.position <= res_in.position.max(opts.position_tolerance)
         && res.orientation <= res_in.orientation.max(opts.orientation_tolerance);
-    let closer = super::distance(&q, q_ref) <= super::distance(&q_in, q_ref) + 1e-12;
+    let closer = distance(&q, q_ref) <= distance(&q_in, q_ref) + 1e-12;
     if obj.accepts(&res, acc, acc) && no_worse && closer {
         (q, res)
     } else {

@@ -12,9 +12,11 @@ use nalgebra::Isometry3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::limits::sample_interval;
 use super::task::Task;
 use crate::chain::Chain;
+
+const PI: f64 = std::f64::consts::PI;
+const TAU: f64 = std::f64::consts::TAU;
 
 /// SplitMix64's finaliser (Steele, Lea, Flood, "Fast splittable pseudorandom number
 /// generators", OOPSLA 2014).
@@ -58,6 +60,32 @@ pub(crate) fn call_seed(seed: u64, target: &Isometry3<f64>, task: &Task, q: &[f6
     let h = fold(mix(seed), pose);
     let h = fold(h, task_words(task));
     fold(h, q.iter().map(|v| v.to_bits()))
+}
+
+/// The interval a random start draws joint values from, given the reference value `center`
+/// (inside the limits).
+///
+/// * Finite limits at most two turns wide: the whole range (a joint wider than one turn, such
+///   as ±270°, then starts on either side of its overlap).
+/// * Otherwise (a continuous or half-bounded joint, or absurdly wide limits): one full turn,
+///   `[center − π, center + π]`, slid inside the limits where one of them is finite. One turn
+///   holds every angle once, and centring it on the reference keeps the draws near the current
+///   configuration's winding rather than many turns away.
+///
+/// Nothing here draws from an unbounded interval, so no legal limit can make it panic.
+fn sample_interval(lo: f64, hi: f64, center: f64) -> (f64, f64) {
+    if lo.is_finite() && hi.is_finite() && hi - lo <= 2.0 * TAU {
+        return (lo, hi);
+    }
+    let c = if center.is_finite() { center } else { 0.0 };
+    let (mut a, mut b) = (c - PI, c + PI);
+    if b > hi {
+        (a, b) = (hi - TAU, hi);
+    }
+    if a < lo {
+        (a, b) = (lo, lo + TAU);
+    }
+    (a, b.min(hi))
 }
 
 /// Random start configurations for one call.
@@ -115,5 +143,25 @@ mod tests {
         assert_ne!(base, call_seed(1, &t, &Task::Position, &[0.0, 1.0]));
         assert_ne!(base, call_seed(1, &t, &Task::Pose, &[0.0, 1.5]));
         assert_ne!(base, call_seed(1, &t, &Task::Pose, &[1.0, 0.0]));
+    }
+
+    #[test]
+    fn sampling_intervals_are_finite_and_inside_the_limits() {
+        let inf = f64::INFINITY;
+        for (lo, hi, c) in [
+            (-inf, inf, 0.2),
+            (-inf, 1.0, 0.9),
+            (-1.0, inf, -0.9),
+            (-1e300, 1e300, 5.0),
+            (-3.0, 3.0, 0.0),
+            (0.5, 0.5, 0.5),
+        ] {
+            let (a, b) = sample_interval(lo, hi, c);
+            assert!(
+                a.is_finite() && b.is_finite() && a <= b,
+                "{lo} {hi}: {a} {b}"
+            );
+            assert!(lo <= a && b <= hi && b - a <= 2.0 * TAU + 1e-12);
+        }
     }
 }

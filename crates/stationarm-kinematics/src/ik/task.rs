@@ -3,6 +3,8 @@
 
 use nalgebra::{Isometry3, Matrix6xX, Unit, Vector3, Vector6};
 
+use super::solution::pose_error;
+
 /// What a target asks of the chain's tip. The target itself is always an `Isometry3<f64>` in
 /// the chain's base frame; a task says which parts of it count.
 ///
@@ -109,14 +111,6 @@ fn row_weights(task: &Task, rho: f64) -> [f64; 6] {
         Task::PositionAxis { .. } => [1.0, 1.0, 1.0, rho, rho, 0.0],
         Task::Weighted(w) => *w,
     }
-}
-
-/// Pose error `[p_t − p; log(R_t·Rᵀ)]` of `current` with respect to `target`, both in the same
-/// frame: metres for the first three entries, radians (rotation vector) for the last three.
-pub fn pose_error(current: &Isometry3<f64>, target: &Isometry3<f64>) -> Vector6<f64> {
-    let dp = target.translation.vector - current.translation.vector;
-    let dr = (target.rotation * current.rotation.inverse()).scaled_axis();
-    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
 }
 
 /// Residuals of one configuration for a task.

@@ -4,18 +4,15 @@
 
 use nalgebra::Isometry3;
 
-use super::limits::clamp_to_limits;
 use super::numeric::{descend, refine_toward};
+use super::options::{IkError, IkOptions};
+use super::solution::{clamp_to_limits, distance, IkSolution, DISTINCT};
 use super::starts::{call_seed, Starts};
 use super::task::{Objective, Residual, Task};
-use super::{distance, IkError, IkOptions, IkSolution};
 use crate::chain::Chain;
 
-/// Solutions closer than this to one already found (rad, joint-space distance) are the same.
-const DISTINCT: f64 = 1e-3;
-
-/// One search: the inputs, checked, and what has been found so far.
-pub(crate) struct Search<'a> {
+/// One multi-start search: the inputs, checked, and what has been found so far.
+pub(crate) struct MultiStart<'a> {
     chain: &'a Chain,
     opts: &'a IkOptions,
     obj: Objective,
@@ -27,7 +24,7 @@ pub(crate) struct Search<'a> {
     attempts: usize,
 }
 
-impl<'a> Search<'a> {
+impl<'a> MultiStart<'a> {
     /// Checks the inputs and prepares a search, or says why none can run.
     pub fn new(
         chain: &'a Chain,
@@ -128,7 +125,7 @@ impl<'a> Search<'a> {
 }
 
 /// Dimensions, finiteness, options and task.
-pub(super) fn check_inputs(
+pub(crate) fn check_inputs(
     chain: &Chain,
     opts: &IkOptions,
     target: &Isometry3<f64>,

@@ -1,11 +1,23 @@
-//! Unit tests of the solver's public behaviour on small cases; the statistical ones are in
-//! `tests/ik_*.rs`.
+//! The solver's public behaviour on small cases: typed errors, odd limits, tiny chains, and
+//! which method a chain gets; the statistical tests are in `ik_success_rate.rs` and
+//! `closed_form.rs`.
+
+// Test code unwraps: a panic is a failing test with its message.
+#![allow(clippy::unwrap_used)]
 
 use nalgebra::{Isometry3, Vector3};
+use stationarm_kinematics::fixtures::stationarm as stationarm_chain;
+use stationarm_kinematics::{
+    Chain, ChainError, IkError, IkMethod, IkOptions, IkSolver, Joint, Task,
+};
 
-use super::*;
-use crate::chain::{ChainError, Joint};
-use crate::fixtures::stationarm as stationarm_chain;
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
 
 #[test]
 fn solves_a_pose_from_a_nearby_start_and_stays_close() {
@@ -169,4 +181,55 @@ fn a_chain_of_no_joints_solves_its_own_pose_and_nothing_else() {
         let err = solver.solve_task(&chain, &far, task, &[]).unwrap_err();
         assert!(matches!(err, IkError::Unreachable { .. }), "{err}");
     }
+}
+
+#[test]
+fn the_method_is_the_closed_form_only_for_full_poses_of_a_known_layout() {
+    let solver = IkSolver::default();
+    for chain in [stationarm_chain(), stationarm_chain().reversed()] {
+        assert_eq!(solver.method(&chain), IkMethod::ClosedForm);
+        assert_eq!(
+            solver.method_task(&chain, Task::Position),
+            IkMethod::Numeric
+        );
+        // The layout detected once serves a clone of the chain and of the solver alike.
+        assert_eq!(solver.clone().method(&chain.clone()), IkMethod::ClosedForm);
+    }
+    let numeric = IkSolver::new(IkOptions {
+        closed_form: false,
+        ..IkOptions::default()
+    });
+    assert_eq!(numeric.method(&stationarm_chain()), IkMethod::Numeric);
+    let no_rotation = IkSolver::new(IkOptions {
+        rotation_weight: 0.0,
+        ..IkOptions::default()
+    });
+    assert_eq!(no_rotation.method(&stationarm_chain()), IkMethod::Numeric);
+    let position = IkSolver::new(IkOptions {
+        task: Task::Position,
+        ..IkOptions::default()
+    });
+    assert_eq!(position.method(&stationarm_chain()), IkMethod::Numeric);
+    let seed = stationarm_kinematics::fixtures::seed_report();
+    assert_eq!(solver.method(&seed), IkMethod::Numeric);
+    assert_eq!(IkMethod::ClosedForm.to_string(), "closed form");
+    assert_eq!(IkMethod::Numeric.to_string(), "numeric");
+}
+
+#[test]
+fn a_chain_changed_after_a_solve_is_detected_afresh() {
+    // The solver remembers layouts by the chain's parameters: one that no longer has the
+    // layout (a pitch axis tilted) is numeric, and the original is still the closed form.
+    let solver = IkSolver::default();
+    let chain = stationarm_chain();
+    assert_eq!(solver.method(&chain), IkMethod::ClosedForm);
+    let mut joints = chain.joints().to_vec();
+    joints[3].axis =
+        nalgebra::Unit::new_normalize(joints[3].axis.into_inner() + Vector3::x() * 1e-3);
+    let tilted = Chain::new(*chain.base(), joints).unwrap();
+    assert_eq!(solver.method(&tilted), IkMethod::Numeric);
+    assert_eq!(solver.method(&chain), IkMethod::ClosedForm);
+    let q = [0.2, 0.3, 0.6, 1.4, 0.5, -0.2, 0.1];
+    let sol = solver.solve(&tilted, &tilted.fk(&q).unwrap(), &q).unwrap();
+    assert!(sol.position_residual <= 1e-9 && sol.orientation_residual <= 1e-9);
 }
