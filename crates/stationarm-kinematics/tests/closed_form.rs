@@ -1,5 +1,5 @@
-//! Closed-form IK (`stationarm_kinematics::closed_form`): structure detection, the six-joint
-//! branches, the redundant seven-joint solve against the numeric solver, continuity along a
+//! Closed-form IK (`stationarm_kinematics::closed_form`): structure detection, the branches at
+//! a held roll, the redundant seven-joint solve against the numeric solver, continuity along a
 //! Cartesian line, the success rate on 10,000 random poses, and (ignored) timings.
 
 // Test code unwraps: a panic is a failing test with its message.
@@ -8,7 +8,7 @@
 use nalgebra::{DMatrix, Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use stationarm_kinematics::closed_form::{RedundantUr, UrLayout};
+use stationarm_kinematics::closed_form::RedundantUr;
 use stationarm_kinematics::fixtures::{self, STATIONARM_DH};
 use stationarm_kinematics::{Chain, DhRow, DhTable, IkOptions, IkSolver, Joint, POSE_TOLERANCE};
 
@@ -66,13 +66,6 @@ fn same_angles(a: &[f64], b: &[f64], tol: f64) -> bool {
     })
 }
 
-/// The stationarm with its shoulder roll held at 0 and folded into the base: the six-joint
-/// yaw–pitch–pitch–pitch–yaw–roll chain.
-fn six_joint_part(chain: &Chain) -> Chain {
-    let first = &chain.joints()[0];
-    Chain::new(chain.base() * first.then, chain.joints()[1..].to_vec()).unwrap()
-}
-
 /// The stationarm's table with `edit` applied to its rows.
 fn edited_stationarm(edit: impl FnOnce(&mut Vec<DhRow>)) -> Chain {
     let mut table = DhTable::from_toml_str(STATIONARM_DH).unwrap();
@@ -117,34 +110,13 @@ fn detects_the_stationarm_from_either_foot() {
         let ur = RedundantUr::detect(&chain).expect("Tianhe layout detected");
         // Either roll can be held: the shoulder roll first (foot A's view), else the other.
         assert_eq!(ur.redundant_joints(), vec![0, 6]);
-        assert_eq!(ur.redundant_joint(), 0);
-        let p = ur.params();
-        assert!(p.from_base);
-        assert!((p.upper_arm - 0.215).abs() < 1e-12 && (p.forearm - 0.215).abs() < 1e-12);
-        assert!((p.shoulder_normal - 0.035).abs() < 1e-12);
-        assert!((p.wrist_normal - 0.035).abs() < 1e-12);
-        assert!(p.lateral_offset.abs() < 1e-12);
     }
-    let six = six_joint_part(&fixtures::stationarm());
-    assert!(
-        UrLayout::detect(&six)
-            .expect("six-joint part")
-            .params()
-            .from_base
-    );
-    let six_rev = six.reversed();
-    assert!(
-        !UrLayout::detect(&six_rev)
-            .expect("seen from the tip")
-            .params()
-            .from_base
-    );
 }
 
 #[test]
 fn rejects_chains_without_the_structure() {
     let seed = fixtures::seed_report();
-    assert!(UrLayout::detect(&seed).is_none() && RedundantUr::detect(&seed).is_none());
+    assert!(RedundantUr::detect(&seed).is_none());
     // A planar 6R arm: all axes parallel.
     let planar = DhTable::standard(
         (0..6)
@@ -153,15 +125,13 @@ fn rejects_chains_without_the_structure() {
     )
     .to_chain()
     .unwrap();
-    assert!(UrLayout::detect(&planar).is_none());
+    assert!(RedundantUr::detect(&planar).is_none());
     // The elbow's axis tilted by 1 mrad: the pitch axes are no longer parallel.
     let stationarm = fixtures::stationarm();
     assert!(RedundantUr::detect(&tilted(&stationarm, 3, 1e-3)).is_none());
-    assert!(UrLayout::detect(&tilted(&six_joint_part(&stationarm), 2, 1e-3)).is_none());
-    // A 1 mm common normal between wrist yaw and wrist roll: no wrist centre at that end.
+    // A 1 mm common normal between wrist yaw and wrist roll: no wrist centre at that end, but
+    // the arm is still solvable holding the wrist roll (the shoulder end is intact) ...
     let wrist = edited_stationarm(|rows| rows[5].a = 1e-3);
-    assert!(UrLayout::detect(&six_joint_part(&wrist)).is_none());
-    // ... the arm is still solvable holding the wrist roll (the shoulder end is intact) ...
     assert_eq!(
         RedundantUr::detect(&wrist).unwrap().redundant_joints(),
         vec![6]
@@ -193,19 +163,19 @@ fn rejects_chains_without_the_structure() {
     assert!(RedundantUr::detect(&generic).is_none());
 }
 
+/// With the redundant roll held, the six-joint closed form gives every branch: each reaches
+/// the pose, one is the configuration the pose came from, and none repeats; from either foot
+/// (the UR-type part in its own order, and seen from its tip).
 #[test]
-fn six_joint_branches_all_reproduce_the_pose() {
+fn branches_at_a_held_roll_all_reproduce_the_pose() {
     let mut rng = rng(11);
-    for chain in [
-        six_joint_part(&fixtures::stationarm()),
-        six_joint_part(&fixtures::stationarm()).reversed(),
-    ] {
-        let layout = UrLayout::detect(&chain).unwrap();
+    for chain in [fixtures::stationarm(), fixtures::stationarm().reversed()] {
+        let ur = RedundantUr::detect(&chain).unwrap();
         let mut counts = [0usize; 9];
         for _ in 0..500 {
             let q = random_q(&chain, &mut rng);
             let target = chain.fk(&q).unwrap();
-            let all = layout.solve_all(&target);
+            let all = ur.solve_at(&chain, &target, q[0]);
             counts[all.len()] += 1;
             for s in &all {
                 assert!(residual(&chain, s, &target) <= POSE_TOLERANCE, "{s:?}");
@@ -214,16 +184,12 @@ fn six_joint_branches_all_reproduce_the_pose() {
                 all.iter().any(|s| same_angles(s, &q, 1e-7)),
                 "{q:?}: {all:?}"
             );
-            // Distinct branches.
             for (i, a) in all.iter().enumerate() {
                 assert!(all[..i].iter().all(|b| !same_angles(a, b, 1e-9)));
             }
-            for s in layout.solve_within_limits(&target, &[0.0; 6]) {
-                assert!(chain.within_limits(&s, 0.0) && residual(&chain, &s, &target) < 1e-9);
-            }
         }
-        // Branches come in pairs of roots; all 8 are real for most poses (see the report for
-        // why not for all: the 35 mm shoulder offset makes the flipped shoulder reach less).
+        // Branches come in pairs of roots; all 8 are real for most poses (not for all: the
+        // 35 mm shoulder offset makes the flipped shoulder reach less).
         println!("branch counts 0..=8: {counts:?}");
         assert!(counts.iter().skip(1).step_by(2).all(|&c| c == 0));
         assert!(counts[8] > 250, "{counts:?}");
@@ -396,8 +362,7 @@ fn refuses_bad_inputs_and_unreachable_targets() {
     let far = Isometry3::translation(0.0, 0.0, 0.9);
     assert!(ur.solve(&chain, &far, &[0.0; 7]).is_none());
     assert!(ur.branches(&chain, &far, &[0.0; 7]).is_empty());
-    let layout = UrLayout::detect(&six_joint_part(&chain)).unwrap();
-    assert!(layout.solve_all(&far).is_empty());
+    assert!(ur.solve_at(&chain, &far, 0.0).is_empty());
 }
 
 /// Median and 95th percentile, µs.

@@ -34,6 +34,17 @@ fn axis_angle(a: &Isometry3<f64>, b: &Isometry3<f64>) -> f64 {
 }
 
 #[test]
+fn dimensions_of_the_tasks() {
+    assert_eq!(Task::Pose.dimension(), 6);
+    assert_eq!(Task::Position.dimension(), 3);
+    assert_eq!(Task::position_and_z_axis().dimension(), 5);
+    assert_eq!(
+        Task::Weighted([1.0, 1.0, 0.0, 0.0, 0.0, 2.0]).dimension(),
+        3
+    );
+}
+
+#[test]
 fn position_only_on_the_seed_report_arm() {
     let chain = fixtures::seed_report();
     let solver = IkSolver::default();

@@ -8,13 +8,13 @@
 //! * the planar links are not degenerate: `l₁`–`l₂` and `l₂`–`l₃` at least [`MIN_LINK`] apart.
 //!
 //! No other offset needs to vanish: the common normals `l₀`–`l₁` and `l₃`–`l₄` (35 mm each on
-//! the stationarm) and the offsets along the parallel axes are handled by the closed form. A
-//! six-joint chain qualifies in its own order or reversed (the pattern seen from the tip); a
-//! seven-joint chain qualifies when, its first joint fixed (else its last), the other six do.
+//! the stationarm) and the offsets along the parallel axes are handled by the closed form. Six
+//! lines qualify in their own order or reversed (the pattern seen from the tip); a seven-joint
+//! chain qualifies when, its first joint fixed (else its last), the other six do.
 
 use super::geom::Line;
 use super::redundant::{Param, RedundantUr};
-use super::ur::{Oriented, UrCore, UrLayout};
+use super::ur::{Oriented, UrCore};
 use crate::chain::Chain;
 
 /// Default tolerance of detection: the parallel, perpendicular and intersecting conditions hold
@@ -75,27 +75,6 @@ pub(crate) fn orient(l: &[Line; 6], tol: f64) -> Option<Oriented> {
         core: UrCore::new(rev),
         flipped: true,
     })
-}
-
-impl UrLayout {
-    /// Detects the UR pattern (module documentation) with [`DETECT_TOLERANCE`]; `None` for a
-    /// chain that is not six joints of that structure.
-    pub fn detect(chain: &Chain) -> Option<UrLayout> {
-        Self::detect_with_tolerance(chain, DETECT_TOLERANCE)
-    }
-
-    /// [`UrLayout::detect`] with an explicit tolerance (rad and m).
-    pub fn detect_with_tolerance(chain: &Chain, tol: f64) -> Option<UrLayout> {
-        if chain.dof() != 6 {
-            return None;
-        }
-        let lines: [Line; 6] = axis_lines(chain).try_into().ok()?;
-        Some(UrLayout {
-            solver: orient(&lines, tol)?,
-            chain: chain.clone(),
-            home_inv: chain.fk_unchecked(&[0.0; 6]).inverse(),
-        })
-    }
 }
 
 impl RedundantUr {

@@ -1,11 +1,11 @@
-//! Closed-form inverse kinematics for UR-type chains and for the stationarm's 7-joint Tianhe
-//! layout (a UR-type chain behind one extra roll), for the full 6-D pose.
+//! Closed-form inverse kinematics of the stationarm's 7-joint Tianhe layout (a UR-type chain
+//! behind one extra roll), for the full 6-D pose.
 //!
-//! * [`UrLayout`]: a six-joint chain whose axes, read from the chain alone, follow
+//! * A UR-type six-joint chain: axes, read from the chain alone, that follow
 //!   `axis1 ⟂ axis2 ∥ axis3 ∥ axis4 ⟂ axis5 ⟂ axis6` with axes 5 and 6 meeting (or the same
-//!   pattern seen from the tip). [`UrLayout::solve_all`] returns every branch, up to 8, in the
-//!   chain's own joint values. The derivation (after Hawkins' UR-5/UR-10 solution, written
-//!   with Paden–Kahan subproblems on the chain's own axis lines) is in `ur.rs`.
+//!   pattern seen from the tip), has up to 8 branches in closed form, in the chain's own joint
+//!   values. The derivation (after Hawkins' UR-5/UR-10 solution, written with Paden–Kahan
+//!   subproblems on the chain's own axis lines) is in `ur.rs`.
 //! * [`RedundantUr`]: a seven-joint chain whose first and/or last joint, held fixed, leaves a
 //!   UR-type chain — the stationarm from either foot, both ways (shoulder roll or wrist roll
 //!   held). The held joint is the redundancy parameter: [`RedundantUr::solve`] searches it on a
@@ -33,4 +33,3 @@ mod ur;
 
 pub use layout::DETECT_TOLERANCE;
 pub use redundant::{RedundantUr, Q7};
-pub use ur::{UrLayout, UrParams, Q6};

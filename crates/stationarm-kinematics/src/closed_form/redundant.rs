@@ -15,7 +15,7 @@ use super::family::Family;
 use super::geom::{wrap_pi, Line};
 use super::polish::polish;
 use super::roll_grid::RollGrid;
-use super::ur::{Oriented, UrParams};
+use super::ur::Oriented;
 use crate::chain::Chain;
 use crate::ik::solution::{clamp_to_limits, distance, DISTINCT, POSE_TOLERANCE};
 
@@ -63,22 +63,11 @@ impl RedundantUr {
         }
     }
 
-    /// Index of the redundant joint of the primary parametrisation: 0 (the first joint; the
-    /// stationarm from either foot) or 6.
-    pub fn redundant_joint(&self) -> usize {
-        self.params[0].fixed
-    }
-
     /// The joints that can serve as the redundancy parameter (0 and/or 6; both on the
     /// stationarm). [`RedundantUr::solve`] holds the one whose closed form is farther from its
     /// wrist singularity at the current configuration.
     pub fn redundant_joints(&self) -> Vec<usize> {
         self.params.iter().map(|p| p.fixed).collect()
-    }
-
-    /// Equivalent parameters of the six-joint UR-type part of the primary parametrisation.
-    pub fn params(&self) -> UrParams {
-        UrParams::of(&self.params[0].solver)
     }
 
     /// `q_current` brought within limits as the numeric solver does, when it has one value per
@@ -92,30 +81,22 @@ impl RedundantUr {
         clamp_to_limits(chain, q_current.to_vec()).try_into().ok()
     }
 
-    /// The parametrisations (indices into `params`) in the order a search from `q` tries them:
-    /// first the one whose wrist roll is farthest from parallel to its parallel triple (its
-    /// wrist singularity), by `1 − |w_roll · w_u|` at `q`.
-    fn search_order(&self, chain: &Chain, q: &Q7) -> Vec<usize> {
-        let mut order: Vec<usize> = (0..self.params.len()).collect();
-        if order.len() > 1 {
-            let frames = chain.frames_unchecked(q);
-            let axis = |i: usize| frames[i].rotation * chain.joints()[i].axis.into_inner();
-            let clearance = |p: &Param| 1.0 - axis(p.roll_joint).dot(&axis(p.u_joint)).abs();
-            order.sort_by(|&a, &b| {
-                clearance(&self.params[b]).total_cmp(&clearance(&self.params[a]))
-            });
-        }
-        order
-    }
-
-    /// Whether `q` is at least [`CLEARANCE`] away from the wrist singularity of every
-    /// parametrisation (see [`RedundantUr::search_order`]).
-    fn clear(&self, chain: &Chain, q: &Q7) -> bool {
+    /// How far each parametrisation is from its wrist singularity at `q` (its wrist roll
+    /// parallel to its parallel triple): `1 − |w_roll · w_u|`.
+    fn clearances(&self, chain: &Chain, q: &Q7) -> Vec<f64> {
         let frames = chain.frames_unchecked(q);
         let axis = |i: usize| frames[i].rotation * chain.joints()[i].axis.into_inner();
-        self.params
-            .iter()
-            .all(|p| 1.0 - axis(p.roll_joint).dot(&axis(p.u_joint)).abs() > CLEARANCE)
+        let clearance = |p: &Param| 1.0 - axis(p.roll_joint).dot(&axis(p.u_joint)).abs();
+        self.params.iter().map(clearance).collect()
+    }
+
+    /// The parametrisations (indices into `params`) in the order a search from `q` tries them:
+    /// the one farthest from its wrist singularity first.
+    fn search_order(&self, chain: &Chain, q: &Q7) -> Vec<usize> {
+        let c = self.clearances(chain, q);
+        let mut order: Vec<usize> = (0..self.params.len()).collect();
+        order.sort_by(|&a, &b| c[b].total_cmp(&c[a]));
+        order
     }
 
     /// Every branch (up to 8) with the redundant joint held at `roll`: the other joints wrapped
@@ -131,7 +112,10 @@ impl RedundantUr {
             .filter_map(|q6| {
                 let mut q = p.insert(roll, &q6);
                 let ok = polish(chain, target, Some(p.fixed), &mut q) <= POSE_TOLERANCE;
-                ok.then(|| p.insert(roll, &p.remove(&q).map(wrap_pi)))
+                for (i, x) in q.iter_mut().enumerate() {
+                    *x = if i == p.fixed { roll } else { wrap_pi(*x) };
+                }
+                ok.then_some(q)
             })
             .collect()
     }
@@ -157,7 +141,8 @@ impl RedundantUr {
         for which in self.search_order(chain, &q_ref) {
             // A nearby answer well clear of both parametrisations' singularities needs no
             // second opinion.
-            if best.is_some_and(|(d2, q)| d2 < CONFIDENT * CONFIDENT && self.clear(chain, &q)) {
+            let clear = |q: &Q7| self.clearances(chain, q).iter().all(|&c| c > CLEARANCE);
+            if best.is_some_and(|(d2, q)| d2 < CONFIDENT * CONFIDENT && clear(&q)) {
                 break;
             }
             let bound = best.map_or(f64::INFINITY, |b| b.0);
@@ -233,6 +218,7 @@ impl Param {
         Family::new(|r| self.solver.canonical(&self.h(tg, r)))
     }
 
+    /// The full vector: `r` for the held joint, `q6` for the others in chain order.
     pub(crate) fn insert(&self, r: f64, q6: &[f64; 6]) -> Q7 {
         let mut q = [r; 7];
         let rest = (0..7).filter(|&i| i != self.fixed);
@@ -240,14 +226,5 @@ impl Param {
             q[i] = *v;
         }
         q
-    }
-
-    fn remove(&self, q: &Q7) -> [f64; 6] {
-        let mut out = [0.0; 6];
-        let rest = (0..7).filter(|&i| i != self.fixed);
-        for (o, i) in out.iter_mut().zip(rest) {
-            *o = q[i];
-        }
-        out
     }
 }

@@ -1,24 +1,27 @@
 //! The search over the redundancy parameter `r` (the held roll) for the configuration closest
-//! to a reference: a grid over `r` across all closed-form branches, then the best sampled
-//! minima refined.
+//! to a reference: a grid over `r` across all closed-form branches, the best minima refined.
 //!
 //! Each closed-form branch `b` traces a curve `q_b(r)` in joint space as the held joint turns;
 //! the search minimises `D_b(r)² = |q_b(r) − q_ref|²` over the branches and the joint's range:
-//! 1. grid: all branches at `r_ref` (the reference's value of the held joint), then outward
-//!    every [`GRID_STEP`], alternately above and below. When only the closest configuration is
-//!    wanted, each side stops once `|r − r_ref| ≥ D*` (`D*`: the smallest distance sampled so
-//!    far, or found by the other parametrisation): the held joint alone is that far beyond it.
-//!    Where no sample is within limits, the grid is run again eight times finer.
-//! 2. minima: a sample within limits and no farther than its two neighbours on its branch (a
-//!    neighbour where the branch does not exist or leaves the limits counts as farther) is
-//!    refined by Brent's method between them, which also converges onto the edge of a feasible
-//!    stretch.
+//! 1. grid: all branches at `r_ref` (the reference's value of the held joint), then outward,
+//!    alternately above and below, at offsets that double from [`GRID_STEP`]/4 to the step and
+//!    then grow by it (finest where a nearby start's answer lies). For the closest point only,
+//!    each side stops once `|r − r_ref| ≥ D*` (`D*`: the smallest distance sampled so far, or
+//!    found by the other parametrisation): the held joint alone is that far beyond it. Where
+//!    no sample is within limits, the grid is run again eight times finer.
+//! 2. minima: a sample within limits no farther than its neighbours on its branch (a neighbour
+//!    where the branch does not exist or leaves the limits counts as farther). Within a step of
+//!    `r_ref`, a sample outside the limits that is closer than every minimum and no farther
+//!    outside than its neighbours may hide a stretch within them: golden-section search looks.
+//! 3. refine: Brent's method between the minimum's neighbours (it also converges onto the edge
+//!    of a stretch within limits), then Newton steps on `D²′(r) = 0`. Where the branch ends
+//!    inside (it merges with a partner branch, e.g. as the elbow straightens) the curve goes on
+//!    in the partner, which is refined too.
 //!
-//! Joint values are taken, by whole turns, to the value within limits closest to the reference;
-//! a configuration with a joint that has no such value is infeasible. A minimum narrower than
-//! the grid (a branch that exists, or stays within limits, only on a short stretch of `r`; a
-//! branch turning fast near a wrist singularity) can be missed: the answer is then the closest
-//! of the minima found, not necessarily the global one.
+//! Joint values are taken, by whole turns, to the value within limits closest to the reference.
+//! A minimum on a stretch narrower than the grid (a branch that exists, or stays within limits,
+//! only briefly; a branch turning fast near a wrist singularity) can be missed: the answer is
+//! then the closest of the minima found, not necessarily the global one.
 
 use nalgebra::Isometry3;
 
@@ -31,12 +34,10 @@ use super::ur::Q6;
 use crate::chain::Chain;
 use crate::ik::solution::{distance, nearest_turn, LIMIT_SLACK, POSE_TOLERANCE};
 
-/// Step of the grid over the redundancy parameter, rad.
-pub(crate) const GRID_STEP: f64 = 0.25;
-/// First offset of the grid from the reference, as a fraction of its step: the offsets double
-/// up to the step, so that the grid is finest where a nearby start's answer lies.
+/// Step of the grid over the redundancy parameter (rad), its first offset from the reference
+/// (a fraction of the step), and its refinement where no sample is within limits.
+const GRID_STEP: f64 = 0.25;
 const FIRST_OFFSET: f64 = 0.25;
-/// Refinement of the grid when no sample of the first one is within limits.
 const FINE_FACTOR: f64 = 8.0;
 /// Abscissa tolerance (rad of `r`) of Brent's refinement, and its evaluation budget.
 const REFINE_TOLERANCE: f64 = 1e-8;
@@ -185,24 +186,20 @@ impl<'a> RollGrid<'a> {
     /// where it can no longer beat the smaller of `d2` and the best sample (module docs).
     fn scan(&self, step: f64, bound: Option<f64>) -> Vec<Row> {
         let (lo, hi) = self.range;
-        let least = |row: &Row| {
-            row.1
-                .iter()
-                .flatten()
-                .fold(f64::INFINITY, |m, c| m.min(c.cost()))
+        let mut best = bound.unwrap_or(f64::INFINITY);
+        let mut rows: Vec<Row> = Vec::new();
+        let mut sample = |r: f64, best: &mut f64| {
+            let row = self.row(r);
+            *best = row.1.iter().flatten().fold(*best, |m, c| m.min(c.cost()));
+            rows.push(row);
         };
-        let mut rows = vec![self.row(self.r0)];
-        let mut best = bound.unwrap_or(f64::INFINITY).min(least(&rows[0]));
+        sample(self.r0, &mut best);
         // Per side: the offset reached, and whether the side is done.
         let mut sides = [(0.0f64, self.r0 >= hi), (0.0f64, self.r0 <= lo)];
         while sides.iter().any(|s| !s.1) {
             for (side, dir) in [(0, 1.0), (1, -1.0)] {
                 let (offset, done) = sides[side];
-                let window = if bound.is_some() {
-                    best.sqrt()
-                } else {
-                    f64::INFINITY
-                };
+                let window = bound.map_or(f64::INFINITY, |_| best.sqrt());
                 if done || offset >= window {
                     sides[side].1 = true;
                     continue;
@@ -214,9 +211,7 @@ impl<'a> RollGrid<'a> {
                 };
                 let next = next.min(window);
                 let r = (self.r0 + dir * next).clamp(lo, hi);
-                let row = self.row(r);
-                best = best.min(least(&row));
-                rows.push(row);
+                sample(r, &mut best);
                 sides[side] = (next, r == lo || r == hi);
             }
         }

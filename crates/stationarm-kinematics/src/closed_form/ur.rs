@@ -1,4 +1,4 @@
-//! The closed form of a UR-type six-joint chain, and [`UrLayout`], its public face.
+//! The closed form of a UR-type six-joint chain: every branch, up to 8, in closed form.
 //!
 //! The chain is written in product-of-exponentials form on its own axis lines at `q = 0`
 //! (Murray, Li & Sastry, *A Mathematical Introduction to Robotic Manipulation*, 1994, §3.2):
@@ -33,12 +33,9 @@ use nalgebra::{Isometry3, Vector2, Vector3};
 
 use super::frame::Frame;
 use super::geom::{atan2, rotate, trig_roots, wrap_pi, Cs, Line};
-use super::polish::polish;
-use crate::chain::Chain;
-use crate::ik::solution::{distance, nearest_turn, POSE_TOLERANCE};
 
 /// Six joint values, radians, in the order of the chain they belong to.
-pub type Q6 = [f64; 6];
+pub(crate) type Q6 = [f64; 6];
 
 /// The solutions of one solve, indexed by branch label (`None`: no real root on that branch).
 pub(crate) type Branches = [Option<Q6>; 8];
@@ -248,103 +245,5 @@ impl Oriented {
             }
         }
         out
-    }
-}
-
-/// Equivalent geometric parameters of a UR-type chain, metres, in canonical order (joint 1
-/// = the joint before the parallel triple; on a UR arm these are Hawkins' `a1 = 0`, `a2`,
-/// `a3`, `d4`, `a4 = 0`, `d5`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct UrParams {
-    /// Whether the canonical order is the chain's own (`false`: the parallel triple is at the
-    /// tip end and the canonical order is the chain reversed).
-    pub from_base: bool,
-    /// Common normal between axes 1 and 2 (35 mm on the stationarm, 0 on a UR).
-    pub shoulder_normal: f64,
-    /// Distance between parallel axes 2 and 3 (UR `a2`).
-    pub upper_arm: f64,
-    /// Distance between parallel axes 3 and 4 (UR `a3`).
-    pub forearm: f64,
-    /// Offset of the wrist centre from axis 1 along the parallel direction (UR `d4`, the sum of
-    /// the offsets along the parallel axes; 0 on the stationarm).
-    pub lateral_offset: f64,
-    /// Common normal between axes 4 and 5 (35 mm on the stationarm, 0 on a UR).
-    pub wrist_normal: f64,
-    /// Signs of axes 3 and 4 relative to axis 2 (+1 parallel, −1 antiparallel).
-    pub parallel_signs: [f64; 2],
-}
-
-impl UrParams {
-    pub(crate) fn of(o: &Oriented) -> UrParams {
-        let c = &o.core;
-        UrParams {
-            from_base: !o.flipped,
-            shoulder_normal: c.l[0].closest_approach(&c.l[1]).0,
-            upper_arm: c.x.norm(),
-            forearm: c.y0.norm(),
-            lateral_offset: c.k0,
-            wrist_normal: c.l[3].closest_approach(&c.l[4]).0,
-            parallel_signs: [c.s2, c.s3],
-        }
-    }
-}
-
-/// A six-joint chain recognised as UR-type (see [`UrLayout::detect`]), with its closed-form
-/// inverse kinematics.
-#[derive(Debug, Clone, PartialEq)]
-pub struct UrLayout {
-    pub(crate) solver: Oriented,
-    pub(crate) chain: Chain,
-    pub(crate) home_inv: Isometry3<f64>,
-}
-
-impl UrLayout {
-    /// Equivalent geometric parameters of the detected layout.
-    pub fn params(&self) -> UrParams {
-        UrParams::of(&self.solver)
-    }
-
-    /// Every real branch (up to 8) reaching `target` (tip pose in the chain's base frame), in
-    /// the chain's joint values wrapped into (−π, π], not yet checked against joint limits.
-    /// Each is verified by forward kinematics to [`POSE_TOLERANCE`] (m and rad), polished by
-    /// Newton steps when the closed form alone falls short; a branch that stays short is left
-    /// out. Order: by branch label (shoulder, wrist, elbow root).
-    pub fn solve_all(&self, target: &Isometry3<f64>) -> Vec<Q6> {
-        let h = target * self.home_inv;
-        self.solver
-            .solve(&h, None)
-            .into_iter()
-            .flatten()
-            .filter_map(|mut q| {
-                let ok = polish(&self.chain, target, None, &mut q) <= POSE_TOLERANCE;
-                ok.then(|| q.map(wrap_pi))
-            })
-            .collect()
-    }
-
-    /// The branches of [`UrLayout::solve_all`] that fit the joint limits once each angle is
-    /// moved by whole turns to the value within limits closest to `q_near`; closest to
-    /// `q_near` (Euclidean, radians) first.
-    pub fn solve_within_limits(&self, target: &Isometry3<f64>, q_near: &Q6) -> Vec<Q6> {
-        let limits = self.chain.limits();
-        let mut out: Vec<(f64, Q6)> = Vec::new();
-        for q in self.solve_all(target) {
-            let mut placed = [0.0; 6];
-            let fits =
-                (0..6).all(
-                    |i| match nearest_turn(limits[i].0, limits[i].1, q[i], q_near[i]) {
-                        Some(v) => {
-                            placed[i] = v;
-                            true
-                        }
-                        None => false,
-                    },
-                );
-            if fits {
-                out.push((distance(&placed, q_near), placed));
-            }
-        }
-        out.sort_by(|a, b| a.0.total_cmp(&b.0));
-        out.into_iter().map(|(_, q)| q).collect()
     }
 }

@@ -1,28 +1,15 @@
-//! The numeric core: Levenberg–Marquardt descent on a task's weighted error, with joint limits
-//! as an active set, and the null-space refinement toward a reference configuration.
+//! The numeric core: Levenberg–Marquardt descent on a task's weighted error, joint limits as an
+//! active set, and the null-space refinement toward a reference configuration; the method and
+//! its sources are documented at [`IkSolver`](crate::IkSolver).
 //!
-//! **Descent.** With `e_W`, `J_W` from [`Objective::linearize`] the step is
-//! `Δq = (J_WᵀJ_W + μ·I)⁻¹ J_Wᵀ e_W` with `μ = E + λ̄·min(1, |e_W|)`, `E = ½|e_W|²`,
-//! `λ̄ = 1e-6`: Sugihara's damping `μ = E + λ̄` (T. Sugihara, "Solvability-unconcerned inverse
-//! kinematics by the Levenberg–Marquardt method", IEEE T-RO 27(5), 2011), which converges from
-//! far-off starts, quadratically near a regular solution, and to the least-squares point when
-//! the task cannot be met. The floor `λ̄` is scaled by the error once that is below 1: with a
-//! constant floor, a solution at a singular configuration (the seed report's arm folded back,
-//! a 5-joint wrist at ±90°) stalls where `σ² ≈ λ̄` for the vanishing singular value `σ`,
-//! residuals around 1e-7 m; with the scaled floor the step stays Newton-like down to 1e-12.
-//!
-//! **Limits.** A joint sitting on a limit whose step would push it further out (and cannot
-//! wrap a full turn back inside) is taken out of the step: its column of `J_W` is zeroed and
-//! the step recomputed, until no free joint pushes out. The others then move as the reduced
-//! problem says instead of compensating a motion that clamping would undo, so a solution on a
-//! limit still converges quadratically. Any remaining excursion is wrapped or clamped
-//! ([`clamp_to_limits`]).
-//!
-//! **Refinement.** For a redundant task (more joints than rows) the steps
-//! `Δq = J_W⁺ e_W + (I − J_W⁺ J_W)·β·(q_ref − q)` slide along the self-motion manifold toward
-//! `q_ref` while holding the task (the gradient projection of A. Liégeois, "Automatic
-//! supervisory control of the configuration and behavior of multibody mechanisms",
-//! IEEE T-SMC 7(12), 1977), then a descent polishes the result.
+//! Two choices in detail. The damping floor `λ̄` is scaled by the error once that is below 1:
+//! with a constant floor a solution at a singular configuration (the seed report's arm folded
+//! back, a 5-joint wrist at ±90°) stalls where `σ² ≈ λ̄` for the vanishing singular value `σ`,
+//! residuals around 1e-7 m, while with the scaled one the step stays Newton-like down to 1e-12.
+//! A joint on a limit whose step would push it further out (and cannot wrap a full turn back
+//! inside) has its column of `J_W` zeroed and the step recomputed, until no free joint pushes
+//! out: the others then move as the reduced problem says instead of compensating a motion that
+//! clamping would undo, so a solution on a limit still converges quadratically.
 
 use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector6};
 

@@ -37,7 +37,7 @@ use crate::closed_form::RedundantUr;
 /// 3. A converged configuration is moved to its full-turn equivalent closest to the current
 ///    configuration and, when the chain has more joints than the task has equations, slid along
 ///    the self-motion manifold toward it by null-space steps
-///    `Δq = J_W⁺e_W + (I − J_W⁺J_W)·½(q_ref − q)` (Liégeois, IEEE T-SMC 7(12), 1977), so
+///    `Δq = J_W⁺e_W + (I − J_W⁺J_W)(q_ref − q)` (Liégeois, IEEE T-SMC 7(12), 1977), so
 ///    "closest to the current configuration" holds for redundant tasks too.
 /// 4. Several starts: the current configuration, then random ones from a generator seeded by a
 ///    hash of [`IkOptions::seed`], the target, the task and the current configuration (the same

@@ -272,17 +272,6 @@ mod tests {
     use approx::assert_relative_eq;
 
     #[test]
-    fn dimensions_of_the_tasks() {
-        assert_eq!(Task::Pose.dimension(), 6);
-        assert_eq!(Task::Position.dimension(), 3);
-        assert_eq!(Task::position_and_z_axis().dimension(), 5);
-        assert_eq!(
-            Task::Weighted([1.0, 1.0, 0.0, 0.0, 0.0, 2.0]).dimension(),
-            3
-        );
-    }
-
-    #[test]
     fn axis_rows_match_finite_differences() {
         let chain = crate::fixtures::stationarm();
         let q = [0.1, 0.5, -0.3, 1.2, 0.7, -0.6, 0.2];
