@@ -1,6 +1,11 @@
 //! stationarm-kinematics: the pure core of stationarm — serial chains of revolute joints, D-H
 //! tables, forward and inverse kinematics, and joint-space trajectories.
 //!
+//! The IK ([`IkSolver`]) solves a full pose of a chain in the Tianhe layout in closed form
+//! ([`closed_form`]: a grid over the redundant roll across the closed-form branches, the best
+//! minima refined), and any other task or chain numerically (Levenberg–Marquardt from seeded
+//! starts); [`IkSolver::method`] says which a chain gets.
+//!
 //! Architecture invariant: nothing in this crate touches MuJoCo, files or the clock; it has no
 //! mujoco-rs dependency (a check in `cargo xtask test` keeps it so), so its tests build and run on
 //! a machine without MuJoCo (`cargo test -p stationarm-kinematics`).

@@ -28,22 +28,12 @@ pub(crate) fn brent(
         }
         let mut parabolic = false;
         if e.abs() > tol1 && fx.is_finite() && fw.is_finite() && fv.is_finite() {
-            // Parabola through (x, fx), (w, fw), (v, fv); accept its vertex when it lies inside
-            // the bracket and the step shrinks (Brent's safeguards).
-            let r = (x - w) * (fx - fv);
-            let mut q = (x - v) * (fx - fw);
-            let mut p = (x - v) * q - (x - w) * r;
-            q = 2.0 * (q - r);
-            if q > 0.0 {
-                p = -p;
-            }
-            q = q.abs();
-            let e_prev = e;
-            if p.abs() < (0.5 * q * e_prev).abs() && p > q * (a - x) && p < q * (b - x) {
-                e = d;
-                d = p / q;
-                let u = x + d;
-                if u - a < tol2 || b - u < tol2 {
+            // Accept the parabola's vertex when it lies inside the bracket and the step shrinks
+            // (Brent's safeguards).
+            let (p, q) = parabola((x, fx), (w, fw), (v, fv));
+            if p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                (e, d) = (d, p / q);
+                if x + d - a < tol2 || b - (x + d) < tol2 {
                     d = tol1.copysign(xm - x);
                 }
                 parabolic = true;
@@ -60,18 +50,10 @@ pub(crate) fn brent(
         };
         let fu = f(u);
         if fu <= fx {
-            if u >= x {
-                a = x;
-            } else {
-                b = x;
-            }
+            (a, b) = if u >= x { (x, b) } else { (a, x) };
             (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
         } else {
-            if u < x {
-                a = u;
-            } else {
-                b = u;
-            }
+            (a, b) = if u < x { (u, b) } else { (a, u) };
             if fu <= fw || w == x {
                 (v, fv, w, fw) = (w, fw, u, fu);
             } else if fu <= fv || v == x || v == w {
@@ -80,6 +62,20 @@ pub(crate) fn brent(
         }
     }
     (x, fx)
+}
+
+/// The step from `x` to the vertex of the parabola through three points, as `p / q` with
+/// `q ≥ 0`.
+fn parabola((x, fx): (f64, f64), (w, fw): (f64, f64), (v, fv): (f64, f64)) -> (f64, f64) {
+    let r = (x - w) * (fx - fv);
+    let q = (x - v) * (fx - fw);
+    let p = (x - v) * q - (x - w) * r;
+    let q = 2.0 * (q - r);
+    if q > 0.0 {
+        (-p, q)
+    } else {
+        (p, -q)
+    }
 }
 
 #[cfg(test)]
