@@ -13,7 +13,7 @@ use stationarm::sim::Perturbation;
 
 use crate::support;
 
-const GOLDEN: &str = "2e1a2bc4ae811f259b33d8ed2643bc2562c680a32730c270e17587233bc15524";
+const GOLDEN: &str = "034e44aa5ab0e32f01be62e3737f723c2bd0a386a93fc7336db1db57849a5cf1";
 
 fn telemetry_hash() -> String {
     let dir = tempfile::tempdir().unwrap();
