@@ -286,6 +286,34 @@ fn branches_are_distinct_verified_and_sorted() {
     }
 }
 
+/// The planner's step s0 -> s3 on the shipped station (foot B's pre-approach pose 0.3 m beside
+/// foot A, level with it, from the home posture) clears only through some of the branches, so
+/// all must be there: two mirror images with the rolls at ±π, equally close (the branch turns by
+/// half a turn within 0.05 rad of either roll), and one that fits the limits only on a 0.02 rad
+/// stretch of the roll (the shoulder pitch at its limit).
+#[test]
+fn the_branches_of_a_symmetric_pose_include_both_mirror_images() {
+    let chain = fixtures::stationarm();
+    let ur = RedundantUr::detect(&chain).unwrap();
+    let home = [30.0, 100.0, 50.0].map(f64::to_radians);
+    let home = [0.0, 0.0, home[0], home[1], home[2], 0.0, 0.0];
+    let all = ur.branches(&chain, &Isometry3::translation(-0.3, 0.0, 0.005), &home);
+    let d0 = dist(&all[0], &home);
+    let pi = std::f64::consts::PI;
+    for roll in [-pi, pi] {
+        assert!(
+            all.iter()
+                .any(|q| (q[0] - roll).abs() < 1e-2 && (dist(q, &home) - d0).abs() < 1e-6),
+            "no branch with the shoulder roll at {roll} as close as the first: {all:?}"
+        );
+    }
+    let pitch_limit = chain.limits()[2].0;
+    assert!(
+        all.iter().any(|q| (q[2] - pitch_limit).abs() < 1e-2),
+        "no branch with the shoulder pitch at its limit: {all:?}"
+    );
+}
+
 #[test]
 fn follows_a_straight_line_without_joint_jumps() {
     let chain = fixtures::stationarm();

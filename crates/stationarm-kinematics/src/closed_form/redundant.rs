@@ -159,9 +159,10 @@ impl RedundantUr {
 
     /// The closest configuration found on every branch: for each parametrisation and each of
     /// its closed-form branches, the point of that branch the grid search finds nearest
-    /// `q_current` over the whole range of the redundant joint (within limits, verified);
-    /// distinct ones only (closer than 1e-3 rad counts as the same), closest first. For a
-    /// planner comparing branches; it costs a few times a [`RedundantUr::solve`].
+    /// `q_current` over the whole range of the redundant joint (within limits, verified; two
+    /// where they are equally close, as the mirror images of a symmetric pose are); distinct
+    /// ones only (closer than 1e-3 rad counts as the same), closest first. For a planner
+    /// comparing branches; it costs a few times a [`RedundantUr::solve`].
     pub fn branches(
         &self,
         chain: &Chain,

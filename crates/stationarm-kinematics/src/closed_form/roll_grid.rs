@@ -8,7 +8,9 @@
 //!    then grow by it (finest where a nearby start's answer lies). For the closest point only,
 //!    each side stops once `|r − r_ref| ≥ D*` (`D*`: the smallest distance sampled so far, or
 //!    found by the other parametrisation): the held joint alone is that far beyond it. Where
-//!    no sample is within limits, the grid is run again eight times finer.
+//!    no sample is within limits, the grid is run again eight times finer. For the closest
+//!    point of every branch, a stretch across which a joint turns by more than a quarter turn
+//!    (the branch passes near a singularity, where its distance can dip sharply) is halved.
 //! 2. minima: a sample within limits no farther than its neighbours on its branch (a neighbour
 //!    where the branch does not exist or leaves the limits counts as farther). Within a step of
 //!    `r_ref`, a sample outside the limits that is closer than every minimum and no farther
@@ -51,6 +53,13 @@ const PROBE_STEPS: usize = 12;
 /// the best refined one a sampled minimum may be and still be refined.
 const MAX_REFINED: usize = 3;
 const REFINE_SLACK: f64 = GRID_STEP;
+/// A joint turning by more than this (rad) between neighbouring samples marks a stretch to
+/// halve, down to this width (rad of `r`), with at most this many samples per branch.
+const JUMP: f64 = std::f64::consts::FRAC_PI_2;
+const JUMP_WIDTH: f64 = GRID_STEP / 64.0;
+const JUMP_EVALS: usize = 24;
+/// Minima of a branch this close in distance (rad) are equally close.
+const TIE: f64 = 1e-6;
 /// Two branches this close (rad) at the end of one of them have merged there.
 const MERGED: f64 = 1e-2;
 
@@ -75,8 +84,8 @@ impl Cand {
     }
 }
 
-/// All branches at one `r` (`None`: the branch does not exist there).
-type Row = (f64, [Option<Cand>; 8]);
+/// The samples of one branch, sorted by `r` (`None`: the branch does not exist there).
+type Samples = Vec<(f64, Option<Cand>)>;
 
 /// A minimum to refine: a configuration within limits and the bracket around it.
 struct Minimum {
@@ -167,41 +176,36 @@ impl<'a> RollGrid<'a> {
         }
     }
 
-    /// Every branch at `r`.
-    fn row(&self, r: f64) -> Row {
-        let sols = self.p.solver.solve_canonical(&self.family.at(r), None);
-        (
-            r,
-            std::array::from_fn(|b| sols[b].map(|q6| self.place(r, b, &q6))),
-        )
-    }
-
     /// Branch `b` at `r` (only that branch solved).
     fn one(&self, r: f64, b: usize) -> Option<Cand> {
         let sols = self.p.solver.solve_canonical(&self.family.at(r), Some(b));
         sols[b].map(|q6| self.place(r, b, &q6))
     }
 
-    /// Step 1 with `step`: the rows sorted by `r`; `bound`: with `Some(d2)`, each side stops
+    /// Step 1 with `step`: every branch's samples; `bound`: with `Some(d2)`, each side stops
     /// where it can no longer beat the smaller of `d2` and the best sample (module docs).
-    fn scan(&self, step: f64, bound: Option<f64>) -> Vec<Row> {
+    fn scan(&self, step: f64, bound: Option<f64>) -> [Samples; 8] {
         let (lo, hi) = self.range;
         let mut best = bound.unwrap_or(f64::INFINITY);
-        let mut rows: Vec<Row> = Vec::new();
-        let mut sample = |r: f64, best: &mut f64| {
-            let row = self.row(r);
-            *best = row.1.iter().flatten().fold(*best, |m, c| m.min(c.cost()));
-            rows.push(row);
+        // Above the reference, outward; below it, outward (reversed at the end).
+        let mut sides: [[Samples; 8]; 2] = Default::default();
+        let mut sample = |r: f64, side: usize, best: &mut f64| {
+            let sols = self.p.solver.solve_canonical(&self.family.at(r), None);
+            for (b, list) in sides[side].iter_mut().enumerate() {
+                let c = sols[b].map(|q6| self.place(r, b, &q6));
+                *best = c.map_or(*best, |c| best.min(c.cost()));
+                list.push((r, c));
+            }
         };
-        sample(self.r0, &mut best);
+        sample(self.r0, 0, &mut best);
         // Per side: the offset reached, and whether the side is done.
-        let mut sides = [(0.0f64, self.r0 >= hi), (0.0f64, self.r0 <= lo)];
-        while sides.iter().any(|s| !s.1) {
+        let mut reach = [(0.0f64, self.r0 >= hi), (0.0f64, self.r0 <= lo)];
+        while reach.iter().any(|s| !s.1) {
             for (side, dir) in [(0, 1.0), (1, -1.0)] {
-                let (offset, done) = sides[side];
+                let (offset, done) = reach[side];
                 let window = bound.map_or(f64::INFINITY, |_| best.sqrt());
                 if done || offset >= window {
-                    sides[side].1 = true;
+                    reach[side].1 = true;
                     continue;
                 }
                 let next = if offset < step {
@@ -211,46 +215,78 @@ impl<'a> RollGrid<'a> {
                 };
                 let next = next.min(window);
                 let r = (self.r0 + dir * next).clamp(lo, hi);
-                sample(r, &mut best);
-                sides[side] = (next, r == lo || r == hi);
+                sample(r, side, &mut best);
+                reach[side] = (next, r == lo || r == hi);
             }
         }
-        rows.sort_by(|a, b| a.0.total_cmp(&b.0));
-        rows
+        let [mut above, below] = sides;
+        for (up, mut down) in above.iter_mut().zip(below) {
+            down.reverse();
+            down.append(up);
+            *up = down;
+        }
+        above
     }
 
-    /// Step 1, eight times finer where the first grid has no sample within limits.
-    fn grid(&self, bound: Option<f64>) -> Vec<Row> {
-        let rows = self.scan(GRID_STEP, bound);
-        if rows
+    /// Step 1: every branch's samples, eight times finer where the first grid has none within
+    /// limits; and, for `per_branch`, where a joint turns by more than [`JUMP`] between
+    /// neighbouring samples (the branch passes near a singularity, where its distance can dip
+    /// sharply), the stretch is halved until it does not or is [`JUMP_WIDTH`] wide.
+    fn samples(&self, bound: Option<f64>, per_branch: bool) -> [Samples; 8] {
+        let mut lists = self.scan(GRID_STEP, bound);
+        if !lists
             .iter()
-            .any(|(_, row)| row.iter().flatten().any(|c| c.outside == 0.0))
+            .flatten()
+            .any(|(_, c)| c.is_some_and(|c| c.outside == 0.0))
         {
-            return rows;
+            lists = self.scan(GRID_STEP / FINE_FACTOR, bound);
         }
-        self.scan(GRID_STEP / FINE_FACTOR, bound)
+        for (b, list) in lists.iter_mut().enumerate().filter(|_| per_branch) {
+            let (mut i, mut budget) = (0, JUMP_EVALS);
+            while i + 1 < list.len() {
+                let ((r0, c0), (r1, c1)) = (list[i], list[i + 1]);
+                let jumps = c0.zip(c1).is_some_and(|(x, y)| self.turn(&x, &y) > JUMP);
+                if jumps && r1 - r0 > JUMP_WIDTH && budget > 0 {
+                    budget -= 1;
+                    let r = 0.5 * (r0 + r1);
+                    list.insert(i + 1, (r, self.one(r, b)));
+                } else {
+                    i += 1;
+                }
+            }
+        }
+        lists
+    }
+
+    /// The largest turn of a joint between two configurations, rad.
+    fn turn(&self, x: &Cand, y: &Cand) -> f64 {
+        (0..7)
+            .filter(|&i| i != self.p.fixed)
+            .map(|i| wrap_pi(x.q[i] - y.q[i]).abs())
+            .fold(0.0, f64::max)
     }
 
     /// Step 2: the minima to refine on every branch, closest first: each sample within limits
     /// no farther than its neighbours; and, next to the reference, where a sample outside the
-    /// limits is closer than any sample within them and no farther outside than its neighbours
-    /// (which are outside too), what a search between those neighbours finds within them.
-    fn minima(&self, rows: &[Row], bound: f64) -> Vec<Minimum> {
-        let at = |i: usize, b: usize| rows.get(i).and_then(|row| row.1[b]);
+    /// limits is closer than every minimum (of its own branch, with `per_branch`) and no farther
+    /// outside than its neighbours (which are outside too), what a search between those
+    /// neighbours finds within them.
+    fn minima(&self, samples: &[Samples; 8], bound: f64, per_branch: bool) -> Vec<Minimum> {
         let cost = |n: Option<Cand>| n.map_or(f64::INFINITY, |n| n.cost());
         let miss = |n: Option<Cand>| n.map_or(f64::INFINITY, |n| n.outside);
         let mut out = Vec::new();
         let mut dips = Vec::new();
-        for b in 0..8 {
-            for (i, (r, row)) in rows.iter().enumerate() {
-                let Some(c) = row[b] else { continue };
-                let (prev, next) = (i.checked_sub(1).and_then(|j| at(j, b)), at(i + 1, b));
+        for list in samples {
+            for (i, &(r, c)) in list.iter().enumerate() {
+                let Some(c) = c else { continue };
+                let prev = i.checked_sub(1).and_then(|j| list[j].1);
+                let next = list.get(i + 1).and_then(|s| s.1);
                 let bracket = (
-                    rows[i.saturating_sub(1)].0,
-                    rows[(i + 1).min(rows.len() - 1)].0,
+                    list[i.saturating_sub(1)].0,
+                    list[(i + 1).min(list.len() - 1)].0,
                 );
                 if c.outside == 0.0 && c.cost() <= cost(prev) && c.cost() <= cost(next) {
-                    out.push(Minimum { c, r: *r, bracket });
+                    out.push(Minimum { c, r, bracket });
                 } else if (r - self.r0).abs() <= GRID_STEP
                     && c.outside > 0.0
                     && c.outside <= miss(prev).min(miss(next))
@@ -260,12 +296,18 @@ impl<'a> RollGrid<'a> {
                 }
             }
         }
-        let best = out.iter().fold(bound, |m, x| m.min(x.c.d2));
-        out.extend(
-            dips.into_iter()
-                .filter(|(c, _)| c.d2 < best)
-                .filter_map(|(c, bracket)| self.probe(c.branch, bracket)),
-        );
+        // Closer than every minimum (of its own branch, for `per_branch`).
+        let best = |b: usize| {
+            out.iter()
+                .filter(|m| !per_branch || m.c.branch == b)
+                .fold(bound, |d, m| d.min(m.c.d2))
+        };
+        let found: Vec<Minimum> = dips
+            .into_iter()
+            .filter(|(c, _)| c.d2 < best(c.branch))
+            .filter_map(|(c, bracket)| self.probe(c.branch, bracket))
+            .collect();
+        out.extend(found);
         out.sort_by(|x, y| x.c.d2.total_cmp(&y.c.d2));
         out
     }
@@ -371,9 +413,9 @@ impl<'a> RollGrid<'a> {
     /// beat the best refined one (at most [`MAX_REFINED`]). `bound`: a squared distance already
     /// achieved (by the other parametrisation).
     pub fn closest(&self, bound: f64) -> Vec<Cand> {
-        let rows = self.grid(Some(bound));
+        let samples = self.samples(Some(bound), false);
         let mut found: Vec<Cand> = Vec::new();
-        for m in self.minima(&rows, bound) {
+        for m in self.minima(&samples, bound, false) {
             let best = found.iter().fold(bound, |b, c| b.min(c.d2)).sqrt();
             if found.len() >= MAX_REFINED || m.c.d2.sqrt() > best + REFINE_SLACK {
                 break;
@@ -384,15 +426,24 @@ impl<'a> RollGrid<'a> {
         found
     }
 
-    /// The closest configuration found on each branch: its closest sampled minimum refined,
-    /// over the whole range of the held joint.
+    /// The closest configuration found on each branch, over the whole range of the held joint:
+    /// its two closest sampled minima refined, the closer kept, and the other too where it is
+    /// as close (to [`TIE`] rad; e.g. the mirror images of a symmetric pose).
     pub fn per_branch(&self) -> Vec<Cand> {
-        let mut seen = [false; 8];
-        self.minima(&self.grid(None), f64::INFINITY)
-            .iter()
-            .filter(|m| !std::mem::replace(&mut seen[m.c.branch], true))
+        let minima = self.minima(&self.samples(None, true), f64::INFINITY, true);
+        let mut found: Vec<Cand> = (0..8)
+            .flat_map(|b| minima.iter().filter(move |m| m.c.branch == b).take(2))
             .flat_map(|m| self.refine(m, true))
-            .collect()
+            .collect();
+        found.sort_by(|x, y| x.d2.total_cmp(&y.d2));
+        let mut best = [f64::INFINITY; 8];
+        found.retain(|c| {
+            let d = c.d2.sqrt();
+            let keep = d <= best[c.branch] + TIE;
+            best[c.branch] = best[c.branch].min(d);
+            keep
+        });
+        found
     }
 
     /// `c` polished (the held joint fixed) and checked: residuals within [`POSE_TOLERANCE`] and
