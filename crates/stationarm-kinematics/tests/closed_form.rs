@@ -1,6 +1,7 @@
 //! Closed-form IK (`stationarm_kinematics::closed_form`): structure detection, the branches at
 //! a held roll, the redundant seven-joint solve against the numeric solver, continuity along a
-//! Cartesian line, the success rate on 10,000 random poses, and (ignored) timings.
+//! Cartesian line, the success rate on 10,000 random poses, and (ignored) the comparison with the
+//! numeric solver at length. Timings are the bench's (`cargo run --release --bin bench`).
 
 // Test code unwraps: a panic is a failing test with its message.
 #![allow(clippy::unwrap_used)]
@@ -295,12 +296,11 @@ fn branches_are_distinct_verified_and_sorted() {
 fn the_branches_of_a_symmetric_pose_include_both_mirror_images() {
     let chain = fixtures::stationarm();
     let ur = RedundantUr::detect(&chain).unwrap();
-    let home = [30.0, 100.0, 50.0].map(f64::to_radians);
-    let home = [0.0, 0.0, home[0], home[1], home[2], 0.0, 0.0];
+    let [a, b, c] = [30.0, 100.0, 50.0].map(f64::to_radians); // the model's `home`
+    let home = [0.0, 0.0, a, b, c, 0.0, 0.0];
     let all = ur.branches(&chain, &Isometry3::translation(-0.3, 0.0, 0.005), &home);
     let d0 = dist(&all[0], &home);
-    let pi = std::f64::consts::PI;
-    for roll in [-pi, pi] {
+    for roll in [-TAU / 2.0, TAU / 2.0] {
         assert!(
             all.iter()
                 .any(|q| (q[0] - roll).abs() < 1e-2 && (dist(q, &home) - d0).abs() < 1e-6),
@@ -308,8 +308,9 @@ fn the_branches_of_a_symmetric_pose_include_both_mirror_images() {
         );
     }
     let pitch_limit = chain.limits()[2].0;
+    let at_limit = all.iter().any(|q| (q[2] - pitch_limit).abs() < 1e-2);
     assert!(
-        all.iter().any(|q| (q[2] - pitch_limit).abs() < 1e-2),
+        at_limit,
         "no branch with the shoulder pitch at its limit: {all:?}"
     );
 }
@@ -391,52 +392,6 @@ fn refuses_bad_inputs_and_unreachable_targets() {
     assert!(ur.solve(&chain, &far, &[0.0; 7]).is_none());
     assert!(ur.branches(&chain, &far, &[0.0; 7]).is_empty());
     assert!(ur.solve_at(&chain, &far, 0.0).is_empty());
-}
-
-/// Median and 95th percentile, µs.
-fn percentiles(mut t: Vec<f64>) -> (f64, f64) {
-    t.sort_by(f64::total_cmp);
-    (t[t.len() / 2], t[t.len() * 95 / 100])
-}
-
-/// Timings, release build: `cargo test --release -p stationarm-kinematics --test closed_form
-/// timing -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn timing() {
-    let chain = fixtures::stationarm();
-    let ur = RedundantUr::detect(&chain).unwrap();
-    let numeric = numeric_only();
-    let mut rng = rng(18);
-    for (label, from_near) in [("random starts", false), ("nearby starts (0.03 rad)", true)] {
-        let (mut t_cf, mut t_num) = (Vec::new(), Vec::new());
-        for k in 0..2000 {
-            let q_true = random_q(&chain, &mut rng);
-            let target = chain.fk(&q_true).unwrap();
-            let q_start = if from_near {
-                near(&chain, &q_true, 0.03, &mut rng)
-            } else {
-                random_q(&chain, &mut rng)
-            };
-            // Best of three runs of the same solve: robust to a loaded machine.
-            let mut best = f64::INFINITY;
-            for _ in 0..3 {
-                let t0 = std::time::Instant::now();
-                let q = ur.solve(&chain, &target, &q_start);
-                best = best.min(t0.elapsed().as_secs_f64() * 1e6);
-                assert!(q.is_some());
-            }
-            t_cf.push(best);
-            if k % 5 == 0 {
-                let t0 = std::time::Instant::now();
-                let s = numeric.solve(&chain, &target, &q_start);
-                t_num.push(t0.elapsed().as_secs_f64() * 1e6);
-                assert!(s.is_ok());
-            }
-        }
-        let ((m, p), (nm, np)) = (percentiles(t_cf), percentiles(t_num));
-        println!("{label}: closed form median {m:.1} µs, p95 {p:.1} µs; numeric median {nm:.0} µs, p95 {np:.0} µs");
-    }
 }
 
 /// The comparison with the numeric solver on many more poses, both feet, release build:
