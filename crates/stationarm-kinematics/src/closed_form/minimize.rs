@@ -1,7 +1,6 @@
-//! One-dimensional minimisation and root finding without derivatives, after R. P. Brent,
-//! *Algorithms for Minimization without Derivatives*, 1973: `localmin` (ch. 5, golden-section
-//! search with parabolic interpolation), adapted to objectives that are `+∞` where infeasible,
-//! and `zero` (ch. 4, bisection with inverse quadratic interpolation).
+//! One-dimensional minimisation without derivatives: R. P. Brent's `localmin` (*Algorithms for
+//! Minimization without Derivatives*, 1973, ch. 5: golden-section search with parabolic
+//! interpolation), adapted to objectives that are `+∞` where infeasible.
 
 /// `1 − 1/φ`, the golden-section fraction.
 const GOLDEN: f64 = 0.381_966_011_250_105_1;
@@ -29,22 +28,12 @@ pub(crate) fn brent(
         }
         let mut parabolic = false;
         if e.abs() > tol1 && fx.is_finite() && fw.is_finite() && fv.is_finite() {
-            // Parabola through (x, fx), (w, fw), (v, fv); accept its vertex when it lies inside
-            // the bracket and the step shrinks (Brent's safeguards).
-            let r = (x - w) * (fx - fv);
-            let mut q = (x - v) * (fx - fw);
-            let mut p = (x - v) * q - (x - w) * r;
-            q = 2.0 * (q - r);
-            if q > 0.0 {
-                p = -p;
-            }
-            q = q.abs();
-            let e_prev = e;
-            if p.abs() < (0.5 * q * e_prev).abs() && p > q * (a - x) && p < q * (b - x) {
-                e = d;
-                d = p / q;
-                let u = x + d;
-                if u - a < tol2 || b - u < tol2 {
+            // Accept the parabola's vertex when it lies inside the bracket and the step shrinks
+            // (Brent's safeguards).
+            let (p, q) = parabola((x, fx), (w, fw), (v, fv));
+            if p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                (e, d) = (d, p / q);
+                if x + d - a < tol2 || b - (x + d) < tol2 {
                     d = tol1.copysign(xm - x);
                 }
                 parabolic = true;
@@ -61,18 +50,10 @@ pub(crate) fn brent(
         };
         let fu = f(u);
         if fu <= fx {
-            if u >= x {
-                a = x;
-            } else {
-                b = x;
-            }
+            (a, b) = if u >= x { (x, b) } else { (a, x) };
             (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
         } else {
-            if u < x {
-                a = u;
-            } else {
-                b = u;
-            }
+            (a, b) = if u < x { (u, b) } else { (a, u) };
             if fu <= fw || w == x {
                 (v, fv, w, fw) = (w, fw, u, fu);
             } else if fu <= fv || v == x || v == w {
@@ -83,66 +64,18 @@ pub(crate) fn brent(
     (x, fx)
 }
 
-/// A root of `f` between `a` and `b`, where `f(a) = fa` and `f(b) = fb` have opposite signs
-/// (or one is zero), to an absolute tolerance `tol`; at most `max_evals` evaluations. Returns
-/// the last iterate (within `tol` of the root once converged).
-pub(crate) fn zero(
-    f: &mut impl FnMut(f64) -> f64,
-    (mut a, mut fa): (f64, f64),
-    (mut b, mut fb): (f64, f64),
-    tol: f64,
-    max_evals: usize,
-) -> f64 {
-    let (mut c, mut fc) = (a, fa);
-    let (mut d, mut e) = (b - a, b - a);
-    for _ in 0..max_evals {
-        if (fb > 0.0) == (fc > 0.0) {
-            (c, fc) = (a, fa);
-            d = b - a;
-            e = d;
-        }
-        if fc.abs() < fb.abs() {
-            (a, fa, b, fb, c, fc) = (b, fb, c, fc, b, fb);
-        }
-        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
-        let xm = 0.5 * (c - b);
-        if xm.abs() <= tol1 || fb == 0.0 {
-            break;
-        }
-        if e.abs() >= tol1 && fa.abs() > fb.abs() {
-            // Secant (a == c) or inverse quadratic interpolation, accepted when it stays well
-            // inside the bracket and shrinks fast enough.
-            let s = fb / fa;
-            let (mut p, mut q) = if a == c {
-                (2.0 * xm * s, 1.0 - s)
-            } else {
-                let (qq, r) = (fa / fc, fb / fc);
-                (
-                    s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0)),
-                    (qq - 1.0) * (r - 1.0) * (s - 1.0),
-                )
-            };
-            if p > 0.0 {
-                q = -q;
-            } else {
-                p = -p;
-            }
-            if 2.0 * p < (3.0 * xm * q - (tol1 * q).abs()).min((e * q).abs()) {
-                e = d;
-                d = p / q;
-            } else {
-                d = xm;
-                e = d;
-            }
-        } else {
-            d = xm;
-            e = d;
-        }
-        (a, fa) = (b, fb);
-        b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
-        fb = f(b);
+/// The step from `x` to the vertex of the parabola through three points, as `p / q` with
+/// `q ≥ 0`.
+fn parabola((x, fx): (f64, f64), (w, fw): (f64, f64), (v, fv): (f64, f64)) -> (f64, f64) {
+    let r = (x - w) * (fx - fv);
+    let q = (x - v) * (fx - fw);
+    let p = (x - v) * q - (x - w) * r;
+    let q = 2.0 * (q - r);
+    if q > 0.0 {
+        (-p, q)
+    } else {
+        (p, -q)
     }
-    b
 }
 
 #[cfg(test)]
@@ -166,18 +99,5 @@ mod tests {
         let g0 = g(-0.5);
         let (x, _) = brent(&mut g, (-1.0, 2.0), (-0.5, g0), 1e-10, 200);
         assert!((x - 0.1).abs() < 1e-8, "{x}");
-    }
-
-    #[test]
-    fn zero_finds_a_root_in_few_evaluations() {
-        let mut evals = 0;
-        let mut f = |x: f64| {
-            evals += 1;
-            x.powi(3) - 2.0 * x - 5.0
-        };
-        let (fa, fb) = (f(2.0), f(3.0));
-        let x = zero(&mut f, (2.0, fa), (3.0, fb), 1e-12, 100);
-        assert!((x - 2.094_551_481_542_327).abs() < 1e-11, "{x}");
-        assert!(evals < 15, "{evals}");
     }
 }

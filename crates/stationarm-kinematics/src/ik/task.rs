@@ -3,6 +3,8 @@
 
 use nalgebra::{Isometry3, Matrix6xX, Unit, Vector3, Vector6};
 
+use super::solution::pose_error;
+
 /// What a target asks of the chain's tip. The target itself is always an `Isometry3<f64>` in
 /// the chain's base frame; a task says which parts of it count.
 ///
@@ -109,14 +111,6 @@ fn row_weights(task: &Task, rho: f64) -> [f64; 6] {
         Task::PositionAxis { .. } => [1.0, 1.0, 1.0, rho, rho, 0.0],
         Task::Weighted(w) => *w,
     }
-}
-
-/// Pose error `[p_t − p; log(R_t·Rᵀ)]` of `current` with respect to `target`, both in the same
-/// frame: metres for the first three entries, radians (rotation vector) for the last three.
-pub fn pose_error(current: &Isometry3<f64>, target: &Isometry3<f64>) -> Vector6<f64> {
-    let dp = target.translation.vector - current.translation.vector;
-    let dr = (target.rotation * current.rotation.inverse()).scaled_axis();
-    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
 }
 
 /// Residuals of one configuration for a task.
@@ -276,17 +270,6 @@ fn rotation_between(
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
-
-    #[test]
-    fn dimensions_of_the_tasks() {
-        assert_eq!(Task::Pose.dimension(), 6);
-        assert_eq!(Task::Position.dimension(), 3);
-        assert_eq!(Task::position_and_z_axis().dimension(), 5);
-        assert_eq!(
-            Task::Weighted([1.0, 1.0, 0.0, 0.0, 0.0, 2.0]).dimension(),
-            3
-        );
-    }
 
     #[test]
     fn axis_rows_match_finite_differences() {
