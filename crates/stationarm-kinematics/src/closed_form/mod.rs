@@ -21,6 +21,7 @@
 //! remains the fallback for every chain that is not detected. Residuals, tolerances and joint
 //! limits are measured as the numeric solver measures them (`ik/solution.rs`).
 
+mod closest;
 mod family;
 mod frame;
 mod geom;

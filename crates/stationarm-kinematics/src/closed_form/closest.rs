@@ -1,0 +1,85 @@
+//! The solves of [`RedundantUr`]: the configuration closest to the current one, and the
+//! closest point of every branch, each found by the grid search over the redundant joint
+//! (`roll_grid.rs`) in the parametrisation suited to the configuration first.
+
+use nalgebra::Isometry3;
+
+use super::redundant::{RedundantUr, Q7};
+use super::roll_grid::RollGrid;
+use crate::chain::Chain;
+use crate::ik::solution::{distance, DISTINCT};
+
+/// An answer closer than this (rad) to the current configuration and at least [`CLEARANCE`]
+/// (`1 − |cos|` of the angle between wrist roll and parallel triple) from both
+/// parametrisations' wrist singularities is taken without asking the second one.
+const CONFIDENT: f64 = 0.2;
+const CLEARANCE: f64 = 0.05;
+
+impl RedundantUr {
+    /// A configuration reaching `target` (tip pose in the chain's base frame) within the joint
+    /// limits, as close (Euclidean, radians) to `q_current` as the grid search over the
+    /// redundant joint finds (`roll_grid.rs`: the closest point of the self-motion manifold
+    /// unless that lies in a stretch narrower than the grid), with residuals at most
+    /// [`POSE_TOLERANCE`]. `q_current` is first brought within limits as the numeric solver
+    /// does. `None` when the target is not reached, or `q_current` has the wrong length or is
+    /// not finite. `chain` must be the chain this was detected from.
+    pub fn solve(
+        &self,
+        chain: &Chain,
+        target: &Isometry3<f64>,
+        q_current: &[f64],
+    ) -> Option<Vec<f64>> {
+        // The parametrisation suited to the current configuration first, then the other one
+        // (where the first is ill-conditioned, near its singularities, the other is not),
+        // within the distance found: cheap when the answer is near `q_current`.
+        let q_ref = self.reference(chain, target, q_current)?;
+        let mut best: Option<(f64, Q7)> = None;
+        for which in self.search_order(chain, &q_ref) {
+            // A nearby answer well clear of both parametrisations' singularities needs no
+            // second opinion.
+            let clear = |q: &Q7| self.clearances(chain, q).iter().all(|&c| c > CLEARANCE);
+            if best.is_some_and(|(d2, q)| d2 < CONFIDENT * CONFIDENT && clear(&q)) {
+                break;
+            }
+            let bound = best.map_or(f64::INFINITY, |b| b.0);
+            let grid = RollGrid::new(self, chain, target, &q_ref, which);
+            let found = grid.closest(bound);
+            if let Some((d2, q)) = found.iter().find_map(|c| grid.verified(c)) {
+                if d2 < bound {
+                    best = Some((d2, q));
+                }
+            }
+        }
+        best.map(|(_, q)| q.to_vec())
+    }
+
+    /// The closest configuration found on every branch: for each parametrisation and each of
+    /// its closed-form branches, the point of that branch the grid search finds nearest
+    /// `q_current` over the whole range of the redundant joint (within limits, verified; two
+    /// where they are equally close, as the mirror images of a symmetric pose are); distinct
+    /// ones only (closer than 1e-3 rad counts as the same), closest first. For a planner
+    /// comparing branches; it costs a few times a [`RedundantUr::solve`].
+    pub fn branches(
+        &self,
+        chain: &Chain,
+        target: &Isometry3<f64>,
+        q_current: &[f64],
+    ) -> Vec<Vec<f64>> {
+        let Some(q_ref) = self.reference(chain, target, q_current) else {
+            return Vec::new();
+        };
+        let mut all: Vec<(f64, Q7)> = Vec::new();
+        for which in self.search_order(chain, &q_ref) {
+            let grid = RollGrid::new(self, chain, target, &q_ref, which);
+            all.extend(grid.per_branch().iter().filter_map(|c| grid.verified(c)));
+        }
+        all.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut out: Vec<Vec<f64>> = Vec::new();
+        for (_, q) in all {
+            if out.iter().all(|o| distance(o, &q) > DISTINCT) {
+                out.push(q.to_vec());
+            }
+        }
+        out
+    }
+}
