@@ -224,6 +224,10 @@ fn skeleton(walk: &WalkContext<'_>, sim: &Sim, planning_time_s: f64) -> WalkRepo
             feet: [arm.feet_names().a.clone(), arm.feet_names().b.clone()],
             reach_m: arm.chain(crate::model::Foot::A).reach_bound(),
             planner: planner.name().to_string(),
+            ik: crate::model::Foot::BOTH.map(|f| {
+                let task = arm.task().ik_task();
+                walk.ctx.solver.method_task(arm.chain(f), task).to_string()
+            }),
         },
         sockets: (0..sim.sockets().len())
             .map(|s| {

@@ -28,6 +28,11 @@ pub struct ArmReport {
     pub reach_m: f64,
     /// The planner that planned the steps.
     pub planner: String,
+    /// The inverse kinematics of the arm's docking targets with foot A and with foot B as the
+    /// base: `closed form` (the layout's closed form, the numeric solver as its fallback) or
+    /// `numeric` (the numeric solver alone). Empty in a report written before it was recorded.
+    #[serde(default)]
+    pub ik: [String; 2],
 }
 
 /// One step as measured.

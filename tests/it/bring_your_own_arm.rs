@@ -267,3 +267,27 @@ fn an_arm_asked_for_position_and_tool_axis_only_walks_and_latches() {
     assert!(step.latched, "{step:?}");
     assert!(step.landing_position_error_mm < 0.5, "{step:?}");
 }
+
+#[test]
+fn the_report_names_the_inverse_kinematics_each_foot_used() {
+    // The shipped arm is the layout the closed form knows, from either foot; with the closed
+    // form switched off, both feet solve numerically, and the report says so.
+    let mut cfg = WalkConfig::new(support::model_path());
+    cfg.goal = Goal::Route(vec!["s1".into()]);
+    let closed = run_walk(&cfg).unwrap();
+    assert_eq!(
+        closed.arm.ik,
+        ["closed form".to_string(), "closed form".to_string()]
+    );
+    cfg.ik.closed_form = false;
+    let numeric = run_walk(&cfg).unwrap();
+    assert_eq!(
+        numeric.arm.ik,
+        ["numeric".to_string(), "numeric".to_string()]
+    );
+    assert!(
+        numeric.steps.iter().all(|s| s.latched),
+        "{:?}",
+        numeric.steps
+    );
+}

@@ -25,6 +25,7 @@ mod frames_pipeline;
 mod frames_show_the_arm;
 mod ik_roundtrip;
 mod landing_within_tolerance;
+mod module_layers_hold;
 mod one_foot_always_latched;
 mod one_run_per_folder;
 mod planner_never_panics;

@@ -174,6 +174,10 @@ pub fn walk(args: WalkArgs) -> Result<()> {
 /// The outcome and, of the files the report names, those that are there.
 fn print_report(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> Result<()> {
     table::steps(r)?;
+    let [a, b] = &r.arm.ik;
+    if !a.is_empty() {
+        say!("inverse kinematics: {a} from foot A, {b} from foot B")?;
+    }
     let Some(dir) = dir else { return Ok(()) };
     let out = dir.display();
     let there = |rel: &str| dir.join(rel).is_file();

@@ -217,6 +217,11 @@ fn arm(r: &WalkReport) -> Markup {
         ),
         ("Planner", html! { code { (a.planner) } }),
     ];
+    let ik = (!a.ik[0].is_empty()).then(|| {
+        let methods = html! { (a.ik[0]) " from foot A, " (a.ik[1]) " from foot B" };
+        ("Inverse kinematics", methods)
+    });
+    let items: Vec<_> = items.into_iter().chain(ik).collect();
     facts("facts", &items)
 }
 
