@@ -23,7 +23,7 @@ pub const MAX_ANGLE_DEG: f64 = 80.0;
 
 /// Checks both feet's sites on foot A's `chain` at `home` (model order).
 pub fn check(chain: &Chain, home: &[f64], feet: &FeetNames) -> Result<(), ModelError> {
-    let frames = chain.frames(home)?;
+    let frames = chain.joint_poses(home)?;
     let (anchors, tip) = frames.split_at(chain.dof());
     let tip = tip[0];
     let joint = |i: usize| format!("joint `{}`", chain.joints()[i].name);

@@ -162,12 +162,12 @@ impl Chain {
 
     /// Poses of every joint frame (before its rotation) and of the tip, in the base frame.
     /// Element `i` is the frame in which joint `i`'s axis is expressed; the last is the tip.
-    pub fn frames(&self, q: &[f64]) -> Result<Vec<Isometry3<f64>>, ChainError> {
+    pub fn joint_poses(&self, q: &[f64]) -> Result<Vec<Isometry3<f64>>, ChainError> {
         self.check_len(q)?;
-        Ok(self.frames_unchecked(q))
+        Ok(self.joint_poses_unchecked(q))
     }
 
-    pub(crate) fn frames_unchecked(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
+    pub(crate) fn joint_poses_unchecked(&self, q: &[f64]) -> Vec<Isometry3<f64>> {
         let mut out = Vec::with_capacity(self.dof() + 1);
         let mut t = self.base;
         for (j, &qi) in self.joints.iter().zip(q) {
@@ -187,7 +187,7 @@ impl Chain {
     }
 
     pub(crate) fn jacobian_unchecked(&self, q: &[f64]) -> (Isometry3<f64>, Matrix6xX<f64>) {
-        let frames = self.frames_unchecked(q);
+        let frames = self.joint_poses_unchecked(q);
         let tip = frames[frames.len() - 1];
         let p_tip = tip.translation.vector;
         let mut jac = Matrix6xX::zeros(self.dof());
@@ -257,7 +257,7 @@ impl Chain {
         q: &[f64],
     ) -> Result<Vec<Point3<f64>>, ChainError> {
         Ok(self
-            .frames(q)?
+            .joint_poses(q)?
             .iter()
             .map(|f| world_from_base * Point3::from(f.translation.vector))
             .collect())
@@ -377,7 +377,7 @@ mod tests {
             got: 3,
         };
         assert_eq!(chain.fk(&[0.0; 3]).unwrap_err(), want);
-        assert_eq!(chain.frames(&[0.0; 3]).unwrap_err(), want);
+        assert_eq!(chain.joint_poses(&[0.0; 3]).unwrap_err(), want);
         assert_eq!(chain.jacobian(&[0.0; 3]).unwrap_err(), want);
     }
 }

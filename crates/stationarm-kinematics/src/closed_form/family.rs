@@ -9,7 +9,7 @@
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
-use super::frame::Frame;
+use super::rigid::Rigid;
 
 /// `H(r) = H₀ + cos r·H_c + sin r·H_s` (module documentation).
 #[derive(Debug, Clone, Copy)]
@@ -23,7 +23,7 @@ impl Family {
     /// fixed transforms and one turn by `±r` about a fixed line).
     pub fn new(h: impl Fn(f64) -> Isometry3<f64>) -> Family {
         let [f0, f1, f2] = [0.0, std::f64::consts::FRAC_PI_2, std::f64::consts::PI]
-            .map(|r| Frame::from_isometry(&h(r)));
+            .map(|r| Rigid::from_isometry(&h(r)));
         // r = 0: H₀ + H_c; r = π/2: H₀ + H_s; r = π: H₀ − H_c.
         let r0 = (f0.r + f2.r) * 0.5;
         let t0 = (f0.t + f2.t) * 0.5;
@@ -35,9 +35,9 @@ impl Family {
 
     /// `H(r)`.
     #[inline]
-    pub fn at(&self, r: f64) -> Frame {
+    pub fn at(&self, r: f64) -> Rigid {
         let (s, c) = r.sin_cos();
-        Frame {
+        Rigid {
             r: self.r[0] + self.r[1] * c + self.r[2] * s,
             t: self.t[0] + self.t[1] * c + self.t[2] * s,
         }

@@ -28,7 +28,7 @@ const MIN_LINK: f64 = 1e-6;
 /// Each joint's axis line at `q = 0`, in the chain's base frame.
 pub(crate) fn axis_lines(chain: &Chain) -> Vec<Line> {
     let frames = chain
-        .frames(&vec![0.0; chain.dof()])
+        .joint_poses(&vec![0.0; chain.dof()])
         .expect("a zero vector of the chain's length");
     chain
         .joints()

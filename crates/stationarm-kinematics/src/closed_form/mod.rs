@@ -23,12 +23,12 @@
 
 mod closest;
 mod family;
-mod frame;
 mod geom;
 mod layout;
 mod minimize;
 mod polish;
 mod redundant;
+mod rigid;
 mod roll_grid;
 mod ur;
 

@@ -82,7 +82,7 @@ impl RedundantUr {
     /// How far each parametrisation is from its wrist singularity at `q` (its wrist roll
     /// parallel to its parallel triple): `1 − |w_roll · w_u|`.
     pub(super) fn clearances(&self, chain: &Chain, q: &Q7) -> Vec<f64> {
-        let frames = chain.frames_unchecked(q);
+        let frames = chain.joint_poses_unchecked(q);
         let axis = |i: usize| frames[i].rotation * chain.joints()[i].axis.into_inner();
         let clearance = |p: &Param| 1.0 - axis(p.roll_joint).dot(&axis(p.u_joint)).abs();
         self.params.iter().map(clearance).collect()

@@ -31,8 +31,8 @@
 
 use nalgebra::{Isometry3, Vector2, Vector3};
 
-use super::frame::Frame;
 use super::geom::{atan2, rotate, trig_roots, wrap_pi, Cs, Line};
+use super::rigid::Rigid;
 
 /// Six joint values, radians, in the order of the chain they belong to.
 pub(crate) type Q6 = [f64; 6];
@@ -118,7 +118,7 @@ impl UrCore {
     }
 
     /// All branches for `h = T·T(0)⁻¹` (only branch `only` when given), canonical order.
-    pub(crate) fn solve(&self, h: &Frame, only: Option<usize>) -> Branches {
+    pub(crate) fn solve(&self, h: &Rigid, only: Option<usize>) -> Branches {
         let mut out = [None; 8];
         let want = |label: usize, shift: u32| only.is_none_or(|o| o >> shift == label);
         // Step 1: shoulder q0 from the wrist centre's u-offset.
@@ -140,7 +140,7 @@ impl UrCore {
     /// the solve's request, as [`UrCore::solve`] takes it.
     fn solve_wrist(
         &self,
-        (h, only): (&Frame, Option<usize>),
+        (h, only): (&Rigid, Option<usize>),
         i0: usize,
         (cs0, q0): (Cs, f64),
         rw5: &Vector3<f64>,
@@ -173,7 +173,7 @@ impl UrCore {
     /// the solve's request, as [`UrCore::solve`] takes it.
     fn solve_planar(
         &self,
-        (h, only): (&Frame, Option<usize>),
+        (h, only): (&Rigid, Option<usize>),
         [cs0, cs4, cs5]: [Cs; 3],
         [q0, q4, q5]: [f64; 3],
         label: usize,
@@ -223,7 +223,7 @@ impl Oriented {
     /// All branches for `h = e^{ξ₀q₀}⋯e^{ξ₅q₅}` (lines in chain order), joint values in chain
     /// order.
     pub(crate) fn solve(&self, h: &Isometry3<f64>, only: Option<usize>) -> Branches {
-        self.solve_canonical(&Frame::from_isometry(&self.canonical(h)), only)
+        self.solve_canonical(&Rigid::from_isometry(&self.canonical(h)), only)
     }
 
     /// What the core solves for `h`: `h` itself, or `h⁻¹` when flipped
@@ -237,7 +237,7 @@ impl Oriented {
     }
 
     /// [`Oriented::solve`] for `hc`, the pose [`Oriented::canonical`] gives.
-    pub(crate) fn solve_canonical(&self, hc: &Frame, only: Option<usize>) -> Branches {
+    pub(crate) fn solve_canonical(&self, hc: &Rigid, only: Option<usize>) -> Branches {
         let mut out = self.core.solve(hc, only);
         if self.flipped {
             for q in out.iter_mut().flatten() {

@@ -6,17 +6,17 @@ use nalgebra::{Isometry3, Matrix3, Vector3};
 
 /// `x ↦ R x + t`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Frame {
+pub(crate) struct Rigid {
     /// Rotation.
     pub r: Matrix3<f64>,
     /// Translation.
     pub t: Vector3<f64>,
 }
 
-impl Frame {
+impl Rigid {
     /// The same transform as `iso`.
-    pub fn from_isometry(iso: &Isometry3<f64>) -> Frame {
-        Frame {
+    pub fn from_isometry(iso: &Isometry3<f64>) -> Rigid {
+        Rigid {
             r: *iso.rotation.to_rotation_matrix().matrix(),
             t: iso.translation.vector,
         }
@@ -52,7 +52,7 @@ mod tests {
             Vector3::new(0.1, -0.4, 0.3).into(),
             UnitQuaternion::from_euler_angles(0.3, -1.1, 2.0),
         );
-        let f = Frame::from_isometry(&iso);
+        let f = Rigid::from_isometry(&iso);
         let x = Vector3::new(0.7, 0.2, -0.5);
         assert!(f
             .apply(&x)
