@@ -17,12 +17,12 @@ const CLEARANCE: f64 = 0.05;
 
 impl RedundantUr {
     /// A configuration reaching `target` (tip pose in the chain's base frame) within the joint
-    /// limits, as close (Euclidean, radians) to `q_current` as the grid search over the
-    /// redundant joint finds (`roll_grid.rs`: the closest point of the self-motion manifold
-    /// unless that lies in a stretch narrower than the grid), with residuals at most
-    /// [`POSE_TOLERANCE`]. `q_current` is first brought within limits as the numeric solver
-    /// does. `None` when the target is not reached, or `q_current` has the wrong length or is
-    /// not finite. `chain` must be the chain this was detected from.
+    /// limits, as close (Euclidean, radians) to `q_current` as the grid search over the redundant
+    /// joint finds (`roll_grid.rs`: the closest point of the self-motion manifold unless that lies
+    /// in a stretch narrower than the grid), with residuals at most
+    /// [`POSE_TOLERANCE`](crate::POSE_TOLERANCE). `q_current` is first brought within limits as the
+    /// numeric solver does. `None` when the target is not reached, or `q_current` has the wrong
+    /// length or is not finite. `chain` must be the chain this was detected from.
     pub fn solve(
         &self,
         chain: &Chain,
