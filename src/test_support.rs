@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use crate::config::WalkConfig;
-use crate::sim::Sim;
+use crate::sim::{Perturbation, Sim};
 use crate::sweep::RunRecord;
 
 /// Path of the shipped model.
@@ -17,6 +17,17 @@ pub fn shipped() -> Sim {
 /// The shipped model's MJCF text (for tests that edit it).
 pub fn shipped_xml() -> String {
     std::fs::read_to_string(SHIPPED_MODEL).unwrap()
+}
+
+/// A perturbation with every kind of error (sockets, encoders, servo gains), seeded.
+pub fn perturbation() -> Perturbation {
+    Perturbation {
+        seed: 9,
+        socket_position: 0.003,
+        socket_angle: 0.03,
+        joint_offset: 0.01,
+        gain_error: 0.1,
+    }
 }
 
 /// The default walk's configuration on the shipped model.

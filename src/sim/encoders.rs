@@ -73,18 +73,8 @@ impl Sim {
 #[cfg(test)]
 mod tests {
     use crate::model::{Foot, ModelJoints};
-    use crate::sim::{Perturbation, Sim};
-    use crate::test_support::shipped_xml;
-
-    fn perturbation() -> Perturbation {
-        Perturbation {
-            seed: 9,
-            socket_position: 0.003,
-            socket_angle: 0.03,
-            joint_offset: 0.01,
-            gain_error: 0.1,
-        }
-    }
+    use crate::sim::Sim;
+    use crate::test_support::{perturbation, shipped_xml};
 
     #[test]
     fn the_servos_bring_the_encoder_readings_to_the_command() {

@@ -367,18 +367,8 @@ mod tests {
 
     use super::Sim;
     use crate::model::Foot;
-    use crate::sim::{Perturbation, SimError};
-    use crate::test_support::shipped;
-
-    fn perturbation() -> Perturbation {
-        Perturbation {
-            seed: 9,
-            socket_position: 0.003,
-            socket_angle: 0.03,
-            joint_offset: 0.01,
-            gain_error: 0.1,
-        }
-    }
+    use crate::sim::SimError;
+    use crate::test_support::{perturbation, shipped};
 
     fn servo_gains(sim: &Sim) -> Vec<(f64, f64)> {
         let m = sim.model();
