@@ -77,6 +77,7 @@ impl StepPlanner for JointSpace {
             q_goal,
             pre_approach_q: ChainJoints::new(q_pre),
             via_height_m: 0.0,
+            transfer_path: Vec::new(),
         })
     }
 }

@@ -98,6 +98,7 @@ ranges! {
     StepBlendAccelerationRadS2 = closed("step.blend_acceleration_rad_s2", 0.01, 100.0, "rad/s²");
     StepSettleS = closed("step.settle_s", 0.0, 60.0, "s");
     StepHoldS = closed("step.hold_s", 0.0, 60.0, "s");
+    PlanningMaxPlans = closed("planning.max_plans", 1.0, 100000.0, "steps");
     PlanningBudgetS = open("planning.budget_s", 0.0, 3600.0, "s");
     SafetyClearanceMm = closed("safety.clearance_mm", 0.0, 100.0, "mm");
     SafetySelfClearanceMm = closed("safety.self_clearance_mm", 0.0, 100.0, "mm");

@@ -205,6 +205,9 @@ fn apply_top(
         (None, None) => walk.goal.clone(),
     };
     let planning = file.planning.clone().unwrap_or_default();
+    if let Some(n) = r.count(RangeKey::PlanningMaxPlans, planning.max_plans)? {
+        walk.planning_max_plans = n;
+    }
     if let Some(b) = r.num(RangeKey::PlanningBudgetS, planning.budget_s)? {
         walk.planning_budget_s = b;
     }

@@ -118,7 +118,9 @@ section!(
 section!(
     /// `[planning]`.
     PlanningSection {
-        /// Wall-clock budget of planning, s.
+        /// Steps planned at most (each a full candidate search): the planning budget, in work.
+        max_plans: usize,
+        /// Wall-clock safety stop of planning, s.
         budget_s: f64,
     }
 );
@@ -249,6 +251,7 @@ impl ScenarioFile {
             }),
             step: Some(StepSection::from_config(cfg)),
             planning: Some(PlanningSection {
+                max_plans: Some(cfg.planning_max_plans),
                 budget_s: Some(cfg.planning_budget_s),
             }),
             safety: Some(SafetySection::from_config(cfg)),

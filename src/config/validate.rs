@@ -63,6 +63,7 @@ pub fn validate(cfg: &WalkConfig) -> Result<(), ConfigError> {
     if let Goal::Route(r) = &cfg.goal {
         list(RangeKey::GoalRoute, r.len())?;
     }
+    num(RangeKey::PlanningMaxPlans, cfg.planning_max_plans as f64)?;
     num(RangeKey::PlanningBudgetS, cfg.planning_budget_s)?;
     let s = &cfg.step;
     num(RangeKey::StepLiftM, s.lift_m)?;

@@ -273,7 +273,10 @@ pub struct WalkConfig {
     pub sockets: Option<Vec<String>>,
     /// Longest route the planner considers, steps.
     pub max_steps: usize,
-    /// Wall-clock time planning may take before it gives up, s.
+    /// Steps planning may plan (each a full candidate search) before it gives up: the budget,
+    /// in work, so the same inputs plan the same route on any machine.
+    pub planning_max_plans: usize,
+    /// Wall-clock safety stop of planning, s: planning cut by it says so.
     pub planning_budget_s: f64,
     /// Step geometry and timing.
     pub step: StepSettings,
@@ -310,7 +313,8 @@ impl WalkConfig {
             goal: Goal::Route(vec!["s1".into(), "s2".into()]),
             sockets: None,
             max_steps: 12,
-            planning_budget_s: 60.0,
+            planning_max_plans: 400,
+            planning_budget_s: 600.0,
             step: StepSettings::default(),
             safety: SafetySettings::default(),
             capture: CaptureSettings::default(),

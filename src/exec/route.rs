@@ -46,7 +46,7 @@ pub fn plan_route(
         None => (0..sim.sockets().len()).collect(),
     };
     let mut forward = |p: &crate::planner::PlanningProgress| progress(&ProgressEvent::Planning(*p));
-    let mut budget = Budget::new(cfg.planning_budget_s, &mut forward);
+    let mut budget = Budget::new(cfg.planning_max_plans, cfg.planning_budget_s, &mut forward);
     let unlimited = MagnetSettings::default();
     let free = StepContext {
         magnet: &unlimited,

@@ -244,6 +244,7 @@ fn step_report(runner: &Runner<'_>, job: &StepJob<'_>, ran: &StepRun<'_>) -> Ste
         min_self_clearance_mm: 1000.0 * watch.self_m,
         unexpected_contacts: watch.contacts.len(),
         via_height_m: step.planned.via_height_m,
+        transfer_segments: step.planned.transfer_path.len().saturating_sub(1),
         replanned,
         correction_mm: docking.correction_mm,
         correction_deg: docking.correction_deg,

@@ -68,8 +68,13 @@ pub struct StepReport {
     pub min_self_clearance_mm: f64,
     /// Distinct pairs of geoms that touched other than a foot on a socket (must be 0).
     pub unexpected_contacts: usize,
-    /// Height of the transfer's via point chosen by the planner, m.
+    /// Height of the transfer's via point chosen by the planner, m (0 for a transfer found in
+    /// joint space).
     pub via_height_m: f64,
+    /// Straight joint-space segments of a transfer found in joint space, where the guide arc
+    /// was blocked (0: the transfer followed the guide arc).
+    #[serde(default)]
+    pub transfer_segments: usize,
     /// Whether the step ran on a plan made from the measured state (`false`: on the nominal
     /// plan made before any motion).
     pub replanned: bool,

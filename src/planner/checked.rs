@@ -64,46 +64,106 @@ pub fn plan_checked(
         stance,
         base_pose,
         target,
-        hint,
+        ..
     } = *request;
     let base_pose = &base_pose;
     let plan_with =
         |sim: &mut Sim, step: &StepSettings| -> Result<(PlannedStep, Clearance, f64), PlanError> {
             let chain = sim.arm().chain(stance.base).clone();
-            let query = StepQuery {
-                chain: &chain,
-                base_pose: *base_pose,
-                q: stance.q.to_chain(stance.base),
-                swing_docked: stance.swing_socket.is_some(),
-                target: sim.nominal_socket_pose(target),
-                step,
-                safety: ctx.safety,
-                solver: ctx.solver,
-                hint,
-            };
+            let target_pose = sim.nominal_socket_pose(target);
+            let query = query_of(request, &chain, target_pose, ctx, step);
             let mut probe = ClearanceProbe::new(sim, stance.base, *base_pose);
             let planned = planner.plan_step(&query, &mut probe)?;
-            verify(&query, &planned, ctx.task)?;
-            let (clearance, travel) = probe.along(&planned, &query.q, ctx.safety.sample_dt_s);
-            check_clearance(&clearance, ctx.safety, &probe)?;
+            let (clearance, travel) = check_planned(&query, &planned, &mut probe, ctx)?;
             Ok((planned, clearance, travel))
         };
     let (planned, clearance, travel, slowdown) =
         fit_to_magnet(sim, ctx, stance, base_pose, plan_with)?;
-    let next = Stance {
+    Ok(CheckedStep {
+        next: landed(stance, target, &planned),
+        planned,
+        clearance,
+        travel,
+        slowdown,
+        target,
+    })
+}
+
+/// The stance after `planned` from `stance` to socket `target` (roles swapped).
+fn landed(stance: &Stance, target: usize, planned: &PlannedStep) -> Stance {
+    Stance {
         base: stance.base.other(),
         base_socket: target,
         swing_socket: Some(stance.base_socket),
         q: planned.q_goal.to_model(stance.base),
-    };
-    Ok(CheckedStep {
-        planned,
-        clearance,
-        travel,
-        next,
-        slowdown,
+    }
+}
+
+/// The query of `request` for the arm's `chain` from its base foot, the target socket's drawn
+/// pose, and the step settings.
+fn query_of<'a>(
+    request: &PlanRequest<'a>,
+    chain: &'a stationarm_kinematics::Chain,
+    target: Isometry3<f64>,
+    ctx: &StepContext<'a>,
+    step: &'a StepSettings,
+) -> StepQuery<'a> {
+    StepQuery {
+        chain,
+        base_pose: request.base_pose,
+        q: request.stance.q.to_chain(request.stance.base),
+        swing_docked: request.stance.swing_socket.is_some(),
         target,
-    })
+        step,
+        safety: ctx.safety,
+        solver: ctx.solver,
+        hint: request.hint,
+    }
+}
+
+/// The executor's checks of `planned` for `query`: the structure, then the clearance along
+/// its path; the smallest clearances and the joint travel.
+fn check_planned(
+    query: &StepQuery<'_>,
+    planned: &PlannedStep,
+    probe: &mut ClearanceProbe<'_>,
+    ctx: &StepContext<'_>,
+) -> Result<(Clearance, f64), PlanError> {
+    verify(query, planned, ctx.task)?;
+    let (clearance, travel) = probe.along(planned, &query.q, ctx.safety.sample_dt_s);
+    check_clearance(&clearance, ctx.safety, probe)?;
+    Ok((clearance, travel))
+}
+
+/// Every step the planner offers for `request` besides its first choice
+/// ([`StepPlanner::plan_alternatives`]), each through the same checks as [`plan_checked`]'s,
+/// those that fail them dropped; not fitted to the magnet (for a route search, whose route is
+/// fitted afterwards).
+pub fn plan_checked_alternatives(
+    planner: &dyn StepPlanner,
+    sim: &mut Sim,
+    ctx: &StepContext<'_>,
+    request: &PlanRequest<'_>,
+) -> Vec<CheckedStep> {
+    let (stance, target) = (request.stance, request.target);
+    let chain = sim.arm().chain(stance.base).clone();
+    let target_pose = sim.nominal_socket_pose(target);
+    let query = query_of(request, &chain, target_pose, ctx, ctx.step);
+    let mut probe = ClearanceProbe::new(sim, stance.base, request.base_pose);
+    let mut out = Vec::new();
+    for planned in planner.plan_alternatives(&query, &mut probe) {
+        if let Ok((clearance, travel)) = check_planned(&query, &planned, &mut probe, ctx) {
+            out.push(CheckedStep {
+                next: landed(stance, target, &planned),
+                planned,
+                clearance,
+                travel,
+                slowdown: 1.0,
+                target,
+            });
+        }
+    }
+    out
 }
 
 fn check_clearance(

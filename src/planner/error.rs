@@ -64,9 +64,28 @@ pub enum PlanError {
         /// What is wrong with it.
         reason: String,
     },
-    /// The planning budget ran out.
+    /// No joint-space path reaches a pre-approach configuration within the search's budget.
     #[error(
-        "planning ran out of its {budget_s} s budget (planning.budget_s) after evaluating {evaluated} step{}",
+        "no collision-free joint-space path to any of {goals} pre-approach configurations \
+         whose approach clears ({segments} segments checked)"
+    )]
+    NoJointSpacePath {
+        /// Pre-approach configurations whose approach clears.
+        goals: usize,
+        /// Segments checked.
+        segments: usize,
+    },
+    /// The planning budget, in work, is spent.
+    #[error("planning spent its budget of {max_plans} step plans (planning.max_plans)")]
+    OutOfWork {
+        /// The budget, steps planned.
+        max_plans: usize,
+    },
+    /// The wall-clock safety stop cut planning short: what it returns then depends on the
+    /// machine's speed.
+    #[error(
+        "planning was cut by time: its {budget_s} s safety stop (planning.budget_s) ran out after \
+         evaluating {evaluated} step{} (raise it, or lower planning.max_plans)",
         if *.evaluated == 1 { "" } else { "s" }
     )]
     OutOfTime {

@@ -8,11 +8,14 @@
 mod checked;
 mod clearance_probe;
 mod error;
+mod joint_space_transfer;
 mod magnet;
 mod planned_step;
 pub mod route_search;
 mod routes;
+mod rrt_connect;
 mod search_planner;
+mod segment_check;
 mod stance;
 mod step_context;
 mod step_geometry;
@@ -28,7 +31,7 @@ pub use routes::{
     plan_explicit, plan_to_goal, Budget, PlannedRoute, PlanningProgress, RouteFailure, RouteGoal,
     StepFailure,
 };
-pub use search_planner::SearchPlanner;
+pub use search_planner::{GuideArcPlanner, SearchPlanner};
 pub use stance::Stance;
 pub use step_context::StepContext;
 pub use step_geometry::{

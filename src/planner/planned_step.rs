@@ -27,6 +27,9 @@ pub struct PlannedStep {
     pub pre_approach_q: ChainJoints,
     /// Height of its transfer's guide arc, m (0 when it has none).
     pub via_height_m: f64,
+    /// The corners of a transfer found in joint space, the lift-off end first and the
+    /// pre-approach configuration last (empty: the transfer follows the guide arc).
+    pub transfer_path: Vec<ChainJoints>,
 }
 
 impl PlannedStep {

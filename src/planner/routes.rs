@@ -1,12 +1,16 @@
 //! Planning a whole walk before the arm moves, on nominal socket poses: an explicit list of
 //! sockets (one checked step each), or the shortest route to a goal socket over the graph of
 //! stances (an edge is a step that plans and passes the checks from the stance its best path
-//! reached). Planning has a wall-clock budget and reports progress.
+//! reached). Both look ahead: a step whose landing leaves the next step unplannable is tried
+//! again with the planner's other landings ([`StepPlanner::plan_alternatives`]), depth first,
+//! before the route is refused. Planning is bounded by work — the steps planned — so the same
+//! inputs give the same route on any machine; a wall-clock limit remains only as a safety stop,
+//! and says so when it cuts planning short. Progress is reported as planning goes.
 
 use std::rc::Rc;
 use std::time::Instant;
 
-use super::checked::{plan_checked, CheckedStep, PlanRequest};
+use super::checked::{plan_checked, plan_checked_alternatives, CheckedStep, PlanRequest};
 use super::route_search::{shortest_route, NoRoute};
 use super::stance::Stance;
 use super::step_context::StepContext;
@@ -25,27 +29,47 @@ pub struct PlanningProgress {
     pub settled: usize,
 }
 
-/// The clock and the progress callback of one planning run.
+/// The work budget, the safety clock and the progress callback of one planning run.
 pub struct Budget<'a> {
     start: Instant,
     budget_s: f64,
+    max_plans: usize,
     evaluated: usize,
+    /// Step plans charged to the budget.
+    charged: usize,
     progress: &'a mut dyn FnMut(&PlanningProgress),
 }
 
 impl<'a> Budget<'a> {
-    /// A budget of `budget_s` seconds from now, reporting to `progress` after each step.
-    pub fn new(budget_s: f64, progress: &'a mut dyn FnMut(&PlanningProgress)) -> Self {
+    /// A budget of `max_plans` step plans, with a safety stop `budget_s` seconds from now,
+    /// reporting to `progress` after each step.
+    pub fn new(
+        max_plans: usize,
+        budget_s: f64,
+        progress: &'a mut dyn FnMut(&PlanningProgress),
+    ) -> Self {
         Self {
             start: Instant::now(),
             budget_s,
+            max_plans,
             evaluated: 0,
+            charged: 0,
             progress,
         }
     }
 
-    /// Fails once the budget is spent.
+    /// Fails once the work is spent, or the safety clock has run out.
     fn check(&self) -> Result<(), PlanError> {
+        if self.charged >= self.max_plans {
+            return Err(PlanError::OutOfWork {
+                max_plans: self.max_plans,
+            });
+        }
+        self.check_clock()
+    }
+
+    /// Fails once the safety clock has run out.
+    fn check_clock(&self) -> Result<(), PlanError> {
         if self.start.elapsed().as_secs_f64() > self.budget_s {
             return Err(PlanError::OutOfTime {
                 budget_s: self.budget_s,
@@ -55,7 +79,14 @@ impl<'a> Budget<'a> {
         Ok(())
     }
 
+    /// One step planned and charged to the budget.
     fn tick(&mut self, settled: usize) {
+        self.charged += 1;
+        self.free_tick(settled);
+    }
+
+    /// One step planned, not charged (an explicit route's first choices).
+    fn free_tick(&mut self, settled: usize) {
         self.evaluated += 1;
         (self.progress)(&PlanningProgress {
             elapsed_s: self.start.elapsed().as_secs_f64(),
@@ -104,7 +135,134 @@ fn plan_nominal(
     plan_checked(planner, sim, ctx, &request)
 }
 
-/// Plans `targets` one after the other from `start`.
+/// The checked steps from `stance` to socket `target` besides the planner's first choice
+/// `first` (its landing excluded), best first.
+fn alternatives(
+    planner: &dyn StepPlanner,
+    sim: &mut Sim,
+    ctx: &StepContext<'_>,
+    (stance, target): (&Stance, usize),
+    first: Option<&Stance>,
+) -> Vec<CheckedStep> {
+    let request = PlanRequest {
+        stance,
+        base_pose: sim.nominal_socket_pose(stance.base_socket),
+        target,
+        hint: None,
+    };
+    let mut all = plan_checked_alternatives(planner, sim, ctx, &request);
+    if let Some(first) = first {
+        all.retain(|s| !same_landing(&s.next, first));
+    }
+    all
+}
+
+/// Whether two stances hold the same joint angles (to 1e-3 rad).
+fn same_landing(a: &Stance, b: &Stance) -> bool {
+    let d2: f64 =
+        a.q.iter()
+            .zip(b.q.iter())
+            .map(|(x, y)| (x - y).powi(2))
+            .sum();
+    d2 < 1e-6
+}
+
+/// The depth-first search of an explicit route: each step's first choice, then its other
+/// landings where the rest of the route cannot be planned from the first.
+struct Explicit<'a, 'b, 'c> {
+    planner: &'a dyn StepPlanner,
+    sim: &'a mut Sim,
+    ctx: &'a StepContext<'c>,
+    targets: &'a [usize],
+    budget: &'a mut Budget<'b>,
+    /// The failure of the step that failed farthest along the route (the first such).
+    deepest: Option<StepFailure>,
+    /// The budget's error, once it ran out: reported before any step's.
+    cut: Option<StepFailure>,
+}
+
+impl Explicit<'_, '_, '_> {
+    fn fail(&mut self, k: usize, stance: &Stance, source: PlanError) {
+        if self.deepest.as_ref().is_none_or(|d| d.index < k + 1) {
+            self.deepest = Some(StepFailure {
+                index: k + 1,
+                from: stance.base_socket,
+                to: self.targets[k],
+                source,
+            });
+        }
+    }
+
+    /// The route's steps from step `k` on, from `stance`; `None` when none is found (the reason
+    /// is in `deepest`).
+    fn from(&mut self, k: usize, stance: &Stance) -> Option<Vec<Rc<CheckedStep>>> {
+        let Some(&t) = self.targets.get(k) else {
+            return Some(Vec::new());
+        };
+        // A step's first choice is not charged to the budget (a route's length is bounded on
+        // its own): the budget bounds the backtracking. The safety clock applies to all.
+        if let Err(e) = self.budget.check_clock() {
+            self.cut.get_or_insert(StepFailure {
+                index: k + 1,
+                from: stance.base_socket,
+                to: t,
+                source: e,
+            });
+            return None;
+        }
+        let first = plan_nominal(self.planner, self.sim, self.ctx, stance, t);
+        self.budget.free_tick(k + 1);
+        let first = match first {
+            Ok(step) => {
+                let landing = step.next.clone();
+                if let Some(route) = self.then(k, step) {
+                    return Some(route);
+                }
+                Some(landing)
+            }
+            Err(e) => {
+                self.fail(k, stance, e);
+                None
+            }
+        };
+        if let Err(e) = self.budget.check() {
+            self.cut.get_or_insert(StepFailure {
+                index: k + 1,
+                from: stance.base_socket,
+                to: t,
+                source: e,
+            });
+            return None;
+        }
+        let others = alternatives(
+            self.planner,
+            self.sim,
+            self.ctx,
+            (stance, t),
+            first.as_ref(),
+        );
+        self.budget.tick(k + 1);
+        for step in others {
+            if let Some(route) = self.then(k, step) {
+                return Some(route);
+            }
+        }
+        None
+    }
+
+    /// `step` (step `k`) followed by the rest of the route from where it lands, when that can
+    /// be planned.
+    fn then(&mut self, k: usize, step: CheckedStep) -> Option<Vec<Rc<CheckedStep>>> {
+        let next = step.next.clone();
+        let step = Rc::new(step);
+        let mut rest = self.from(k + 1, &next)?;
+        rest.insert(0, step);
+        Some(rest)
+    }
+}
+
+/// Plans `targets` one after the other from `start`, backtracking over the planner's other
+/// landings of a step when a later step cannot be planned from its first.
 pub fn plan_explicit(
     planner: &dyn StepPlanner,
     sim: &mut Sim,
@@ -113,22 +271,24 @@ pub fn plan_explicit(
     targets: &[usize],
     budget: &mut Budget<'_>,
 ) -> Result<PlannedRoute, StepFailure> {
-    let mut stance = start.clone();
-    let mut out = Vec::new();
-    for (k, &t) in targets.iter().enumerate() {
-        let fail = |source| StepFailure {
-            index: k + 1,
-            from: stance.base_socket,
-            to: t,
-            source,
-        };
-        budget.check().map_err(fail)?;
-        let step = plan_nominal(planner, sim, ctx, &stance, t).map_err(fail)?;
-        budget.tick(k + 1);
-        stance = step.next.clone();
-        out.push(Rc::new(step));
+    let mut search = Explicit {
+        planner,
+        sim,
+        ctx,
+        targets,
+        budget,
+        deepest: None,
+        cut: None,
+    };
+    match search.from(0, start) {
+        Some(route) => Ok(route),
+        None => Err(search.cut.or(search.deepest).unwrap_or(StepFailure {
+            index: 1,
+            from: start.base_socket,
+            to: targets[0],
+            source: PlanError::OutOfWork { max_plans: 0 },
+        })),
     }
-    Ok(out)
 }
 
 /// Why a goal route failed.
@@ -140,7 +300,9 @@ pub enum RouteFailure {
     OutOfTime(PlanError, Vec<usize>),
 }
 
-type Key = (usize, crate::model::Foot, Option<usize>);
+/// A stance's key: where the feet are (base socket, base foot, the other foot's socket) and,
+/// when the search tells landings apart, the joint angles in milliradians (empty otherwise).
+type Key = (usize, crate::model::Foot, Option<usize>, Vec<i64>);
 type Payload = (Stance, Option<Rc<CheckedStep>>);
 
 /// Where a route search goes, and over what.
@@ -171,6 +333,8 @@ struct Edges<'a, 'b, 'c> {
     out_of_time: Option<PlanError>,
     /// Stances expanded so far.
     settled: usize,
+    /// Whether each step's other landings are edges too.
+    look_ahead: bool,
 }
 
 impl Edges<'_, '_, '_> {
@@ -194,18 +358,49 @@ impl Edges<'_, '_, '_> {
             }
             let step = plan_nominal(self.planner, self.sim, self.ctx, stance, t);
             self.budget.tick(self.settled);
+            let first = step.as_ref().ok().map(|s| s.next.clone());
             if let Ok(step) = step {
-                let next = step.next.clone();
-                out.push((next.key(), step.travel, (next, Some(Rc::new(step)))));
+                out.push(edge(step, self.look_ahead));
             }
+            if !self.look_ahead {
+                continue;
+            }
+            if let Err(e) = self.budget.check() {
+                self.out_of_time = Some(e);
+                continue;
+            }
+            let others = alternatives(
+                self.planner,
+                self.sim,
+                self.ctx,
+                (stance, t),
+                first.as_ref(),
+            );
+            self.budget.tick(self.settled);
+            out.extend(others.into_iter().map(|s| edge(s, true)));
         }
         out
     }
 }
 
+/// The edge of `step`; `landings`: whether its key tells landings apart.
+fn edge(step: CheckedStep, landings: bool) -> (Key, f64, Payload) {
+    let next = step.next.clone();
+    let (a, b, c) = next.key();
+    let q = if landings {
+        next.q.iter().map(|v| (v * 1000.0).round() as i64).collect()
+    } else {
+        Vec::new()
+    };
+    ((a, b, c, q), step.travel, (next, Some(Rc::new(step))))
+}
+
 /// The shortest route (fewest steps, then least joint travel) from `start` to a stance whose
 /// base is on socket `goal.socket`, over steps between the allowed sockets. Each edge is
-/// planned on nominal socket poses from the stance its best path reached, once.
+/// planned on nominal socket poses from the stance its best path reached, once: first with
+/// each step's first choice only, then, when that reaches no route, with every landing of each
+/// step as an edge of its own (a landing that leaves the next step unplannable is then not the
+/// only way on).
 pub fn plan_to_goal(
     planner: &dyn StepPlanner,
     sim: &mut Sim,
@@ -233,14 +428,25 @@ pub fn plan_to_goal(
         reach,
         out_of_time: None,
         settled: 0,
+        look_ahead: false,
     };
-    let route = shortest_route(
-        start.key(),
-        (start.clone(), None),
-        |k| k.0 == goal,
-        |k: &Key, (stance, _): &Payload| edges.from(k, stance),
-        max_steps,
-    );
+    let (a, b, c) = start.key();
+    let start_key: Key = (a, b, c, Vec::new());
+    let search = |edges: &mut Edges<'_, '_, '_>| {
+        shortest_route(
+            start_key.clone(),
+            (start.clone(), None),
+            |k| k.0 == goal,
+            |k: &Key, (stance, _): &Payload| edges.from(k, stance),
+            max_steps,
+        )
+    };
+    // The first choices only, then, when they reach no route, every landing of each step.
+    let mut route = search(&mut edges);
+    if route.is_err() && edges.out_of_time.is_none() {
+        edges.look_ahead = true;
+        route = search(&mut edges);
+    }
     let reachable = |e: &NoRoute<Key>| dedup(e.reachable.iter().map(|k| k.0));
     match (route, edges.out_of_time) {
         (Ok(route), _) => Ok(route

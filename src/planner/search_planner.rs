@@ -1,13 +1,18 @@
 //! The shipped planner: candidate steps — the pre-approach pose's IK branches (closest to the
-//! current configuration first) × the via heights — each checked for clearance along its whole
-//! path in MuJoCo's probe; per branch the first via height that clears is kept, and among
-//! branches the least joint travel wins (a far branch can clear the hull yet swing the arm
-//! wide). A re-plan from a measured state tries the hinted branch and via height first.
+//! current configuration first) × the via heights of the guide arc — each checked for
+//! clearance along its whole path in MuJoCo's probe; per branch the first via height that
+//! clears is kept, and among branches the least joint travel wins (a far branch can clear the
+//! hull yet swing the arm wide). Where the guide arc clears for no branch, a transfer is
+//! searched in joint space (`joint_space_transfer.rs`). For a route search that backtracks,
+//! [`StepPlanner::plan_alternatives`] gives every landing: each branch's best step, through the
+//! joint-space search where its guide arc is blocked. A re-plan from a measured state tries the
+//! hinted branch and transfer first.
 
 use super::clearance_probe::ClearanceProbe;
+use super::joint_space_transfer::{goals, plan_joint_space, replan_path, straight_to_each};
 use super::planned_step::PlannedStep;
 use super::step_geometry::{
-    assemble, limit_violation, plan_approach, plan_lift, pre_approach_pose, StepPieces,
+    assemble, limit_violation, plan_approach, plan_lift, pre_approach_pose, Lift, StepPieces,
 };
 use super::step_planner::StepPlanner;
 use super::step_query::StepQuery;
@@ -38,22 +43,25 @@ enum Candidate {
     Unplannable(PlanError),
 }
 
-/// The search's best so far: the clear step of least travel, the closest miss, the last
-/// planning error — what the search answers, in that order of preference.
+/// What the search found so far: the clear steps with their joint travel, the closest miss,
+/// the last planning error — what the search answers, in that order of preference.
 #[derive(Default)]
 struct Best {
-    chosen: Option<(PlannedStep, f64)>,
+    clear: Vec<(PlannedStep, f64)>,
     closest_miss: Option<(f64, PlanError)>,
     last_err: Option<PlanError>,
 }
 
 impl Best {
+    /// The least joint travel of a clear step so far, rad.
+    fn least_travel(&self) -> Option<f64> {
+        self.clear.iter().map(|(_, t)| *t).reduce(f64::min)
+    }
+
     /// Whether a branch whose joint travel is at least `bound` (rad) cannot beat the step
     /// chosen so far.
     fn beats(&self, bound: f64) -> bool {
-        self.chosen
-            .as_ref()
-            .is_some_and(|(_, travel)| bound >= *travel)
+        self.least_travel().is_some_and(|travel| bound >= travel)
     }
 
     /// Takes `candidate` into account; `true` when it cleared (the branch's later via heights
@@ -61,9 +69,7 @@ impl Best {
     fn offer(&mut self, candidate: Candidate) -> bool {
         match candidate {
             Candidate::Clear { step, travel } => {
-                if self.chosen.as_ref().is_none_or(|(_, t)| travel < *t) {
-                    self.chosen = Some((step, travel));
-                }
+                self.clear.push((step, travel));
                 true
             }
             Candidate::Miss { by, error } => {
@@ -79,12 +85,12 @@ impl Best {
         }
     }
 
-    /// The chosen step, or why there is none (`margin_m`: the station clearance, for the
-    /// error when nothing was even tried).
-    fn into_step(self, margin_m: f64) -> Result<PlannedStep, PlanError> {
-        match self.chosen {
-            Some((step, _)) => Ok(step),
-            None => Err(self
+    /// The clear steps, least travel first (ties: the first found) and one per landing, or
+    /// why there is none (`margin_m`: the station clearance, for the error when nothing was
+    /// even tried).
+    fn into_steps(self, margin_m: f64) -> Result<Vec<PlannedStep>, PlanError> {
+        if self.clear.is_empty() {
+            return Err(self
                 .closest_miss
                 .map(|(_, e)| e)
                 .or(self.last_err)
@@ -92,9 +98,51 @@ impl Best {
                     clearance_mm: f64::NAN,
                     margin_mm: 1000.0 * margin_m,
                     between: "no via height configured".into(),
-                })),
+                }));
         }
+        let mut clear = self.clear;
+        clear.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let mut out: Vec<PlannedStep> = Vec::new();
+        for (step, _) in clear {
+            if out.iter().all(|o| !same_landing(o, &step)) {
+                out.push(step);
+            }
+        }
+        Ok(out)
     }
+}
+
+/// Joint-space distance between two steps' landings, rad.
+fn landing_distance(a: &PlannedStep, b: &PlannedStep) -> f64 {
+    let d2: f64 = a
+        .q_goal
+        .iter()
+        .zip(b.q_goal.iter())
+        .map(|(x, y)| (x - y).powi(2))
+        .sum();
+    d2.sqrt()
+}
+
+/// Whether two steps land in the same configuration (to 1e-3 rad).
+fn same_landing(a: &PlannedStep, b: &PlannedStep) -> bool {
+    landing_distance(a, b) < 1e-3
+}
+
+/// A re-planned step landing within this of the hinted step's landing (rad) keeps its landing.
+const NEAR_LANDING: f64 = 0.05;
+
+/// How much a search looks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// The least-travel step over the guide arc only, no joint-space search: the planner
+    /// before the clutter search, kept for comparisons ([`GuideArcPlanner`]).
+    GuideArcOnly,
+    /// The step of least joint travel: branches that cannot beat it are skipped, and the
+    /// joint-space search runs only when the guide arc clears for no branch.
+    Best,
+    /// Every landing: each branch's best step, through the joint-space search for the
+    /// branches the guide arc does not clear.
+    All,
 }
 
 impl StepPlanner for SearchPlanner {
@@ -107,32 +155,96 @@ impl StepPlanner for SearchPlanner {
         query: &StepQuery<'_>,
         probe: &mut ClearanceProbe<'_>,
     ) -> Result<PlannedStep, PlanError> {
-        if let Some(hint) = query.hint {
-            let pre = pre_approach_pose(&query.base_pose, &query.target, query.step.approach_m);
-            if let Ok(sol) = query.solver.track(query.chain, &pre, &hint.pre_approach_q) {
-                let geometry = plan_lift(query).and_then(|lift| {
-                    let approach = plan_approach(query, &sol.q)?;
-                    Ok((lift, approach))
-                });
-                if let Ok((lift, approach)) = geometry {
-                    let pieces = StepPieces {
-                        lift: &lift,
-                        q_pre: &sol.q,
-                        approach: &approach,
-                        via_height_m: hint.via_height_m,
-                    };
-                    if let Candidate::Clear { step, .. } = candidate(query, probe, &pieces) {
-                        return Ok(step);
-                    }
-                }
+        let Some(hint) = query.hint else {
+            let mut steps = search(query, probe, Mode::Best)?;
+            return Ok(steps.swap_remove(0));
+        };
+        if let Some(step) = hinted(query, probe, hint) {
+            return Ok(step);
+        }
+        // The hinted step no longer clears: the landing nearest the hinted one, so that a
+        // route planned to look ahead keeps its landings where it can.
+        let mut steps = search(query, probe, Mode::Best)?;
+        if landing_distance(&steps[0], hint) > NEAR_LANDING {
+            let all = search(query, probe, Mode::All).unwrap_or_default();
+            let nearest = all
+                .into_iter()
+                .min_by(|a, b| landing_distance(a, hint).total_cmp(&landing_distance(b, hint)));
+            if let Some(step) = nearest {
+                return Ok(step);
             }
         }
-        search(query, probe)
+        Ok(steps.swap_remove(0))
+    }
+
+    fn plan_alternatives(
+        &self,
+        query: &StepQuery<'_>,
+        probe: &mut ClearanceProbe<'_>,
+    ) -> Vec<PlannedStep> {
+        search(query, probe, Mode::All).unwrap_or_default()
     }
 }
 
-/// The full search.
-fn search(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>) -> Result<PlannedStep, PlanError> {
+/// The guide arc alone, greedy: the shipped planner without its joint-space search and with no
+/// other landings to offer, so a route never backtracks over its steps. The planner as it was
+/// before clutter planning, for benchmarks and comparisons (`bench --only clutter`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct GuideArcPlanner;
+
+impl StepPlanner for GuideArcPlanner {
+    fn name(&self) -> &str {
+        "guide-arc"
+    }
+
+    fn plan_step(
+        &self,
+        query: &StepQuery<'_>,
+        probe: &mut ClearanceProbe<'_>,
+    ) -> Result<PlannedStep, PlanError> {
+        if let Some(step) = query.hint.and_then(|hint| hinted(query, probe, hint)) {
+            return Ok(step);
+        }
+        let mut steps = search(query, probe, Mode::GuideArcOnly)?;
+        Ok(steps.swap_remove(0))
+    }
+}
+
+/// The hinted step again from the arm's state: the hinted branch tracked to the measured state,
+/// with the hinted guide arc or joint-space path, when that still clears.
+fn hinted(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    hint: &PlannedStep,
+) -> Option<PlannedStep> {
+    let pre = pre_approach_pose(&query.base_pose, &query.target, query.step.approach_m);
+    let sol = query
+        .solver
+        .track(query.chain, &pre, &hint.pre_approach_q)
+        .ok()?;
+    let lift = plan_lift(query).ok()?;
+    if !hint.transfer_path.is_empty() {
+        return replan_path(query, probe, &lift, hint, &sol.q);
+    }
+    let approach = plan_approach(query, &sol.q).ok()?;
+    let pieces = StepPieces {
+        lift: &lift,
+        q_pre: &sol.q,
+        approach: &approach,
+        via_height_m: hint.via_height_m,
+    };
+    match candidate(query, probe, &pieces) {
+        Candidate::Clear { step, .. } => Some(step),
+        _ => None,
+    }
+}
+
+/// The search: the clear steps it finds, least travel first, or why there is none.
+fn search(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    mode: Mode,
+) -> Result<Vec<PlannedStep>, PlanError> {
     let pre = pre_approach_pose(&query.base_pose, &query.target, query.step.approach_m);
     let branches = query
         .solver
@@ -145,6 +257,7 @@ fn search(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>) -> Result<Plann
     // branch: each is planned once.
     let lift = plan_lift(query)?;
     let mut best = Best::default();
+    let mut unclear = Vec::new();
     for branch in branches.iter().take(query.safety.ik_candidates) {
         // The path passes through this branch's pre-approach configuration, so its joint travel
         // is at least the L1 distance there: a branch that cannot beat the best clear step so
@@ -155,29 +268,71 @@ fn search(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>) -> Result<Plann
             .zip(&query.q)
             .map(|(a, b)| (a - b).abs())
             .sum();
-        if best.beats(bound) {
+        if mode != Mode::All && best.beats(bound) {
             continue;
         }
-        let approach = match plan_approach(query, &branch.q) {
-            Ok(a) => a,
-            Err(e) => {
-                best.offer(Candidate::Unplannable(e));
-                continue;
-            }
-        };
-        for &via_height_m in &query.safety.via_heights_m {
-            let pieces = StepPieces {
-                lift: &lift,
-                q_pre: &branch.q,
-                approach: &approach,
-                via_height_m,
-            };
-            if best.offer(candidate(query, probe, &pieces)) {
-                break;
-            }
+        if !guide_arc(query, probe, (&lift, &branch.q), &mut best) {
+            unclear.push(branch.clone());
         }
     }
-    best.into_step(query.safety.clearance_m)
+    let wanted = match mode {
+        Mode::GuideArcOnly => false,
+        Mode::Best => best.clear.is_empty(),
+        Mode::All => !unclear.is_empty(),
+    };
+    if mode == Mode::All {
+        // Other landings: straight in joint space to each branch and the points along its
+        // self-motion.
+        let all: Vec<_> = branches
+            .iter()
+            .take(query.safety.ik_candidates)
+            .cloned()
+            .collect();
+        let goals = goals(query, probe, &all);
+        for step in straight_to_each(query, probe, &lift, &goals) {
+            best.offer(checked(query, probe, step));
+        }
+    }
+    if wanted {
+        let goals = goals(query, probe, &unclear);
+        match plan_joint_space(query, probe, &lift, &goals) {
+            Ok(step) => {
+                best.offer(checked(query, probe, step));
+            }
+            Err(e) if best.closest_miss.is_none() => best.last_err = Some(e),
+            Err(_) => {}
+        }
+    }
+    best.into_steps(query.safety.clearance_m)
+}
+
+/// The guide-arc candidates of one branch (`lift` and the branch's pre-approach configuration),
+/// lowest via height first, offered to `best` until one clears; whether one did.
+fn guide_arc(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    (lift, q_pre): (&Lift, &[f64]),
+    best: &mut Best,
+) -> bool {
+    let approach = match plan_approach(query, q_pre) {
+        Ok(a) => a,
+        Err(e) => {
+            best.offer(Candidate::Unplannable(e));
+            return false;
+        }
+    };
+    for &via_height_m in &query.safety.via_heights_m {
+        let pieces = StepPieces {
+            lift,
+            q_pre,
+            approach: &approach,
+            via_height_m,
+        };
+        if best.offer(candidate(query, probe, &pieces)) {
+            return true;
+        }
+    }
+    false
 }
 
 /// One candidate: through the branch's `pieces`.
@@ -186,10 +341,15 @@ fn candidate(
     probe: &mut ClearanceProbe<'_>,
     pieces: &StepPieces<'_>,
 ) -> Candidate {
-    let plan = match assemble(query, pieces) {
-        Ok(plan) => plan,
-        Err(e) => return Candidate::Unplannable(e),
-    };
+    match assemble(query, pieces) {
+        Ok(plan) => checked(query, probe, plan),
+        Err(e) => Candidate::Unplannable(e),
+    }
+}
+
+/// What the executor's checks make of `plan`: within the joint limits, and clear of the
+/// margins at every sample.
+fn checked(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>, plan: PlannedStep) -> Candidate {
     if let Some((phase, joint, t)) = limit_violation(&plan, query.chain, query.safety.sample_dt_s) {
         // Below every clearance miss: a path that leaves the limits cannot be run at all.
         let error = PlanError::Unusable {

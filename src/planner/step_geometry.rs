@@ -12,7 +12,8 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use stationarm_kinematics::trajectory::{
-    CartesianLine, CubicSpline, JointLimits, JointTrajectory, ParabolicBlend, TrajectoryError,
+    CartesianLine, CubicSpline, JointLimits, JointTrajectory, ParabolicBlend, Polyline,
+    TrajectoryError,
 };
 use stationarm_kinematics::{Chain, IkSolver};
 
@@ -112,6 +113,13 @@ pub struct Lift {
     axis: Vector3<f64>,
 }
 
+impl Lift {
+    /// The configuration where the lift-off ends (where it starts, without one).
+    pub fn end(&self) -> &[f64] {
+        &self.q
+    }
+}
+
 /// The lift-off of `query`: straight out along the swing foot's axis when it starts docked.
 pub fn plan_lift(query: &StepQuery<'_>) -> Result<Lift, PlanError> {
     let (chain, settings) = (query.chain, query.step);
@@ -203,6 +211,17 @@ pub fn assemble(query: &StepQuery<'_>, pieces: &StepPieces<'_>) -> Result<Planne
             phase: "transfer",
             source,
         })?;
+    Ok(PlannedStep {
+        phases: phases(lift, transfer, approach),
+        q_goal: ChainJoints::new(approach.end()),
+        pre_approach_q: ChainJoints::new(q_pre),
+        via_height_m,
+        transfer_path: Vec::new(),
+    })
+}
+
+/// The phases of a step: its lift-off (when it has one), `transfer` and `approach`.
+fn phases(lift: &Lift, transfer: Box<dyn JointTrajectory>, approach: &CartesianLine) -> Vec<Phase> {
     let mut phases = Vec::with_capacity(3);
     if let Some(line) = &lift.line {
         phases.push(Phase {
@@ -218,11 +237,35 @@ pub fn assemble(query: &StepQuery<'_>, pieces: &StepPieces<'_>) -> Result<Planne
         name: "approach",
         trajectory: Box::new(approach.clone()),
     });
+    phases
+}
+
+/// The step of `query` through its lift-off, a transfer along the joint-space polyline
+/// `waypoints` (the lift-off end first, the pre-approach configuration last; at rest at each
+/// corner, so exactly along the segments) and `approach`.
+pub fn assemble_path(
+    query: &StepQuery<'_>,
+    lift: &Lift,
+    waypoints: &[Vec<f64>],
+    approach: &CartesianLine,
+) -> Result<PlannedStep, PlanError> {
+    let limits = joint_limits(query.step, query.chain.dof());
+    let transfer = Polyline::through(waypoints, &limits, query.step.profile).map_err(|source| {
+        PlanError::Trajectory {
+            phase: "transfer",
+            source,
+        }
+    })?;
+    let q_pre = waypoints.last().map_or(&[][..], |q| q.as_slice());
     Ok(PlannedStep {
-        phases,
+        phases: phases(lift, Box::new(transfer), approach),
         q_goal: ChainJoints::new(approach.end()),
         pre_approach_q: ChainJoints::new(q_pre),
-        via_height_m,
+        via_height_m: 0.0,
+        transfer_path: waypoints
+            .iter()
+            .map(|q| ChainJoints::new(q.clone()))
+            .collect(),
     })
 }
 

@@ -22,4 +22,17 @@ pub trait StepPlanner {
         query: &StepQuery<'_>,
         clearance: &mut ClearanceProbe<'_>,
     ) -> Result<PlannedStep, PlanError>;
+
+    /// Other steps for the same query, for a route search whose first choice led nowhere:
+    /// steps that land in different configurations, the best first (the first may be the one
+    /// [`StepPlanner::plan_step`] returns). The default offers none, and a route then backtracks
+    /// over nothing of this step.
+    fn plan_alternatives(
+        &self,
+        query: &StepQuery<'_>,
+        clearance: &mut ClearanceProbe<'_>,
+    ) -> Vec<PlannedStep> {
+        let _ = (query, clearance);
+        Vec::new()
+    }
 }

@@ -59,6 +59,13 @@ fn angle_bound(a: &[f64], b: &[f64]) -> f64 {
 }
 
 impl Sim {
+    /// The largest distance from any joint axis of the arm to any point of its geoms, m: turning
+    /// the joints by `Δq` moves no point of the arm (in the world, with the base held, or
+    /// relative to another link) by more than this times `Σ|Δqᵢ|`.
+    pub fn arm_extent(&self) -> f64 {
+        self.arm_extent
+    }
+
     /// The arm's configuration now.
     pub fn arm_pose(&self) -> ArmPose {
         let qpos = self.data.qpos();

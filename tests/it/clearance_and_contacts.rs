@@ -4,9 +4,9 @@
 //! arm's way after planning is reported as a contact and stops the step, the arm held.
 
 use stationarm::config::{Goal, Scenario, WalkConfig};
-use stationarm::exec::{run_walk, WalkError};
+use stationarm::exec::{run_walk, run_walk_with, WalkError};
 use stationarm::model::{Foot, ModelJoints};
-use stationarm::planner::PlanError;
+use stationarm::planner::{GuideArcPlanner, PlanError};
 use stationarm::sim::Sim;
 
 use crate::support;
@@ -85,7 +85,10 @@ fn a_path_through_the_hull_is_refused_by_the_clearance_check() {
     cfg.safety.via_heights_m = vec![0.0]; // the straight chord: through the hull
     cfg.start = "s0".into();
     cfg.goal = Goal::Route(vec!["s2".into()]);
-    let err = run_walk(&cfg).unwrap_err();
+    // The guide arc alone: the shipped planner would go round in joint space instead (below).
+    let err = run_walk_with(&cfg, &GuideArcPlanner, &mut |_| {})
+        .unwrap_err()
+        .error;
     let WalkError::Plan { source, .. } = &err else {
         panic!("expected a refused step, got {err:?}")
     };
@@ -99,6 +102,19 @@ fn a_path_through_the_hull_is_refused_by_the_clearance_check() {
     };
     assert!(*clearance_mm < 0.0, "{clearance_mm} mm");
     assert!(between.contains("hull_large"), "{between}");
+}
+
+#[test]
+fn where_the_guide_arc_goes_through_the_hull_a_joint_space_transfer_goes_round_it() {
+    let mut cfg = WalkConfig::new(support::model_path());
+    cfg.safety.via_heights_m = vec![0.0];
+    cfg.start = "s0".into();
+    cfg.goal = Goal::Route(vec!["s2".into()]);
+    let report = run_walk(&cfg).unwrap();
+    let step = &report.steps[0];
+    assert!(step.transfer_segments >= 1, "{step:?}");
+    assert!(step.latched && step.unexpected_contacts == 0, "{step:?}");
+    assert!(step.min_clearance_mm >= 4.5, "{step:?}");
 }
 
 /// Where foot B is `t` seconds into the default walk, read from its telemetry.

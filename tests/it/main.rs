@@ -15,6 +15,7 @@ mod support;
 mod arm_never_dropped;
 mod bring_your_own_arm;
 mod clearance_and_contacts;
+mod cluttered_station;
 mod code_map_is_true;
 mod command_line;
 mod examples_run;

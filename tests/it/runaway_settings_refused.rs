@@ -141,16 +141,36 @@ fn a_walk_that_would_write_too_many_frames_is_refused_with_the_estimate() {
 }
 
 #[test]
-fn planning_that_outruns_its_budget_stops_with_what_it_reached() {
+fn planning_cut_by_its_safety_clock_says_so_with_what_it_reached() {
     let err = fails(&["--goal", "s4", "--no-render", "--planning-budget", "0.001"]);
     assert!(
         err.contains("before the budget ran out") && err.contains("reachable so far"),
         "{err}"
     );
     assert!(
-        err.contains("its 0.001 s budget (planning.budget_s)"),
+        err.contains("cut by time: its 0.001 s safety stop (planning.budget_s)"),
         "{err}"
     );
+}
+
+#[test]
+fn planning_that_spends_its_work_budget_stops_with_what_it_reached() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = "[goal]\nsocket = \"s4\"\n[planning]\nmax_plans = 3\n";
+    let err = fails(&["--scenario", &scenario(&dir, body), "--no-render"]);
+    assert!(
+        err.contains("before the budget ran out") && err.contains("reachable so far"),
+        "{err}"
+    );
+    assert!(
+        err.contains("planning spent its budget of 3 step plans (planning.max_plans)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_work_budget_of_no_plans_is_refused() {
+    refused("[planning]\nmax_plans = 0\n", "planning.max_plans");
 }
 
 #[test]

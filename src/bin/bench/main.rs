@@ -2,6 +2,7 @@
 //! (as a ratio measured in the same run where the goal is one) (run it with `cargo xtask bench`; `--quick` for a shorter run).
 //! Timings are wall-clock and noisy on shared machines: compare the ratios within one run.
 
+mod clutter;
 mod frames;
 mod ik;
 mod planning;
@@ -48,11 +49,12 @@ Usage: bench [--quick] [--only SECTION]...
 
 Options:
   --quick           fewer repetitions (a rougher, shorter run)
-  --only SECTION    run only this section (repeatable): stepping, ik, planning, sweeps, frames
+  --only SECTION    run only this section (repeatable): stepping, ik, planning, sweeps, frames,
+                    clutter
   -h, --help        print this help
 ";
 
-const SECTIONS: [&str; 5] = ["stepping", "ik", "planning", "sweeps", "frames"];
+const SECTIONS: [&str; 6] = ["stepping", "ik", "planning", "sweeps", "frames", "clutter"];
 
 /// What to run.
 struct Options {
@@ -138,6 +140,9 @@ fn run() -> Result<()> {
     }
     if opts.runs("frames") {
         frames::report(quick)?;
+    }
+    if opts.runs("clutter") {
+        clutter::report(quick)?;
     }
     Ok(())
 }

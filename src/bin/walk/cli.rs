@@ -242,7 +242,8 @@ pub struct WalkArgs {
     /// Most output the run may write, MiB (default 1024).
     #[arg(long, allow_negative_numbers = true)]
     pub max_output_mib: Option<f64>,
-    /// Wall-clock budget of planning, s (default 60).
+    /// Wall-clock safety stop of planning, s (default 600); planning cut by it says so (its
+    /// budget in work is the scenario's `planning.max_plans`).
     #[arg(long, allow_negative_numbers = true)]
     pub planning_budget: Option<f64>,
     /// List the model's cameras and the virtual ones, and exit.

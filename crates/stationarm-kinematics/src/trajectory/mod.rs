@@ -9,6 +9,7 @@
 //! | [`PointToPoint`] | no (start, goal) | C¹ trapezoid, C² quintic | exact |
 //! | [`CubicSpline`] | exactly through | C² | exact, piecewise linear |
 //! | [`ParabolicBlend`] | near (blends round the corners) | C¹ | exact, piecewise constant |
+//! | [`Polyline`] | exactly, on straight segments, at rest at each | C¹ trapezoid, C² quintic | exact |
 //! | [`CartesianLine`] | a straight tip line | C⁰ on its IK grid | from the grid (see there) |
 //!
 //! Runaway protection: construction is O(1) in the duration for every type, and
@@ -19,11 +20,13 @@
 
 mod blend;
 mod cartesian;
+mod polyline;
 mod profile;
 mod spline;
 
 pub use blend::{BlendAcceleration, ParabolicBlend};
 pub use cartesian::{CartesianLine, MAX_GRID_POINTS};
+pub use polyline::Polyline;
 pub use profile::{PointToPoint, Profile, TimeLaw};
 pub use spline::CubicSpline;
 

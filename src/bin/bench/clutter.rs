@@ -1,0 +1,147 @@
+//! Clutter: the default route (s0 -> s1 -> s2) planned on the shipped module with obstacles
+//! standing on its hull, by the shipped planner and by the guide arc alone, on the same
+//! problems in the same run.
+//!
+//! The generator (seed 2026, fixed): each problem has one to five obstacles, each of one of four
+//! kinds — an antenna mast (a cylinder 4–6 mm in radius, 5–16 cm tall), a dish on a mast (a
+//! disc 15–30 mm in radius on a mast 4–10 cm tall), a radiator plate (2–5 cm wide, 3–8 cm tall,
+//! 2 mm thick, turned about the hull normal at random) or a handrail (a bar 8–16 cm long on two
+//! posts, 2–4 cm off the hull) — standing on the large hull's surface at a random place between
+//! the route's sockets (along the module from −8 to 32 cm, around it from the side to the top),
+//! at least 5 cm from any socket of the route. A problem whose home posture touches an obstacle
+//! is drawn again (the walk refuses it before planning). "Planned" counts the problems whose
+//! whole route plans and passes the executor's checks.
+
+use anyhow::Result;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use stationarm::exec::{plan_walk, WalkError};
+use stationarm::planner::{GuideArcPlanner, SearchPlanner, StepPlanner};
+
+use crate::model;
+
+/// Radius of the shipped model's large hull, m.
+const HULL_R: f64 = 0.105;
+/// The route's sockets, world, m.
+const SOCKETS: [[f64; 3]; 3] = [[0.0, 0.0, 0.115], [0.25, 0.115, 0.0], [-0.05, 0.115, 0.0]];
+
+/// One obstacle's MJCF body, `i` its index.
+fn obstacle(rng: &mut ChaCha8Rng, i: usize) -> String {
+    let (x, th) = loop {
+        let x = rng.gen_range(-0.08..0.32);
+        let th: f64 = rng.gen_range(0.0..std::f64::consts::FRAC_PI_2);
+        let p = [x, HULL_R * th.cos(), HULL_R * th.sin()];
+        let far = SOCKETS.iter().all(|s| {
+            let d2: f64 = s.iter().zip(&p).map(|(a, b)| (a - b).powi(2)).sum();
+            d2 > 0.05f64.powi(2)
+        });
+        if far {
+            break (x, th);
+        }
+    };
+    let (y, z) = (HULL_R * th.cos(), HULL_R * th.sin());
+    // The body's z axis along the hull's outward normal.
+    let tilt = -(90.0 - th.to_degrees());
+    let geoms = match rng.gen_range(0..4) {
+        0 => {
+            let (h, r) = (rng.gen_range(0.05..0.16), rng.gen_range(0.004..0.006));
+            format!(r#"<geom name="mast{i}" type="cylinder" fromto="0 0 0 0 0 {h}" size="{r}"/>"#)
+        }
+        1 => {
+            let (h, r) = (rng.gen_range(0.04..0.10), rng.gen_range(0.015..0.03));
+            format!(
+                r#"<geom name="dishmast{i}" type="cylinder" fromto="0 0 0 0 0 {h}" size="0.004"/><geom name="dish{i}" type="cylinder" pos="0 0 {h}" size="{r} 0.003"/>"#
+            )
+        }
+        2 => {
+            let (w, h) = (rng.gen_range(0.01..0.025), rng.gen_range(0.03..0.08));
+            let turn = rng.gen_range(0.0..180.0);
+            let half = h / 2.0;
+            format!(
+                r#"<geom name="plate{i}" type="box" pos="0 0 {half}" euler="0 0 {turn}" size="{w} 0.001 {half}"/>"#
+            )
+        }
+        _ => {
+            let (s, l) = (rng.gen_range(0.02..0.04), rng.gen_range(0.04..0.08));
+            format!(
+                r#"<geom name="rail{i}" type="capsule" fromto="{} 0 {s} {l} 0 {s}" size="0.003"/><geom name="post{i}a" type="capsule" fromto="{} 0 0 {} 0 {s}" size="0.003"/><geom name="post{i}b" type="capsule" fromto="{l} 0 0 {l} 0 {s}" size="0.003"/>"#,
+                -l, -l, -l
+            )
+        }
+    };
+    format!(r#"<body name="clutter{i}" pos="{x} {y} {z}" euler="{tilt} 0 0">{geoms}</body>"#)
+}
+
+/// The shipped model with one to five obstacles.
+fn problem(rng: &mut ChaCha8Rng, shipped: &str) -> String {
+    let n = rng.gen_range(1..=5);
+    let bodies: String = (0..n).map(|i| obstacle(rng, i)).collect();
+    let anchor = r#"<body name="view_target""#;
+    shipped.replacen(anchor, &format!("{bodies}\n    {anchor}"), 1)
+}
+
+/// What one planner made of the problems: planned or not, and seconds per step planned.
+#[derive(Default)]
+struct Tally {
+    planned: usize,
+    per_step_s: Vec<f64>,
+}
+
+fn percentile(mut v: Vec<f64>, p: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * p).round() as usize]
+}
+
+/// Prints the clutter figures over `problems` problems.
+pub fn report(quick: bool) -> Result<()> {
+    let problems = if quick { 40 } else { 200 };
+    let shipped = std::fs::read_to_string(model())?;
+    let dir = tempfile::tempdir()?;
+    let mut rng = ChaCha8Rng::seed_from_u64(2026);
+    let planners: [(&str, &dyn StepPlanner); 2] = [
+        ("shipped", &SearchPlanner),
+        ("guide arc only", &GuideArcPlanner),
+    ];
+    let mut tallies = [Tally::default(), Tally::default()];
+    let (mut drawn, mut attempts) = (0, 0);
+    while drawn < problems {
+        attempts += 1;
+        anyhow::ensure!(
+            attempts <= 10 * problems,
+            "the generator drew {attempts} problems and only {drawn} had a free home posture"
+        );
+        let path = dir.path().join("problem.xml");
+        std::fs::write(&path, problem(&mut rng, &shipped))?;
+        let cfg = stationarm::config::WalkConfig::new(path.clone());
+        let outcomes: Vec<_> = planners.iter().map(|(_, p)| plan_walk(&cfg, *p)).collect();
+        // The home posture touches an obstacle (refused at load, before planning): drawn again.
+        if outcomes
+            .iter()
+            .any(|o| matches!(o, Err(WalkError::Model(_) | WalkError::Sim(_))))
+        {
+            continue;
+        }
+        drawn += 1;
+        for (outcome, tally) in outcomes.into_iter().zip(&mut tallies) {
+            if let Ok(plan) = outcome {
+                tally.planned += 1;
+                let steps = plan.step_durations_s.len().max(1) as f64;
+                tally.per_step_s.push(plan.planning_time_s / steps);
+            }
+        }
+    }
+    println!("\n6. clutter ({problems} problems, 1-5 obstacles each, seed 2026)");
+    for ((name, _), t) in planners.iter().zip(tallies) {
+        println!(
+            "   {name:<15} planned {:>3} / {problems} ({:>5.1} %)   per step: median {:>6.3} s, p95 {:>6.3} s",
+            t.planned,
+            100.0 * t.planned as f64 / problems as f64,
+            percentile(t.per_step_s.clone(), 0.5),
+            percentile(t.per_step_s, 0.95),
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,245 @@
+//! Transfers the guide arc cannot clear: a path in joint space from the lift-off end to a
+//! pre-approach configuration, straight where a straight segment is clear, else found by
+//! RRT-Connect toward every goal at once, shortcut, and run as a polyline that stops at each
+//! corner (so the arm follows exactly the segments that were checked).
+//!
+//! The goals are the pre-approach pose's IK branches and, for each, points further along its
+//! self-motion (the solution closest to a seed with the first or last joint turned), each kept
+//! only when its approach line can be planned and clears the margins. Every segment is checked
+//! soundly (`segment_check.rs`), not sampled.
+
+use stationarm_kinematics::IkSolution;
+
+use super::clearance_probe::ClearanceProbe;
+use super::planned_step::PlannedStep;
+use super::rrt_connect::{rrt_connect, RrtSettings};
+use super::segment_check::SegmentCheck;
+use super::step_geometry::{assemble_path, plan_approach, pre_approach_pose, Lift};
+use super::step_query::StepQuery;
+use super::PlanError;
+use crate::model::ChainJoints;
+
+/// Longest edge of the search tree, rad.
+const STEP_RAD: f64 = 0.2;
+/// Most nodes of the search trees together: the search's budget, in work.
+const MAX_NODES: usize = 1500;
+/// Shortcut attempts on a path found.
+const SHORTCUT_TRIES: usize = 80;
+/// How far along each branch's self-motion the extra goals lie: the seed's first or last joint
+/// turned by these, rad.
+const SELF_MOTION_OFFSETS: [f64; 4] = [-0.5, -0.25, 0.25, 0.5];
+
+/// A pre-approach configuration whose approach clears, and that approach.
+pub(super) struct Goal {
+    q: Vec<f64>,
+    approach: stationarm_kinematics::trajectory::CartesianLine,
+}
+
+/// The goals of `query` from `branches` (the pre-approach pose's IK solutions, closest first):
+/// each branch and the points along its self-motion, those whose approach clears.
+pub(super) fn goals(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    branches: &[IkSolution],
+) -> Vec<Goal> {
+    let pre = pre_approach_pose(&query.base_pose, &query.target, query.step.approach_m);
+    let n = query.chain.dof();
+    let mut candidates: Vec<Vec<f64>> = Vec::new();
+    for branch in branches {
+        candidates.push(branch.q.clone());
+        for joint in [0, n - 1] {
+            for offset in SELF_MOTION_OFFSETS {
+                let mut seed = branch.q.clone();
+                seed[joint] += offset;
+                if let Ok(sol) = query.solver.solve(query.chain, &pre, &seed) {
+                    candidates.push(sol.q);
+                }
+            }
+        }
+    }
+    let mut out: Vec<Goal> = Vec::new();
+    for q in candidates {
+        if out.iter().any(|g| distance(&g.q, &q) < 1e-3) {
+            continue;
+        }
+        let Ok(approach) = plan_approach(query, &q) else {
+            continue;
+        };
+        if approach_clears(query, probe, &q, &approach) {
+            out.push(Goal { q, approach });
+        }
+    }
+    out
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Whether the approach from `q` keeps the margins at every sample the executor looks at.
+fn approach_clears(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    q: &[f64],
+    approach: &stationarm_kinematics::trajectory::CartesianLine,
+) -> bool {
+    let only = PlannedStep {
+        phases: vec![super::planned_step::Phase {
+            name: "approach",
+            trajectory: Box::new(approach.clone()),
+        }],
+        q_goal: ChainJoints::new(approach.end()),
+        pre_approach_q: ChainJoints::new(q),
+        via_height_m: 0.0,
+        transfer_path: Vec::new(),
+    };
+    let margins = (query.safety.clearance_m, query.safety.self_clearance_m);
+    probe
+        .clears(
+            &only,
+            &ChainJoints::new(q),
+            query.safety.sample_dt_s,
+            margins,
+        )
+        .is_ok()
+}
+
+/// The seed of a query's search: the solver's seed mixed with the start configuration, so the
+/// same query searches the same way and another explores differently.
+fn seed(query: &StepQuery<'_>, start: &[f64]) -> u64 {
+    // FNV-1a over the bits.
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325 ^ query.solver.options.seed;
+    for v in start {
+        for byte in v.to_bits().to_le_bytes() {
+            h ^= u64::from(byte);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    h
+}
+
+/// A clear joint-space path from `start` (the lift-off end) to one of `goals`: straight to the
+/// first goal that a clear segment reaches, else RRT-Connect's; its goal's index with it.
+fn path(
+    query: &StepQuery<'_>,
+    check: &mut SegmentCheck<'_, '_>,
+    start: &[f64],
+    goals: &[Goal],
+) -> Option<(Vec<Vec<f64>>, usize)> {
+    if !check.point(start) {
+        return None;
+    }
+    for (k, g) in goals.iter().enumerate() {
+        if check.segment(start, &g.q) {
+            return Some((vec![start.to_vec(), g.q.clone()], k));
+        }
+    }
+    let bounds: Vec<(f64, f64)> = query
+        .chain
+        .joints()
+        .iter()
+        .zip(start)
+        .map(|(j, &s)| {
+            let (lo, hi) = j.limits;
+            let lo = if lo.is_finite() {
+                lo
+            } else {
+                s - std::f64::consts::PI
+            };
+            let hi = if hi.is_finite() {
+                hi
+            } else {
+                s + std::f64::consts::PI
+            };
+            (lo, hi)
+        })
+        .collect();
+    let settings = RrtSettings {
+        step_rad: STEP_RAD,
+        max_nodes: MAX_NODES,
+        shortcut_tries: SHORTCUT_TRIES,
+        seed: seed(query, start),
+    };
+    let targets: Vec<Vec<f64>> = goals.iter().map(|g| g.q.clone()).collect();
+    let mut free = |a: &[f64], b: &[f64]| check.segment(a, b);
+    let found = rrt_connect(start, &targets, &bounds, &mut free, &settings)?;
+    let end = found.last()?;
+    let k = targets.iter().position(|t| t == end)?;
+    Some((found, k))
+}
+
+/// The steps of `query` straight in joint space from `lift`'s end to each of `goals` whose
+/// segment is clear: one landing each, for a route search that looks for other landings.
+pub(super) fn straight_to_each(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    lift: &Lift,
+    goals: &[Goal],
+) -> Vec<PlannedStep> {
+    let extent = probe.sim().arm_extent();
+    let margins = (query.safety.clearance_m, query.safety.self_clearance_m);
+    let mut check = SegmentCheck::new(probe, extent, margins);
+    let start = lift.end();
+    if !check.point(start) {
+        return Vec::new();
+    }
+    goals
+        .iter()
+        .filter(|g| check.segment(start, &g.q))
+        .filter_map(|g| {
+            assemble_path(query, lift, &[start.to_vec(), g.q.clone()], &g.approach).ok()
+        })
+        .collect()
+}
+
+/// The step of `query` through `lift` and a joint-space transfer to one of `goals`, or why
+/// there is none.
+pub(super) fn plan_joint_space(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    lift: &Lift,
+    goals: &[Goal],
+) -> Result<PlannedStep, PlanError> {
+    let extent = probe.sim().arm_extent();
+    let margins = (query.safety.clearance_m, query.safety.self_clearance_m);
+    let mut check = SegmentCheck::new(probe, extent, margins);
+    let Some((waypoints, k)) = path(query, &mut check, lift.end(), goals) else {
+        return Err(PlanError::NoJointSpacePath {
+            goals: goals.len(),
+            segments: check.segments,
+        });
+    };
+    assemble_path(query, lift, &waypoints, &goals[k].approach)
+}
+
+/// A joint-space step planned before (`hint`), again from where the arm is now: its path with
+/// the first waypoint moved to this lift-off's end and the last to `q_pre` (the hinted branch
+/// tracked to the measured state), when every segment is still clear.
+pub(super) fn replan_path(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    lift: &Lift,
+    hint: &PlannedStep,
+    q_pre: &[f64],
+) -> Option<PlannedStep> {
+    let n = hint.transfer_path.len();
+    if n < 2 {
+        return None;
+    }
+    let mut waypoints: Vec<Vec<f64>> = hint.transfer_path.iter().map(|q| q.to_vec()).collect();
+    waypoints[0] = lift.end().to_vec();
+    waypoints[n - 1] = q_pre.to_vec();
+    let approach = plan_approach(query, q_pre).ok()?;
+    let extent = probe.sim().arm_extent();
+    let margins = (query.safety.clearance_m, query.safety.self_clearance_m);
+    let mut check = SegmentCheck::new(probe, extent, margins);
+    let clear = waypoints.windows(2).all(|w| check.segment(&w[0], &w[1]));
+    if !clear || !approach_clears(query, probe, q_pre, &approach) {
+        return None;
+    }
+    assemble_path(query, lift, &waypoints, &approach).ok()
+}
