@@ -89,3 +89,42 @@ impl<'p, 's> SegmentCheck<'p, 's> {
         self.halves(a, ca, &mid, cm) && self.halves(&mid, cm, b, cb)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Foot;
+    use crate::sim::Sim;
+    use crate::test_support::shipped_xml;
+
+    /// The shipped model with a plate 1 mm thick standing in the plane the straight arm passes
+    /// through as its shoulder yaw turns from +0.3 to −0.3 rad on s0, at the upper boom's height.
+    fn thin_plate() -> Sim {
+        let anchor = r#"<body name="view_target""#;
+        let plate = r#"<body name="plate" pos="0 0 0.45"><geom name="thin_plate" type="box" size="0.05 0.0005 0.01"/></body>"#;
+        let xml = shipped_xml().replacen(anchor, &format!("{plate}\n{anchor}"), 1);
+        Sim::from_xml_str(&xml, &Default::default()).unwrap()
+    }
+
+    fn yawed(yaw: f64) -> Vec<f64> {
+        vec![0.0, yaw, 0.0, 0.0, 0.0, 0.0, 0.0]
+    }
+
+    #[test]
+    fn a_segment_through_a_plate_thinner_than_the_margin_is_refused_though_its_ends_clear() {
+        let mut sim = thin_plate();
+        let pose = sim.nominal_socket_pose(sim.socket_index("s0").unwrap());
+        let extent = sim.arm_extent();
+        let mut probe = ClearanceProbe::new(&mut sim, Foot::A, pose);
+        let mut check = SegmentCheck::new(&mut probe, extent, (0.005, 0.003));
+        let (a, b) = (yawed(0.3), yawed(-0.3));
+        assert!(
+            check.point(&a) && check.point(&b),
+            "both ends keep the margins"
+        );
+        assert!(!check.point(&yawed(0.0)), "the middle is in the plate");
+        assert!(!check.segment(&a, &b));
+        // A segment that stays on one side is clear, and so is every point measured on it.
+        assert!(check.segment(&yawed(0.3), &yawed(0.25)));
+    }
+}
