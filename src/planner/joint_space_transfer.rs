@@ -12,7 +12,7 @@ use stationarm_kinematics::IkSolution;
 
 use super::clearance_probe::ClearanceProbe;
 use super::planned_step::PlannedStep;
-use super::rrt_connect::{rrt_connect, RrtSettings};
+use super::rrt_connect::{distance, rrt_connect, RrtSettings};
 use super::segment_check::SegmentCheck;
 use super::step_geometry::{assemble_path, plan_approach, pre_approach_pose, Lift};
 use super::step_query::StepQuery;
@@ -70,14 +70,6 @@ pub(super) fn goals(
         }
     }
     out
-}
-
-fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt()
 }
 
 /// Whether the approach from `q` keeps the margins at every sample the executor looks at.

@@ -12,6 +12,7 @@ use std::time::Instant;
 
 use super::checked::{plan_checked, plan_checked_alternatives, CheckedStep, PlanRequest};
 use super::route_search::{shortest_route, NoRoute};
+use super::rrt_connect::distance;
 use super::stance::Stance;
 use super::step_context::StepContext;
 use super::step_planner::StepPlanner;
@@ -159,12 +160,7 @@ fn alternatives(
 
 /// Whether two stances hold the same joint angles (to 1e-3 rad).
 fn same_landing(a: &Stance, b: &Stance) -> bool {
-    let d2: f64 =
-        a.q.iter()
-            .zip(b.q.iter())
-            .map(|(x, y)| (x - y).powi(2))
-            .sum();
-    d2 < 1e-6
+    distance(a.q.as_slice(), b.q.as_slice()) < 1e-3
 }
 
 /// The depth-first search of an explicit route: each step's first choice, then its other
@@ -182,14 +178,26 @@ struct Explicit<'a, 'b, 'c> {
 }
 
 impl Explicit<'_, '_, '_> {
+    /// Step `k`'s failure from `stance`.
+    fn failure(&self, k: usize, stance: &Stance, source: PlanError) -> StepFailure {
+        StepFailure {
+            index: k + 1,
+            from: stance.base_socket,
+            to: self.targets[k],
+            source,
+        }
+    }
+
     fn fail(&mut self, k: usize, stance: &Stance, source: PlanError) {
         if self.deepest.as_ref().is_none_or(|d| d.index < k + 1) {
-            self.deepest = Some(StepFailure {
-                index: k + 1,
-                from: stance.base_socket,
-                to: self.targets[k],
-                source,
-            });
+            self.deepest = Some(self.failure(k, stance, source));
+        }
+    }
+
+    /// Records the budget's error at step `k` (the first one only).
+    fn cut_at(&mut self, k: usize, stance: &Stance, source: PlanError) {
+        if self.cut.is_none() {
+            self.cut = Some(self.failure(k, stance, source));
         }
     }
 
@@ -202,12 +210,7 @@ impl Explicit<'_, '_, '_> {
         // A step's first choice is not charged to the budget (a route's length is bounded on
         // its own): the budget bounds the backtracking. The safety clock applies to all.
         if let Err(e) = self.budget.check_clock() {
-            self.cut.get_or_insert(StepFailure {
-                index: k + 1,
-                from: stance.base_socket,
-                to: t,
-                source: e,
-            });
+            self.cut_at(k, stance, e);
             return None;
         }
         let first = plan_nominal(self.planner, self.sim, self.ctx, stance, t);
@@ -226,12 +229,7 @@ impl Explicit<'_, '_, '_> {
             }
         };
         if let Err(e) = self.budget.check() {
-            self.cut.get_or_insert(StepFailure {
-                index: k + 1,
-                from: stance.base_socket,
-                to: t,
-                source: e,
-            });
+            self.cut_at(k, stance, e);
             return None;
         }
         let others = alternatives(

@@ -40,7 +40,8 @@ enum Extend {
     Trapped,
 }
 
-fn distance(a: &[f64], b: &[f64]) -> f64 {
+/// Euclidean distance between joint vectors, rad.
+pub(super) fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y).powi(2))

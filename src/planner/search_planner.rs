@@ -11,6 +11,7 @@
 use super::clearance_probe::ClearanceProbe;
 use super::joint_space_transfer::{goals, plan_joint_space, replan_path, straight_to_each};
 use super::planned_step::PlannedStep;
+use super::rrt_connect::distance;
 use super::step_geometry::{
     assemble, limit_violation, plan_approach, plan_lift, pre_approach_pose, Lift, StepPieces,
 };
@@ -114,13 +115,7 @@ impl Best {
 
 /// Joint-space distance between two steps' landings, rad.
 fn landing_distance(a: &PlannedStep, b: &PlannedStep) -> f64 {
-    let d2: f64 = a
-        .q_goal
-        .iter()
-        .zip(b.q_goal.iter())
-        .map(|(x, y)| (x - y).powi(2))
-        .sum();
-    d2.sqrt()
+    distance(&a.q_goal, &b.q_goal)
 }
 
 /// Whether two steps land in the same configuration (to 1e-3 rad).
