@@ -293,9 +293,23 @@ fn write_both(
         message,
     };
     svg(SVGBackend::new(&svg_path, size).into_drawing_area()).map_err(|m| fail(&svg_path, m))?;
-    bitmap(BitMapBackend::new(&png_path, size).into_drawing_area())
+    let mut rgb = vec![0u8; 3 * size.0 as usize * size.1 as usize];
+    bitmap(BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area())
         .map_err(|m| fail(&png_path, m))?;
+    write_rgb_png(&png_path, &rgb, size).map_err(|m| fail(&png_path, m))?;
     Ok(vec![svg_path, png_path])
+}
+
+/// Writes 8-bit RGB pixels as a PNG file (what plotters' own encoder would, without the
+/// `image` crate behind it).
+fn write_rgb_png(path: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+    writer.write_image_data(rgb).map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())
 }
 
 /// The plot files [`write_plots`] writes for `steps` steps, relative to its folder.

@@ -3,19 +3,18 @@
 
 use std::process::Command;
 
-/// The example `name`, built now with the profile of this test (a no-op when it is up to
-/// date, so a stale binary of an older source is never run).
+/// The example `name`, built now with the profile and workspace of this test: `cargo test
+/// --workspace` has built every example already, so this is a no-op that puts it at its plain
+/// name (and a stale binary of an older source is never run).
 fn example(name: &str) -> std::path::PathBuf {
     let exe = std::env::current_exe().unwrap();
     let profile_dir = exe.parent().unwrap().parent().unwrap();
     let release = profile_dir.file_name().is_some_and(|n| n == "release");
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut cmd = Command::new(cargo);
-    cmd.args(["build", "--quiet", "--example", name])
+    cmd.args(["build", "--quiet", "--workspace", "--example", name])
+        .args(["--profile", if release { "release" } else { "test" }])
         .current_dir(env!("CARGO_MANIFEST_DIR"));
-    if release {
-        cmd.arg("--release");
-    }
     assert!(
         cmd.status().unwrap().success(),
         "cargo build --example {name}"
