@@ -13,7 +13,7 @@ use stationarm::sim::Perturbation;
 
 use crate::support;
 
-const GOLDEN: &str = "034e44aa5ab0e32f01be62e3737f723c2bd0a386a93fc7336db1db57849a5cf1";
+const GOLDEN: &str = "b87e87a54a152b5d088b070320b8fc15ad5b07cfca37f56143d3625a5a3285e3";
 
 fn telemetry_hash() -> String {
     let dir = tempfile::tempdir().unwrap();

@@ -30,11 +30,12 @@ pub mod closed_form;
 mod dh;
 pub mod fixtures;
 mod ik;
+#[doc = include_str!("../docs/ik_guide.md")]
+pub mod ik_guide {}
 pub mod trajectory;
 
 pub use chain::{Chain, ChainError, Joint};
 pub use dh::{DhConvention, DhError, DhRow, DhTable};
 pub use ik::{
-    pose_error, IkError, IkMethod, IkOptions, IkSolution, IkSolver, Task,
-    CLOSED_FORM_FALLBACK_STARTS, POSE_TOLERANCE,
+    pose_error, IkError, IkMethod, IkOptions, IkSolution, IkSolver, Task, POSE_TOLERANCE,
 };

@@ -116,7 +116,9 @@ fn bad_options_and_tasks_are_typed_errors() {
         let err = solver.solve(&chain, &target, &[0.0; 7]).unwrap_err();
         assert!(matches!(err, IkError::InvalidOptions { .. }), "{err}");
     }
-    let task = Task::Weighted([1.0, 1.0, 1.0, -1.0, 0.0, 0.0]);
+    let task = Task::PositionAxis {
+        axis: nalgebra::Unit::new_unchecked(Vector3::new(f64::NAN, 0.0, 1.0)),
+    };
     let err = IkSolver::default()
         .solve_task(&chain, &target, task, &[0.0; 7])
         .unwrap_err();

@@ -38,10 +38,6 @@ fn dimensions_of_the_tasks() {
     assert_eq!(Task::Pose.dimension(), 6);
     assert_eq!(Task::Position.dimension(), 3);
     assert_eq!(Task::position_and_z_axis().dimension(), 5);
-    assert_eq!(
-        Task::Weighted([1.0, 1.0, 0.0, 0.0, 0.0, 2.0]).dimension(),
-        3
-    );
 }
 
 #[test]
@@ -118,28 +114,6 @@ fn position_and_tool_axis_on_the_seven_joint_arm_stays_close_to_the_current_conf
             .sqrt()
     };
     assert!(dist(&sol.q, &start) <= dist(&q_true, &start) + 1e-9);
-}
-
-#[test]
-fn weighted_rows_leave_masked_components_free() {
-    let chain = fixtures::stationarm();
-    let q_true = [0.4, -0.3, 0.7, 1.1, -0.6, 0.5, 0.2];
-    // Free translation along the base z axis and free rotation about it: the target is moved
-    // 5 cm up and turned 0.4 rad about the base z axis (about its own origin).
-    let reached = chain.fk(&q_true).unwrap();
-    let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.4);
-    let target = Isometry3::from_parts(
-        (reached.translation.vector + Vector3::new(0.0, 0.0, 0.05)).into(),
-        turn * reached.rotation,
-    );
-    let task = Task::Weighted([1.0, 1.0, 0.0, 0.2, 0.2, 0.0]);
-    let sol = IkSolver::default()
-        .solve_task(&chain, &target, task, &[0.0; 7])
-        .unwrap();
-    let tip = chain.fk(&sol.q).unwrap();
-    let e = stationarm_kinematics::pose_error(&tip, &target);
-    assert!(e[0].abs() <= 1e-9 && e[1].abs() <= 1e-9, "{e}");
-    assert!(e[3].abs() <= 1e-9 && e[4].abs() <= 1e-9, "{e}");
 }
 
 #[test]

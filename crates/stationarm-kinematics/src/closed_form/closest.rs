@@ -43,8 +43,7 @@ impl RedundantUr {
             }
             let bound = best.map_or(f64::INFINITY, |b| b.0);
             let grid = RollGrid::new(self, chain, target, &q_ref, which);
-            let found = grid.closest(bound);
-            if let Some((d2, q)) = found.iter().find_map(|c| grid.verified(c)) {
+            if let Some(&(_, d2, q)) = grid.closest(bound).first() {
                 if d2 < bound {
                     best = Some((d2, q));
                 }
@@ -71,7 +70,7 @@ impl RedundantUr {
         let mut all: Vec<(f64, Q7)> = Vec::new();
         for which in self.search_order(chain, &q_ref) {
             let grid = RollGrid::new(self, chain, target, &q_ref, which);
-            all.extend(grid.per_branch().iter().filter_map(|c| grid.verified(c)));
+            all.extend(grid.per_branch().into_iter().map(|(_, d2, q)| (d2, q)));
         }
         all.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut out: Vec<Vec<f64>> = Vec::new();

@@ -1,11 +1,6 @@
-//! The targets of a six-joint closed form as the redundant joint turns.
-//!
-//! With the redundant joint at `r`, the six-joint part must reach `H(r) = A·e^{σξr}·B` for
-//! fixed transforms `A`, `B` and the redundant joint's line `ξ` (`σ = ±1`; `A` or `B` the
-//! identity, and the whole inverted when the closed form runs the chain reversed). A turn about
-//! a fixed line is, entry by entry, affine in `cos r` and `sin r`, and so is every such
-//! product: `H(r) = H₀ + cos r·H_c + sin r·H_s`. [`Family`] holds those three matrices, so
-//! that a sample costs one `sin_cos` and a few dozen multiplications.
+//! The targets of a six-joint closed form as the redundant joint turns:
+//! `H(r) = H₀ + cos r·H_c + sin r·H_s` ([the IK guide](crate::ik_guide), §4), so that a sample
+//! costs one `sin_cos` and a few dozen multiplications.
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
 

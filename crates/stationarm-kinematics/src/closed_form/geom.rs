@@ -142,21 +142,12 @@ pub(crate) fn wrap_pi(x: f64) -> f64 {
     if x > -PI && x <= PI {
         return x;
     }
-    // The closed form's sums stay within a few turns: whole-turn steps, no division.
-    let mut y = x;
-    if !y.is_finite() {
-        return y;
+    let y = x - TAU * ((x + PI) / TAU).floor();
+    if y <= -PI {
+        y + TAU
+    } else {
+        y
     }
-    if y.abs() > 8.0 * TAU {
-        y = (y + PI).rem_euclid(TAU) - PI;
-    }
-    while y > PI {
-        y -= TAU;
-    }
-    while y <= -PI {
-        y += TAU;
-    }
-    y
 }
 
 /// `atan(n/d)` for `0 ≤ n ≤ d`, `d > 0`: Cephes' `atan` (S. L. Moshier, *Methods and Programs

@@ -1,16 +1,6 @@
-//! Structure detection: is a chain UR-type, judged from its own axis lines at `q = 0`?
-//!
-//! Six lines `l₀ … l₅` (directions `w`, canonical order) are UR-type when, within a tolerance
-//! (radians for directions, metres for distances):
-//! * `w₁ ∥ w₂ ∥ w₃` (parallel or antiparallel) — the planar triple;
-//! * `w₀ ⟂ w₁`, `w₃ ⟂ w₄`, `w₄ ⟂ w₅`;
-//! * `l₄` and `l₅` intersect (their common normal is zero): the wrist centre;
-//! * the planar links are not degenerate: `l₁`–`l₂` and `l₂`–`l₃` at least [`MIN_LINK`] apart.
-//!
-//! No other offset needs to vanish: the common normals `l₀`–`l₁` and `l₃`–`l₄` (35 mm each on
-//! the stationarm) and the offsets along the parallel axes are handled by the closed form. Six
-//! lines qualify in their own order or reversed (the pattern seen from the tip); a seven-joint
-//! chain qualifies when, its first joint fixed (else its last), the other six do.
+//! Structure detection: is a chain UR-type, judged from its own axis lines at `q = 0` ([the IK
+//! guide](crate::ik_guide), §3)? A seven-joint chain qualifies when, its first joint fixed
+//! (else its last), the other six do.
 
 use super::geom::Line;
 use super::redundant::{Param, RedundantUr};
@@ -19,8 +9,8 @@ use crate::chain::Chain;
 
 /// Default tolerance of detection: the parallel, perpendicular and intersecting conditions hold
 /// to within 1e-6 (rad and m). A chain read from a model file with single-precision numbers
-/// passes; the small mismatch it leaves is removed by the Newton polish of each solution.
-pub const DETECT_TOLERANCE: f64 = 1e-6;
+/// passes; the small mismatch it leaves is removed by the descent steps that polish each solution.
+const DETECT_TOLERANCE: f64 = 1e-6;
 
 /// Shortest planar link (m) the closed form accepts.
 const MIN_LINK: f64 = 1e-6;
@@ -79,15 +69,11 @@ pub(crate) fn orient(l: &[Line; 6], tol: f64) -> Option<Oriented> {
 
 impl RedundantUr {
     /// Detects a seven-joint chain whose first joint or last joint (or both), held fixed,
-    /// leaves a UR-type six-joint chain, with [`DETECT_TOLERANCE`]. The stationarm qualifies
+    /// leaves a UR-type six-joint chain, to within 1e-6 (rad and m). The stationarm qualifies
     /// from either foot, both ways: with its shoulder roll (the primary parametrisation, the
     /// first joint) or its wrist roll as the redundancy parameter.
     pub fn detect(chain: &Chain) -> Option<RedundantUr> {
-        Self::detect_with_tolerance(chain, DETECT_TOLERANCE)
-    }
-
-    /// [`RedundantUr::detect`] with an explicit tolerance (rad and m).
-    pub fn detect_with_tolerance(chain: &Chain, tol: f64) -> Option<RedundantUr> {
+        let tol = DETECT_TOLERANCE;
         if chain.dof() != 7 {
             return None;
         }

@@ -1,22 +1,13 @@
 //! The seven-joint arm: a UR-type chain behind (or before) one extra revolute joint, the
-//! redundancy parameter `r` (the stationarm's shoulder roll, or its wrist roll seen from
-//! foot B).
-//!
-//! For each `r` the other six joints have up to 8 closed-form branches `q_b(r)`; as `r` turns,
-//! each branch traces a piece of the self-motion manifold. [`RedundantUr::solve`] minimises
-//! the joint-space distance to the reference (the current configuration)
-//! `D_b(r)² = (r − r_ref)² + Σ_i (q_b,i(r) − q_ref,i)²` over `r` and `b` within the joint
-//! limits by the grid search of `roll_grid.rs`; from a start near the answer that is the point
-//! the numeric solver's null-space descent converges to.
+//! redundancy parameter `r` ([the IK guide](crate::ik_guide), §4).
 
 use nalgebra::Isometry3;
 
 use super::family::Family;
 use super::geom::{wrap_pi, Line};
-use super::polish::polish;
 use super::ur::Oriented;
 use crate::chain::Chain;
-use crate::ik::solution::{clamp_to_limits, POSE_TOLERANCE};
+use crate::ik::solution::{clamp_to_limits, residuals, POSE_TOLERANCE};
 
 /// Seven joint values, radians, in the chain's order.
 pub type Q7 = [f64; 7];
@@ -99,7 +90,8 @@ impl RedundantUr {
 
     /// Every branch (up to 8) with the redundant joint held at `roll`: the other joints wrapped
     /// into (−π, π], not checked against limits, each verified by forward kinematics to
-    /// [`POSE_TOLERANCE`]. `chain` must be the chain this was detected from.
+    /// [`POSE_TOLERANCE`] (so, on a chain detected within a tolerance, only the branches the
+    /// closed form reaches that exactly). `chain` must be the chain this was detected from.
     pub fn solve_at(&self, chain: &Chain, target: &Isometry3<f64>, roll: f64) -> Vec<Q7> {
         let p = &self.params[0];
         let h = p.h(&(target * self.home_inv), roll);
@@ -107,13 +99,10 @@ impl RedundantUr {
             .solve(&h, None)
             .into_iter()
             .flatten()
-            .filter_map(|q6| {
-                let mut q = p.insert(roll, &q6);
-                let ok = polish(chain, target, Some(p.fixed), &mut q) <= POSE_TOLERANCE;
-                for (i, x) in q.iter_mut().enumerate() {
-                    *x = if i == p.fixed { roll } else { wrap_pi(*x) };
-                }
-                ok.then_some(q)
+            .map(|q6| p.insert(roll, &q6.map(wrap_pi)))
+            .filter(|q| {
+                let (p, r) = residuals(chain, q, target);
+                p.max(r) <= POSE_TOLERANCE
             })
             .collect()
     }

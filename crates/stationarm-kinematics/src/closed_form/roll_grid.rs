@@ -1,76 +1,52 @@
 //! The search over the redundancy parameter `r` (the held roll) for the configuration closest
-//! to a reference: a grid over `r` across all closed-form branches, the best minima refined.
-//!
-//! Each closed-form branch `b` traces a curve `q_b(r)` in joint space as the held joint turns;
-//! the search minimises `D_b(r)² = |q_b(r) − q_ref|²` over the branches and the joint's range:
-//! 1. grid: all branches at `r_ref` (the reference's value of the held joint), then outward,
-//!    alternately above and below, at offsets that double from [`GRID_STEP`]/4 to the step and
-//!    then grow by it (finest where a nearby start's answer lies). For the closest point only,
-//!    each side stops once `|r − r_ref| ≥ D*` (`D*`: the smallest distance sampled so far, or
-//!    found by the other parametrisation): the held joint alone is that far beyond it. Where
-//!    no sample is within limits, the grid is run again eight times finer. For the closest
-//!    point of every branch, a stretch across which a joint turns by more than a quarter turn
-//!    (the branch passes near a singularity, where its distance can dip sharply) is halved.
-//! 2. minima: a sample within limits no farther than its neighbours on its branch (a neighbour
-//!    where the branch does not exist or leaves the limits counts as farther). Within a step of
-//!    `r_ref`, a sample outside the limits that is closer than every minimum and no farther
-//!    outside than its neighbours may hide a stretch within them: golden-section search looks.
-//! 3. refine: Brent's method between the minimum's neighbours (it also converges onto the edge
-//!    of a stretch within limits), then Newton steps on `D²′(r) = 0`. Where the branch ends
-//!    inside (it merges with a partner branch, e.g. as the elbow straightens) the curve goes on
-//!    in the partner, which is refined too.
-//!
+//! to a reference: a grid over `r` across all closed-form branches, the minima it finds, each
+//! refined along its branch ([the IK guide](crate::ik_guide), §4, numbers the steps below).
 //! Joint values are taken, by whole turns, to the value within limits closest to the reference.
-//! A minimum on a stretch narrower than the grid (a branch that exists, or stays within limits,
-//! only briefly; a branch turning fast near a wrist singularity) can be missed: the answer is
-//! then the closest of the minima found, not necessarily the global one.
 
 use nalgebra::Isometry3;
 
 use super::family::Family;
 use super::geom::wrap_pi;
-use super::minimize::brent;
-use super::polish::polish;
 use super::redundant::{Param, RedundantUr, Q7};
 use super::ur::Q6;
 use crate::chain::Chain;
-use crate::ik::solution::{distance, nearest_turn, LIMIT_SLACK, POSE_TOLERANCE};
+use crate::ik::numeric::polish_pose;
+use crate::ik::solution::nearest_turn;
 
 /// Step of the grid over the redundancy parameter (rad), its first offset from the reference
 /// (a fraction of the step), and its refinement where no sample is within limits.
 const GRID_STEP: f64 = 0.25;
 const FIRST_OFFSET: f64 = 0.25;
 const FINE_FACTOR: f64 = 8.0;
-/// Abscissa tolerance (rad of `r`) of Brent's refinement, and its evaluation budget.
-const REFINE_TOLERANCE: f64 = 1e-8;
-const REFINE_EVALS: usize = 60;
-/// Newton steps and difference step (rad of `r`) of [`RollGrid::settle`].
-const SETTLE_ITERATIONS: usize = 3;
-const SETTLE_STEP: f64 = 1e-6;
-/// Golden-section steps looking for a point within limits between samples outside them.
-const PROBE_STEPS: usize = 12;
 /// Sampled minima refined at most by [`RollGrid::closest`], and how much farther (rad) than
 /// the best refined one a sampled minimum may be and still be refined.
 const MAX_REFINED: usize = 3;
 const REFINE_SLACK: f64 = GRID_STEP;
+/// Steps of the refinement, its difference step, and when it stops (rad of `r`): a Newton step
+/// this short, or a bracket this narrow.
+const REFINE_STEPS: usize = 40;
+const STEP: f64 = 1e-6;
+const NEWTON_TOLERANCE: f64 = 1e-10;
+const BRACKET_TOLERANCE: f64 = 1e-8;
 /// A joint turning by more than this (rad) between neighbouring samples marks a stretch to
 /// halve, down to this width (rad of `r`), with at most this many samples per branch.
 const JUMP: f64 = std::f64::consts::FRAC_PI_2;
 const JUMP_WIDTH: f64 = GRID_STEP / 64.0;
 const JUMP_EVALS: usize = 24;
+/// What [`Cand::merit`] adds to a configuration outside the limits: more than any squared
+/// distance of seven joints within a turn or two of the reference.
+const OUTSIDE: f64 = 1e6;
 /// Minima of a branch this close in distance (rad) are equally close.
 const TIE: f64 = 1e-6;
-/// Two branches this close (rad) at the end of one of them have merged there.
-const MERGED: f64 = 1e-2;
 
 /// A configuration of one branch, its squared distance to the reference, and how far (rad) its
 /// farthest joint is outside its limits (0: within limits).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Cand {
-    pub branch: usize,
-    pub q: Q7,
-    pub d2: f64,
-    pub outside: f64,
+struct Cand {
+    branch: usize,
+    q: Q7,
+    d2: f64,
+    outside: f64,
 }
 
 impl Cand {
@@ -82,17 +58,29 @@ impl Cand {
             f64::INFINITY
         }
     }
+
+    /// What the refinement lowers: the squared distance within limits, and outside them
+    /// [`OUTSIDE`] plus the excursion, so that it first moves into the limits.
+    fn merit(&self) -> f64 {
+        if self.outside == 0.0 {
+            self.d2
+        } else {
+            OUTSIDE + self.outside
+        }
+    }
 }
 
 /// The samples of one branch, sorted by `r` (`None`: the branch does not exist there).
 type Samples = Vec<(f64, Option<Cand>)>;
 
-/// A minimum to refine: a configuration within limits and the bracket around it.
+/// A sample to refine and the bracket around it (its neighbouring samples).
 struct Minimum {
     c: Cand,
-    r: f64,
     bracket: (f64, f64),
 }
+
+/// A refined configuration: its branch, squared distance to the reference, joint values.
+pub(crate) type Found = (usize, f64, Q7);
 
 /// One search over one parametrisation of the redundancy.
 pub(crate) struct RollGrid<'a> {
@@ -142,7 +130,7 @@ impl<'a> RollGrid<'a> {
     }
 
     /// Squared distance of `q` to the reference.
-    pub fn distance2(&self, q: &Q7) -> f64 {
+    fn distance2(&self, q: &[f64]) -> f64 {
         q.iter().zip(self.q_ref).map(|(a, b)| (a - b).powi(2)).sum()
     }
 
@@ -176,10 +164,10 @@ impl<'a> RollGrid<'a> {
         }
     }
 
-    /// Branch `b` at `r` (only that branch solved).
-    fn one(&self, r: f64, b: usize) -> Option<Cand> {
-        let sols = self.p.solver.solve_canonical(&self.family.at(r), Some(b));
-        sols[b].map(|q6| self.place(r, b, &q6))
+    /// Every branch at `r` (only branch `only` solved when given).
+    fn at(&self, r: f64, only: Option<usize>) -> [Option<Cand>; 8] {
+        let sols = self.p.solver.solve_canonical(&self.family.at(r), only);
+        std::array::from_fn(|b| sols[b].map(|q6| self.place(r, b, &q6)))
     }
 
     /// Step 1 with `step`: every branch's samples; `bound`: with `Some(d2)`, each side stops
@@ -190,9 +178,7 @@ impl<'a> RollGrid<'a> {
         // Above the reference, outward; below it, outward (reversed at the end).
         let mut sides: [[Samples; 8]; 2] = Default::default();
         let mut sample = |r: f64, side: usize, best: &mut f64| {
-            let sols = self.p.solver.solve_canonical(&self.family.at(r), None);
-            for (b, list) in sides[side].iter_mut().enumerate() {
-                let c = sols[b].map(|q6| self.place(r, b, &q6));
+            for (list, c) in sides[side].iter_mut().zip(self.at(r, None)) {
                 *best = c.map_or(*best, |c| best.min(c.cost()));
                 list.push((r, c));
             }
@@ -229,9 +215,8 @@ impl<'a> RollGrid<'a> {
     }
 
     /// Step 1: every branch's samples, eight times finer where the first grid has none within
-    /// limits; and, for `per_branch`, where a joint turns by more than [`JUMP`] between
-    /// neighbouring samples (the branch passes near a singularity, where its distance can dip
-    /// sharply), the stretch is halved until it does not or is [`JUMP_WIDTH`] wide.
+    /// limits; and, for `per_branch`, stretches across which a joint turns by more than
+    /// [`JUMP`] halved until it does not or they are [`JUMP_WIDTH`] wide.
     fn samples(&self, bound: Option<f64>, per_branch: bool) -> [Samples; 8] {
         let mut lists = self.scan(GRID_STEP, bound);
         if !lists
@@ -249,7 +234,7 @@ impl<'a> RollGrid<'a> {
                 if jumps && r1 - r0 > JUMP_WIDTH && budget > 0 {
                     budget -= 1;
                     let r = 0.5 * (r0 + r1);
-                    list.insert(i + 1, (r, self.one(r, b)));
+                    list.insert(i + 1, (r, self.at(r, Some(b))[b]));
                 } else {
                     i += 1;
                 }
@@ -266,199 +251,122 @@ impl<'a> RollGrid<'a> {
             .fold(0.0, f64::max)
     }
 
-    /// Step 2: the minima to refine on every branch, closest first: each sample within limits
-    /// no farther than its neighbours; and, next to the reference, where a sample outside the
-    /// limits is closer than every minimum (of its own branch, with `per_branch`) and no farther
-    /// outside than its neighbours (which are outside too), what a search between those
-    /// neighbours finds within them.
+    /// Step 2: the samples to refine, closest first (module documentation); a sample outside
+    /// the limits must be closer than every minimum (of its own branch, with `per_branch`).
     fn minima(&self, samples: &[Samples; 8], bound: f64, per_branch: bool) -> Vec<Minimum> {
-        let cost = |n: Option<Cand>| n.map_or(f64::INFINITY, |n| n.cost());
-        let miss = |n: Option<Cand>| n.map_or(f64::INFINITY, |n| n.outside);
-        let mut out = Vec::new();
-        let mut dips = Vec::new();
+        let cost =
+            |n: Option<Cand>| n.map_or((f64::INFINITY, f64::INFINITY), |n| (n.cost(), n.outside));
+        let (mut out, mut dips) = (Vec::new(), Vec::new());
         for list in samples {
             for (i, &(r, c)) in list.iter().enumerate() {
                 let Some(c) = c else { continue };
-                let prev = i.checked_sub(1).and_then(|j| list[j].1);
-                let next = list.get(i + 1).and_then(|s| s.1);
+                let prev = cost(i.checked_sub(1).and_then(|j| list[j].1));
+                let next = cost(list.get(i + 1).and_then(|s| s.1));
                 let bracket = (
                     list[i.saturating_sub(1)].0,
                     list[(i + 1).min(list.len() - 1)].0,
                 );
-                if c.outside == 0.0 && c.cost() <= cost(prev) && c.cost() <= cost(next) {
-                    out.push(Minimum { c, r, bracket });
+                if c.outside == 0.0 && c.cost() <= prev.0 && c.cost() <= next.0 {
+                    out.push(Minimum { c, bracket });
                 } else if (r - self.r0).abs() <= GRID_STEP
-                    && c.outside > 0.0
-                    && c.outside <= miss(prev).min(miss(next))
-                    && cost(prev).min(cost(next)).is_infinite()
+                    && prev.0.min(next.0).is_infinite()
+                    && c.outside <= prev.1.min(next.1)
                 {
-                    dips.push((c, bracket));
+                    dips.push(Minimum { c, bracket });
                 }
             }
         }
-        // Closer than every minimum (of its own branch, for `per_branch`).
         let best = |b: usize| {
             out.iter()
                 .filter(|m| !per_branch || m.c.branch == b)
                 .fold(bound, |d, m| d.min(m.c.d2))
         };
-        let found: Vec<Minimum> = dips
+        let dips: Vec<Minimum> = dips
             .into_iter()
-            .filter(|(c, _)| c.d2 < best(c.branch))
-            .filter_map(|(c, bracket)| self.probe(c.branch, bracket))
+            .filter(|m| m.c.d2 < best(m.c.branch))
             .collect();
-        out.extend(found);
+        out.extend(dips);
         out.sort_by(|x, y| x.c.d2.total_cmp(&y.c.d2));
         out
     }
 
-    /// Golden-section search of branch `b` over `bracket` for the least excursion outside the
-    /// limits, stopped at the first configuration within them.
-    fn probe(&self, b: usize, (mut lo, mut hi): (f64, f64)) -> Option<Minimum> {
-        const GOLDEN: f64 = 0.381_966_011_250_105_1;
-        let bracket = (lo, hi);
-        let f = |r: f64| {
-            let c = self.one(r, b);
-            (c.map_or(f64::INFINITY, |c| c.outside), c)
-        };
-        let (mut x, mut y) = (lo + GOLDEN * (hi - lo), hi - GOLDEN * (hi - lo));
-        let ((mut fx, mut cx), (mut fy, mut cy)) = (f(x), f(y));
-        for _ in 0..PROBE_STEPS {
-            for (r, c) in [(x, cx), (y, cy)] {
-                if let Some(c) = c.filter(|c| c.outside == 0.0) {
-                    return Some(Minimum { c, r, bracket });
-                }
-            }
-            if fx <= fy {
-                (hi, y, fy, cy) = (y, x, fx, cx);
-                x = lo + GOLDEN * (hi - lo);
-                (fx, cx) = f(x);
-            } else {
-                (lo, x, fx, cx) = (x, y, fy, cy);
-                y = hi - GOLDEN * (hi - lo);
-                (fy, cy) = f(y);
-            }
-        }
-        None
-    }
-
-    /// Brent's method on the minimum's branch over its bracket: the best point seen and, where
-    /// the branch ends inside the bracket (where it merges with a partner branch, e.g. as the
-    /// elbow straightens), the partner's best point too, since the curve goes on there.
-    fn refine(&self, m: &Minimum, follow: bool) -> Vec<Cand> {
-        let (mut best, mut ends) = (m.c, false);
-        let mut cost = |r: f64| {
-            let c = self.one(r, m.c.branch);
-            ends |= c.is_none();
-            let d2 = c.map_or(f64::INFINITY, |c| c.cost());
-            if d2 < best.d2 {
-                best = c.unwrap_or(best);
-            }
-            d2
-        };
-        brent(
-            &mut cost,
-            m.bracket,
-            (m.r, m.c.d2),
-            REFINE_TOLERANCE,
-            REFINE_EVALS,
-        );
-        let mut out = vec![self.settle(best)];
-        if ends && follow {
-            let r = best.q[self.p.fixed];
-            let partners = [1, 2, 4].map(|bit| self.one(r, best.branch ^ bit));
-            for c in partners.into_iter().flatten() {
-                if c.outside == 0.0 && distance(&c.q, &best.q) < MERGED {
-                    let again = Minimum {
-                        c,
-                        r,
-                        bracket: m.bracket,
-                    };
-                    out.extend(self.refine(&again, false));
-                }
-            }
-        }
-        out
-    }
-
-    /// `c` moved to the exact minimum of its branch's distance nearby: Newton steps on
-    /// `D²′(r) = 0` with central differences (step [`SETTLE_STEP`]), kept while they lower the
-    /// distance and stay within limits. Brent's method leaves a flat minimum within about its
-    /// tolerance, which on a branch turning fast is still far from stationary; this gets it to
-    /// rounding. A minimum on a limit or a branch end is left as it is.
-    fn settle(&self, mut c: Cand) -> Cand {
-        let h = SETTLE_STEP;
-        for _ in 0..SETTLE_ITERATIONS {
+    /// Step 3: the least [`Cand::merit`] of `m`'s branch within its bracket, to rounding,
+    /// verified (residuals within [`POSE_TOLERANCE`](crate::POSE_TOLERANCE), joints within
+    /// limits): Newton steps from central differences (step [`STEP`]), or the half of the
+    /// bracket the merit falls toward where a step leaves the bracket, is not a descent or
+    /// meets the branch's end. The bracket shrinks at each step, so the search converges onto
+    /// the edge of a stretch within limits too, and from outside them into such a stretch.
+    fn refine(&self, m: &Minimum) -> Option<Found> {
+        let b = m.c.branch;
+        let cost = |r: f64| self.at(r, Some(b))[b].map_or(f64::INFINITY, |c| c.merit());
+        let ((mut lo, mut hi), mut c) = (m.bracket, m.c);
+        let mut around = (f64::NAN, 0.0, 0.0); // `r` and the costs at `r ∓ STEP`
+        for _ in 0..REFINE_STEPS {
             let r = c.q[self.p.fixed];
-            let cost = |x: f64| self.one(x, c.branch).map_or(f64::INFINITY, |c| c.cost());
-            let (below, above) = (cost(r - h), cost(r + h));
-            let curvature = (above - 2.0 * c.d2 + below) / (h * h);
-            let step = -(above - below) / (2.0 * h) / curvature;
-            if !(curvature > 0.0 && step.abs() <= 1e-3) {
-                break;
+            if around.0 != r {
+                around = (r, cost(r - STEP), cost(r + STEP));
             }
-            match self.one(r + step, c.branch) {
-                Some(n) if n.cost() <= c.d2 => c = n,
-                _ => break,
+            let (_, below, above) = around;
+            let slope = (above - below) / (2.0 * STEP);
+            let curvature = (above - 2.0 * c.merit() + below) / (STEP * STEP);
+            if above < below {
+                lo = r;
+            } else {
+                hi = r.max(lo);
             }
-            // Newton's error is of the order of the step squared.
-            if step.abs() < 1e-8 {
+            let newton = r - slope / curvature;
+            let x = if curvature > 0.0 && newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            match self.at(x, Some(b))[b] {
+                Some(n) if n.merit() < c.merit() => c = n,
+                _ if x > r => hi = x,
+                _ => lo = x,
+            }
+            if hi - lo < BRACKET_TOLERANCE || (x - r).abs() < NEWTON_TOLERANCE {
                 break;
             }
         }
-        c
+        let q = polish_pose(self.chain, self.target, c.q.to_vec())?;
+        let q: Q7 = q.try_into().ok()?;
+        Some((b, self.distance2(&q), q))
     }
 
     /// The closest configurations: sampled minima refined, closest first, while they can still
     /// beat the best refined one (at most [`MAX_REFINED`]). `bound`: a squared distance already
     /// achieved (by the other parametrisation).
-    pub fn closest(&self, bound: f64) -> Vec<Cand> {
+    pub fn closest(&self, bound: f64) -> Vec<Found> {
         let samples = self.samples(Some(bound), false);
-        let mut found: Vec<Cand> = Vec::new();
+        let mut found: Vec<Found> = Vec::new();
         for m in self.minima(&samples, bound, false) {
-            let best = found.iter().fold(bound, |b, c| b.min(c.d2)).sqrt();
+            let best = found.iter().fold(bound, |b, c| b.min(c.1)).sqrt();
             if found.len() >= MAX_REFINED || m.c.d2.sqrt() > best + REFINE_SLACK {
                 break;
             }
-            found.extend(self.refine(&m, true));
+            found.extend(self.refine(&m));
         }
-        found.sort_by(|x, y| x.d2.total_cmp(&y.d2));
+        found.sort_by(|x, y| x.1.total_cmp(&y.1));
         found
     }
 
     /// The closest configuration found on each branch, over the whole range of the held joint:
     /// its two closest sampled minima refined, the closer kept, and the other too where it is
     /// as close (to [`TIE`] rad; e.g. the mirror images of a symmetric pose).
-    pub fn per_branch(&self) -> Vec<Cand> {
+    pub fn per_branch(&self) -> Vec<Found> {
         let minima = self.minima(&self.samples(None, true), f64::INFINITY, true);
-        let mut found: Vec<Cand> = (0..8)
+        let mut found: Vec<Found> = (0..8)
             .flat_map(|b| minima.iter().filter(move |m| m.c.branch == b).take(2))
-            .flat_map(|m| self.refine(m, true))
+            .filter_map(|m| self.refine(m))
             .collect();
-        found.sort_by(|x, y| x.d2.total_cmp(&y.d2));
+        found.sort_by(|x, y| x.1.total_cmp(&y.1));
         let mut best = [f64::INFINITY; 8];
-        found.retain(|c| {
-            let d = c.d2.sqrt();
-            let keep = d <= best[c.branch] + TIE;
-            best[c.branch] = best[c.branch].min(d);
+        found.retain(|&(b, d2, _)| {
+            let keep = d2.sqrt() <= best[b] + TIE;
+            best[b] = best[b].min(d2.sqrt());
             keep
         });
         found
-    }
-
-    /// `c` polished (the held joint fixed) and checked: residuals within [`POSE_TOLERANCE`] and
-    /// joints within limits; with its squared distance to the reference.
-    pub fn verified(&self, c: &Cand) -> Option<(f64, Q7)> {
-        let mut q = c.q;
-        if polish(self.chain, self.target, Some(self.p.fixed), &mut q) > POSE_TOLERANCE {
-            return None;
-        }
-        for (x, &(lo, hi)) in q.iter_mut().zip(&self.ur.limits) {
-            if *x < lo - LIMIT_SLACK || *x > hi + LIMIT_SLACK {
-                return None;
-            }
-            *x = x.clamp(lo, hi);
-        }
-        Some((self.distance2(&q), q))
     }
 }

@@ -1,33 +1,6 @@
-//! The closed form of a UR-type six-joint chain: every branch, up to 8, in closed form.
-//!
-//! The chain is written in product-of-exponentials form on its own axis lines at `q = 0`
-//! (Murray, Li & Sastry, *A Mathematical Introduction to Robotic Manipulation*, 1994, §3.2):
-//! `H = T(q)·T(0)⁻¹ = e^{ξ₀q₀} e^{ξ₁q₁} ⋯ e^{ξ₅q₅}`, where `e^{ξq}` turns space by `q` about
-//! joint line `ξ`. Angle offsets and axis signs are thereby built in: the angles found are the
-//! chain's own joint values. In canonical order the lines satisfy (see `layout.rs`):
-//! `ξ₀ ⟂ ξ₁ ∥ ξ₂ ∥ ξ₃ ⟂ ξ₄ ⟂ ξ₅`, and `ξ₄`, `ξ₅` meet at the wrist centre `c_w`.
-//!
-//! The solve follows the order of Hawkins' UR solution (K. P. Hawkins, "Analytic Inverse
-//! Kinematics for the Universal Robots UR-5/UR-10 Arms", Georgia Tech, 2013) — shoulder,
-//! wrist, wrist roll, then the planar triple — derived geometrically so that it holds for any
-//! offsets that keep that structure (e.g. the stationarm's 35 mm common normals between the
-//! yaw and pitch axes, which the UR arms lack). With `u` the direction of the parallel triple:
-//!
-//! 1. `q₀`: joints 1–3 turn about lines parallel to `u`, which keeps every point's
-//!    `u`-component; joints 4 and 5 leave `c_w` in place. Hence
-//!    `(R₀(q₀)u)·(H c_w − p₀) = u·(c_w − p₀)`: `a cos q₀ + b sin q₀ = c`, two roots.
-//! 2. `q₄`: `R = R₀ Rot(u, φ) R₄ R₅` and `R₅ w₅ = w₅` give `(R₀u)·(R w₅) = u·(R₄ w₅)`,
-//!    again `a cos q₄ + b sin q₄ = c`, two roots.
-//! 3. `q₅`: `uᵀR₀ᵀR = uᵀR₄R₅`, i.e. `R₅ (RᵀR₀u) = R₄ᵀu`: the rotation about `w₅` that takes
-//!    one known vector to another (Paden–Kahan subproblem 1), one root.
-//! 4. `q₁, q₂, q₃`: `H' = e^{−ξ₀q₀} H e^{−ξ₅q₅} e^{−ξ₄q₄} = e^{ξ₁q₁}e^{ξ₂q₂}e^{ξ₃q₃}` is a
-//!    planar 3R problem: its rotation is `Rot(u, φ)`, `φ = q₁ ± q₂ ± q₃`; a point `p₃` on
-//!    axis 3 goes to `H'p₃ = e^{ξ₁q₁}e^{ξ₂q₂}p₃`, the law of cosines gives the elbow (two
-//!    roots, Paden–Kahan subproblem 3) and subproblem 1 the shoulder pitch.
-//!
-//! So up to 2 × 2 × 2 = 8 branches, labelled `4·i₀ + 2·i₄ + i₂` by the root taken at each
-//! step. Each step costs a square root and no trigonometric call (angles are carried as cosine
-//! and sine); six `atan2` give the angles.
+//! The closed form of a UR-type six-joint chain: every branch, up to 8, in the chain's own joint
+//! values, after Hawkins' UR solution on the chain's own axis lines ([the IK
+//! guide](crate::ik_guide), §3, numbers the steps below).
 
 use nalgebra::{Isometry3, Vector2, Vector3};
 

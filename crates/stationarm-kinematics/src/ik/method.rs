@@ -1,11 +1,7 @@
 //! Which method answers a chain's solves ([`IkMethod`]), and the solver's memory of the
-//! closed-form layouts it has detected ([`Layouts`]).
-//!
-//! Detecting a layout ([`RedundantUr::detect`]) reads the chain's axis lines and precomputes
-//! the closed form: a few microseconds and some allocations, too much for every solve. The
-//! solver keeps what it detected, keyed by the chain itself (base, joints, limits: everything
-//! detection reads), so [`Chain`] stays plain data and a changed chain is detected afresh.
-//! Detection is a pure function of the chain, so the cache changes no answer, only its cost.
+//! closed-form layouts it has detected ([`Layouts`]): detection takes microseconds and
+//! allocates, too much for every solve. It is keyed by the chain itself, so [`Chain`] stays
+//! plain data, a changed chain is detected afresh, and the memory changes no answer.
 
 use std::fmt;
 use std::sync::{Arc, Mutex, PoisonError};
@@ -42,7 +38,7 @@ type Detected = (Chain, Option<Arc<RedundantUr>>);
 
 /// The closed-form layouts detected so far, each with the chain it was detected from; shared
 /// by the clones of a solver. The oldest is forgotten beyond [`CAPACITY`] chains.
-#[derive(Clone, Default)]
+#[derive(Debug, Clone, Default)]
 pub(crate) struct Layouts(Arc<Mutex<Vec<Detected>>>);
 
 impl Layouts {
@@ -58,12 +54,5 @@ impl Layouts {
         }
         seen.push((chain.clone(), ur.clone()));
         ur
-    }
-}
-
-impl fmt::Debug for Layouts {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let n = self.0.lock().map_or(0, |v| v.len());
-        write!(f, "Layouts({n} chains)")
     }
 }

@@ -7,7 +7,7 @@
 
 mod method;
 mod multistart;
-mod numeric;
+pub(crate) mod numeric;
 mod options;
 pub(crate) mod solution;
 mod solver;
@@ -15,7 +15,7 @@ mod starts;
 mod task;
 
 pub use method::IkMethod;
-pub use options::{IkError, IkOptions, CLOSED_FORM_FALLBACK_STARTS};
+pub use options::{IkError, IkOptions};
 pub use solution::{pose_error, IkSolution, POSE_TOLERANCE};
 pub use solver::IkSolver;
 pub use task::Task;

@@ -7,7 +7,7 @@ use nalgebra::Isometry3;
 use super::numeric::{descend, refine_toward};
 use super::options::{IkError, IkOptions};
 use super::solution::{clamp_to_limits, distance, IkSolution, DISTINCT};
-use super::starts::{call_seed, Starts};
+use super::starts::{call_seed, random_start, starts};
 use super::task::{Objective, Residual, Task};
 use crate::chain::Chain;
 
@@ -17,7 +17,7 @@ pub(crate) struct MultiStart<'a> {
     opts: &'a IkOptions,
     obj: Objective,
     q_ref: Vec<f64>,
-    starts: Starts,
+    starts: rand_chacha::ChaCha8Rng,
     found: Vec<(f64, IkSolution)>,
     best: Option<Residual>,
     converged: usize,
@@ -40,7 +40,7 @@ impl<'a> MultiStart<'a> {
             chain,
             opts,
             q_ref: clamp_to_limits(chain, q_current.to_vec()),
-            starts: Starts::new(call_seed(opts.seed, target, &task, q_current)),
+            starts: starts(call_seed(opts.seed, target, &task, q_current)),
             obj,
             found: Vec::new(),
             best: None,
@@ -64,7 +64,7 @@ impl<'a> MultiStart<'a> {
             let start = if self.attempts == 0 {
                 self.q_ref.clone()
             } else {
-                self.starts.random(self.chain, &self.q_ref)
+                random_start(&mut self.starts, self.chain, &self.q_ref)
             };
             self.attempts += 1;
             self.attempt(start);
@@ -94,7 +94,6 @@ impl<'a> MultiStart<'a> {
                 position_residual: res.position,
                 orientation_residual: res.orientation,
                 q,
-                candidates: 0,
             };
             self.found.push((distance(&sol.q, &self.q_ref), sol));
         }
@@ -112,15 +111,7 @@ impl<'a> MultiStart<'a> {
             });
         }
         self.found.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let converged = self.converged;
-        Ok(self
-            .found
-            .into_iter()
-            .map(|(_, mut s)| {
-                s.candidates = converged;
-                s
-            })
-            .collect())
+        Ok(self.found.into_iter().map(|(_, s)| s).collect())
     }
 }
 

@@ -1,21 +1,13 @@
 //! The numeric core: Levenberg–Marquardt descent on a task's weighted error, joint limits as an
-//! active set, and the null-space refinement toward a reference configuration; the method and
-//! its sources are documented at [`IkSolver`](crate::IkSolver).
-//!
-//! Two choices in detail. The damping floor `λ̄` is scaled by the error once that is below 1:
-//! with a constant floor a solution at a singular configuration (the seed report's arm folded
-//! back, a 5-joint wrist at ±90°) stalls where `σ² ≈ λ̄` for the vanishing singular value `σ`,
-//! residuals around 1e-7 m, while with the scaled one the step stays Newton-like down to 1e-12.
-//! A joint on a limit whose step would push it further out (and cannot wrap a full turn back
-//! inside) has its column of `J_W` zeroed and the step recomputed, until no free joint pushes
-//! out: the others then move as the reduced problem says instead of compensating a motion that
-//! clamping would undo, so a solution on a limit still converges quadratically.
+//! active set, and the null-space refinement toward a reference configuration ([the IK
+//! guide](crate::ik_guide), §2).
 
-use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector6};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix6, Matrix6xX, Vector6};
 
 use super::options::IkOptions;
-use super::solution::{clamp_to_limits, distance, fits, nearest_equivalent};
-use super::task::{Objective, Residual};
+use super::solution::{clamp_to_limits, distance, fits, nearest_equivalent, IkSolution};
+use super::solution::{residuals, POSE_TOLERANCE};
+use super::task::{Objective, Residual, Task};
 use crate::chain::Chain;
 
 /// Damping floor `λ̄` of the descent.
@@ -58,6 +50,28 @@ pub(crate) fn descend(
     let res = obj.residual(&chain.fk_unchecked(&q));
     (q, res)
 }
+
+/// `q` brought onto the full pose `target` within [`POSE_TOLERANCE`] inside the limits, by at
+/// most [`POLISH_STEPS`] descent steps where it is not there already (a closed-form solution
+/// is, but for rounding near singular configurations or the mismatch of a chain detected within
+/// a tolerance); `None` when it cannot be.
+pub(crate) fn polish_pose(chain: &Chain, target: &Isometry3<f64>, q: Vec<f64>) -> Option<Vec<f64>> {
+    let (p, r) = residuals(chain, &q, target);
+    let q = if p.max(r) <= POSE_TOLERANCE {
+        q
+    } else {
+        let opts = IkOptions {
+            max_iterations: POLISH_STEPS,
+            ..IkOptions::default()
+        };
+        let obj = Objective::new(Task::Pose, target, opts.rotation_weight);
+        descend(chain, &obj, &opts, clamp_to_limits(chain, q)).0
+    };
+    IkSolution::of_pose(chain, target, q).map(|s| s.q)
+}
+
+/// Descent steps of [`polish_pose`].
+const POLISH_STEPS: usize = 8;
 
 /// `m + v·I` in place.
 fn add_diagonal(m: &mut DMatrix<f64>, v: f64) {

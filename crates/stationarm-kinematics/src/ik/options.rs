@@ -87,9 +87,6 @@ pub struct IkOptions {
     pub task: Task,
 }
 
-/// Starts of the numeric fallback after the closed form found no solution.
-pub const CLOSED_FORM_FALLBACK_STARTS: usize = 1;
-
 impl Default for IkOptions {
     fn default() -> Self {
         Self {
@@ -112,20 +109,16 @@ impl Default for IkOptions {
 impl IkOptions {
     /// Why the options cannot be used, if they cannot.
     pub(super) fn invalid(&self) -> Option<&'static str> {
-        let tol_ok = |t: f64| t >= 0.0; // false for NaN
-        if !(self.rotation_weight.is_finite() && self.rotation_weight >= 0.0) {
-            Some("rotation_weight must be finite and >= 0")
-        } else if ![
+        let tolerances = [
             self.position_tolerance,
             self.orientation_tolerance,
             self.accept_tolerance,
-        ]
-        .into_iter()
-        .all(tol_ok)
-        {
-            Some("tolerances must be >= 0 (not NaN)")
+        ];
+        if !(self.rotation_weight.is_finite() && self.rotation_weight >= 0.0) {
+            Some("rotation_weight must be finite and >= 0")
         } else {
-            None
+            // `t >= 0.0` is false for NaN.
+            (!tolerances.iter().all(|&t| t >= 0.0)).then_some("tolerances must be >= 0 (not NaN)")
         }
     }
 }

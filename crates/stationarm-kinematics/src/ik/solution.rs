@@ -1,12 +1,7 @@
-//! What counts as a solution, and how close it is: the one set of measures both solvers (the
-//! numeric one in `ik/` and the closed form) use — pose error and residuals against the target,
-//! the tolerances, joint-space distance to the seed, bringing values inside the joint limits and
-//! choosing among full-turn equivalents — and [`IkSolution`], what a solve returns.
-//!
-//! Every joint is revolute, so `q` and `q + 2πk` give the same pose. A joint's limits
-//! `(lower, upper)` satisfy `lower <= upper` ([`Chain::new`] refuses anything else); either may
-//! be infinite (`(-∞, ∞)` is a continuous joint) and `lower == upper` is a joint fixed in place.
-//! Nothing here divides by the width of the limits, so no legal limit can make it panic.
+//! What counts as a solution, and how close it is: the one set of measures both solvers use —
+//! pose error and residuals, the tolerances, joint-space distance, bringing values inside the
+//! joint limits and choosing among full-turn equivalents (limits may be infinite or equal; no
+//! legal limit makes these panic) — and [`IkSolution`], what a solve returns.
 
 use nalgebra::{Isometry3, Vector6};
 
@@ -33,8 +28,6 @@ pub struct IkSolution {
     /// Final orientation residual, radians (over the rows the task measures; 0 for
     /// [`Task::Position`](crate::Task::Position)).
     pub orientation_residual: f64,
-    /// Number of converged candidates compared.
-    pub candidates: usize,
 }
 
 impl IkSolution {
@@ -47,7 +40,6 @@ impl IkSolution {
             q,
             position_residual: p,
             orientation_residual: r,
-            candidates: 1,
         })
     }
 }
@@ -74,35 +66,17 @@ pub(crate) fn distance(a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
-/// An angle equal to `x` modulo a full turn within `[lo, hi]`, if there is one: `x` itself when
-/// it is inside, else the smallest equivalent above `lo` (or, with `lo = -∞`, the largest below
-/// `hi`).
-pub(crate) fn wrap_into(lo: f64, hi: f64, x: f64) -> Option<f64> {
-    if !x.is_finite() {
-        return None;
-    }
-    if lo <= x && x <= hi {
-        return Some(x);
-    }
-    let c = if lo.is_finite() {
-        lo + (x - lo).rem_euclid(TAU)
-    } else {
-        hi - (hi - x).rem_euclid(TAU)
-    };
-    (lo <= c && c <= hi).then_some(c)
-}
-
 /// Whether `x` (or a full-turn equivalent) lies within the joint's limits.
 pub(crate) fn fits(joint: &Joint, x: f64) -> bool {
-    wrap_into(joint.limits.0, joint.limits.1, x).is_some()
+    nearest_turn(joint.limits.0, joint.limits.1, x, x).is_some()
 }
 
-/// Brings every value inside its joint's limits: a value off by whole turns wraps, otherwise it
-/// clamps to the nearer limit. A non-finite value becomes the limit nearest to zero.
+/// Brings every value inside its joint's limits: a value off by whole turns wraps (to the
+/// equivalent nearest it), otherwise it clamps to the nearer limit. A non-finite value becomes the limit nearest to zero.
 pub(crate) fn clamp_to_limits(chain: &Chain, mut q: Vec<f64>) -> Vec<f64> {
     for (x, joint) in q.iter_mut().zip(chain.joints()) {
         let (lo, hi) = joint.limits;
-        *x = match wrap_into(lo, hi, *x) {
+        *x = match nearest_turn(lo, hi, *x, *x) {
             Some(v) => v,
             None if x.is_nan() => 0.0f64.clamp(lo, hi),
             None => x.clamp(lo, hi),
@@ -151,13 +125,13 @@ mod tests {
 
     #[test]
     fn continuous_joints_wrap_nowhere_and_pick_the_nearest_turn() {
-        assert_eq!(wrap_into(-INF, INF, 123.0), Some(123.0));
+        assert_eq!(nearest_turn(-INF, INF, 123.0, 123.0), Some(123.0));
         let near = nearest_turn(-INF, INF, 0.3 + 40.0 * TAU, 0.1).unwrap();
         assert!((near - 0.3).abs() < 1e-9, "{near}");
         // Half-bounded: the largest equivalent below the upper limit.
-        let w = wrap_into(-INF, 1.0, 1.5).unwrap();
+        let w = nearest_turn(-INF, 1.0, 1.5, 1.5).unwrap();
         assert!((w - (1.5 - TAU)).abs() < 1e-12);
-        let w = wrap_into(-1.0, INF, -1.5).unwrap();
+        let w = nearest_turn(-1.0, INF, -1.5, -1.5).unwrap();
         assert!((w - (-1.5 + TAU)).abs() < 1e-12);
     }
 

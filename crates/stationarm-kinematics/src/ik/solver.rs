@@ -9,15 +9,15 @@ use nalgebra::Isometry3;
 
 use super::method::{IkMethod, Layouts};
 use super::multistart::{check_inputs, MultiStart};
-use super::options::{IkError, IkOptions, CLOSED_FORM_FALLBACK_STARTS};
+use super::options::{IkError, IkOptions};
 use super::solution::IkSolution;
 use super::task::Task;
 use crate::chain::Chain;
 use crate::closed_form::RedundantUr;
 
 /// The IK solver, bound to its options: inverse kinematics of a chain's tip for any [`Task`]
-/// (the full pose, the position only, the position and a tool axis, or weighted components),
-/// with the redundancy resolved toward the current configuration.
+/// (the full pose, the position only, or the position and a tool axis), with the redundancy
+/// resolved toward the current configuration.
 ///
 /// A full-pose solve of a chain in the Tianhe layout goes to the closed form
 /// ([`RedundantUr::solve`]: a grid over the redundant roll across all closed-form branches, the
@@ -25,27 +25,9 @@ use crate::closed_form::RedundantUr;
 /// than the numeric solver; [`IkSolver::method`] says which a chain gets. The solver remembers
 /// the layouts it has detected, keyed by the chain (its clones share that memory).
 ///
-/// The numeric method:
-/// 1. The [`Task`] turns the target into a weighted error vector `e_W` and Jacobian rows `J_W`
-///    (documented there with the residuals each task reports).
-/// 2. Levenberg–Marquardt descends on `|e_W|²` from a start, with Sugihara's damping
-///    `μ = ½|e_W|² + λ̄` (T. Sugihara, "Solvability-unconcerned inverse kinematics by the
-///    Levenberg–Marquardt method", IEEE T-RO 27(5), 2011), the floor `λ̄ = 1e-6` scaled by
-///    `min(1, |e_W|)` so solutions at singular configurations still converge to 1e-12. Joint
-///    limits are an active set: a joint on a limit that the step would push out is held and the
-///    step recomputed for the others; joints that can turn a full turn back inside wrap.
-/// 3. A converged configuration is moved to its full-turn equivalent closest to the current
-///    configuration and, when the chain has more joints than the task has equations, slid along
-///    the self-motion manifold toward it by null-space steps
-///    `Δq = J_W⁺e_W + (I − J_W⁺J_W)(q_ref − q)` (Liégeois, IEEE T-SMC 7(12), 1977), so
-///    "closest to the current configuration" holds for redundant tasks too.
-/// 4. Several starts: the current configuration, then random ones from a generator seeded by a
-///    hash of [`IkOptions::seed`], the target, the task and the current configuration (the same
-///    call gives the same answer; other calls explore differently). Joints with finite limits
-///    at most two turns wide are drawn over their range; continuous (or half-bounded) joints
-///    over one turn centred on the current value, slid inside a finite limit. Among the
-///    distinct converged solutions the one closest to the current configuration wins; a target
-///    no start reaches gives [`IkError::Unreachable`] with the residuals of the best attempt.
+/// Otherwise the numeric solver answers: Levenberg–Marquardt from the current configuration
+/// and seeded random starts, each converged one slid toward the current configuration along the
+/// self-motion; the closest distinct solution wins ([the IK guide](crate::ik_guide), §2).
 ///
 /// ```
 /// use nalgebra::Isometry3;
@@ -76,13 +58,13 @@ impl IkSolver {
         }
     }
 
-    /// How [`IkSolver::solve`] answers for `chain` with these options (their task):
-    /// [`IkSolver::method_task`] with the options' task.
+    /// How [`IkSolver::solve`] answers for `chain`: [`IkSolver::method_task`] for the options'
+    /// task.
     pub fn method(&self, chain: &Chain) -> IkMethod {
         self.method_task(chain, self.options.task)
     }
 
-    /// How [`IkSolver::solve_task`] and [`IkSolver::solve_all_task`] answer `task` for `chain`:
+    /// How [`IkSolver::solve_task`] answers `task` for `chain`:
     /// [`IkMethod::ClosedForm`] for the full pose ([`Task::Pose`]) with
     /// [`IkOptions::closed_form`] on and a positive rotation weight, on a chain whose layout the
     /// closed form knows ([`RedundantUr::detect`]); [`IkMethod::Numeric`] otherwise.
@@ -94,9 +76,7 @@ impl IkSolver {
         }
     }
 
-    /// Solves for `target` (tip pose in the chain's base frame), preferring the solution
-    /// closest to `q_current`: [`IkSolver::solve_task`] with the options' task (the full pose
-    /// by default).
+    /// [`IkSolver::solve_task`] for the options' task (the full pose by default).
     pub fn solve(
         &self,
         chain: &Chain,
@@ -107,12 +87,10 @@ impl IkSolver {
     }
 
     /// Solves `task` toward `target` (in the chain's base frame), preferring the solution
-    /// closest to `q_current` (joint-space distance, full turns taken into account). Tries
-    /// `q_current` (clamped into the limits), then random starts until one has converged and
-    /// [`IkOptions::extra_starts`] more were tried, or [`IkOptions::max_attempts`] are spent.
-    /// The random starts are seeded by a hash of the options' seed, `target`, `task` and
-    /// `q_current`: reruns of the same call give the same answer, other calls explore
-    /// differently. On error nothing is changed: the caller keeps its configuration.
+    /// closest to `q_current` (joint-space distance, full turns taken into account). The
+    /// numeric search tries `q_current` (clamped into the limits), then seeded random starts
+    /// until one has converged and [`IkOptions::extra_starts`] more were tried, or
+    /// [`IkOptions::max_attempts`] are spent: the same call always gives the same answer.
     ///
     /// Errors: [`IkError::DimensionMismatch`] when `q_current` does not have one value per
     /// joint, [`IkError::NotFinite`], [`IkError::InvalidOptions`], [`IkError::InvalidTask`],
@@ -144,7 +122,11 @@ impl IkSolver {
         )
     }
 
-    /// All distinct solutions found: [`IkSolver::solve_all_task`] with the options' task.
+    /// All distinct solutions of the options' task found from the current configuration and
+    /// `starts` random starts (more, up to [`IkOptions::max_attempts`], while none has
+    /// converged), closest to `q_current` first; solutions closer than 1e-3 rad to one already
+    /// found are dropped. For the closed form: the closest point of every branch
+    /// ([`RedundantUr::branches`]). Errors as [`IkSolver::solve_task`].
     pub fn solve_all(
         &self,
         chain: &Chain,
@@ -152,21 +134,7 @@ impl IkSolver {
         q_current: &[f64],
         starts: usize,
     ) -> Result<Vec<IkSolution>, IkError> {
-        self.solve_all_task(chain, target, self.options.task, q_current, starts)
-    }
-
-    /// All distinct solutions of `task` found from the current configuration and `starts`
-    /// random starts (more, up to [`IkOptions::max_attempts`], while none has converged),
-    /// closest to `q_current` first; solutions closer than 1e-3 rad to one already found are
-    /// dropped. Errors as [`IkSolver::solve_task`].
-    pub fn solve_all_task(
-        &self,
-        chain: &Chain,
-        target: &Isometry3<f64>,
-        task: Task,
-        q_current: &[f64],
-        starts: usize,
-    ) -> Result<Vec<IkSolution>, IkError> {
+        let task = self.options.task;
         check_inputs(chain, &self.options, target, &task, q_current)?;
         let closed_form = self.closed_form_for(chain, task);
         if let Some(ur) = &closed_form {
@@ -176,11 +144,7 @@ impl IkSolver {
                 .filter_map(|q| IkSolution::of_pose(chain, target, q))
                 .collect();
             if !branches.is_empty() {
-                let n = branches.len();
-                return Ok(branches
-                    .into_iter()
-                    .map(|s| IkSolution { candidates: n, ..s })
-                    .collect());
+                return Ok(branches);
             }
         }
         let options = fallback(&self.options, closed_form.is_some());
@@ -197,29 +161,16 @@ impl IkSolver {
         usable.then(|| self.layouts.of(chain)).flatten()
     }
 
-    /// Follows a target that moves in small increments: [`IkSolver::track_task`] with the
-    /// options' task.
+    /// Follows a target that moves in small increments (a straight-line approach) from the
+    /// previous solution, for the options' task: numeric, one start (`q_prev`), null space
+    /// toward `q_prev`. Errors as [`IkSolver::solve_task`].
     pub fn track(
         &self,
         chain: &Chain,
         target: &Isometry3<f64>,
         q_prev: &[f64],
     ) -> Result<IkSolution, IkError> {
-        self.track_task(chain, target, self.options.task, q_prev)
-    }
-
-    /// Follows a target that moves in small increments (e.g. a straight-line approach) from the
-    /// previous solution: one start only (`q_prev`), no random restarts, null space toward
-    /// `q_prev`. Errors as [`IkSolver::solve_task`].
-    pub fn track_task(
-        &self,
-        chain: &Chain,
-        target: &Isometry3<f64>,
-        task: Task,
-        q_prev: &[f64],
-    ) -> Result<IkSolution, IkError> {
-        // Numeric on purpose: following a moving target needs the local continuation from
-        // `q_prev`, which the closed form's grid need not be near a limit.
+        let task = self.options.task;
         check_inputs(chain, &self.options, target, &task, q_prev)?;
         let tracking = IkOptions {
             extra_starts: 0,
@@ -232,10 +183,12 @@ impl IkSolver {
     }
 }
 
+/// Starts of the numeric fallback after the closed form found no solution.
+const CLOSED_FORM_FALLBACK_STARTS: usize = 1;
+
 /// The numeric solver's options for a call: `options`, or — after the closed form found no
-/// solution — a short search of [`CLOSED_FORM_FALLBACK_STARTS`] starts, since a pose the closed
-/// form's grid misses is almost always out of reach (where the full search would spend its whole
-/// budget in vain).
+/// solution — [`CLOSED_FORM_FALLBACK_STARTS`] starts: such a pose is almost always out of
+/// reach, where the full search would spend its whole budget in vain.
 fn fallback(options: &IkOptions, after_closed_form: bool) -> IkOptions {
     if after_closed_form {
         IkOptions {

@@ -1,12 +1,6 @@
 //! Start configurations of the multi-start search: the current configuration first, then
-//! random ones drawn from a generator seeded by the call itself.
-//!
-//! The seed is a hash of [`IkOptions::seed`](super::IkOptions::seed), the target pose's bits,
-//! the task and the start configuration's bits (SplitMix64 finalisers chained over the 64-bit
-//! words; fixed here, so it does not change with the Rust toolchain as `std`'s hasher may). So
-//! the same call always gives the same answer, while a caller that retries a failed target from
-//! another configuration, or solves a neighbouring target, draws other starts: a pose that one
-//! set of starts misses is not missed the same way by every call.
+//! random ones drawn from a generator seeded by a hash of the call itself ([the IK
+//! guide](crate::ik_guide), §2).
 
 use nalgebra::Isometry3;
 use rand::{Rng, SeedableRng};
@@ -43,9 +37,6 @@ fn task_words(task: &Task) -> Vec<u64> {
             w.extend(axis.iter().map(|v| v.to_bits()));
             w
         }
-        Task::Weighted(ws) => std::iter::once(3)
-            .chain(ws.iter().map(|v| v.to_bits()))
-            .collect(),
     }
 }
 
@@ -88,37 +79,21 @@ fn sample_interval(lo: f64, hi: f64, center: f64) -> (f64, f64) {
     (a, b.min(hi))
 }
 
-/// Random start configurations for one call.
-#[derive(Debug, Clone)]
-pub(crate) struct Starts {
-    rng: ChaCha8Rng,
+/// The generator of the random starts of the call with seed `seed` (see [`call_seed`]).
+pub(crate) fn starts(seed: u64) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(seed)
 }
 
-impl Starts {
-    /// The generator of the call with seed `seed` (see [`call_seed`]).
-    pub fn new(seed: u64) -> Self {
-        Self {
-            rng: ChaCha8Rng::seed_from_u64(seed),
-        }
-    }
-
-    /// A random configuration within limits: each joint uniform on
-    /// [`sample_interval`]`(lower, upper, q_ref_i)`.
-    pub fn random(&mut self, chain: &Chain, q_ref: &[f64]) -> Vec<f64> {
-        chain
-            .joints()
-            .iter()
-            .zip(q_ref)
-            .map(|(j, &c)| {
-                let (a, b) = sample_interval(j.limits.0, j.limits.1, c);
-                if a < b {
-                    self.rng.gen_range(a..=b)
-                } else {
-                    a
-                }
-            })
-            .collect()
-    }
+/// A random configuration within limits: each joint uniform on
+/// [`sample_interval`]`(lower, upper, q_ref_i)`.
+pub(crate) fn random_start(rng: &mut ChaCha8Rng, chain: &Chain, q_ref: &[f64]) -> Vec<f64> {
+    let joints = chain.joints().iter().zip(q_ref);
+    joints
+        .map(|(j, &c)| match sample_interval(j.limits.0, j.limits.1, c) {
+            (a, b) if a < b => rng.gen_range(a..=b),
+            (a, _) => a,
+        })
+        .collect()
 }
 
 #[cfg(test)]

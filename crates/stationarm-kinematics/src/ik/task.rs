@@ -6,54 +6,8 @@ use nalgebra::{Isometry3, Matrix6xX, Unit, Vector3, Vector6};
 use super::solution::pose_error;
 
 /// What a target asks of the chain's tip. The target itself is always an `Isometry3<f64>` in
-/// the chain's base frame; a task says which parts of it count.
-///
-/// # The equations of each task
-///
-/// Every task starts from the tip pose `T = (R, p)` and the target `T_t = (R_t, p_t)`, both in
-/// the chain's base frame, and from the geometric Jacobian `J = [J_v; J_ω]` (6 × n, base frame,
-/// [`Chain::jacobian`](crate::Chain::jacobian)). It builds a 6-vector of errors `e` and the
-/// matching 6 × n rows `A` with `ė ≈ −A·q̇`, then keeps the rows with a non-zero weight `w_i`,
-/// scaled by it: the solver sees `e_W = (w_i e_i)` and `J_W = (w_i A_i)` over the kept rows.
-///
-/// | task | `e` | `A` | weights |
-/// |---|---|---|---|
-/// | [`Task::Pose`] | `[p_t − p; log(R_t Rᵀ)]` ([`pose_error`]) | `[J_v; J_ω]` | `[1,1,1, ρ,ρ,ρ]` |
-/// | [`Task::Position`] | `[p_t − p; 0]` | `[J_v; 0]` | `[1,1,1, 0,0,0]` |
-/// | [`Task::PositionAxis`] | `[p_t − p; u·r; v·r; 0]` | `[J_v; uᵀJ_ω; vᵀJ_ω; 0]` | `[1,1,1, ρ,ρ,0]` |
-/// | [`Task::Weighted`]`(w)` | as `Pose` | as `Pose` | `w` |
-///
-/// `ρ` is [`IkOptions::rotation_weight`](crate::IkOptions::rotation_weight) (metres per
-/// radian); `ρ = 0` drops the orientation rows, so a `Pose` task becomes a position task.
-///
-/// The orientation error `log(R_t Rᵀ)` is the rotation vector (axis × angle) that turns the tip
-/// onto the target, the angle-and-axis orientation error of Siciliano, Sciavicco, Villani and
-/// Oriolo, *Robotics: Modelling, Planning and Control* (Springer 2009), §3.7; to first order it
-/// changes by `−ω dt`, hence the rows `J_ω`.
-///
-/// For [`Task::PositionAxis`] with tool axis `a` (tip frame), let `a_w = R a` and
-/// `a_t = R_t a` be the current and wanted axis in the base frame. The smallest rotation taking
-/// `a_w` onto `a_t` has the rotation vector `r = θ·(a_w × a_t)/|a_w × a_t|`,
-/// `θ = atan2(|a_w × a_t|, a_w·a_t)` (any axis normal to `a_w` when `θ = π`). The tip's angular
-/// velocity turns `a_w` as `ȧ_w = ω × a_w`: only the part of `ω` normal to `a_w` matters, so
-/// with `(u, v)` an orthonormal basis of the plane normal to `a_w` (where `r` lies) the two rows
-/// are `u·r`, `v·r` and `uᵀJ_ω`, `vᵀJ_ω`. Rotation about the tool axis is left free: 5
-/// equations, so a 5-joint chain can meet them.
-///
-/// The weighted rows of [`Task::Weighted`] are base-frame components of the position error and
-/// of the rotation vector; since a rotation vector with only a z component is a rotation about
-/// z, the weights `[1, 1, 1, ρ, ρ, 0]` leave exactly the rotations about the base z axis free.
-///
-/// A task with more equations than the chain has joints (a pose for a 4-joint arm) is solved
-/// in the least-squares sense: a target the arm can meet converges, any other is reported
-/// unreachable with the residuals of the least-squares point. With more joints than equations
-/// the solver keeps pulling toward the current configuration in the task's null space.
-///
-/// Residuals reported for a task are the plain (unweighted) norms of the rows it measures, in
-/// metres and radians: [`Task::Pose`] always measures all six (the orientation even when `ρ = 0`
-/// drops its rows from the solve); [`Task::Position`] measures no orientation (reported as 0);
-/// [`Task::PositionAxis`] measures the axis angle `θ`; [`Task::Weighted`] measures the rows with a
-/// non-zero weight. A residual counts toward convergence only when the task's rows include it.
+/// the chain's base frame; a task says which parts of it count. The error rows of each task,
+/// and the residuals it reports, are in [the IK guide](crate::ik_guide), §1.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Task {
     /// The full pose: position and orientation (6 equations).
@@ -68,10 +22,6 @@ pub enum Task {
         /// direction in the base frame.
         axis: Unit<Vector3<f64>>,
     },
-    /// The full pose error `[p_t − p; log(R_t Rᵀ)]` (base-frame components) with a weight per
-    /// row: 0 leaves that component free, any other value scales it in the least-squares solve
-    /// (the rotation weight of the options does not apply). Weights must be finite and `>= 0`.
-    Weighted([f64; 6]),
 }
 
 impl Task {
@@ -83,18 +33,14 @@ impl Task {
     }
 
     /// Number of equations the task imposes with a positive rotation weight (the rows of its
-    /// Jacobian): 6, 3, 5, or the number of non-zero weights.
+    /// Jacobian): 6, 3 or 5.
     pub fn dimension(&self) -> usize {
         row_weights(self, 1.0).iter().filter(|w| **w != 0.0).count()
     }
 
-    /// Why the task cannot be used, if it cannot: weights negative or not finite, an axis not
-    /// finite.
+    /// Why the task cannot be used, if it cannot: an axis not finite.
     pub(crate) fn invalid(&self) -> Option<&'static str> {
         match self {
-            Task::Weighted(w) if w.iter().any(|x| !x.is_finite() || *x < 0.0) => {
-                Some("task weights must be finite and non-negative")
-            }
             Task::PositionAxis { axis } if !axis.iter().all(|x| x.is_finite()) => {
                 Some("task axis must be finite")
             }
@@ -109,7 +55,6 @@ fn row_weights(task: &Task, rho: f64) -> [f64; 6] {
         Task::Pose => [1.0, 1.0, 1.0, rho, rho, rho],
         Task::Position => [1.0, 1.0, 1.0, 0.0, 0.0, 0.0],
         Task::PositionAxis { .. } => [1.0, 1.0, 1.0, rho, rho, 0.0],
-        Task::Weighted(w) => *w,
     }
 }
 
