@@ -108,16 +108,25 @@ fn other_task(task: Option<&str>, rest: &[String]) -> Result<()> {
 fn test(args: &[String]) -> ExitCode {
     let started = Instant::now();
     let skips = summary::skips_file();
+    let mut phases: Vec<(&str, std::time::Duration)> = Vec::new();
+    let mut timed = |name: &'static str, phase: &dyn Fn() -> Result<()>| {
+        let t = Instant::now();
+        let outcome = phase();
+        phases.push((name, t.elapsed()));
+        outcome
+    };
     let outcome = summary::clear(&skips)
-        .and_then(|()| provision::provision(Purpose::Test))
-        .and_then(|()| checks::all())
-        .and_then(|()| fuzz::build())
+        .and_then(|()| timed("provision", &|| provision::provision(Purpose::Test)))
+        .and_then(|()| timed("checks", &checks::all))
+        .and_then(|()| timed("build", &fuzz::build))
         .and_then(|()| {
-            cargo_with(
-                &["test", "--workspace"],
-                args,
-                &[(summary::SKIPS_VAR, &skips)],
-            )
+            timed("tests", &|| {
+                cargo_with(
+                    &["test", "--workspace"],
+                    args,
+                    &[(summary::SKIPS_VAR, &skips)],
+                )
+            })
         });
     if let Err(err) = &outcome {
         eprintln!("Error: {err:#}");
@@ -125,7 +134,7 @@ fn test(args: &[String]) -> ExitCode {
     let recorded = std::fs::read_to_string(&skips).unwrap_or_default();
     print!(
         "{}",
-        summary::summary(&recorded, outcome.is_ok(), started.elapsed())
+        summary::summary(&recorded, outcome.is_ok(), started.elapsed(), &phases)
     );
     if outcome.is_ok() {
         ExitCode::SUCCESS

@@ -1,5 +1,5 @@
 //! The end of `cargo xtask test`: the tests skipped for a missing prerequisite, each with its
-//! reason, and the wall time of the whole task, passed or failed. The tests append a line
+//! reason, and the wall time of the whole task and of each phase it ran, passed or failed. The tests append a line
 //! `TEST: WHY` per skip to the file [`SKIPS_VAR`] names (`tests/it/support/prerequisites.rs`);
 //! the task empties it first, so the summary is of this run only.
 
@@ -32,8 +32,9 @@ pub fn clear(path: &Path) -> Result<()> {
 }
 
 /// The summary printed last: the skips (`skips`, the file's text) or that none was skipped,
-/// then whether the task `passed` and how long it `took`.
-pub fn summary(skips: &str, passed: bool, took: Duration) -> String {
+/// then whether the task `passed`, how long it `took`, and how long each of the `phases` it
+/// ran took.
+pub fn summary(skips: &str, passed: bool, took: Duration, phases: &[(&str, Duration)]) -> String {
     let lines: Vec<&str> = skips.lines().filter(|l| !l.trim().is_empty()).collect();
     let mut out = if lines.is_empty() {
         "no test skipped\n".to_string()
@@ -48,8 +49,17 @@ pub fn summary(skips: &str, passed: bool, took: Duration) -> String {
         s
     };
     let verdict = if passed { "passed" } else { "failed" };
+    let each: Vec<String> = phases
+        .iter()
+        .map(|(name, d)| format!("{name} {}", wall_time(*d)))
+        .collect();
+    let each = if each.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", each.join(", "))
+    };
     out.push_str(&format!(
-        "cargo xtask test: {verdict} in {}\n",
+        "cargo xtask test: {verdict} in {}{each}\n",
         wall_time(took)
     ));
     out
@@ -91,12 +101,12 @@ mod tests {
     fn the_summary_lists_each_skip_with_its_reason_then_the_verdict_and_time() {
         let skips = "a::b: no chromium\n\nc::d: not root\n";
         assert_eq!(
-            summary(skips, true, Duration::from_secs(372)),
+            summary(skips, true, Duration::from_secs(372), &[]),
             "2 tests skipped for a missing prerequisite:\n  a::b: no chromium\n  c::d: not root\n\
              cargo xtask test: passed in 6 min 12 s\n"
         );
         assert_eq!(
-            summary("a::b: no ffmpeg\n", false, Duration::from_secs(5)),
+            summary("a::b: no ffmpeg\n", false, Duration::from_secs(5), &[]),
             "1 test skipped for a missing prerequisite:\n  a::b: no ffmpeg\n\
              cargo xtask test: failed in 5 s\n"
         );
@@ -105,8 +115,21 @@ mod tests {
     #[test]
     fn with_no_skip_the_summary_says_so() {
         assert_eq!(
-            summary("", false, Duration::from_secs(61)),
+            summary("", false, Duration::from_secs(61), &[]),
             "no test skipped\ncargo xtask test: failed in 1 min 1 s\n"
+        );
+    }
+
+    #[test]
+    fn each_phase_that_ran_is_timed_after_the_whole() {
+        let phases = [
+            ("provision", Duration::from_secs(3)),
+            ("checks", Duration::from_secs(95)),
+        ];
+        assert_eq!(
+            summary("", false, Duration::from_secs(98), &phases),
+            "no test skipped\ncargo xtask test: failed in 1 min 38 s \
+             (provision 3 s, checks 1 min 35 s)\n"
         );
     }
 }
