@@ -142,7 +142,14 @@ pub(crate) fn wrap_pi(x: f64) -> f64 {
     if x > -PI && x <= PI {
         return x;
     }
-    let y = x - TAU * ((x + PI) / TAU).floor();
+    // The closed form's sums are most often a turn off: no division for those.
+    let y = if x > PI && x <= PI + TAU {
+        x - TAU
+    } else if x <= -PI && x > -PI - TAU {
+        x + TAU
+    } else {
+        x - TAU * ((x + PI) / TAU).floor()
+    };
     if y <= -PI {
         y + TAU
     } else {

@@ -164,10 +164,16 @@ impl<'a> RollGrid<'a> {
         }
     }
 
-    /// Every branch at `r` (only branch `only` solved when given).
-    fn at(&self, r: f64, only: Option<usize>) -> [Option<Cand>; 8] {
-        let sols = self.p.solver.solve_canonical(&self.family.at(r), only);
+    /// Every branch at `r`.
+    fn at(&self, r: f64) -> [Option<Cand>; 8] {
+        let sols = self.p.solver.solve_canonical(&self.family.at(r), None);
         std::array::from_fn(|b| sols[b].map(|q6| self.place(r, b, &q6)))
+    }
+
+    /// Branch `b` at `r` (only that branch solved).
+    fn one(&self, r: f64, b: usize) -> Option<Cand> {
+        let sols = self.p.solver.solve_canonical(&self.family.at(r), Some(b));
+        sols[b].map(|q6| self.place(r, b, &q6))
     }
 
     /// Step 1 with `step`: every branch's samples; `bound`: with `Some(d2)`, each side stops
@@ -178,7 +184,7 @@ impl<'a> RollGrid<'a> {
         // Above the reference, outward; below it, outward (reversed at the end).
         let mut sides: [[Samples; 8]; 2] = Default::default();
         let mut sample = |r: f64, side: usize, best: &mut f64| {
-            for (list, c) in sides[side].iter_mut().zip(self.at(r, None)) {
+            for (list, c) in sides[side].iter_mut().zip(self.at(r)) {
                 *best = c.map_or(*best, |c| best.min(c.cost()));
                 list.push((r, c));
             }
@@ -234,7 +240,7 @@ impl<'a> RollGrid<'a> {
                 if jumps && r1 - r0 > JUMP_WIDTH && budget > 0 {
                     budget -= 1;
                     let r = 0.5 * (r0 + r1);
-                    list.insert(i + 1, (r, self.at(r, Some(b))[b]));
+                    list.insert(i + 1, (r, self.one(r, b)));
                 } else {
                     i += 1;
                 }
@@ -298,7 +304,7 @@ impl<'a> RollGrid<'a> {
     /// the edge of a stretch within limits too, and from outside them into such a stretch.
     fn refine(&self, m: &Minimum) -> Option<Found> {
         let b = m.c.branch;
-        let cost = |r: f64| self.at(r, Some(b))[b].map_or(f64::INFINITY, |c| c.merit());
+        let cost = |r: f64| self.one(r, b).map_or(f64::INFINITY, |c| c.merit());
         let ((mut lo, mut hi), mut c) = (m.bracket, m.c);
         let mut around = (f64::NAN, 0.0, 0.0); // `r` and the costs at `r ∓ STEP`
         for _ in 0..REFINE_STEPS {
@@ -320,7 +326,7 @@ impl<'a> RollGrid<'a> {
             } else {
                 0.5 * (lo + hi)
             };
-            match self.at(x, Some(b))[b] {
+            match self.one(x, b) {
                 Some(n) if n.merit() < c.merit() => c = n,
                 _ if x > r => hi = x,
                 _ => lo = x,

@@ -6,7 +6,7 @@ use nalgebra::{DMatrix, DVector, Isometry3, Matrix6, Matrix6xX, Vector6};
 
 use super::options::IkOptions;
 use super::solution::{clamp_to_limits, distance, fits, nearest_equivalent, IkSolution};
-use super::solution::{residuals, POSE_TOLERANCE};
+use super::solution::{residuals, LIMIT_SLACK, POSE_TOLERANCE};
 use super::task::{Objective, Residual, Task};
 use crate::chain::Chain;
 
@@ -57,16 +57,17 @@ pub(crate) fn descend(
 /// a tolerance); `None` when it cannot be.
 pub(crate) fn polish_pose(chain: &Chain, target: &Isometry3<f64>, q: Vec<f64>) -> Option<Vec<f64>> {
     let (p, r) = residuals(chain, &q, target);
-    let q = if p.max(r) <= POSE_TOLERANCE {
-        q
-    } else {
-        let opts = IkOptions {
-            max_iterations: POLISH_STEPS,
-            ..IkOptions::default()
-        };
-        let obj = Objective::new(Task::Pose, target, opts.rotation_weight);
-        descend(chain, &obj, &opts, clamp_to_limits(chain, q)).0
+    if p.max(r) <= POSE_TOLERANCE {
+        return chain
+            .within_limits(&q, LIMIT_SLACK)
+            .then(|| clamp_to_limits(chain, q));
+    }
+    let opts = IkOptions {
+        max_iterations: POLISH_STEPS,
+        ..IkOptions::default()
     };
+    let obj = Objective::new(Task::Pose, target, opts.rotation_weight);
+    let (q, _) = descend(chain, &obj, &opts, clamp_to_limits(chain, q));
     IkSolution::of_pose(chain, target, q).map(|s| s.q)
 }
 
