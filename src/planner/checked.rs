@@ -130,8 +130,23 @@ fn check_planned(
     ctx: &StepContext<'_>,
 ) -> Result<(Clearance, f64), PlanError> {
     verify(query, planned, ctx.task)?;
-    let (clearance, travel) = probe.along(planned, &query.q, ctx.safety.sample_dt_s);
-    check_clearance(&clearance, ctx.safety, probe)?;
+    let dt = ctx.safety.sample_dt_s;
+    let (clearance, travel) = probe.along(planned, &query.q, dt);
+    if let Some((pair, margin, d)) = short_of_margins(&clearance, ctx.safety) {
+        // The phase of the first sample below a margin (one is, since `along` found it).
+        let margins = (ctx.safety.clearance_m, ctx.safety.self_clearance_m);
+        let blocked = probe.clears(planned, &query.q, dt, margins).err();
+        return Err(PlanError::NoClearPath {
+            clearance_mm: 1000.0 * d,
+            margin_mm: 1000.0 * margin,
+            between: format!(
+                "{} and {}",
+                probe.geom_name(pair.0),
+                probe.geom_name(pair.1)
+            ),
+            phase: blocked.map_or("transfer", |(_, phase)| phase),
+        });
+    }
     Ok((clearance, travel))
 }
 
@@ -166,30 +181,16 @@ pub fn plan_checked_alternatives(
     out
 }
 
-fn check_clearance(
-    c: &Clearance,
-    safety: &SafetySettings,
-    probe: &ClearanceProbe<'_>,
-) -> Result<(), PlanError> {
-    let station_short = c.station < safety.clearance_m;
-    let self_short = c.self_links < safety.self_clearance_m;
-    if !station_short && !self_short {
-        return Ok(());
-    }
-    let (pair, margin, d) = if station_short {
-        (c.station_pair, safety.clearance_m, c.station)
+/// The pair, margin (m) and distance (m) of the clearance `c` that is short of its margin, the
+/// station's first; `None` when both margins are kept.
+fn short_of_margins(c: &Clearance, safety: &SafetySettings) -> Option<((usize, usize), f64, f64)> {
+    if c.station < safety.clearance_m {
+        Some((c.station_pair, safety.clearance_m, c.station))
+    } else if c.self_links < safety.self_clearance_m {
+        Some((c.self_pair, safety.self_clearance_m, c.self_links))
     } else {
-        (c.self_pair, safety.self_clearance_m, c.self_links)
-    };
-    Err(PlanError::NoClearPath {
-        clearance_mm: 1000.0 * d,
-        margin_mm: 1000.0 * margin,
-        between: format!(
-            "{} and {}",
-            probe.geom_name(pair.0),
-            probe.geom_name(pair.1)
-        ),
-    })
+        None
+    }
 }
 
 /// Largest gap accepted between phases, and between the arm and the plan's start, rad.

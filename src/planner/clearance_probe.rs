@@ -65,9 +65,14 @@ impl<'s> ClearanceProbe<'s> {
         self.sim
     }
 
-    /// The configurations along `plan` from `q_start`: every phase sampled every `dt` seconds
-    /// (at least once), its end included, and the joint travel (rad, sum of |Δq|).
-    fn samples(plan: &PlannedStep, q_start: &ChainJoints, dt: f64) -> (Vec<ChainJoints>, f64) {
+    /// The configurations along `plan` from `q_start`, each with its phase's name: every phase
+    /// sampled every `dt` seconds (at least once), its end included, and the joint travel (rad,
+    /// sum of |Δq|).
+    fn samples(
+        plan: &PlannedStep,
+        q_start: &ChainJoints,
+        dt: f64,
+    ) -> (Vec<(&'static str, ChainJoints)>, f64) {
         let mut out = Vec::new();
         let mut travel = 0.0;
         let mut prev = q_start.clone();
@@ -78,7 +83,7 @@ impl<'s> ClearanceProbe<'s> {
                 let q = ChainJoints::new(traj.position(traj.duration() * k as f64 / n as f64));
                 travel += q.iter().zip(&prev).map(|(a, b)| (a - b).abs()).sum::<f64>();
                 prev.clone_from(&q);
-                out.push(q);
+                out.push((phase.name, q));
             }
         }
         (out, travel)
@@ -95,28 +100,31 @@ impl<'s> ClearanceProbe<'s> {
         dt: f64,
     ) -> (Clearance, f64) {
         let (samples, travel) = Self::samples(plan, q_start, dt);
-        let worst = samples.iter().fold(NONE, |w, q| w.min_each(&self.at(q)));
+        let worst = samples
+            .iter()
+            .fold(NONE, |w, (_, q)| w.min_each(&self.at(q)));
         (worst, travel)
     }
 
     /// Whether `plan` keeps `margins` (station, own links; m) at every sample of
     /// [`ClearanceProbe::along`]: `Ok((smallest clearance, travel))` when it does, `Err` with
-    /// the first sample found below a margin when it does not. Samples are looked at coarse to
-    /// fine (every 8th, then the 4th, 2nd and the rest), so a blocked path is usually found
-    /// after a few measurements.
+    /// the first sample found below a margin and its phase's name when it does not. Samples
+    /// are looked at coarse to fine (every 8th, then the 4th, 2nd and the rest), so a blocked
+    /// path is usually found after a few measurements.
     pub fn clears(
         &mut self,
         plan: &PlannedStep,
         q_start: &ChainJoints,
         dt: f64,
         margins: (f64, f64),
-    ) -> Result<(Clearance, f64), Clearance> {
+    ) -> Result<(Clearance, f64), (Clearance, &'static str)> {
         let (samples, travel) = Self::samples(plan, q_start, dt);
         let mut worst = NONE;
         for i in coarse_to_fine(samples.len()) {
-            let c = self.at(&samples[i]);
+            let (phase, q) = &samples[i];
+            let c = self.at(q);
             if c.station < margins.0 || c.self_links < margins.1 {
-                return Err(c);
+                return Err((c, phase));
             }
             worst = worst.min_each(&c);
         }

@@ -20,7 +20,7 @@ pub enum PlanError {
     /// Every candidate path comes closer to the station (or to the arm itself) than allowed.
     #[error(
         "no collision-free path: the best candidate comes within {clearance_mm:.1} mm \
-         ({between}), below the {margin_mm:.1} mm margin"
+         ({between}) in its {phase} phase, below the {margin_mm:.1} mm margin"
     )]
     NoClearPath {
         /// Smallest distance of the best candidate, mm (negative: penetration).
@@ -29,6 +29,8 @@ pub enum PlanError {
         margin_mm: f64,
         /// The two geoms involved.
         between: String,
+        /// Where on the step: `lift-off`, `transfer` or `approach`.
+        phase: &'static str,
     },
     /// Even slowed down, the step would load the base foot's latch beyond its capacity.
     #[error(

@@ -99,6 +99,7 @@ impl Best {
                     clearance_mm: f64::NAN,
                     margin_mm: 1000.0 * margin_m,
                     between: "no via height configured".into(),
+                    phase: "transfer",
                 }));
         }
         let mut clear = self.clear;
@@ -356,7 +357,8 @@ fn checked(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>, plan: PlannedS
         };
     }
     let margins = (query.safety.clearance_m, query.safety.self_clearance_m);
-    let clearance = match probe.clears(&plan, &query.q, query.safety.sample_dt_s, margins) {
+    let (clearance, phase) = match probe.clears(&plan, &query.q, query.safety.sample_dt_s, margins)
+    {
         Ok((_, travel)) => return Candidate::Clear { step: plan, travel },
         // The first sample found below a margin: the path comes at least this close.
         Err(blocked) => blocked,
@@ -376,6 +378,7 @@ fn checked(query: &StepQuery<'_>, probe: &mut ClearanceProbe<'_>, plan: PlannedS
             probe.geom_name(pair.0),
             probe.geom_name(pair.1)
         ),
+        phase,
     };
     Candidate::Miss {
         by: station_slack.min(self_slack),

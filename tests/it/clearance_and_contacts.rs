@@ -95,6 +95,7 @@ fn a_path_through_the_hull_is_refused_by_the_clearance_check() {
     let PlanError::NoClearPath {
         clearance_mm,
         between,
+        phase,
         ..
     } = source.as_ref()
     else {
@@ -102,6 +103,12 @@ fn a_path_through_the_hull_is_refused_by_the_clearance_check() {
     };
     assert!(*clearance_mm < 0.0, "{clearance_mm} mm");
     assert!(between.contains("hull_large"), "{between}");
+    // The lift-off and approach lines are clear: the chord between them is not.
+    assert_eq!(*phase, "transfer");
+    assert!(
+        source.to_string().contains("in its transfer phase"),
+        "{source}"
+    );
 }
 
 #[test]

@@ -284,7 +284,15 @@ fn judged_with(margins: (f64, f64)) -> (f64, f64, String) {
             clearance_mm,
             margin_mm,
             between,
-        } => (clearance_mm, margin_mm, between),
+            phase,
+        } => {
+            // Where the step first comes too close: one of its phases, by name.
+            assert!(
+                ["lift-off", "transfer", "approach"].contains(&phase),
+                "{phase}"
+            );
+            (clearance_mm, margin_mm, between)
+        }
         other => panic!("expected no clear path, got {other:?}"),
     }
 }
