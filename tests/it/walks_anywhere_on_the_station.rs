@@ -3,7 +3,7 @@
 //! step, never touches the station, and keeps its clearance; the route planner finds the
 //! fewest-step route to the underside socket — a length proved independently, by a breadth-first
 //! search over the steps that plan from each socket — and reports the reachable sockets when
-//! there is none.
+//! there is none; a route that goes back over its sockets walks.
 
 use stationarm::config::{Goal, Scenario, WalkConfig};
 use stationarm::exec::{run_walk, WalkError};
@@ -117,6 +117,38 @@ fn plans(route: &[String]) -> bool {
         Err(WalkError::Plan { .. }) | Err(WalkError::StepToItself { .. }) => false,
         Err(e) => panic!("{route:?}: {e}"),
     }
+}
+
+/// A route may go back over its sockets: after the first step, stepping "back" to the start
+/// socket lifts the foot that stayed there and docks it again, and the feet keep taking turns.
+#[test]
+fn a_route_that_goes_back_and_forth_walks_every_step() {
+    let mut cfg = WalkConfig::new(support::model_path());
+    cfg.start = "s0".into();
+    cfg.goal = Goal::Route(["s1", "s0", "s1"].map(String::from).to_vec());
+    let report = run_walk(&cfg).unwrap();
+    assert_eq!(report.route, ["s0", "s1", "s0", "s1"]);
+    assert_eq!(report.steps.len(), 3);
+    for (s, (from, to)) in report
+        .steps
+        .iter()
+        .zip([("s0", "s1"), ("s1", "s0"), ("s0", "s1")])
+    {
+        assert_eq!(
+            (s.from.as_str(), s.to.as_str()),
+            (from, to),
+            "step {}",
+            s.index
+        );
+        assert!(s.latched, "step {} not latched", s.index);
+        assert!(s.landing_position_error_mm < 0.5 && s.landing_orientation_error_deg < 0.2);
+        assert_eq!(s.unexpected_contacts, 0, "step {} touched", s.index);
+    }
+    let swings: Vec<_> = report.steps.iter().map(|s| s.swing_foot).collect();
+    assert!(
+        swings[0] != swings[1] && swings[1] != swings[2],
+        "{swings:?}"
+    );
 }
 
 #[test]
