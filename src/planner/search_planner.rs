@@ -290,13 +290,22 @@ fn search(
         }
     }
     if wanted {
-        let goals = goals(query, probe, &unclear);
-        match plan_joint_space(query, probe, &lift, &goals) {
-            Ok(step) => {
-                best.offer(checked(query, probe, step));
+        // One search toward every blocked branch for the first choice; for the other landings,
+        // one per branch, so that each blocked branch offers its own (the first goal a search
+        // toward all of them reaches is often the same, whatever the next step needs).
+        let groups: Vec<Vec<_>> = match mode {
+            Mode::All => unclear.iter().map(|b| vec![b.clone()]).collect(),
+            _ => vec![unclear],
+        };
+        for group in groups {
+            let goals = goals(query, probe, &group);
+            match plan_joint_space(query, probe, &lift, &goals) {
+                Ok(step) => {
+                    best.offer(checked(query, probe, step));
+                }
+                Err(e) if best.closest_miss.is_none() => best.last_err = Some(e),
+                Err(_) => {}
             }
-            Err(e) if best.closest_miss.is_none() => best.last_err = Some(e),
-            Err(_) => {}
         }
     }
     best.into_steps(query.safety.clearance_m)

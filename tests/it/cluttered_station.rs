@@ -1,5 +1,6 @@
 //! Walking a cluttered station: with an antenna mast or a dish standing on the hull beside the
-//! default route — cases the guide arc alone cannot clear — the planner still walks the route
+//! default route — cases the guide arc alone cannot clear — or obstacles that leave only
+//! landings from which the next step cannot lift off, the planner still walks the route
 //! (looking ahead to another landing, or through a transfer found in joint space), lands
 //! within tolerance, touches nothing and keeps every margin; and the same inputs give the same
 //! plan whatever else the machine is doing.
@@ -17,6 +18,12 @@ const DISH: &str = r#"<body name="clutter0" pos="0.1360 0.0881 0.0572" euler="-5
 /// An antenna mast 10 cm tall near s1: the guide arc of s1 -> s2 brings the lower boom within
 /// 4.9 mm of it, below the 5 mm margin.
 const MAST: &str = r#"<body name="clutter0" pos="0.2271 0.0958 0.0429" euler="-65.88 0 0"><geom name="mast0" type="cylinder" fromto="0 0 0 0 0 0.1038" size="0.0041"/></body>"#;
+
+/// Two handrails and a dish on a mast between s0 and s1 (the clutter benchmark's problem 54):
+/// the first choice of s0 -> s1 lands with the shoulder yaw on its −120° limit, from where the
+/// lift-off of s1 -> s2 cannot move straight up, and so do the other landings a search toward
+/// every blocked branch at once reaches; a search toward one branch alone lands elsewhere.
+const LIMIT_TRAP: &str = r#"<body name="clutter0" pos="0.2677067545890727 0.04622461313810651 0.09427770224306695" euler="-26.11883842491563 0 0"><geom name="rail0" type="capsule" fromto="-0.04966238406028607 0 0.025805396089339593 0.04966238406028607 0 0.025805396089339593" size="0.003"/><geom name="post0a" type="capsule" fromto="-0.04966238406028607 0 0 -0.04966238406028607 0 0.025805396089339593" size="0.003"/><geom name="post0b" type="capsule" fromto="0.04966238406028607 0 0 0.04966238406028607 0 0.025805396089339593" size="0.003"/></body><body name="clutter1" pos="0.09505061687701984 0.09244942395156239 0.04978055856480804" euler="-61.69919642248175 0 0"><geom name="rail1" type="capsule" fromto="-0.06572905484876115 0 0.03035624755253685 0.06572905484876115 0 0.03035624755253685" size="0.003"/><geom name="post1a" type="capsule" fromto="-0.06572905484876115 0 0 -0.06572905484876115 0 0.03035624755253685" size="0.003"/><geom name="post1b" type="capsule" fromto="0.06572905484876115 0 0 0.06572905484876115 0 0.03035624755253685" size="0.003"/></body><body name="clutter2" pos="0.27016665111979155 0.03814103131583999 0.0978277145300048" euler="-21.299796251106173 0 0"><geom name="dishmast2" type="cylinder" fromto="0 0 0 0 0 0.09180273991160873" size="0.004"/><geom name="dish2" type="cylinder" pos="0 0 0.09180273991160873" size="0.026011346929427245 0.003"/></body>"#;
 
 /// The shipped model with `obstacle` (a body in the world) added, written into `dir`.
 fn cluttered(dir: &std::path::Path, obstacle: &str) -> std::path::PathBuf {
@@ -61,6 +68,17 @@ fn lands_cleanly(report: &WalkReport) {
 fn a_dish_beside_the_route_is_passed_without_touching_it() {
     let report = walk_with(DISH);
     lands_cleanly(&report);
+}
+
+#[test]
+fn a_landing_that_would_leave_the_next_lift_off_on_a_joint_limit_is_traded_for_another() {
+    let report = walk_with(LIMIT_TRAP);
+    lands_cleanly(&report);
+    assert!(
+        report.steps[0].transfer_segments > 0,
+        "{:?}",
+        report.steps[0]
+    );
 }
 
 #[test]
