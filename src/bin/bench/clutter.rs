@@ -10,13 +10,16 @@
 //! the route's sockets (along the module from −8 to 32 cm, around it from the side to the top),
 //! at least 5 cm from any socket of the route. A problem whose home posture touches an obstacle
 //! is drawn again (the walk refuses it before planning). "Planned" counts the problems whose
-//! whole route plans and passes the executor's checks.
+//! whole route plans and passes the executor's checks; "refused" sorts the others by what the
+//! refusal names (for the step that failed farthest along the route).
 
 use anyhow::Result;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::collections::BTreeMap;
+
 use stationarm::exec::{plan_walk, WalkError};
-use stationarm::planner::{GuideArcPlanner, SearchPlanner, StepPlanner};
+use stationarm::planner::{GuideArcPlanner, PlanError, SearchPlanner, StepPlanner};
 
 use crate::model;
 
@@ -85,6 +88,32 @@ fn problem(rng: &mut ChaCha8Rng, shipped: &str) -> String {
 struct Tally {
     planned: usize,
     per_step_s: Vec<f64>,
+    /// Refusals by kind ([`refusal`]).
+    refused: BTreeMap<String, usize>,
+}
+
+/// What kind of refusal `e` is, for the tally: the planning error's kind, with the phase or
+/// waypoint it names.
+fn refusal(e: &WalkError) -> String {
+    let WalkError::Plan { source, .. } = e else {
+        return "no route".into();
+    };
+    match source.as_ref() {
+        PlanError::NoClearPath { phase, .. } => format!("too close in the {phase}"),
+        PlanError::Trajectory { phase, .. } => format!("{phase} trajectory"),
+        PlanError::Unreachable { waypoint, .. } => format!("{waypoint} pose unreachable"),
+        PlanError::NoJointSpacePath { .. } => "no joint-space path".into(),
+        PlanError::OutOfWork { .. } => "budget spent".into(),
+        other => other.to_string(),
+    }
+}
+
+/// The tally's refusals, most frequent first: `12 too close in the approach, 3 ...`.
+fn refusals(refused: &BTreeMap<String, usize>) -> String {
+    let mut kinds: Vec<(&String, &usize)> = refused.iter().collect();
+    kinds.sort_by(|a, b| b.1.cmp(a.1));
+    let kinds: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    kinds.join(", ")
 }
 
 fn percentile(mut v: Vec<f64>, p: f64) -> f64 {
@@ -126,10 +155,13 @@ pub fn report(quick: bool) -> Result<()> {
         }
         drawn += 1;
         for (outcome, tally) in outcomes.into_iter().zip(&mut tallies) {
-            if let Ok(plan) = outcome {
-                tally.planned += 1;
-                let steps = plan.step_durations_s.len().max(1) as f64;
-                tally.per_step_s.push(plan.planning_time_s / steps);
+            match outcome {
+                Ok(plan) => {
+                    tally.planned += 1;
+                    let steps = plan.step_durations_s.len().max(1) as f64;
+                    tally.per_step_s.push(plan.planning_time_s / steps);
+                }
+                Err(e) => *tally.refused.entry(refusal(&e)).or_default() += 1,
             }
         }
     }
@@ -142,6 +174,9 @@ pub fn report(quick: bool) -> Result<()> {
             percentile(t.per_step_s.clone(), 0.5),
             percentile(t.per_step_s, 0.95),
         );
+        if !t.refused.is_empty() {
+            println!("   {:<15} refused: {}", "", refusals(&t.refused));
+        }
     }
     Ok(())
 }
