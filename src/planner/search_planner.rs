@@ -8,6 +8,8 @@
 //! joint-space search where its guide arc is blocked. A re-plan from a measured state tries the
 //! hinted branch and transfer first.
 
+use stationarm_kinematics::IkSolution;
+
 use super::clearance_probe::ClearanceProbe;
 use super::joint_space_transfer::{goals, plan_joint_space, replan_path, straight_to_each};
 use super::planned_step::PlannedStep;
@@ -290,25 +292,36 @@ fn search(
         }
     }
     if wanted {
-        // One search toward every blocked branch for the first choice; for the other landings,
-        // one per branch, so that each blocked branch offers its own (the first goal a search
-        // toward all of them reaches is often the same, whatever the next step needs).
-        let groups: Vec<Vec<_>> = match mode {
-            Mode::All => unclear.iter().map(|b| vec![b.clone()]).collect(),
-            _ => vec![unclear],
-        };
-        for group in groups {
-            let goals = goals(query, probe, &group);
-            match plan_joint_space(query, probe, &lift, &goals) {
-                Ok(step) => {
-                    best.offer(checked(query, probe, step));
-                }
-                Err(e) if best.closest_miss.is_none() => best.last_err = Some(e),
-                Err(_) => {}
-            }
-        }
+        joint_space(query, probe, (&lift, mode), unclear, &mut best);
     }
     best.into_steps(query.safety.clearance_m)
+}
+
+/// The joint-space transfers toward the `unclear` branches (those whose guide arc is blocked),
+/// offered to `best`: one search toward all of them for the first choice; for the other
+/// landings, one per branch, so that each blocked branch offers its own (the first goal a
+/// search toward all of them reaches is often the same, whatever the next step needs).
+fn joint_space(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    (lift, mode): (&Lift, Mode),
+    unclear: Vec<IkSolution>,
+    best: &mut Best,
+) {
+    let groups: Vec<Vec<IkSolution>> = match mode {
+        Mode::All => unclear.into_iter().map(|b| vec![b]).collect(),
+        _ => vec![unclear],
+    };
+    for group in groups {
+        let goals = goals(query, probe, &group);
+        match plan_joint_space(query, probe, lift, &goals) {
+            Ok(step) => {
+                best.offer(checked(query, probe, step));
+            }
+            Err(e) if best.closest_miss.is_none() => best.last_err = Some(e),
+            Err(_) => {}
+        }
+    }
 }
 
 /// The guide-arc candidates of one branch (`lift` and the branch's pre-approach configuration),
