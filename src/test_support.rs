@@ -19,6 +19,15 @@ pub fn shipped_xml() -> String {
     std::fs::read_to_string(SHIPPED_MODEL).unwrap()
 }
 
+/// The shipped model with a plate 1 mm thick standing in the plane the straight arm passes
+/// through as its shoulder yaw turns from +0.3 to −0.3 rad on s0, at the upper boom's height.
+pub fn thin_plate() -> Sim {
+    let anchor = r#"<body name="view_target""#;
+    let plate = r#"<body name="plate" pos="0 0 0.45"><geom name="thin_plate" type="box" size="0.05 0.0005 0.01"/></body>"#;
+    let xml = shipped_xml().replacen(anchor, &format!("{plate}\n{anchor}"), 1);
+    Sim::from_xml_str(&xml, &Default::default()).unwrap()
+}
+
 /// A perturbation with every kind of error (sockets, encoders, servo gains), seeded.
 pub fn perturbation() -> Perturbation {
     Perturbation {

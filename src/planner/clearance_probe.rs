@@ -154,7 +154,56 @@ fn coarse_to_fine(n: usize) -> impl Iterator<Item = usize> {
 
 #[cfg(test)]
 mod tests {
-    use super::coarse_to_fine;
+    use stationarm_kinematics::trajectory::{JointLimits, PointToPoint, Profile};
+
+    use super::*;
+    use crate::planner::planned_step::Phase;
+    use crate::test_support::thin_plate;
+
+    /// A phase named `name` from `a` to `b`, the stationarm's joints turned from foot A.
+    fn phase(name: &'static str, a: &[f64], b: &[f64]) -> Phase {
+        let limits = [JointLimits {
+            velocity: 1.0,
+            acceleration: 2.0,
+        }; 7];
+        let trajectory = PointToPoint::new(a, b, &limits, Profile::Trapezoid).unwrap();
+        Phase {
+            name,
+            trajectory: Box::new(trajectory),
+        }
+    }
+
+    fn yawed(yaw: f64) -> Vec<f64> {
+        vec![0.0, yaw, 0.0, 0.0, 0.0, 0.0, 0.0]
+    }
+
+    #[test]
+    fn a_blocked_path_is_refused_with_the_phase_of_its_first_sample_below_a_margin() {
+        let mut sim = thin_plate();
+        let pose = sim.nominal_socket_pose(sim.socket_index("s0").unwrap());
+        let mut probe = ClearanceProbe::new(&mut sim, Foot::A, pose);
+        let plan = |second: Vec<f64>| PlannedStep {
+            phases: vec![
+                phase("lift-off", &yawed(0.3), &yawed(0.25)),
+                phase("approach", &yawed(0.25), &second),
+            ],
+            q_goal: ChainJoints::new(second.clone()),
+            pre_approach_q: ChainJoints::new(yawed(0.25)),
+            via_height_m: 0.0,
+            transfer_path: Vec::new(),
+        };
+        let (start, margins) = (ChainJoints::new(yawed(0.3)), (0.005, 0.003));
+        let through = probe.clears(&plan(yawed(-0.3)), &start, 0.01, margins);
+        let Err((clearance, phase)) = through else {
+            panic!("the path through the plate clears")
+        };
+        assert_eq!(phase, "approach");
+        assert!(clearance.station < margins.0, "{clearance:?}");
+        // The same path stopping short of the plate clears.
+        assert!(probe
+            .clears(&plan(yawed(0.2)), &start, 0.01, margins)
+            .is_ok());
+    }
 
     #[test]
     fn coarse_to_fine_visits_every_index_once_coarse_first() {

@@ -94,17 +94,7 @@ impl<'p, 's> SegmentCheck<'p, 's> {
 mod tests {
     use super::*;
     use crate::model::Foot;
-    use crate::sim::Sim;
-    use crate::test_support::shipped_xml;
-
-    /// The shipped model with a plate 1 mm thick standing in the plane the straight arm passes
-    /// through as its shoulder yaw turns from +0.3 to −0.3 rad on s0, at the upper boom's height.
-    fn thin_plate() -> Sim {
-        let anchor = r#"<body name="view_target""#;
-        let plate = r#"<body name="plate" pos="0 0 0.45"><geom name="thin_plate" type="box" size="0.05 0.0005 0.01"/></body>"#;
-        let xml = shipped_xml().replacen(anchor, &format!("{plate}\n{anchor}"), 1);
-        Sim::from_xml_str(&xml, &Default::default()).unwrap()
-    }
+    use crate::test_support::thin_plate;
 
     fn yawed(yaw: f64) -> Vec<f64> {
         vec![0.0, yaw, 0.0, 0.0, 0.0, 0.0, 0.0]
