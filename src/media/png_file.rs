@@ -5,6 +5,7 @@ use std::io::BufReader;
 use std::path::Path;
 
 use super::RenderError;
+use crate::output::encode_rgb_png;
 
 /// Reads an 8-bit RGB PNG file: `(width, height, pixels)`, pixels row-major from the top.
 pub fn read_png(path: &Path) -> Result<(u32, u32, Vec<u8>), RenderError> {
@@ -40,16 +41,7 @@ pub fn encode_png(
     height: u32,
     compression: png::Compression,
 ) -> Result<Vec<u8>, RenderError> {
-    let fail = |e: png::EncodingError| RenderError::Encode(e.to_string());
-    let mut out = Vec::with_capacity(rgb.len() / 3);
-    let mut encoder = png::Encoder::new(&mut out, width, height);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_compression(compression);
-    let mut writer = encoder.write_header().map_err(fail)?;
-    writer.write_image_data(rgb).map_err(fail)?;
-    writer.finish().map_err(fail)?;
-    Ok(out)
+    encode_rgb_png(rgb, width, height, compression).map_err(|e| RenderError::Encode(e.to_string()))
 }
 
 /// Writes bytes to a file.

@@ -16,6 +16,7 @@ pub mod page;
 mod plots;
 mod replacement;
 mod report;
+mod rgb_png;
 mod sequence;
 mod telemetry;
 
@@ -26,5 +27,6 @@ pub use manifest::{Manifest, RunKind, RunState};
 pub use page::{walk_folder_page, walk_page, WalkPageInput};
 pub use plots::{plot_files, write_plots, PlotError, Sample, StepSpan};
 pub use report::{ArmReport, FailureReport, SocketReport, StepReport, WalkReport};
+pub use rgb_png::encode_rgb_png;
 pub use sequence::Sequence;
 pub use telemetry::{TelemetryRow, TelemetryWriter};

@@ -9,6 +9,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::file_names::{step_plot_stem, LANDING_PLOT_STEM, PLOT_EXTENSIONS};
+use super::rgb_png::encode_rgb_png;
 
 /// One sample for plotting: measured and commanded joint positions, velocities and
 /// accelerations, model order.
@@ -296,20 +297,10 @@ fn write_both(
     let mut rgb = vec![0u8; 3 * size.0 as usize * size.1 as usize];
     bitmap(BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area())
         .map_err(|m| fail(&png_path, m))?;
-    write_rgb_png(&png_path, &rgb, size).map_err(|m| fail(&png_path, m))?;
+    let bytes = encode_rgb_png(&rgb, size.0, size.1, png::Compression::default())
+        .map_err(|e| fail(&png_path, e.to_string()))?;
+    std::fs::write(&png_path, bytes).map_err(|e| fail(&png_path, e.to_string()))?;
     Ok(vec![svg_path, png_path])
-}
-
-/// Writes 8-bit RGB pixels as a PNG file (what plotters' own encoder would, without the
-/// `image` crate behind it).
-fn write_rgb_png(path: &Path, rgb: &[u8], (w, h): (u32, u32)) -> Result<(), String> {
-    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), w, h);
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
-    writer.write_image_data(rgb).map_err(|e| e.to_string())?;
-    writer.finish().map_err(|e| e.to_string())
 }
 
 /// The plot files [`write_plots`] writes for `steps` steps, relative to its folder.
