@@ -16,6 +16,9 @@ pub fn all() -> Result<()> {
             "clippy",
             "--workspace",
             "--all-targets",
+            // The fuzz targets too, type-checked without building libFuzzer.
+            "--features",
+            "stationarm-fuzz/targets",
             "--",
             "-D",
             "warnings",

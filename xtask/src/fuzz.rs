@@ -1,24 +1,12 @@
-//! The fuzz targets (`fuzz/`, a workspace member): `cargo xtask test` builds every one on the
-//! tests' toolchain so none can rot (libFuzzer links on stable; without coverage a target only
-//! runs the inputs it is given); `cargo xtask fuzz TARGET [SECONDS]` fuzzes one with coverage
-//! (`cargo +nightly fuzz run`, cargo-fuzz installed if missing).
+//! The fuzz targets (`fuzz/`, a workspace member): each target's body is a function of the
+//! fuzz crate's library, which `cargo xtask test` builds and runs on the seeds, and clippy
+//! checks the targets themselves (feature `targets`, libFuzzer unbuilt); `cargo xtask fuzz
+//! TARGET [SECONDS]` fuzzes one with coverage (`cargo +nightly fuzz run --features libfuzzer`,
+//! cargo-fuzz installed if missing).
 
 use std::process::Command;
 
 use anyhow::{bail, Context, Result};
-
-use crate::cargo;
-
-/// Builds every fuzz target, in the `test` profile with the whole workspace's features:
-/// the library and its dependencies are then the very artifacts `cargo test --workspace`
-/// builds, so this adds only libFuzzer and the targets.
-pub fn build() -> Result<()> {
-    cargo(
-        &["build", "--workspace", "--all-targets", "--profile", "test"],
-        &[],
-    )
-    .context("the fuzz targets must build (fuzz/)")
-}
 
 /// `cargo +nightly fuzz run TARGET` for SECONDS (default 60), its corpus in
 /// `fuzz/corpus/TARGET` (not in git), seeded from `fuzz/seeds/TARGET` where there is one and,
@@ -58,7 +46,7 @@ pub fn run(args: &[String]) -> Result<()> {
     // `cargo +nightly` needs rustup's proxy, not the toolchain's own cargo that `$CARGO` names.
     let status = Command::new("cargo")
         .current_dir(&root)
-        .args(["+nightly", "fuzz", "run", target])
+        .args(["+nightly", "fuzz", "run", "--features", "libfuzzer", target])
         .args(&dirs)
         .arg("--")
         .arg(format!("-max_total_time={seconds}"))

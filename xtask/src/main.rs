@@ -9,7 +9,7 @@
 //! - `cargo xtask bench [ARGS]`: provision, then print the benchmark figures (release build).
 //! - `cargo xtask mutants [ARGS]`: mutation testing of the safety-critical files.
 //! - `cargo xtask fuzz TARGET [SECONDS]`: one fuzz target under `cargo +nightly fuzz run`
-//!   (`cargo xtask test` builds every target, before the tests).
+//!   (`cargo xtask test` runs every target's body on its seeds).
 
 mod checks;
 mod deny;
@@ -38,7 +38,7 @@ Tasks:
                   --workspace --all-targets -D warnings, cargo doc --no-deps with warnings
                   denied, the check that stationarm-kinematics does not depend on mujoco-rs,
                   cargo deny (licences, duplicate versions, sources; installed if missing),
-                  and `cargo test --workspace ARGS`; then prints the tests skipped for a
+                  a build of every test target, and `cargo test --workspace ARGS`; then prints the tests skipped for a
                   missing prerequisite (Chromium, Slurm, ffmpeg: under CI, with `CI` set, each
                   fails instead) and the task's wall time, passed or failed
   bench [ARGS]    provision, then `cargo run --release --bin bench -- ARGS` (--quick: shorter):
@@ -46,8 +46,9 @@ Tasks:
                   (docs/performance.md says what each line means)
   mutants [ARGS]  cargo-mutants (installed if missing) on the safety-critical files
   fuzz TARGET [SECONDS]
-                  `cargo +nightly fuzz run TARGET` for SECONDS (60), seeded from fuzz/seeds/
-                  (cargo-fuzz installed if missing); `cargo xtask test` builds every target
+                  `cargo +nightly fuzz run --features libfuzzer TARGET` for SECONDS (60),
+                  seeded from fuzz/seeds/ (cargo-fuzz installed if missing); `cargo xtask
+                  test` runs every target's body on its seeds and clippy checks the targets
 ";
 
 fn main() -> ExitCode {
@@ -118,7 +119,7 @@ fn test(args: &[String]) -> ExitCode {
     let outcome = summary::clear(&skips)
         .and_then(|()| timed("provision", &|| provision::provision(Purpose::Test)))
         .and_then(|()| timed("checks", &checks::all))
-        .and_then(|()| timed("build", &fuzz::build))
+        .and_then(|()| timed("build", &build))
         .and_then(|()| {
             timed("tests", &|| {
                 cargo_with(
@@ -141,6 +142,15 @@ fn test(args: &[String]) -> ExitCode {
     } else {
         ExitCode::FAILURE
     }
+}
+
+/// Builds every target the tests run, in the `test` profile, so the summary times the build
+/// and the tests apart.
+fn build() -> Result<()> {
+    cargo(
+        &["build", "--workspace", "--all-targets", "--profile", "test"],
+        &[],
+    )
 }
 
 /// Runs `cargo FIXED... EXTRA...` from the workspace root and fails when it fails.
