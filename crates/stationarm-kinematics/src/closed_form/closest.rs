@@ -16,22 +16,18 @@ const CONFIDENT: f64 = 0.2;
 const CLEARANCE: f64 = 0.05;
 
 impl RedundantUr {
-    /// A configuration reaching `target` (tip pose in the chain's base frame) within the joint
-    /// limits, as close (Euclidean, radians) to `q_current` as the grid search over the redundant
-    /// joint finds (`roll_grid.rs`: the closest point of the self-motion manifold unless that lies
-    /// in a stretch narrower than the grid), with residuals at most
-    /// [`POSE_TOLERANCE`](crate::POSE_TOLERANCE). `q_current` is first brought within limits as the
-    /// numeric solver does. `None` when the target is not reached, or `q_current` has the wrong
-    /// length or is not finite. `chain` must be the chain this was detected from.
+    /// A configuration reaching `target` (in the chain's base frame) to
+    /// [`POSE_TOLERANCE`](crate::POSE_TOLERANCE) within the limits, as close to `q_current`
+    /// (brought within limits) as the grid search over the redundant joint finds; `None` when
+    /// none is found or the inputs are wrong. `chain` must be the chain this was detected from.
     pub fn solve(
         &self,
         chain: &Chain,
         target: &Isometry3<f64>,
         q_current: &[f64],
     ) -> Option<Vec<f64>> {
-        // The parametrisation suited to the current configuration first, then the other one
-        // (where the first is ill-conditioned, near its singularities, the other is not),
-        // within the distance found: cheap when the answer is near `q_current`.
+        // The parametrisation farther from its singularity first, then the other within the
+        // distance found: cheap when the answer is near `q_current`.
         let q_ref = self.reference(chain, target, q_current)?;
         let mut best: Option<(f64, Q7)> = None;
         for which in self.search_order(chain, &q_ref) {
@@ -52,11 +48,9 @@ impl RedundantUr {
         best.map(|(_, q)| q.to_vec())
     }
 
-    /// The closest configuration found on every branch: for each parametrisation and each of
-    /// its closed-form branches, the point of that branch the grid search finds nearest
-    /// `q_current` over the whole range of the redundant joint (within limits, verified; two
-    /// where they are equally close, as the mirror images of a symmetric pose are); distinct
-    /// ones only (closer than 1e-3 rad counts as the same), closest first. For a planner
+    /// For each parametrisation and closed-form branch, its point nearest `q_current` over the
+    /// redundant joint's whole range (within limits, verified; two where equally close, as
+    /// mirror images are); distinct ones (1e-3 rad apart), closest first. For a planner
     /// comparing branches; it costs a few times a [`RedundantUr::solve`].
     pub fn branches(
         &self,

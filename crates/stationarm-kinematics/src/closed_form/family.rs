@@ -2,9 +2,11 @@
 //! `H(r) = H₀ + cos r·H_c + sin r·H_s` ([the IK guide](crate::ik_guide), §4), so that a sample
 //! costs one `sin_cos` and a few dozen multiplications.
 
-use nalgebra::{Isometry3, Matrix3, Vector3};
+use std::f64::consts::{FRAC_PI_2, PI};
 
-use super::rigid::Rigid;
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, Vector3};
+
+use super::geom::Rigid;
 
 /// `H(r) = H₀ + cos r·H_c + sin r·H_s` (module documentation).
 #[derive(Debug, Clone, Copy)]
@@ -17,14 +19,13 @@ impl Family {
     /// The family of `h`, which must be of the form of the module documentation (a product of
     /// fixed transforms and one turn by `±r` about a fixed line).
     pub fn new(h: impl Fn(f64) -> Isometry3<f64>) -> Family {
-        let [f0, f1, f2] = [0.0, std::f64::consts::FRAC_PI_2, std::f64::consts::PI]
-            .map(|r| Rigid::from_isometry(&h(r)));
+        let parts = |h: Isometry3<f64>| (*h.rotation.to_rotation_matrix().matrix(), h.translation);
+        let [(r0, t0), (r1, t1), (r2, t2)] = [0.0, FRAC_PI_2, PI].map(|r| parts(h(r)));
         // r = 0: H₀ + H_c; r = π/2: H₀ + H_s; r = π: H₀ − H_c.
-        let r0 = (f0.r + f2.r) * 0.5;
-        let t0 = (f0.t + f2.t) * 0.5;
+        let (rm, tm) = ((r0 + r2) * 0.5, (t0.vector + t2.vector) * 0.5);
         Family {
-            r: [r0, (f0.r - f2.r) * 0.5, f1.r - r0],
-            t: [t0, (f0.t - f2.t) * 0.5, f1.t - t0],
+            r: [rm, (r0 - r2) * 0.5, r1 - rm],
+            t: [tm, (t0.vector - t2.vector) * 0.5, t1.vector - tm],
         }
     }
 
@@ -32,17 +33,17 @@ impl Family {
     #[inline]
     pub fn at(&self, r: f64) -> Rigid {
         let (s, c) = r.sin_cos();
-        Rigid {
-            r: self.r[0] + self.r[1] * c + self.r[2] * s,
-            t: self.t[0] + self.t[1] * c + self.t[2] * s,
-        }
+        Rigid::from_parts(
+            Translation3::from(self.t[0] + self.t[1] * c + self.t[2] * s),
+            Rotation3::from_matrix_unchecked(self.r[0] + self.r[1] * c + self.r[2] * s),
+        )
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Point3, Translation3, Unit, UnitQuaternion};
+    use nalgebra::{Point3, Unit, UnitQuaternion};
 
     #[test]
     fn matches_the_product_at_any_angle() {
@@ -60,9 +61,8 @@ mod tests {
         let fam = Family::new(h);
         let x = Vector3::new(0.4, -0.7, 0.25);
         for r in [-4.0, -1.3, 0.0, 0.6, 2.9, 7.5] {
-            let f = fam.at(r);
-            let want = (h(r) * Point3::from(x)).coords;
-            assert!(f.apply(&x).relative_eq(&want, 1e-14, 1e-14), "r = {r}");
+            let (got, want) = (fam.at(r) * Point3::from(x), h(r) * Point3::from(x));
+            assert!((got - want).norm() < 1e-14, "r = {r}");
         }
     }
 }

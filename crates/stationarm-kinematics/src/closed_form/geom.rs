@@ -1,7 +1,13 @@
 //! Small geometric building blocks of the closed form: axis lines, rotations given by their
 //! cosine and sine, and the scalar equation `a·cos x + b·sin x = c`.
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{
+    Isometry3, IsometryMatrix3, Translation3, Unit, UnitComplex, UnitQuaternion, Vector3,
+};
+
+/// A rigid transform as a rotation matrix and a translation: the closed form applies it to
+/// points and directions many times per solve, cheaper than by a quaternion.
+pub(crate) type Rigid = IsometryMatrix3<f64>;
 
 /// A joint axis as a line in space: unit direction `w` through the point `p`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,7 +37,7 @@ impl Line {
 
     /// Turns the point `x` about this line by the angle whose cosine and sine are `cs`.
     #[inline]
-    pub fn turn_point(&self, cs: Cs, x: &Vector3<f64>) -> Vector3<f64> {
+    pub fn turn_point(&self, cs: UnitComplex<f64>, x: &Vector3<f64>) -> Vector3<f64> {
         self.p + rotate(&self.w, cs, &(x - self.p))
     }
 
@@ -54,63 +60,38 @@ impl Line {
     }
 }
 
-/// An angle held as its cosine and sine (no trigonometric call needed to rotate by it).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Cs {
-    /// Cosine.
-    pub c: f64,
-    /// Sine.
-    pub s: f64,
+/// The angle of the (not necessarily normalised) vector `(c, s)`; `None` when it is too short
+/// to have a direction.
+#[inline]
+pub(crate) fn direction(c: f64, s: f64) -> Option<UnitComplex<f64>> {
+    let n = (c * c + s * s).sqrt();
+    (n > 1e-14).then(|| {
+        let inv = 1.0 / n;
+        UnitComplex::from_cos_sin_unchecked(c * inv, s * inv)
+    })
 }
 
-impl Cs {
-    /// The opposite angle.
-    #[inline]
-    pub fn inv(self) -> Cs {
-        Cs {
-            c: self.c,
-            s: -self.s,
-        }
-    }
-
-    /// The angle in [−π, π].
-    #[inline]
-    pub fn angle(self) -> f64 {
-        atan2(self.s, self.c)
-    }
-
-    /// The angle of the (not necessarily normalised) vector `(c, s)`; `None` when it is too
-    /// short to have a direction.
-    #[inline]
-    pub fn from_unnormalised(c: f64, s: f64) -> Option<Cs> {
-        let n = (c * c + s * s).sqrt();
-        (n > 1e-14).then(|| {
-            let inv = 1.0 / n;
-            Cs {
-                c: c * inv,
-                s: s * inv,
-            }
-        })
-    }
+/// The angle of `cs` in [−π, π], by [`atan2`].
+#[inline]
+pub(crate) fn angle(cs: UnitComplex<f64>) -> f64 {
+    atan2(cs.sin_angle(), cs.cos_angle())
 }
 
 /// Rodrigues' formula: `v` turned about the unit axis `w` by the angle `cs`,
 /// `v·c + (w × v)·s + w (w·v)(1 − c)`.
 #[inline]
-pub(crate) fn rotate(w: &Vector3<f64>, cs: Cs, v: &Vector3<f64>) -> Vector3<f64> {
-    v * cs.c + w.cross(v) * cs.s + w * (w.dot(v) * (1.0 - cs.c))
+pub(crate) fn rotate(w: &Vector3<f64>, cs: UnitComplex<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    let (c, s) = (cs.cos_angle(), cs.sin_angle());
+    v * c + w.cross(v) * s + w * (w.dot(v) * (1.0 - c))
 }
 
-/// Relative slack on `|c| ≤ hypot(a, b)`: a tangent case computed a hair outside still counts
-/// (its two roots coincide).
+/// Relative slack on `|c| ≤ hypot(a, b)`: a tangent case a hair outside still counts.
 const TANGENT_SLACK: f64 = 1e-12;
 
-/// Both roots of `a·cos x + b·sin x = c`, or `None` when there is none (`|c| > hypot(a, b)`
-/// beyond [`TANGENT_SLACK`]) or the equation does not depend on `x`. With `a = ρ cos α`,
-/// `b = ρ sin α` it reads `cos(x − α) = c/ρ`, so `x = α ± acos(c/ρ)`; cosines and sines follow
-/// from the angle-sum formulas without any trigonometric call.
+/// Both roots of `a·cos x + b·sin x = c`, `None` where `|c| > ρ` (beyond [`TANGENT_SLACK`]) or
+/// `ρ ≈ 0`: with `a = ρ cos α`, `b = ρ sin α`, `x = α ± acos(c/ρ)`, by angle-sum formulas.
 #[inline]
-pub(crate) fn trig_roots(a: f64, b: f64, c: f64) -> Option<[Cs; 2]> {
+pub(crate) fn trig_roots(a: f64, b: f64, c: f64) -> Option<[UnitComplex<f64>; 2]> {
     let rho = (a * a + b * b).sqrt();
     if rho < 1e-14 {
         return None;
@@ -124,14 +105,8 @@ pub(crate) fn trig_roots(a: f64, b: f64, c: f64) -> Option<[Cs; 2]> {
     let (ca, sa) = (a * inv, b * inv);
     let sb = (1.0 - k * k).max(0.0).sqrt();
     Some([
-        Cs {
-            c: ca * k - sa * sb,
-            s: sa * k + ca * sb,
-        },
-        Cs {
-            c: ca * k + sa * sb,
-            s: sa * k - ca * sb,
-        },
+        UnitComplex::from_cos_sin_unchecked(ca * k - sa * sb, sa * k + ca * sb),
+        UnitComplex::from_cos_sin_unchecked(ca * k + sa * sb, sa * k - ca * sb),
     ])
 }
 
@@ -195,8 +170,7 @@ fn atan_ratio(n: f64, d: f64) -> f64 {
 }
 
 /// `atan2(y, x)` in [−π, π] from [`atan_ratio`], several times faster than the platform's and
-/// within a few 1e-16 rad of it (the angles it gives are verified by forward kinematics
-/// anyway).
+/// within a few 1e-16 rad of it.
 #[inline]
 pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     use std::f64::consts::{FRAC_PI_2, PI};
@@ -226,9 +200,9 @@ mod tests {
         for &(a, b, c) in &[(1.0, 2.0, 0.5), (-0.3, 0.1, -0.2), (0.0, 1.0, 1.0)] {
             let roots = trig_roots(a, b, c).unwrap();
             for r in roots {
-                let x = r.angle();
+                let x = angle(r);
                 assert!((a * x.cos() + b * x.sin() - c).abs() < 1e-12);
-                assert!((r.c * r.c + r.s * r.s - 1.0).abs() < 1e-12);
+                assert!((r.norm() - 1.0).abs() < 1e-12);
             }
         }
         assert!(trig_roots(1.0, 1.0, 2.0).is_none());
@@ -259,10 +233,7 @@ mod tests {
         let x = Vector3::new(-0.4, 0.9, 0.1);
         let a = 0.7f64;
         let iso = l.rotation(a);
-        let cs = Cs {
-            c: a.cos(),
-            s: a.sin(),
-        };
+        let cs = UnitComplex::new(a);
         assert!((iso * nalgebra::Point3::from(x)).coords.relative_eq(
             &l.turn_point(cs, &x),
             1e-12,

@@ -48,14 +48,12 @@ impl RedundantUr {
     }
 
     /// The joints that can serve as the redundancy parameter (0 and/or 6; both on the
-    /// stationarm). [`RedundantUr::solve`] holds the one whose closed form is farther from its
-    /// wrist singularity at the current configuration.
+    /// stationarm), tried farther from its wrist singularity first.
     pub fn redundant_joints(&self) -> Vec<usize> {
         self.params.iter().map(|p| p.fixed).collect()
     }
 
-    /// `q_current` brought within limits as the numeric solver does, when it has one value per
-    /// joint and it and `target` are finite.
+    /// `q_current` brought within limits, when it fits the chain and it and `target` are finite.
     pub(super) fn reference(
         &self,
         chain: &Chain,
@@ -88,15 +86,14 @@ impl RedundantUr {
         order
     }
 
-    /// Every branch (up to 8) with the redundant joint held at `roll`: the other joints wrapped
-    /// into (−π, π], not checked against limits, each verified by forward kinematics to
-    /// [`POSE_TOLERANCE`] (so, on a chain detected within a tolerance, only the branches the
-    /// closed form reaches that exactly). `chain` must be the chain this was detected from.
+    /// Every branch (up to 8) with the redundant joint held at `roll`, the others wrapped into
+    /// (−π, π], not checked against limits, verified to [`POSE_TOLERANCE`] by forward
+    /// kinematics. `chain` must be the chain this was detected from.
     pub fn solve_at(&self, chain: &Chain, target: &Isometry3<f64>, roll: f64) -> Vec<Q7> {
         let p = &self.params[0];
-        let h = p.h(&(target * self.home_inv), roll);
+        let h = p.family(&(target * self.home_inv)).at(roll);
         p.solver
-            .solve(&h, None)
+            .solve_canonical(&h, None)
             .into_iter()
             .flatten()
             .map(|q6| p.insert(roll, &q6.map(wrap_pi)))

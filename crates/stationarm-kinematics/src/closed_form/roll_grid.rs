@@ -1,7 +1,6 @@
-//! The search over the redundancy parameter `r` (the held roll) for the configuration closest
-//! to a reference: a grid over `r` across all closed-form branches, the minima it finds, each
-//! refined along its branch ([the IK guide](crate::ik_guide), §4, numbers the steps below).
-//! Joint values are taken, by whole turns, to the value within limits closest to the reference.
+//! The search over the held roll `r` for the configuration closest to a reference: a grid over
+//! `r` across all closed-form branches, its minima refined along their branch ([the IK
+//! guide](crate::ik_guide), §4, numbers the steps below).
 
 use nalgebra::Isometry3;
 
@@ -13,8 +12,8 @@ use crate::chain::Chain;
 use crate::ik::numeric::polish_pose;
 use crate::ik::solution::nearest_turn;
 
-/// Step of the grid over the redundancy parameter (rad), its first offset from the reference
-/// (a fraction of the step), and its refinement where no sample is within limits.
+/// The grid's step (rad), its first offset (a fraction of the step), its refinement where no
+/// sample is within limits.
 const GRID_STEP: f64 = 0.25;
 const FIRST_OFFSET: f64 = 0.25;
 const FINE_FACTOR: f64 = 8.0;
@@ -22,14 +21,14 @@ const FINE_FACTOR: f64 = 8.0;
 /// the best refined one a sampled minimum may be and still be refined.
 const MAX_REFINED: usize = 3;
 const REFINE_SLACK: f64 = GRID_STEP;
-/// Steps of the refinement, its difference step, and when it stops (rad of `r`): a Newton step
-/// this short, or a bracket this narrow.
+/// The refinement's steps, difference step, and end (rad of `r`): a Newton step or bracket
+/// this short.
 const REFINE_STEPS: usize = 40;
 const STEP: f64 = 1e-6;
 const NEWTON_TOLERANCE: f64 = 1e-10;
 const BRACKET_TOLERANCE: f64 = 1e-8;
-/// A joint turning by more than this (rad) between neighbouring samples marks a stretch to
-/// halve, down to this width (rad of `r`), with at most this many samples per branch.
+/// A joint turning by more than this (rad) between samples marks a stretch to halve, down to
+/// this width, at most this many times per branch.
 const JUMP: f64 = std::f64::consts::FRAC_PI_2;
 const JUMP_WIDTH: f64 = GRID_STEP / 64.0;
 const JUMP_EVALS: usize = 24;
@@ -40,7 +39,7 @@ const OUTSIDE: f64 = 1e6;
 const TIE: f64 = 1e-6;
 
 /// A configuration of one branch, its squared distance to the reference, and how far (rad) its
-/// farthest joint is outside its limits (0: within limits).
+/// farthest joint is outside its limits (0: within).
 #[derive(Debug, Clone, Copy)]
 struct Cand {
     branch: usize,
@@ -50,16 +49,7 @@ struct Cand {
 }
 
 impl Cand {
-    /// The squared distance within limits, `+∞` outside them.
-    fn cost(&self) -> f64 {
-        if self.outside == 0.0 {
-            self.d2
-        } else {
-            f64::INFINITY
-        }
-    }
-
-    /// What the refinement lowers: the squared distance within limits, and outside them
+    /// What the search lowers: the squared distance within limits, and outside them
     /// [`OUTSIDE`] plus the excursion, so that it first moves into the limits.
     fn merit(&self) -> f64 {
         if self.outside == 0.0 {
@@ -79,7 +69,7 @@ struct Minimum {
     bracket: (f64, f64),
 }
 
-/// A refined configuration: its branch, squared distance to the reference, joint values.
+/// A refined configuration: branch, squared distance to the reference, joint values.
 pub(crate) type Found = (usize, f64, Q7);
 
 /// One search over one parametrisation of the redundancy.
@@ -88,10 +78,9 @@ pub(crate) struct RollGrid<'a> {
     p: &'a Param,
     chain: &'a Chain,
     target: &'a Isometry3<f64>,
-    /// The closed form's targets as the held joint turns.
     family: Family,
     q_ref: &'a Q7,
-    /// Range searched of the held joint, and the reference's value in it.
+    /// The held joint's range searched, and the reference's value in it.
     range: (f64, f64),
     r0: f64,
 }
@@ -129,14 +118,13 @@ impl<'a> RollGrid<'a> {
         }
     }
 
-    /// Squared distance of `q` to the reference.
     fn distance2(&self, q: &[f64]) -> f64 {
         q.iter().zip(self.q_ref).map(|(a, b)| (a - b).powi(2)).sum()
     }
 
-    /// Branch `b`'s configuration at `r` from its six closed-form angles, each moved by whole
-    /// turns to the value within limits closest to the reference; a joint that has none is
-    /// left at its value nearest the reference, and `outside` says by how much it misses.
+    /// Branch `b` at `r` from its six closed-form angles, each moved by whole turns to the value
+    /// within limits closest to the reference (one with none: nearest the reference, its miss
+    /// in `outside`).
     fn place(&self, r: f64, b: usize, q6: &Q6) -> Cand {
         let mut q = self.p.insert(r, q6);
         let mut outside = 0.0f64;
@@ -185,7 +173,7 @@ impl<'a> RollGrid<'a> {
         let mut sides: [[Samples; 8]; 2] = Default::default();
         let mut sample = |r: f64, side: usize, best: &mut f64| {
             for (list, c) in sides[side].iter_mut().zip(self.at(r)) {
-                *best = c.map_or(*best, |c| best.min(c.cost()));
+                *best = c.map_or(*best, |c| best.min(c.merit()));
                 list.push((r, c));
             }
         };
@@ -220,9 +208,8 @@ impl<'a> RollGrid<'a> {
         above
     }
 
-    /// Step 1: every branch's samples, eight times finer where the first grid has none within
-    /// limits; and, for `per_branch`, stretches across which a joint turns by more than
-    /// [`JUMP`] halved until it does not or they are [`JUMP_WIDTH`] wide.
+    /// Step 1: every branch's samples, finer where the grid has none within limits; for
+    /// `per_branch`, stretches where a joint turns by over [`JUMP`] halved (to [`JUMP_WIDTH`]).
     fn samples(&self, bound: Option<f64>, per_branch: bool) -> [Samples; 8] {
         let mut lists = self.scan(GRID_STEP, bound);
         if !lists
@@ -260,24 +247,22 @@ impl<'a> RollGrid<'a> {
     /// Step 2: the samples to refine, closest first (module documentation); a sample outside
     /// the limits must be closer than every minimum (of its own branch, with `per_branch`).
     fn minima(&self, samples: &[Samples; 8], bound: f64, per_branch: bool) -> Vec<Minimum> {
-        let cost =
-            |n: Option<Cand>| n.map_or((f64::INFINITY, f64::INFINITY), |n| (n.cost(), n.outside));
+        let merit = |n: Option<Cand>| n.map_or(f64::INFINITY, |n| n.merit());
         let (mut out, mut dips) = (Vec::new(), Vec::new());
         for list in samples {
             for (i, &(r, c)) in list.iter().enumerate() {
                 let Some(c) = c else { continue };
-                let prev = cost(i.checked_sub(1).and_then(|j| list[j].1));
-                let next = cost(list.get(i + 1).and_then(|s| s.1));
+                let prev = merit(i.checked_sub(1).and_then(|j| list[j].1));
+                let near = prev.min(merit(list.get(i + 1).and_then(|s| s.1)));
                 let bracket = (
                     list[i.saturating_sub(1)].0,
                     list[(i + 1).min(list.len() - 1)].0,
                 );
-                if c.outside == 0.0 && c.cost() <= prev.0 && c.cost() <= next.0 {
+                // A minimum within limits; or, near the reference with no neighbour within
+                // them, the least excursion.
+                if c.outside == 0.0 && c.d2 <= near {
                     out.push(Minimum { c, bracket });
-                } else if (r - self.r0).abs() <= GRID_STEP
-                    && prev.0.min(next.0).is_infinite()
-                    && c.outside <= prev.1.min(next.1)
-                {
+                } else if (r - self.r0).abs() <= GRID_STEP && near >= OUTSIDE && c.merit() <= near {
                     dips.push(Minimum { c, bracket });
                 }
             }
@@ -296,12 +281,10 @@ impl<'a> RollGrid<'a> {
         out
     }
 
-    /// Step 3: the least [`Cand::merit`] of `m`'s branch within its bracket, to rounding,
-    /// verified (residuals within [`POSE_TOLERANCE`](crate::POSE_TOLERANCE), joints within
-    /// limits): Newton steps from central differences (step [`STEP`]), or the half of the
-    /// bracket the merit falls toward where a step leaves the bracket, is not a descent or
-    /// meets the branch's end. The bracket shrinks at each step, so the search converges onto
-    /// the edge of a stretch within limits too, and from outside them into such a stretch.
+    /// Step 3: the least [`Cand::merit`] of `m`'s branch in its bracket, polished onto the pose:
+    /// Newton steps from central differences, or the half of the bracket the merit falls toward
+    /// where a step leaves it, does not descend or meets the branch's end; the shrinking bracket
+    /// converges onto the edge of a stretch within limits too, or from outside into one.
     fn refine(&self, m: &Minimum) -> Option<Found> {
         let b = m.c.branch;
         let cost = |r: f64| self.one(r, b).map_or(f64::INFINITY, |c| c.merit());
@@ -341,8 +324,8 @@ impl<'a> RollGrid<'a> {
     }
 
     /// The closest configurations: sampled minima refined, closest first, while they can still
-    /// beat the best refined one (at most [`MAX_REFINED`]). `bound`: a squared distance already
-    /// achieved (by the other parametrisation).
+    /// beat the best refined one (at most [`MAX_REFINED`]) or `bound` (a squared distance the
+    /// other parametrisation achieved).
     pub fn closest(&self, bound: f64) -> Vec<Found> {
         let samples = self.samples(Some(bound), false);
         let mut found: Vec<Found> = Vec::new();
@@ -357,9 +340,8 @@ impl<'a> RollGrid<'a> {
         found
     }
 
-    /// The closest configuration found on each branch, over the whole range of the held joint:
-    /// its two closest sampled minima refined, the closer kept, and the other too where it is
-    /// as close (to [`TIE`] rad; e.g. the mirror images of a symmetric pose).
+    /// The closest configuration on each branch over the held joint's whole range: its two
+    /// closest sampled minima refined, both kept where as close (to [`TIE`]; mirror images).
     pub fn per_branch(&self) -> Vec<Found> {
         let minima = self.minima(&self.samples(None, true), f64::INFINITY, true);
         let mut found: Vec<Found> = (0..8)

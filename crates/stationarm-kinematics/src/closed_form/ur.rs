@@ -2,10 +2,9 @@
 //! values, after Hawkins' UR solution on the chain's own axis lines ([the IK
 //! guide](crate::ik_guide), §3, numbers the steps below).
 
-use nalgebra::{Isometry3, Vector2, Vector3};
+use nalgebra::{Isometry3, Point3, UnitComplex, Vector2, Vector3};
 
-use super::geom::{atan2, rotate, trig_roots, wrap_pi, Cs, Line};
-use super::rigid::Rigid;
+use super::geom::{angle, atan2, direction, rotate, trig_roots, wrap_pi, Line, Rigid};
 
 /// Six joint values, radians, in the order of the chain they belong to.
 pub(crate) type Q6 = [f64; 6];
@@ -95,15 +94,15 @@ impl UrCore {
         let mut out = [None; 8];
         let want = |label: usize, shift: u32| only.is_none_or(|o| o >> shift == label);
         // Step 1: shoulder q0 from the wrist centre's u-offset.
-        let d = h.apply(&self.cw) - self.l[0].p;
+        let d = (h * Point3::from(self.cw)).coords - self.l[0].p;
         let rhs = self.k0 - self.w0u * self.l[0].w.dot(&d);
         let Some(roots0) = trig_roots(self.u_perp.dot(&d), self.w0xu.dot(&d), rhs) else {
             return out;
         };
-        let rw5 = h.rotate(&self.l[5].w);
+        let rw5 = h.rotation * self.l[5].w;
         for (i0, cs0) in roots0.into_iter().enumerate() {
             if want(i0, 2) {
-                self.solve_wrist((h, only), i0, (cs0, cs0.angle()), &rw5, &mut out);
+                self.solve_wrist((h, only), i0, (cs0, angle(cs0)), &rw5, &mut out);
             }
         }
         out
@@ -115,7 +114,7 @@ impl UrCore {
         &self,
         (h, only): (&Rigid, Option<usize>),
         i0: usize,
-        (cs0, q0): (Cs, f64),
+        (cs0, q0): (UnitComplex<f64>, f64),
         rw5: &Vector3<f64>,
         out: &mut Branches,
     ) {
@@ -123,7 +122,7 @@ impl UrCore {
         let Some(roots4) = trig_roots(self.a4, self.b4, r0u.dot(rw5) - self.c4) else {
             return;
         };
-        let b = h.unrotate(&r0u);
+        let b = h.rotation.inverse_transform_vector(&r0u);
         let w5 = self.l[5].w;
         let b_perp = b - w5 * w5.dot(&b);
         for (i4, cs4) in roots4.into_iter().enumerate() {
@@ -133,11 +132,11 @@ impl UrCore {
             }
             // Subproblem 1: R5 takes b = RᵀR₀u to a = R₄ᵀu. At the wrist singularity
             // (b ∥ w5) q5 is free: take 0, the planar step absorbs the rest.
-            let a = rotate(&self.l[4].w, cs4.inv(), &self.u);
+            let a = rotate(&self.l[4].w, cs4.conjugate(), &self.u);
             let a_perp = a - w5 * w5.dot(&a);
-            let cs5 = Cs::from_unnormalised(b_perp.dot(&a_perp), w5.dot(&b_perp.cross(&a_perp)))
-                .unwrap_or(Cs { c: 1.0, s: 0.0 });
-            let q045 = [q0, cs4.angle(), cs5.angle()];
+            let cs5 = direction(b_perp.dot(&a_perp), w5.dot(&b_perp.cross(&a_perp)))
+                .unwrap_or_else(UnitComplex::identity);
+            let q045 = [q0, angle(cs4), angle(cs5)];
             self.solve_planar((h, only), [cs0, cs4, cs5], q045, label, out);
         }
     }
@@ -147,17 +146,18 @@ impl UrCore {
     fn solve_planar(
         &self,
         (h, only): (&Rigid, Option<usize>),
-        [cs0, cs4, cs5]: [Cs; 3],
+        [cs0, cs4, cs5]: [UnitComplex<f64>; 3],
         [q0, q4, q5]: [f64; 3],
         label: usize,
         out: &mut Branches,
     ) {
         let l = &self.l;
         // H' = e^{−ξ0q0} H e^{−ξ5q5} e^{−ξ4q4}, applied to p3 and to e1.
-        let p = l[5].turn_point(cs5.inv(), &l[4].turn_point(cs4.inv(), &l[3].p));
-        let t = l[0].turn_point(cs0.inv(), &h.apply(&p));
-        let v = rotate(&l[5].w, cs5.inv(), &rotate(&l[4].w, cs4.inv(), &self.e1));
-        let m = rotate(&l[0].w, cs0.inv(), &h.rotate(&v));
+        let (back0, back4, back5) = (cs0.conjugate(), cs4.conjugate(), cs5.conjugate());
+        let p = l[5].turn_point(back5, &l[4].turn_point(back4, &l[3].p));
+        let t = l[0].turn_point(back0, &(h * Point3::from(p)).coords);
+        let v = rotate(&l[5].w, back5, &rotate(&l[4].w, back4, &self.e1));
+        let m = rotate(&l[0].w, back0, &(h.rotation * v));
         let phi = atan2(self.e2.dot(&m), self.e1.dot(&m));
         let dt = t - l[1].p;
         let dv = Vector2::new(self.e1.dot(&dt), self.e2.dot(&dt));
@@ -170,22 +170,21 @@ impl UrCore {
             if only.is_some_and(|o| o != label + i2) {
                 continue;
             }
-            let y = self.y0 * cs2.c + perp2(&self.y0) * cs2.s;
+            let y = self.y0 * cs2.cos_angle() + perp2(&self.y0) * cs2.sin_angle();
             let reach = self.x + y;
             // Subproblem 1 in the plane: turn `reach` about axis 1 onto `dv`.
-            let Some(cs1) = Cs::from_unnormalised(reach.dot(&dv), cross2(&reach, &dv)) else {
+            let Some(cs1) = direction(reach.dot(&dv), cross2(&reach, &dv)) else {
                 continue;
             };
-            let (th1, th2) = (cs1.angle(), cs2.angle());
+            let (th1, th2) = (angle(cs1), angle(cs2));
             let q3 = self.s3 * wrap_pi(phi - th1 - th2);
             out[label + i2] = Some([q0, th1, self.s2 * th2, q3, q4, q5]);
         }
     }
 }
 
-/// A UR-type chain's closed form with the chain's own joint order: the canonical order, or
-/// its reverse when the parallel triple sits at the tip end (then the core solves the
-/// inverse pose on the lines reversed and negated).
+/// A UR-type chain's closed form in the chain's own joint order: canonical, or reversed when
+/// the parallel triple sits at the tip end (the core then solves the inverse pose).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Oriented {
     pub(crate) core: UrCore,
@@ -193,12 +192,6 @@ pub(crate) struct Oriented {
 }
 
 impl Oriented {
-    /// All branches for `h = e^{ξ₀q₀}⋯e^{ξ₅q₅}` (lines in chain order), joint values in chain
-    /// order.
-    pub(crate) fn solve(&self, h: &Isometry3<f64>, only: Option<usize>) -> Branches {
-        self.solve_canonical(&Rigid::from_isometry(&self.canonical(h)), only)
-    }
-
     /// What the core solves for `h`: `h` itself, or `h⁻¹` when flipped
     /// (`H⁻¹ = e^{−ξ₅q₅}⋯e^{−ξ₀q₀}`: the same lines, reversed and negated, same angles).
     pub(crate) fn canonical(&self, h: &Isometry3<f64>) -> Isometry3<f64> {
@@ -209,7 +202,8 @@ impl Oriented {
         }
     }
 
-    /// [`Oriented::solve`] for `hc`, the pose [`Oriented::canonical`] gives.
+    /// All branches, joint values in chain order, for the pose `hc` that
+    /// [`Oriented::canonical`] gives for `h = e^{ξ₀q₀}⋯e^{ξ₅q₅}` (lines in chain order).
     pub(crate) fn solve_canonical(&self, hc: &Rigid, only: Option<usize>) -> Branches {
         let mut out = self.core.solve(hc, only);
         if self.flipped {

@@ -1,7 +1,6 @@
-//! Which method answers a chain's solves ([`IkMethod`]), and the solver's memory of the
-//! closed-form layouts it has detected ([`Layouts`]): detection takes microseconds and
-//! allocates, too much for every solve. It is keyed by the chain itself, so [`Chain`] stays
-//! plain data, a changed chain is detected afresh, and the memory changes no answer.
+//! Which method answers a chain's solves ([`IkMethod`]), and the solver's memory of detected
+//! closed-form layouts ([`Layouts`]; detection allocates), keyed by the chain itself: [`Chain`]
+//! stays plain data, and a changed chain is detected afresh.
 
 use std::fmt;
 use std::sync::{Arc, Mutex, PoisonError};

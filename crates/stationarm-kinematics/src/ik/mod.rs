@@ -1,9 +1,7 @@
-//! Inverse kinematics of a chain's tip for any [`Task`], with the redundancy resolved toward the
-//! current configuration: the public face [`IkSolver`] (`solver`, documented there with the
-//! method; `method` says which solver a chain gets), its `options`, `task` (error vectors and
-//! Jacobian rows), `numeric` (the descent and null-space refinement), `starts` (seeded start
-//! configurations), `multistart` (the multi-start loop) and `solution` (the measures both this
-//! and the closed form judge a solution by).
+//! Inverse kinematics of a chain's tip for any [`Task`], the redundancy resolved toward the
+//! current configuration: [`IkSolver`] (`solver`; `method`: which solver a chain gets), its
+//! `options`, `task` (errors and Jacobian rows), `numeric` (descent, null-space refinement),
+//! `starts` and `multistart` (the seeded multi-start loop), `solution` (the shared measures).
 
 mod method;
 mod multistart;

@@ -3,11 +3,13 @@
 //! the distinct solutions, closest first.
 
 use nalgebra::Isometry3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 use super::numeric::{descend, refine_toward};
 use super::options::{IkError, IkOptions};
 use super::solution::{clamp_to_limits, distance, IkSolution, DISTINCT};
-use super::starts::{call_seed, random_start, starts};
+use super::starts::{call_seed, random_start};
 use super::task::{Objective, Residual, Task};
 use crate::chain::Chain;
 
@@ -17,7 +19,7 @@ pub(crate) struct MultiStart<'a> {
     opts: &'a IkOptions,
     obj: Objective,
     q_ref: Vec<f64>,
-    starts: rand_chacha::ChaCha8Rng,
+    starts: ChaCha8Rng,
     found: Vec<(f64, IkSolution)>,
     best: Option<Residual>,
     converged: usize,
@@ -25,7 +27,7 @@ pub(crate) struct MultiStart<'a> {
 }
 
 impl<'a> MultiStart<'a> {
-    /// Checks the inputs and prepares a search, or says why none can run.
+    /// Prepares a search of inputs [`check_inputs`] passed, or says why none can run.
     pub fn new(
         chain: &'a Chain,
         opts: &'a IkOptions,
@@ -33,14 +35,13 @@ impl<'a> MultiStart<'a> {
         task: Task,
         q_current: &[f64],
     ) -> Result<Self, IkError> {
-        check_inputs(chain, opts, target, &task, q_current)?;
         let obj = Objective::new(task, target, opts.rotation_weight);
         check_reach(chain, &obj, target)?;
         Ok(Self {
             chain,
             opts,
             q_ref: clamp_to_limits(chain, q_current.to_vec()),
-            starts: starts(call_seed(opts.seed, target, &task, q_current)),
+            starts: ChaCha8Rng::seed_from_u64(call_seed(opts.seed, target, &task, q_current)),
             obj,
             found: Vec::new(),
             best: None,

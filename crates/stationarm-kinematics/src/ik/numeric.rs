@@ -2,7 +2,7 @@
 //! active set, and the null-space refinement toward a reference configuration ([the IK
 //! guide](crate::ik_guide), §2).
 
-use nalgebra::{DMatrix, DVector, Isometry3, Matrix6, Matrix6xX, Vector6};
+use nalgebra::{DVector, Isometry3, Matrix6, Matrix6xX, Vector6};
 
 use super::options::IkOptions;
 use super::solution::{clamp_to_limits, distance, fits, nearest_equivalent, IkSolution};
@@ -12,12 +12,9 @@ use crate::chain::Chain;
 
 /// Damping floor `λ̄` of the descent.
 const LAMBDA_BAR: f64 = 1e-6;
-/// Gain of the pull toward the reference configuration: 1 takes the whole null-space part of
-/// `q_ref − q` in each step, so only the manifold's curvature is left to the next one (0.5 only
-/// halved it per step; the fixed point is the same, the default walk plans ~15 % faster).
+/// Gain of the pull toward the reference: 1 takes the whole null-space part of `q_ref − q` per
+/// step (same fixed point as 0.5, reached in fewer steps).
 const BETA: f64 = 1.0;
-/// A joint closer than this to a limit (rad) counts as sitting on it.
-const ON_LIMIT: f64 = 1e-12;
 
 /// Adds `dq` to `q` and brings the result inside the limits.
 fn step(chain: &Chain, mut q: Vec<f64>, dq: &DVector<f64>) -> Vec<f64> {
@@ -42,7 +39,7 @@ pub(crate) fn descend(
         if obj.accepts(&res, ptol, otol) {
             return (q, res);
         }
-        match limited_step(chain, &q, (&e, &j, obj.dims()), opts.scaled_damping) {
+        match limited_step(chain, &q, (&e, &j), opts.scaled_damping) {
             Some(dq) if dq.iter().all(|d| d.is_finite()) => q = step(chain, q, &dq),
             _ => break,
         }
@@ -51,10 +48,9 @@ pub(crate) fn descend(
     (q, res)
 }
 
-/// `q` brought onto the full pose `target` within [`POSE_TOLERANCE`] inside the limits, by at
-/// most [`POLISH_STEPS`] descent steps where it is not there already (a closed-form solution
-/// is, but for rounding near singular configurations or the mismatch of a chain detected within
-/// a tolerance); `None` when it cannot be.
+/// `q` brought onto the full pose `target` within [`POSE_TOLERANCE`] inside the limits by at
+/// most [`POLISH_STEPS`] descent steps (a closed-form answer needs them near singularities or on
+/// a chain detected within a tolerance); `None` when it cannot be.
 pub(crate) fn polish_pose(chain: &Chain, target: &Isometry3<f64>, q: Vec<f64>) -> Option<Vec<f64>> {
     let (p, r) = residuals(chain, &q, target);
     if p.max(r) <= POSE_TOLERANCE {
@@ -74,27 +70,18 @@ pub(crate) fn polish_pose(chain: &Chain, target: &Isometry3<f64>, q: Vec<f64>) -
 /// Descent steps of [`polish_pose`].
 const POLISH_STEPS: usize = 8;
 
-/// `m + v·I` in place.
-fn add_diagonal(m: &mut DMatrix<f64>, v: f64) {
-    for i in 0..m.nrows().min(m.ncols()) {
-        m[(i, i)] += v;
-    }
-}
-
 /// `J·Jᵀ + v·I` (6 × 6, on the stack).
 fn gram(j: &Matrix6xX<f64>, v: f64) -> Matrix6<f64> {
     Matrix6::from_fn(|r, c| j.row(r).dot(&j.row(c)) + if r == c { v } else { 0.0 })
 }
 
-/// A linearised task: weighted errors `e_W`, rows `J_W` (six, those left out zero), and the
-/// number of rows the task has.
-type Linear<'a> = (&'a Vector6<f64>, &'a Matrix6xX<f64>, usize);
+/// A linearised task: weighted errors `e_W` and rows `J_W` (six, those left out zero).
+type Linear<'a> = (&'a Vector6<f64>, &'a Matrix6xX<f64>);
 
-/// The damped step with the joints in `blocked` held still. Solved in the smaller of the two
-/// equivalent forms, `(JᵀJ + μI)⁻¹Jᵀe = Jᵀ(JJᵀ + μI)⁻¹e`, `μ = ½|e|² + λ̄·min(1, |e|)` (or
-/// `+ λ̄` without [`IkOptions::scaled_damping`]): the 6 × 6 one while the task has fewer rows
-/// than the chain has joints.
-fn lm_step((e, j, dims): Linear, blocked: &[bool], scaled: bool) -> Option<DVector<f64>> {
+/// The damped step with the joints in `blocked` held still, `(JᵀJ + μI)⁻¹Jᵀe`, solved as the
+/// equal `Jᵀ(JJᵀ + μI)⁻¹e` (6 × 6 whatever the joint count), `μ = ½|e|² + λ̄·min(1, |e|)` (or
+/// `+ λ̄` without [`IkOptions::scaled_damping`]).
+fn lm_step((e, j): Linear, blocked: &[bool], scaled: bool) -> Option<DVector<f64>> {
     let held;
     let j = if blocked.contains(&true) {
         let mut jb = j.clone();
@@ -113,13 +100,7 @@ fn lm_step((e, j, dims): Linear, blocked: &[bool], scaled: bool) -> Option<DVect
         LAMBDA_BAR
     };
     let damping = 0.5 * norm * norm + floor;
-    if dims < j.ncols() {
-        Some(j.tr_mul(&gram(j, damping).cholesky()?.solve(e)))
-    } else {
-        let mut h = j.tr_mul(j);
-        add_diagonal(&mut h, damping);
-        Some(h.cholesky()?.solve(&j.tr_mul(e)))
-    }
+    Some(j.tr_mul(&gram(j, damping).cholesky()?.solve(e)))
 }
 
 /// The step with every joint that sits on a limit and would be pushed out of it held still.
@@ -130,8 +111,8 @@ fn limited_step(chain: &Chain, q: &[f64], lin: Linear, scaled: bool) -> Option<D
         let mut changed = false;
         for (i, joint) in chain.joints().iter().enumerate() {
             let (lo, hi) = joint.limits;
-            let pushes =
-                (q[i] >= hi - ON_LIMIT && dq[i] > 0.0) || (q[i] <= lo + ON_LIMIT && dq[i] < 0.0);
+            let pushes = (q[i] >= hi - LIMIT_SLACK && dq[i] > 0.0)
+                || (q[i] <= lo + LIMIT_SLACK && dq[i] < 0.0);
             if !blocked[i] && pushes && !fits(joint, q[i] + dq[i]) {
                 blocked[i] = true;
                 changed = true;
@@ -143,11 +124,9 @@ fn limited_step(chain: &Chain, q: &[f64], lin: Linear, scaled: bool) -> Option<D
     }
 }
 
-/// Slides a converged `q_in` toward `q_ref` keeping the task, and returns it with its
-/// residuals. Full-turn equivalents closest to `q_ref` are taken first; for a task with as many
-/// rows as joints or more there is no self-motion and only that is done. The refined
-/// configuration replaces the input only if it is acceptable, no worse than the input, and
-/// closer to `q_ref`.
+/// Slides a converged `q_in` toward `q_ref` keeping the task (after the full-turn equivalents
+/// closest to `q_ref`; only those without self-motion), with its residuals; the result replaces
+/// the input only if acceptable, no worse, and closer to `q_ref`.
 pub(crate) fn refine_toward(
     chain: &Chain,
     obj: &Objective,

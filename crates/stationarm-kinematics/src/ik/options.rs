@@ -64,26 +64,21 @@ pub struct IkOptions {
     pub extra_starts: usize,
     /// Total starts allowed when none has converged yet (at least one is always tried).
     pub max_attempts: usize,
-    /// Metres per radian when weighting orientation against position error; finite and
-    /// `>= 0`. Zero drops the orientation rows: the orientation is then reported but not
-    /// required, as for [`Task::Position`].
+    /// Metres per radian weighting orientation against position error, finite and `>= 0`;
+    /// zero drops the orientation rows (reported, not required, as for [`Task::Position`]).
     pub rotation_weight: f64,
     /// Null-space iterations toward the reference configuration.
     pub null_space_iterations: usize,
-    /// Seed of the random starts. Each call mixes it with its target and start configuration
-    /// (see [`IkSolver::solve_task`]), so the same call always gives the same answer.
+    /// Seed of the random starts, mixed with each call's target and start configuration.
     pub seed: u64,
-    /// Solve full-pose targets in closed form when the chain has a layout the closed-form
-    /// solver knows ([`RedundantUr::detect`]: the Tianhe layout, from either end), with the
-    /// numeric solver as the fallback; `false`: numeric only.
+    /// Solve full-pose targets in closed form where [`RedundantUr::detect`] knows the chain,
+    /// the numeric solver as the fallback; `false`: numeric only.
     pub closed_form: bool,
-    /// Scale the damping floor `λ̄` with the error (`λ̄·min(1, |e|)`), so solutions at singular
-    /// configurations converge below 1e-9 instead of stalling near 1e-7. [`IkSolver::track`]
-    /// turns it off: following a moving target near a singularity, the smaller damping would
-    /// let successive solutions drift along the nearly free directions, and the path jitter.
+    /// Scale the damping floor `λ̄` with the error (`λ̄·min(1, |e|)`): singular configurations
+    /// converge below 1e-9 instead of near 1e-7. [`IkSolver::track`] turns it off, or
+    /// successive solutions near a singularity drift along the nearly free directions.
     pub scaled_damping: bool,
-    /// What [`IkSolver::solve`], [`IkSolver::solve_all`] and [`IkSolver::track`] solve for
-    /// (the `_task` variants take theirs explicitly): the full pose by default.
+    /// What [`IkSolver::solve`], [`IkSolver::solve_all`] and [`IkSolver::track`] solve for.
     pub task: Task,
 }
 

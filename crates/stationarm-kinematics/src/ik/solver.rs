@@ -1,7 +1,4 @@
-//! [`IkSolver`], the public face of the IK: each call goes to the closed form when it asks for
-//! the full pose of a chain whose layout the closed form knows, to the numeric multi-start
-//! search otherwise, and to the numeric search as the fallback where the closed form finds no
-//! solution. [`IkSolver::method`] says which a chain gets.
+//! [`IkSolver`], the public face of the IK: the closed form or the numeric search per call.
 
 use std::sync::Arc;
 
@@ -20,14 +17,10 @@ use crate::closed_form::RedundantUr;
 /// resolved toward the current configuration.
 ///
 /// A full-pose solve of a chain in the Tianhe layout goes to the closed form
-/// ([`RedundantUr::solve`]: a grid over the redundant roll across all closed-form branches, the
-/// best minima refined), which is faster and, from a start far from the answer, usually closer
-/// than the numeric solver; [`IkSolver::method`] says which a chain gets. The solver remembers
-/// the layouts it has detected, keyed by the chain (its clones share that memory).
-///
-/// Otherwise the numeric solver answers: Levenberg–Marquardt from the current configuration
-/// and seeded random starts, each converged one slid toward the current configuration along the
-/// self-motion; the closest distinct solution wins ([the IK guide](crate::ik_guide), §2).
+/// ([`RedundantUr::solve`]), faster and from a far start usually closer than the numeric
+/// solver, which answers otherwise and where the closed form finds nothing ([the IK
+/// guide](crate::ik_guide), §2–4). [`IkSolver::method`] says which a chain gets; the detected
+/// layouts are remembered per chain, shared by the solver's clones.
 ///
 /// ```
 /// use nalgebra::Isometry3;
@@ -58,17 +51,15 @@ impl IkSolver {
         }
     }
 
-    /// How [`IkSolver::solve`] answers for `chain`: [`IkSolver::method_task`] for the options'
-    /// task.
+    /// [`IkSolver::method_task`] for the options' task.
     pub fn method(&self, chain: &Chain) -> IkMethod {
         self.method_task(chain, self.options.task)
     }
 
-    /// How [`IkSolver::solve_task`] answers `task` for `chain`:
-    /// [`IkMethod::ClosedForm`] for the full pose ([`Task::Pose`]) with
-    /// [`IkOptions::closed_form`] on and a positive rotation weight, on a chain whose layout the
-    /// closed form knows ([`RedundantUr::detect`]); [`IkMethod::Numeric`] otherwise.
-    /// [`IkSolver::track`] is numeric whatever this says (it follows the previous solution).
+    /// How [`IkSolver::solve_task`] answers `task` for `chain`: [`IkMethod::ClosedForm`] for
+    /// [`Task::Pose`] with [`IkOptions::closed_form`] on and a positive rotation weight, on a
+    /// chain [`RedundantUr::detect`] knows; else [`IkMethod::Numeric`] ([`IkSolver::track`]
+    /// always is).
     pub fn method_task(&self, chain: &Chain, task: Task) -> IkMethod {
         match self.closed_form_for(chain, task) {
             Some(_) => IkMethod::ClosedForm,
@@ -87,17 +78,15 @@ impl IkSolver {
     }
 
     /// Solves `task` toward `target` (in the chain's base frame), preferring the solution
-    /// closest to `q_current` (joint-space distance, full turns taken into account). The
-    /// numeric search tries `q_current` (clamped into the limits), then seeded random starts
-    /// until one has converged and [`IkOptions::extra_starts`] more were tried, or
-    /// [`IkOptions::max_attempts`] are spent: the same call always gives the same answer.
+    /// closest to `q_current` (full turns taken into account). The numeric search tries
+    /// `q_current` (clamped into the limits), then seeded random starts until one has
+    /// converged and [`IkOptions::extra_starts`] more were tried, or [`IkOptions::max_attempts`]
+    /// are spent: the same call always gives the same answer.
     ///
-    /// Errors: [`IkError::DimensionMismatch`] when `q_current` does not have one value per
-    /// joint, [`IkError::NotFinite`], [`IkError::InvalidOptions`], [`IkError::InvalidTask`],
-    /// and [`IkError::Unreachable`] when no start converges (at once, with 0 attempts, when a
-    /// task constraining the position asks beyond [`Chain::reach_bound`]). A task with more
-    /// equations than joints (a pose for a 4-joint chain) is solved when the target lies on the
-    /// chain's reachable set and is `Unreachable` otherwise.
+    /// Errors: [`IkError::DimensionMismatch`], [`IkError::NotFinite`],
+    /// [`IkError::InvalidOptions`], [`IkError::InvalidTask`], and [`IkError::Unreachable`] when
+    /// no start converges (with 0 attempts beyond [`Chain::reach_bound`]; a task with more
+    /// equations than joints is solved only on the chain's reachable set).
     pub fn solve_task(
         &self,
         chain: &Chain,
@@ -122,11 +111,10 @@ impl IkSolver {
         )
     }
 
-    /// All distinct solutions of the options' task found from the current configuration and
-    /// `starts` random starts (more, up to [`IkOptions::max_attempts`], while none has
-    /// converged), closest to `q_current` first; solutions closer than 1e-3 rad to one already
-    /// found are dropped. For the closed form: the closest point of every branch
-    /// ([`RedundantUr::branches`]). Errors as [`IkSolver::solve_task`].
+    /// All distinct solutions (1e-3 rad apart) of the options' task from the current
+    /// configuration and `starts` random starts (more, up to [`IkOptions::max_attempts`], while
+    /// none has converged), closest to `q_current` first; for the closed form, the closest
+    /// point of every branch ([`RedundantUr::branches`]). Errors as [`IkSolver::solve_task`].
     pub fn solve_all(
         &self,
         chain: &Chain,
@@ -153,8 +141,7 @@ impl IkSolver {
             .run(|converged, attempts| attempts > starts && converged > 0)
     }
 
-    /// The closed form of `chain`, when a call for `task` may use it: a full-pose task with the
-    /// option on and the orientation weighted.
+    /// The closed form of `chain`, when a call for `task` may use it.
     fn closed_form_for(&self, chain: &Chain, task: Task) -> Option<Arc<RedundantUr>> {
         let usable =
             self.options.closed_form && task == Task::Pose && self.options.rotation_weight > 0.0;
@@ -183,22 +170,14 @@ impl IkSolver {
     }
 }
 
-/// Starts of the numeric fallback after the closed form found no solution.
-const CLOSED_FORM_FALLBACK_STARTS: usize = 1;
-
-/// The numeric solver's options for a call: `options`, or — after the closed form found no
-/// solution — [`CLOSED_FORM_FALLBACK_STARTS`] starts: such a pose is almost always out of
-/// reach, where the full search would spend its whole budget in vain.
+/// The numeric solver's options: `options`, or one start after the closed form found nothing
+/// (such a pose is almost always out of reach, where a full search spends its budget in vain).
 fn fallback(options: &IkOptions, after_closed_form: bool) -> IkOptions {
+    let mut o = options.clone();
     if after_closed_form {
-        IkOptions {
-            max_attempts: options.max_attempts.min(CLOSED_FORM_FALLBACK_STARTS),
-            extra_starts: 0,
-            ..options.clone()
-        }
-    } else {
-        options.clone()
+        (o.max_attempts, o.extra_starts) = (o.max_attempts.min(1), 0);
     }
+    o
 }
 
 /// The closest solution of the numeric multi-start search with `options`.

@@ -3,7 +3,7 @@
 //! guide](crate::ik_guide), §2).
 
 use nalgebra::Isometry3;
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use super::task::Task;
@@ -53,17 +53,9 @@ pub(crate) fn call_seed(seed: u64, target: &Isometry3<f64>, task: &Task, q: &[f6
     fold(h, q.iter().map(|v| v.to_bits()))
 }
 
-/// The interval a random start draws joint values from, given the reference value `center`
-/// (inside the limits).
-///
-/// * Finite limits at most two turns wide: the whole range (a joint wider than one turn, such
-///   as ±270°, then starts on either side of its overlap).
-/// * Otherwise (a continuous or half-bounded joint, or absurdly wide limits): one full turn,
-///   `[center − π, center + π]`, slid inside the limits where one of them is finite. One turn
-///   holds every angle once, and centring it on the reference keeps the draws near the current
-///   configuration's winding rather than many turns away.
-///
-/// Nothing here draws from an unbounded interval, so no legal limit can make it panic.
+/// The finite interval a random start draws a joint's value from: its whole range when that
+/// is finite and at most two turns wide, else one turn `[center − π, center + π]` around the
+/// reference value (every angle once, near the current winding), slid inside a finite limit.
 fn sample_interval(lo: f64, hi: f64, center: f64) -> (f64, f64) {
     if lo.is_finite() && hi.is_finite() && hi - lo <= 2.0 * TAU {
         return (lo, hi);
@@ -77,11 +69,6 @@ fn sample_interval(lo: f64, hi: f64, center: f64) -> (f64, f64) {
         (a, b) = (lo, lo + TAU);
     }
     (a, b.min(hi))
-}
-
-/// The generator of the random starts of the call with seed `seed` (see [`call_seed`]).
-pub(crate) fn starts(seed: u64) -> ChaCha8Rng {
-    ChaCha8Rng::seed_from_u64(seed)
 }
 
 /// A random configuration within limits: each joint uniform on

@@ -61,7 +61,7 @@ fn row_weights(task: &Task, rho: f64) -> [f64; 6] {
 /// Residuals of one configuration for a task.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Residual {
-    /// Position residual, metres (see the module documentation for what each task measures).
+    /// Position residual, metres.
     pub position: f64,
     /// Orientation residual, radians.
     pub orientation: f64,
@@ -123,9 +123,8 @@ impl Objective {
     }
 
     /// Weighted errors `e_W`, Jacobian rows `J_W` and residuals at `tip` with the geometric
-    /// Jacobian `jac`. All six rows are kept, fixed-size: a row the task leaves out is zero in
-    /// both, so it drops out of every product the solver forms (its entry of `J_W J_Wᵀ + μI`
-    /// holds only the damping and solves to 0), and no matrix is allocated for the rows kept.
+    /// Jacobian `jac`; all six rows, fixed-size, a row the task leaves out zero in both (in
+    /// `J_W J_Wᵀ + μI` it holds only the damping and solves to 0).
     pub fn linearize(
         &self,
         tip: &Isometry3<f64>,
