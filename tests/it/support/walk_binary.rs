@@ -10,14 +10,15 @@ pub fn walk() -> assert_cmd::Command {
 }
 
 /// The one `Error: ` line of a failed run of `walk`, checking the failure's shape (the summary
-/// line `walked ...` aside).
+/// line `walked ...` aside, and the progress lines `planning: ...` that a planning longer than
+/// 2 s prints off a terminal: a loaded machine may take that long).
 pub fn one_error_line(out: &Output) -> String {
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     let lines: Vec<&str> = stderr
         .trim_end()
         .lines()
-        .filter(|l| !l.starts_with("walked "))
+        .filter(|l| !l.starts_with("walked ") && !l.starts_with("planning: "))
         .collect();
     assert_eq!(lines.len(), 1, "not one line: {stderr}");
     assert!(lines[0].starts_with("Error: "), "{stderr}");
