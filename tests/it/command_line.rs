@@ -60,6 +60,21 @@ fn model_without_the_arm() {
 }
 
 #[test]
+fn a_mistyped_option_or_command_is_one_line_with_clap_s_suggestion() {
+    let err = fails(&["--noo-render"]);
+    assert!(
+        err.contains("unexpected argument '--noo-render'")
+            && err.contains("a similar argument exists: '--no-render'"),
+        "{err}"
+    );
+    let err = fails(&["sweap"]);
+    assert!(
+        err.contains("a similar subcommand exists: 'sweep'"),
+        "{err}"
+    );
+}
+
+#[test]
 fn unknown_camera() {
     let dir = tempfile::tempdir().unwrap();
     let err = fails(&[
