@@ -36,9 +36,10 @@ pub fn run(data: &[u8]) {
                 }
             }
         }
-        // What `walk` prints: its help, its version, or the error's first line.
+        // An error as `walk` prints it: one line, with clap's tips (help and version aside).
         Err(e) => {
-            let _ = e.render().to_string();
+            let line = cli::usage_error(&e.render().to_string());
+            assert!(!line.contains('\n'), "{line:?} is not one line");
         }
     }
 }

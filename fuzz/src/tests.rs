@@ -41,13 +41,13 @@ fn command_line_runs_on_its_seeds() {
     each("seeds/command_line", crate::command_line::run);
 }
 
-/// The unedited model loads; of a few inputs of seeded bytes, each decodes to edits that load
-/// or are refused (none panics).
+/// The unedited model loads; a few inputs of seeded bytes edit it into models that load or are
+/// refused (none panics), and the edits are applied: some are refused.
 #[test]
 fn model_loads_the_shipped_model_and_runs_on_seeded_edits() {
     assert_eq!(crate::model::load(&[]), Some(Ok(())));
     let mut state = 0x2026_u64;
-    let mut decoded = 0;
+    let mut refused = 0;
     for _ in 0..8 {
         let bytes: Vec<u8> = (0..48)
             .map(|_| {
@@ -58,7 +58,7 @@ fn model_loads_the_shipped_model_and_runs_on_seeded_edits() {
                 (state >> 56) as u8
             })
             .collect();
-        decoded += usize::from(crate::model::load(&bytes).is_some());
+        refused += usize::from(matches!(crate::model::load(&bytes), Some(Err(_))));
     }
-    assert!(decoded > 0, "no seeded input decoded to edits");
+    assert!(refused > 0, "every seeded edit left a model that loads");
 }

@@ -35,12 +35,13 @@ Tasks:
                   dropped, so `cargo xtask walk -- --video` and `cargo xtask walk --video` agree)
   test [ARGS]     provision (also Chromium and Slurm for the tests), then check that the
                   compiler is the one rust-toolchain.toml pins, cargo fmt --check, cargo clippy
-                  --workspace --all-targets -D warnings, cargo doc --no-deps with warnings
-                  denied, the check that stationarm-kinematics does not depend on mujoco-rs,
-                  cargo deny (licences, duplicate versions, sources; installed if missing),
-                  a build of every test target, and `cargo test --workspace ARGS`; then prints the tests skipped for a
-                  missing prerequisite (Chromium, Slurm, ffmpeg: under CI, with `CI` set, each
-                  fails instead) and the task's wall time, passed or failed
+                  --workspace --all-targets (the fuzz targets too) -D warnings, cargo doc
+                  --no-deps with warnings denied, the check that stationarm-kinematics does not
+                  depend on mujoco-rs, cargo deny (licences, duplicate versions, sources;
+                  installed if missing), a build of every test target, and `cargo test
+                  --workspace ARGS`; then prints the tests skipped for a missing prerequisite
+                  (Chromium, Slurm, ffmpeg: under CI, with `CI` set, each fails instead) and the
+                  task's wall time, whole and per phase, passed or failed
   bench [ARGS]    provision, then `cargo run --release --bin bench -- ARGS` (--quick: shorter):
                   each figure beside its goal, measured in the same run
                   (docs/performance.md says what each line means)

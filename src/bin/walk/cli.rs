@@ -250,3 +250,17 @@ pub struct WalkArgs {
     #[arg(long)]
     pub list_cameras: bool,
 }
+
+/// clap's error `text` as one line: its message, with its tips ("a similar argument exists:
+/// '--no-render'"), and where to look.
+pub fn usage_error(text: &str) -> String {
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+    let first = lines.next().unwrap_or("bad arguments");
+    let message = first.strip_prefix("error: ").unwrap_or(first);
+    let tips: Vec<&str> = lines.filter_map(|l| l.strip_prefix("tip: ")).collect();
+    if tips.is_empty() {
+        format!("Error: {message} (see walk --help)")
+    } else {
+        format!("Error: {message}; {} (see walk --help)", tips.join("; "))
+    }
+}

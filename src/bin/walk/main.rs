@@ -31,7 +31,7 @@ fn main() -> ExitCode {
             };
         }
         Err(e) => {
-            console::error_line(&usage_error(&e.render().to_string()));
+            console::error_line(&cli::usage_error(&e.render().to_string()));
             return ExitCode::FAILURE;
         }
     };
@@ -43,19 +43,5 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => console::fail(&e),
-    }
-}
-
-/// clap's error `text` as one line: its message, with its tips ("a similar argument exists:
-/// '--no-render'"), and where to look.
-fn usage_error(text: &str) -> String {
-    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
-    let first = lines.next().unwrap_or("bad arguments");
-    let message = first.strip_prefix("error: ").unwrap_or(first);
-    let tips: Vec<&str> = lines.filter_map(|l| l.strip_prefix("tip: ")).collect();
-    if tips.is_empty() {
-        format!("Error: {message} (see walk --help)")
-    } else {
-        format!("Error: {message}; {} (see walk --help)", tips.join("; "))
     }
 }

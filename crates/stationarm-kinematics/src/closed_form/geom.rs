@@ -133,8 +133,7 @@ pub(crate) fn wrap_pi(x: f64) -> f64 {
 }
 
 /// `atan(n/d)` for `0 ≤ n ≤ d`, `d > 0`: Cephes' `atan` (S. L. Moshier, *Methods and Programs
-/// for Mathematical Functions*, 1989): above `tan(π/8)·1.6 ≈ 0.66` reduced by
-/// `atan t = π/4 + atan((t − 1)/(t + 1))`, written `(n − d)/(n + d)` to spare a division, then
+/// for Mathematical Functions*, 1989): above `n/d = 0.66`, `π/4 + atan((n − d)/(n + d))`; then
 /// `atan z = z + z³ P(z²)/Q(z²)` (peak relative error 2.6e-18 on the reduced range).
 #[inline]
 #[allow(clippy::excessive_precision)] // Cephes' published coefficients, kept as printed

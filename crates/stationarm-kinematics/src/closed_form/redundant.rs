@@ -48,7 +48,7 @@ impl RedundantUr {
     }
 
     /// The joints that can serve as the redundancy parameter (0 and/or 6; both on the
-    /// stationarm), tried farther from its wrist singularity first.
+    /// stationarm); a solve holds first the one farther from its wrist singularity.
     pub fn redundant_joints(&self) -> Vec<usize> {
         self.params.iter().map(|p| p.fixed).collect()
     }

@@ -61,6 +61,12 @@ impl UrCore {
         let e1 = (d12 - u * u.dot(&d12)).normalize();
         let e2 = u.cross(&e1);
         let plane = |v: Vector3<f64>| Vector2::new(e1.dot(&v), e2.dot(&v));
+        let (x, y0) = (plane(d12), plane(l[3].p - l[2].p));
+        let lc = [
+            x.dot(&y0),
+            x.dot(&perp2(&y0)),
+            0.5 * (x.norm_squared() + y0.norm_squared()),
+        ];
         UrCore {
             l,
             u,
@@ -76,16 +82,9 @@ impl UrCore {
             c4: u.dot(&w4) * w4.dot(&w5),
             e1,
             e2,
-            x: plane(d12),
-            y0: plane(l[3].p - l[2].p),
-            lc: {
-                let (x, y0) = (plane(d12), plane(l[3].p - l[2].p));
-                [
-                    x.dot(&y0),
-                    x.dot(&perp2(&y0)),
-                    0.5 * (x.norm_squared() + y0.norm_squared()),
-                ]
-            },
+            x,
+            y0,
+            lc,
         }
     }
 
@@ -108,8 +107,7 @@ impl UrCore {
         out
     }
 
-    /// Steps 2 and 3 for one shoulder root: wrist `q4`, then wrist roll `q5`. `(h, only)` is
-    /// the solve's request, as [`UrCore::solve`] takes it.
+    /// Steps 2 and 3 for one shoulder root (`(h, only)` as [`UrCore::solve`] takes them).
     fn solve_wrist(
         &self,
         (h, only): (&Rigid, Option<usize>),
@@ -141,8 +139,7 @@ impl UrCore {
         }
     }
 
-    /// Step 4: the planar triple for given `q0, q4, q5` (as cosine–sine pairs). `(h, only)` is
-    /// the solve's request, as [`UrCore::solve`] takes it.
+    /// Step 4: the planar triple for given `q0, q4, q5` (`(h, only)` as in [`UrCore::solve`]).
     fn solve_planar(
         &self,
         (h, only): (&Rigid, Option<usize>),

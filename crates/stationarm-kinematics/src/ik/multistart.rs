@@ -55,12 +55,9 @@ impl<'a> MultiStart<'a> {
     /// solutions, closest to the current configuration first.
     pub fn run(mut self, done: impl Fn(usize, usize) -> bool) -> Result<Vec<IkSolution>, IkError> {
         let frozen = self.chain.joints().iter().all(|j| j.limits.0 == j.limits.1);
-        let budget = if frozen {
-            1
-        } else {
-            self.opts.max_attempts.max(1)
-        };
-        while self.attempts < budget && (self.attempts == 0 || !done(self.converged, self.attempts))
+        let budget = if frozen { 1 } else { self.opts.max_attempts };
+        while self.attempts < budget.max(1)
+            && (self.attempts == 0 || !done(self.converged, self.attempts))
         {
             let start = if self.attempts == 0 {
                 self.q_ref.clone()

@@ -2,7 +2,7 @@
 //! active set, and the null-space refinement toward a reference configuration ([the IK
 //! guide](crate::ik_guide), §2).
 
-use nalgebra::{DVector, Isometry3, Matrix6, Matrix6xX, Vector6};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix6, Matrix6xX, Vector6};
 
 use super::options::IkOptions;
 use super::solution::{clamp_to_limits, distance, fits, nearest_equivalent, IkSolution};
@@ -39,7 +39,7 @@ pub(crate) fn descend(
         if obj.accepts(&res, ptol, otol) {
             return (q, res);
         }
-        match limited_step(chain, &q, (&e, &j), opts.scaled_damping) {
+        match limited_step(chain, &q, (&e, &j, obj.dims()), opts.scaled_damping) {
             Some(dq) if dq.iter().all(|d| d.is_finite()) => q = step(chain, q, &dq),
             _ => break,
         }
@@ -75,13 +75,15 @@ fn gram(j: &Matrix6xX<f64>, v: f64) -> Matrix6<f64> {
     Matrix6::from_fn(|r, c| j.row(r).dot(&j.row(c)) + if r == c { v } else { 0.0 })
 }
 
-/// A linearised task: weighted errors `e_W` and rows `J_W` (six, those left out zero).
-type Linear<'a> = (&'a Vector6<f64>, &'a Matrix6xX<f64>);
+/// A linearised task: weighted errors `e_W`, rows `J_W` (six, those left out zero), and the
+/// number of rows the task has.
+type Linear<'a> = (&'a Vector6<f64>, &'a Matrix6xX<f64>, usize);
 
-/// The damped step with the joints in `blocked` held still, `(JᵀJ + μI)⁻¹Jᵀe`, solved as the
-/// equal `Jᵀ(JJᵀ + μI)⁻¹e` (6 × 6 whatever the joint count), `μ = ½|e|² + λ̄·min(1, |e|)` (or
-/// `+ λ̄` without [`IkOptions::scaled_damping`]).
-fn lm_step((e, j): Linear, blocked: &[bool], scaled: bool) -> Option<DVector<f64>> {
+/// The damped step with the joints in `blocked` held still, `(JᵀJ + μI)⁻¹Jᵀe = Jᵀ(JJᵀ + μI)⁻¹e`
+/// in the smaller form (6 × 6 while the task has fewer rows than the chain has joints, which
+/// keeps either full rank), `μ = ½|e|² + λ̄·min(1, |e|)` (`+ λ̄` without
+/// [`IkOptions::scaled_damping`]).
+fn lm_step((e, j, dims): Linear, blocked: &[bool], scaled: bool) -> Option<DVector<f64>> {
     let held;
     let j = if blocked.contains(&true) {
         let mut jb = j.clone();
@@ -100,7 +102,13 @@ fn lm_step((e, j): Linear, blocked: &[bool], scaled: bool) -> Option<DVector<f64
         LAMBDA_BAR
     };
     let damping = 0.5 * norm * norm + floor;
-    Some(j.tr_mul(&gram(j, damping).cholesky()?.solve(e)))
+    let n = j.ncols();
+    if dims < n {
+        Some(j.tr_mul(&gram(j, damping).cholesky()?.solve(e)))
+    } else {
+        let h = j.tr_mul(j) + DMatrix::identity(n, n) * damping;
+        Some(h.cholesky()?.solve(&j.tr_mul(e)))
+    }
 }
 
 /// The step with every joint that sits on a limit and would be pushed out of it held still.
