@@ -264,6 +264,22 @@ fn every_run_of_a_sweep_replays_as_one_walk_with_its_seed() {
         rec.max_landing_position_mm,
         "the replay lands as the run did"
     );
+    // Without `-o`, into `out/replay_INDEX`.
+    walk()
+        .current_dir(dir.path())
+        .args([
+            "--replay",
+            &format!("{}:{}", out.join("runs.jsonl").display(), rec.run),
+            "--no-render",
+        ])
+        .assert()
+        .success();
+    let default = dir.path().join(format!("out/replay_{}", rec.run));
+    assert!(
+        default.join("report.json").is_file(),
+        "{}",
+        default.display()
+    );
     // And as a scenario, written out by hand.
     let s = dir.path().join("replay.toml");
     fs::write(&s, format!("model = {:?}\n[perturb]\nseed = {}\nsocket_position_mm = 3.0\nsocket_angle_deg = 2.0\n", support::model_path().display().to_string(), rec.seed)).unwrap();

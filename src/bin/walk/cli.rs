@@ -159,9 +159,9 @@ pub struct WalkArgs {
     #[arg(long, default_value = DEFAULT_SCENARIO)]
     pub scenario: PathBuf,
     /// Replay one run of a sweep as a walk: DIR/runs.jsonl:INDEX (the sweep's scenario, with
-    /// that run's perturbation). The run is what the sweep ran: the options that would change
-    /// it (--scenario, --model, --route, --start, --goal, --start-foot, --profile, --transfer,
-    /// --planning-budget) cannot be given with it.
+    /// that run's perturbation), into out/replay_INDEX unless -o says otherwise. The run is what
+    /// the sweep ran: the options that would change it (--scenario, --model, --route, --start,
+    /// --goal, --start-foot, --profile, --transfer, --planning-budget) cannot be given with it.
     #[arg(
         long,
         conflicts_with_all = [
