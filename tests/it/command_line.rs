@@ -2,7 +2,7 @@
 //! panic and no backtrace; `--no-render` runs the default walk; `--help`, `--list-cameras`,
 //! the one-line summary off a terminal; `--video` through a stand-in ffmpeg.
 
-use crate::support::{self, fails, walk};
+use crate::support::{self, fails, fails_with, walk};
 use predicates::prelude::*;
 
 #[test]
@@ -127,7 +127,10 @@ fn output_folder_cannot_be_written() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("a_file");
     std::fs::write(&file, "not a folder").unwrap();
-    let err = fails(&["--no-render", "-o", file.join("walk").to_str().unwrap()]);
+    let err = fails_with(
+        5,
+        &["--no-render", "-o", file.join("walk").to_str().unwrap()],
+    );
     assert!(
         err.contains("cannot write output") && err.contains("a_file"),
         "{err}"
@@ -167,7 +170,10 @@ fn help_describes_the_options() {
     walk().arg("--help").assert().success().stdout(
         predicate::str::contains("--no-render")
             .and(predicate::str::contains("--camera"))
-            .and(predicate::str::contains("--replay")),
+            .and(predicate::str::contains("--replay"))
+            .and(predicate::str::contains(
+                "2 planning refused; 3 a step did not dock",
+            )),
     );
 }
 
@@ -230,6 +236,33 @@ fn video_pipes_raw_frames_to_ffmpeg() {
 }
 
 #[test]
+fn a_landing_outside_the_capture_tolerance_exits_with_the_docking_code() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("strict.toml");
+    let model = support::model_path();
+    std::fs::write(
+        &scenario,
+        format!(
+            "model = {:?}\n[capture]\nposition_mm = 0.000001\nretries = 0\n",
+            model.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let err = fails_with(
+        3,
+        &[
+            "--scenario",
+            scenario.to_str().unwrap(),
+            "--no-render",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert!(err.contains("outside the capture tolerance"), "{err}");
+}
+
+#[test]
 fn no_route_is_reported_before_motion() {
     let dir = tempfile::tempdir().unwrap();
     let scenario = dir.path().join("walled.toml");
@@ -243,13 +276,16 @@ fn no_route_is_reported_before_motion() {
     )
     .unwrap();
     let out = dir.path().join("out");
-    let err = fails(&[
-        "--scenario",
-        scenario.to_str().unwrap(),
-        "--no-render",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let err = fails_with(
+        2,
+        &[
+            "--scenario",
+            scenario.to_str().unwrap(),
+            "--no-render",
+            "-o",
+            out.to_str().unwrap(),
+        ],
+    );
     assert!(
         err.contains("no route from s0 to s4") && err.contains("reachable from s0: s0, s3"),
         "{err}"

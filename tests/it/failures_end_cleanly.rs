@@ -4,7 +4,7 @@
 
 use std::process::{Command, Stdio};
 
-use crate::support::{self, fails, fails_in};
+use crate::support::{self, fails, fails_with_in};
 
 fn bin() -> std::path::PathBuf {
     assert_cmd::cargo::cargo_bin("walk")
@@ -22,7 +22,7 @@ fn stdout_on_a_full_disk_is_an_error_not_a_panic() {
         .output()
         .unwrap();
     let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(out.status.code(), Some(5), "{stderr}");
     assert!(
         stderr.starts_with("Error: cannot write to standard output"),
         "{stderr}"
@@ -75,7 +75,8 @@ fn a_mujoco_warning_is_reported_through_our_error_and_leaves_no_log_file() {
     assert!(xml.contains("kp=\"1e9\""));
     let model = dir.path().join("unstable.xml");
     std::fs::write(&model, xml).unwrap();
-    let err = fails_in(
+    let err = fails_with_in(
+        4,
         Some(dir.path()),
         &[
             "--model",

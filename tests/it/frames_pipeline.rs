@@ -273,7 +273,7 @@ fn a_worker_that_dies_stops_the_walk_with_an_error_naming_it() {
     };
     let mut stderr = String::new();
     std::io::Read::read_to_string(&mut walk.stderr.take().unwrap(), &mut stderr).unwrap();
-    assert_eq!(status.code(), Some(1), "{stderr}");
+    assert_eq!(status.code(), Some(5), "{stderr}");
     let errors: Vec<&str> = stderr
         .lines()
         .filter(|l| l.starts_with("Error: "))

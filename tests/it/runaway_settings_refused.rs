@@ -2,7 +2,7 @@
 //! documented range before any work; the output is estimated and refused beyond the limits;
 //! planning has a budget. Each test is one such case, named after it.
 
-use crate::support::{self, fails};
+use crate::support::{self, fails, fails_with};
 
 /// A scenario with `body` after the model line; returns its path (kept alive by `dir`).
 fn scenario(dir: &tempfile::TempDir, body: &str) -> String {
@@ -142,7 +142,10 @@ fn a_walk_that_would_write_too_many_frames_is_refused_with_the_estimate() {
 
 #[test]
 fn planning_cut_by_its_safety_clock_says_so_with_what_it_reached() {
-    let err = fails(&["--goal", "s4", "--no-render", "--planning-budget", "0.001"]);
+    let err = fails_with(
+        2,
+        &["--goal", "s4", "--no-render", "--planning-budget", "0.001"],
+    );
     assert!(
         err.contains("before the budget ran out") && err.contains("reachable so far"),
         "{err}"
@@ -157,7 +160,7 @@ fn planning_cut_by_its_safety_clock_says_so_with_what_it_reached() {
 fn planning_that_spends_its_work_budget_stops_with_what_it_reached() {
     let dir = tempfile::tempdir().unwrap();
     let body = "[goal]\nsocket = \"s4\"\n[planning]\nmax_plans = 3\n";
-    let err = fails(&["--scenario", &scenario(&dir, body), "--no-render"]);
+    let err = fails_with(2, &["--scenario", &scenario(&dir, body), "--no-render"]);
     assert!(
         err.contains("before the budget ran out") && err.contains("reachable so far"),
         "{err}"

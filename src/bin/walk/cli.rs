@@ -9,6 +9,12 @@ use stationarm::media::{PngCompression, Quality};
 use stationarm::model::Foot;
 use stationarm::trajectory::Profile;
 
+/// What `walk --help` says of the exit codes (`exit_code.rs`).
+const EXIT_CODES: &str = "Exit codes: 0 done; 1 bad input or usage; 2 planning refused; 3 a step \
+did not dock (landed outside the capture tolerance, or touched the station); 4 an invariant \
+stop (the simulation stopped a step, a base foot not latched); 5 the outputs could not be \
+written (file system, rendering, ffmpeg, standard output).";
+
 /// The scenario `walk` runs with no arguments.
 pub const DEFAULT_SCENARIO: &str = "scenarios/default.toml";
 
@@ -20,7 +26,13 @@ pub const DEFAULT_SCENARIO: &str = "scenarios/default.toml";
 /// and clearance of every step. The output folder is the run's: an earlier run's outputs in it
 /// are replaced, anything else is never deleted or overwritten.
 #[derive(Debug, Parser)]
-#[command(version, about, long_about, args_conflicts_with_subcommands = true)]
+#[command(
+    version,
+    about,
+    long_about,
+    args_conflicts_with_subcommands = true,
+    after_help = EXIT_CODES
+)]
 pub struct Cli {
     /// Subcommands.
     #[command(subcommand)]

@@ -37,16 +37,17 @@ fn broken_pipe(e: &anyhow::Error) -> bool {
     })
 }
 
-/// Reports `e` (unless stdout was closed) and gives exit code 1.
+/// Reports `e` and gives its exit code ([`crate::exit_code`]); a closed standard output ends
+/// quietly with exit code 1.
 pub fn fail(e: &anyhow::Error) -> ExitCode {
-    if !broken_pipe(e) {
-        let is_io = e.downcast_ref::<std::io::Error>().is_some();
-        if is_io {
-            error_line(&format!("Error: cannot write to standard output: {e}"));
-        } else {
-            let text = stationarm::exec::join_causes(e.chain().map(|c| c.to_string()));
-            error_line(&format!("Error: {text}"));
-        }
+    if broken_pipe(e) {
+        return ExitCode::FAILURE;
     }
-    ExitCode::FAILURE
+    if e.downcast_ref::<std::io::Error>().is_some() {
+        error_line(&format!("Error: cannot write to standard output: {e}"));
+    } else {
+        let text = stationarm::exec::join_causes(e.chain().map(|c| c.to_string()));
+        error_line(&format!("Error: {text}"));
+    }
+    ExitCode::from(crate::exit_code::of(e))
 }

@@ -1,10 +1,11 @@
 //! `walk`: runs a stationarm scenario headless and writes its outputs; `walk sweep` and
 //! `walk merge` run and combine Monte Carlo sweeps. A thin binary over the library: every
-//! failure is one line, `Error: ...`, and exit code 1; a closed standard output ends it
-//! quietly with exit code 1.
+//! failure is one line, `Error: ...`, and an exit code per class of failure (`exit_code.rs`);
+//! a closed standard output ends it quietly with exit code 1.
 
 mod cli;
 mod console;
+mod exit_code;
 mod sweep_cmd;
 mod table;
 mod walk_cmd;

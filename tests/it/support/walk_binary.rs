@@ -1,5 +1,5 @@
-//! The `walk` binary as a test runs it, and the one shape of its failures: exit code 1, one
-//! line on stderr starting `Error: `, no panic and no backtrace.
+//! The `walk` binary as a test runs it, and the one shape of its failures: an exit code of its
+//! class, one line on stderr starting `Error: `, no panic and no backtrace.
 
 use std::path::Path;
 use std::process::Output;
@@ -9,12 +9,13 @@ pub fn walk() -> assert_cmd::Command {
     assert_cmd::Command::cargo_bin("walk").unwrap()
 }
 
-/// The one `Error: ` line of a failed run of `walk`, checking the failure's shape (the summary
-/// line `walked ...` aside, and the progress lines `planning: ...` that a planning longer than
-/// 2 s prints off a terminal: a loaded machine may take that long).
-pub fn one_error_line(out: &Output) -> String {
+/// The one `Error: ` line of a failed run of `walk` that must exit with `code` (README, *Exit
+/// codes*), checking the failure's shape (the summary line `walked ...` aside, and the
+/// progress lines `planning: ...` that a planning longer than 2 s prints off a terminal: a
+/// loaded machine may take that long).
+pub fn error_line_with_code(out: &Output, code: i32) -> String {
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(out.status.code(), Some(code), "{stderr}");
     let lines: Vec<&str> = stderr
         .trim_end()
         .lines()
@@ -30,14 +31,24 @@ pub fn one_error_line(out: &Output) -> String {
 }
 
 /// Runs `walk` with `args` in `cwd` (or here), `RUST_BACKTRACE=1` so that a panic would show,
-/// and returns its [`one_error_line`].
+/// and returns its [`error_line_with_code`] for exit code 1 (bad input).
 pub fn fails_in(cwd: Option<&Path>, args: &[&str]) -> String {
+    fails_with_in(1, cwd, args)
+}
+
+/// [`fails_in`] for a failure that must exit with `code`.
+pub fn fails_with_in(code: i32, cwd: Option<&Path>, args: &[&str]) -> String {
     let mut cmd = walk();
     if let Some(d) = cwd {
         cmd.current_dir(d);
     }
     let out = cmd.args(args).env("RUST_BACKTRACE", "1").output().unwrap();
-    one_error_line(&out)
+    error_line_with_code(&out, code)
+}
+
+/// [`fails_with_in`] here.
+pub fn fails_with(code: i32, args: &[&str]) -> String {
+    fails_with_in(code, None, args)
 }
 
 /// [`fails_in`] here.

@@ -49,7 +49,7 @@ fn a_full_disk_is_reported_at_the_write_that_failed_and_the_summary_names_only_w
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr),
     );
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(out.status.code(), Some(5), "{stderr}");
     let error = stderr.lines().last().unwrap();
     assert!(
         error.starts_with("Error: cannot write output") && error.contains("telemetry.csv"),

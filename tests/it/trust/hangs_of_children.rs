@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use crate::support::children::{
     bounded, scenario, scenario_at, script, start_walk, walk_with_ffmpeg, workers_of, HUNG,
 };
-use crate::support::{self, one_error_line};
+use crate::support::{self, error_line_with_code};
 
 /// Whether process `pid` is gone (exited and reaped).
 fn gone(pid: u32) -> bool {
@@ -90,7 +90,7 @@ fn stop_a_worker(frames: usize) -> Option<Stopped> {
         return None;
     };
     let took = at.elapsed();
-    let line = one_error_line(&output);
+    let line = error_line_with_code(&output, 5);
     assert!(took < Duration::from_secs(30), "the walk took {took:?}");
     let finished = Instant::now();
     while !gone(pid) && finished.elapsed() < Duration::from_secs(5) {
@@ -202,7 +202,7 @@ fn an_ffmpeg_that_never_reads_blocks_the_first_frame_for_ever() {
     );
     let out = dir.path().join("out");
     let (output, took) = walk_with_ffmpeg(&scenario(dir.path(), 1.0), &out, &ffmpeg, &[]);
-    let line = one_error_line(&output);
+    let line = error_line_with_code(&output, 5);
     assert!(
         line.contains(&format!("ffmpeg ({})", ffmpeg.display()))
             && line.contains("took no byte of frame")
@@ -228,7 +228,7 @@ fn an_ffmpeg_that_never_exits_after_its_input_hangs_the_walk_at_the_end() {
     let ffmpeg = script(dir.path(), "ffmpeg", "cat > /dev/null\nexec sleep 120");
     let out = dir.path().join("out");
     let (output, took) = walk_with_ffmpeg(&scenario(dir.path(), 1.0), &out, &ffmpeg, &[]);
-    let line = one_error_line(&output);
+    let line = error_line_with_code(&output, 5);
     assert!(
         line.contains("ffmpeg (")
             && line.contains("did not exit within 1 s")
@@ -258,7 +258,7 @@ fn a_failing_ffmpeg_hides_what_it_said_and_repeats_the_os_error() {
         &early,
         &[],
     );
-    let line = one_error_line(&output);
+    let line = error_line_with_code(&output, 5);
     assert!(
         line.contains("stopped taking frames")
             && line.contains("exit status: 3")
@@ -272,7 +272,7 @@ fn a_failing_ffmpeg_hides_what_it_said_and_repeats_the_os_error() {
         &late,
         &[],
     );
-    let line = one_error_line(&output);
+    let line = error_line_with_code(&output, 5);
     assert!(
         line.contains("failed (exit status: 1)")
             && line.ends_with("its standard error ends: first line | x264 [error]: broken"),

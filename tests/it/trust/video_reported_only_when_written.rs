@@ -9,7 +9,7 @@ use std::path::Path;
 use crate::support::children::{
     bounded, scenario, script, start_walk, walk_with_ffmpeg, RAW_FFMPEG,
 };
-use crate::support::{self, one_error_line};
+use crate::support::{self, error_line_with_code};
 
 fn report(out: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
@@ -65,7 +65,7 @@ fn an_ffmpeg_that_exits_0_without_writing_is_reported_as_having_written_walk_mp4
     // The folder gives a note (a stopped run replaced) that the failed video must not drop.
     plant_a_stopped_walk(&scenario, &out);
     let (output, _) = walk_with_ffmpeg(&scenario, &out, &ffmpeg, &[]);
-    let line = one_error_line(&output);
+    let line = error_line_with_code(&output, 5);
     assert!(
         line.contains(&format!("ffmpeg ({})", ffmpeg.display()))
             && line.contains("but wrote no walk.mp4")
@@ -117,7 +117,7 @@ fn a_file_ffprobe_cannot_read_is_reported_as_the_video() {
         &ffmpeg,
         &[("FFPROBE", &ffprobe)],
     );
-    let line = one_error_line(&output);
+    let line = error_line_with_code(&output, 5);
     assert!(
         line.contains(&format!("ffmpeg ({})", ffmpeg.display()))
             && line.contains(&format!(
