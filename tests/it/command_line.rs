@@ -1,6 +1,8 @@
-//! The `walk` binary as a user runs it: bad input gets one line `Error: ...`, exit code 1, no
-//! panic and no backtrace; `--no-render` runs the default walk; `--help`, `--list-cameras`,
+//! The `walk` binary as a user runs it: a failure gets one line `Error: ...` and its class's
+//! exit code (1 for bad input), no panic and no backtrace; `--no-render` runs the default walk; `--help`, `--list-cameras`,
 //! the one-line summary off a terminal; `--video` through a stand-in ffmpeg.
+
+use std::path::Path;
 
 use crate::support::{self, fails, fails_with, walk};
 use predicates::prelude::*;
@@ -235,61 +237,36 @@ fn video_pipes_raw_frames_to_ffmpeg() {
     assert!(!out.join("plots").exists());
 }
 
+/// `walk --no-render -o DIR/out` on the shipped model with scenario `body` (written in `dir`),
+/// which must fail with `code`: its one error line.
+fn fails_on_scenario(code: i32, dir: &Path, body: &str) -> String {
+    let scenario = support::scenario_with(dir, body);
+    let out = dir.join("out");
+    let (scenario, out) = (scenario.to_str().unwrap(), out.to_str().unwrap());
+    fails_with(code, &["--scenario", scenario, "--no-render", "-o", out])
+}
+
 #[test]
 fn a_landing_outside_the_capture_tolerance_exits_with_the_docking_code() {
     let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("strict.toml");
-    let model = support::model_path();
-    std::fs::write(
-        &scenario,
-        format!(
-            "model = {:?}\n[capture]\nposition_mm = 0.000001\nretries = 0\n",
-            model.display().to_string()
-        ),
-    )
-    .unwrap();
-    let out = dir.path().join("out");
-    let err = fails_with(
+    let err = fails_on_scenario(
         3,
-        &[
-            "--scenario",
-            scenario.to_str().unwrap(),
-            "--no-render",
-            "-o",
-            out.to_str().unwrap(),
-        ],
+        dir.path(),
+        "[capture]\nposition_mm = 0.000001\nretries = 0\n",
     );
     assert!(err.contains("outside the capture tolerance"), "{err}");
 }
 
 #[test]
 fn no_route_is_reported_before_motion() {
+    let walled = "sockets = [\"s0\", \"s3\", \"s4\"]\n[goal]\nsocket = \"s4\"\n";
     let dir = tempfile::tempdir().unwrap();
-    let scenario = dir.path().join("walled.toml");
-    let model = support::model_path();
-    std::fs::write(
-        &scenario,
-        format!(
-            "model = {:?}\nsockets = [\"s0\", \"s3\", \"s4\"]\n[goal]\nsocket = \"s4\"\n",
-            model.display().to_string()
-        ),
-    )
-    .unwrap();
-    let out = dir.path().join("out");
-    let err = fails_with(
-        2,
-        &[
-            "--scenario",
-            scenario.to_str().unwrap(),
-            "--no-render",
-            "-o",
-            out.to_str().unwrap(),
-        ],
-    );
+    let err = fails_on_scenario(2, dir.path(), walled);
     assert!(
         err.contains("no route from s0 to s4") && err.contains("reachable from s0: s0, s3"),
         "{err}"
     );
+    let out = dir.path().join("out");
     assert!(!out.exists(), "nothing is written when no route exists");
 }
 

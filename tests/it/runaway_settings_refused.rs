@@ -6,15 +6,7 @@ use crate::support::{self, fails, fails_with};
 
 /// A scenario with `body` after the model line; returns its path (kept alive by `dir`).
 fn scenario(dir: &tempfile::TempDir, body: &str) -> String {
-    let path = dir.path().join("s.toml");
-    std::fs::write(
-        &path,
-        format!(
-            "model = {:?}\n{body}",
-            support::model_path().display().to_string()
-        ),
-    )
-    .unwrap();
+    let path = support::scenario_with(dir.path(), body);
     path.to_str().unwrap().to_string()
 }
 

@@ -1,6 +1,6 @@
 //! The repository's files the tests read: its root, the shipped models and their scenarios.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The repository root.
 pub fn root() -> PathBuf {
@@ -10,6 +10,14 @@ pub fn root() -> PathBuf {
 /// The shipped stationarm model.
 pub fn model_path() -> PathBuf {
     root().join("models/stationarm.xml")
+}
+
+/// A scenario file `s.toml` in `dir`: the shipped model, then `body`.
+pub fn scenario_with(dir: &Path, body: &str) -> PathBuf {
+    let path = dir.join("s.toml");
+    let model = model_path().display().to_string();
+    std::fs::write(&path, format!("model = {model:?}\n{body}")).unwrap();
+    path
 }
 
 /// The shipped stationarm model's MJCF text (for tests that edit a copy).
