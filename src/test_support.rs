@@ -19,6 +19,12 @@ pub fn shipped_xml() -> String {
     std::fs::read_to_string(SHIPPED_MODEL).unwrap()
 }
 
+/// The straight arm with its shoulder yaw at `yaw` (chain order), the sweep [`thin_plate`]
+/// stands in.
+pub fn yawed(yaw: f64) -> Vec<f64> {
+    vec![0.0, yaw, 0.0, 0.0, 0.0, 0.0, 0.0]
+}
+
 /// The shipped model with a plate 1 mm thick standing in the plane the straight arm passes
 /// through as its shoulder yaw turns from +0.3 to −0.3 rad on s0, at the upper boom's height.
 pub fn thin_plate() -> Sim {

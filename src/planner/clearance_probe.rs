@@ -158,7 +158,7 @@ mod tests {
 
     use super::*;
     use crate::planner::planned_step::Phase;
-    use crate::test_support::thin_plate;
+    use crate::test_support::{thin_plate, yawed};
 
     /// A phase named `name` from `a` to `b`, the stationarm's joints turned from foot A.
     fn phase(name: &'static str, a: &[f64], b: &[f64]) -> Phase {
@@ -171,10 +171,6 @@ mod tests {
             name,
             trajectory: Box::new(trajectory),
         }
-    }
-
-    fn yawed(yaw: f64) -> Vec<f64> {
-        vec![0.0, yaw, 0.0, 0.0, 0.0, 0.0, 0.0]
     }
 
     #[test]

@@ -94,11 +94,7 @@ impl<'p, 's> SegmentCheck<'p, 's> {
 mod tests {
     use super::*;
     use crate::model::Foot;
-    use crate::test_support::thin_plate;
-
-    fn yawed(yaw: f64) -> Vec<f64> {
-        vec![0.0, yaw, 0.0, 0.0, 0.0, 0.0, 0.0]
-    }
+    use crate::test_support::{thin_plate, yawed};
 
     #[test]
     fn a_segment_through_a_plate_thinner_than_the_margin_is_refused_though_its_ends_clear() {
