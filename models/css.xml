@@ -61,6 +61,50 @@
     <material name="boom" rgba="0.93 0.93 0.95 1" specular="0.5"/>
     <material name="joint" rgba="0.3 0.32 0.36 1" specular="0.4"/>
     <material name="foot" rgba="0.85 0.68 0.2 1" specular="0.5"/>
+
+    <!-- AprilTags (tag36h11, `walk tag ID` writes them): one per socket, id in the name. -->
+    <texture name="tag36h11_0" type="2d" file="tags/tag36h11_0.png"/>
+    <material name="tag_0" texture="tag36h11_0" specular="0" shininess="0"/>
+    <texture name="tag36h11_1" type="2d" file="tags/tag36h11_1.png"/>
+    <material name="tag_1" texture="tag36h11_1" specular="0" shininess="0"/>
+    <texture name="tag36h11_2" type="2d" file="tags/tag36h11_2.png"/>
+    <material name="tag_2" texture="tag36h11_2" specular="0" shininess="0"/>
+    <texture name="tag36h11_3" type="2d" file="tags/tag36h11_3.png"/>
+    <material name="tag_3" texture="tag36h11_3" specular="0" shininess="0"/>
+    <texture name="tag36h11_4" type="2d" file="tags/tag36h11_4.png"/>
+    <material name="tag_4" texture="tag36h11_4" specular="0" shininess="0"/>
+    <texture name="tag36h11_5" type="2d" file="tags/tag36h11_5.png"/>
+    <material name="tag_5" texture="tag36h11_5" specular="0" shininess="0"/>
+    <texture name="tag36h11_6" type="2d" file="tags/tag36h11_6.png"/>
+    <material name="tag_6" texture="tag36h11_6" specular="0" shininess="0"/>
+    <texture name="tag36h11_7" type="2d" file="tags/tag36h11_7.png"/>
+    <material name="tag_7" texture="tag36h11_7" specular="0" shininess="0"/>
+    <texture name="tag36h11_8" type="2d" file="tags/tag36h11_8.png"/>
+    <material name="tag_8" texture="tag36h11_8" specular="0" shininess="0"/>
+    <texture name="tag36h11_9" type="2d" file="tags/tag36h11_9.png"/>
+    <material name="tag_9" texture="tag36h11_9" specular="0" shininess="0"/>
+    <texture name="tag36h11_10" type="2d" file="tags/tag36h11_10.png"/>
+    <material name="tag_10" texture="tag36h11_10" specular="0" shininess="0"/>
+    <texture name="tag36h11_11" type="2d" file="tags/tag36h11_11.png"/>
+    <material name="tag_11" texture="tag36h11_11" specular="0" shininess="0"/>
+    <texture name="tag36h11_12" type="2d" file="tags/tag36h11_12.png"/>
+    <material name="tag_12" texture="tag36h11_12" specular="0" shininess="0"/>
+    <texture name="tag36h11_13" type="2d" file="tags/tag36h11_13.png"/>
+    <material name="tag_13" texture="tag36h11_13" specular="0" shininess="0"/>
+    <texture name="tag36h11_14" type="2d" file="tags/tag36h11_14.png"/>
+    <material name="tag_14" texture="tag36h11_14" specular="0" shininess="0"/>
+    <texture name="tag36h11_15" type="2d" file="tags/tag36h11_15.png"/>
+    <material name="tag_15" texture="tag36h11_15" specular="0" shininess="0"/>
+    <texture name="tag36h11_16" type="2d" file="tags/tag36h11_16.png"/>
+    <material name="tag_16" texture="tag36h11_16" specular="0" shininess="0"/>
+    <texture name="tag36h11_17" type="2d" file="tags/tag36h11_17.png"/>
+    <material name="tag_17" texture="tag36h11_17" specular="0" shininess="0"/>
+    <texture name="tag36h11_18" type="2d" file="tags/tag36h11_18.png"/>
+    <material name="tag_18" texture="tag36h11_18" specular="0" shininess="0"/>
+    <texture name="tag36h11_19" type="2d" file="tags/tag36h11_19.png"/>
+    <material name="tag_19" texture="tag36h11_19" specular="0" shininess="0"/>
+    <texture name="tag36h11_20" type="2d" file="tags/tag36h11_20.png"/>
+    <material name="tag_20" texture="tag36h11_20" specular="0" shininess="0"/>
   </asset>
 
   <default>
@@ -86,6 +130,9 @@
       <default class="foot">
         <geom type="cylinder" size="0.022" material="foot"/>
       </default>
+    </default>
+    <default class="tag">
+      <geom type="box" size="0.009 0.009 0.0005" contype="0" conaffinity="0" rgba="1 1 1 1"/>
     </default>
     <default class="socket">
       <geom type="cylinder" size="0.026" material="socket" contype="1" conaffinity="2"/>
@@ -209,106 +256,127 @@
     <body name="socket_t1" pos="-0.66 0 0.115" zaxis="0 0 1" childclass="socket">
       <geom name="socket_t1" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_t1_latch"/>
+      <geom name="socket_t1_tag" class="tag" pos="0.039 0 -0.001" material="tag_0"/>
     </body>
     <!-- t2: Tianhe large column, top, forward -->
     <body name="socket_t2" pos="-0.42 0 0.115" zaxis="0 0 1" childclass="socket">
       <geom name="socket_t2" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_t2_latch"/>
+      <geom name="socket_t2_tag" class="tag" pos="0.039 0 -0.001" material="tag_1"/>
     </body>
     <!-- t3: Tianhe large column, +y side -->
     <body name="socket_t3" pos="-0.54 0.115 0" zaxis="0 1 0" childclass="socket">
       <geom name="socket_t3" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_t3_latch"/>
+      <geom name="socket_t3_tag" class="tag" pos="0.039 0 -0.001" material="tag_2"/>
     </body>
     <!-- t4: Tianhe large column, -y side -->
     <body name="socket_t4" pos="-0.54 -0.115 0" zaxis="0 -1 0" childclass="socket">
       <geom name="socket_t4" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_t4_latch"/>
+      <geom name="socket_t4_tag" class="tag" pos="0.039 0 -0.001" material="tag_3"/>
     </body>
     <!-- t5: Tianhe large column, underside -->
     <body name="socket_t5" pos="-0.48 0 -0.115" zaxis="0 0 -1" childclass="socket">
       <geom name="socket_t5" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_t5_latch"/>
+      <geom name="socket_t5_tag" class="tag" pos="0.039 0 -0.001" material="tag_4"/>
     </body>
     <!-- t6: Tianhe small column, top -->
     <body name="socket_t6" pos="-0.18 0 0.08" zaxis="0 0 1" childclass="socket">
       <geom name="socket_t6" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_t6_latch"/>
+      <geom name="socket_t6_tag" class="tag" pos="0.039 0 -0.001" material="tag_5"/>
     </body>
     <!-- t7: Tianhe small column, +y side -->
     <body name="socket_t7" pos="-0.2 0.08 0" zaxis="0 1 0" childclass="socket">
       <geom name="socket_t7" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_t7_latch"/>
+      <geom name="socket_t7_tag" class="tag" pos="0.039 0 -0.001" material="tag_6"/>
     </body>
     <!-- t8: Tianhe small column, -y side -->
     <body name="socket_t8" pos="-0.2 -0.08 0" zaxis="0 -1 0" childclass="socket">
       <geom name="socket_t8" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_t8_latch"/>
+      <geom name="socket_t8_tag" class="tag" pos="0.039 0 -0.001" material="tag_7"/>
     </body>
     <!-- n1: node, top (zenith) -->
     <body name="socket_n1" pos="0 0 0.08" zaxis="0 0 1" childclass="socket">
       <geom name="socket_n1" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_n1_latch"/>
+      <geom name="socket_n1_tag" class="tag" pos="0.039 0 -0.001" material="tag_8"/>
     </body>
     <!-- w1: Wentian work cabin, top, near the node -->
     <body name="socket_w1" pos="0 0.22 0.115" zaxis="0 0 1" childclass="socket">
       <geom name="socket_w1" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_w1_latch"/>
+      <geom name="socket_w1_tag" class="tag" pos="0.039 0 -0.001" material="tag_9"/>
     </body>
     <!-- w2: Wentian work cabin, top, far end -->
     <body name="socket_w2" pos="0 0.46 0.115" zaxis="0 0 1" childclass="socket">
       <geom name="socket_w2" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_w2_latch"/>
+      <geom name="socket_w2_tag" class="tag" pos="0.039 0 -0.001" material="tag_10"/>
     </body>
     <!-- w3: Wentian work cabin, forward (+x) side -->
     <body name="socket_w3" pos="0.115 0.34 0" zaxis="1 0 0" childclass="socket">
       <geom name="socket_w3" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_w3_latch"/>
+      <geom name="socket_w3_tag" class="tag" pos="0.039 0 -0.001" material="tag_11"/>
     </body>
     <!-- w4: Wentian work cabin, aft (-x) side -->
     <body name="socket_w4" pos="-0.115 0.34 0" zaxis="-1 0 0" childclass="socket">
       <geom name="socket_w4" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_w4_latch"/>
+      <geom name="socket_w4_tag" class="tag" pos="0.039 0 -0.001" material="tag_12"/>
     </body>
     <!-- w5: Wentian airlock cabin, top -->
     <body name="socket_w5" pos="0 0.62 0.08" zaxis="0 0 1" childclass="socket">
       <geom name="socket_w5" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_w5_latch"/>
+      <geom name="socket_w5_tag" class="tag" pos="0.039 0 -0.001" material="tag_13"/>
     </body>
     <!-- w6: Wentian resource cabin, top -->
     <body name="socket_w6" pos="0 0.86 0.08" zaxis="0 0 1" childclass="socket">
       <geom name="socket_w6" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_w6_latch"/>
+      <geom name="socket_w6_tag" class="tag" pos="0.039 0 -0.001" material="tag_14"/>
     </body>
     <!-- m1: Mengtian work cabin, top, near the node -->
     <body name="socket_m1" pos="0 -0.22 0.115" zaxis="0 0 1" childclass="socket">
       <geom name="socket_m1" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_m1_latch"/>
+      <geom name="socket_m1_tag" class="tag" pos="0.039 0 -0.001" material="tag_15"/>
     </body>
     <!-- m2: Mengtian work cabin, top, far end -->
     <body name="socket_m2" pos="0 -0.46 0.115" zaxis="0 0 1" childclass="socket">
       <geom name="socket_m2" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_m2_latch"/>
+      <geom name="socket_m2_tag" class="tag" pos="0.039 0 -0.001" material="tag_16"/>
     </body>
     <!-- m3: Mengtian work cabin, forward (+x) side -->
     <body name="socket_m3" pos="0.115 -0.34 0" zaxis="1 0 0" childclass="socket">
       <geom name="socket_m3" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_m3_latch"/>
+      <geom name="socket_m3_tag" class="tag" pos="0.039 0 -0.001" material="tag_17"/>
     </body>
     <!-- m4: Mengtian work cabin, aft (-x) side -->
     <body name="socket_m4" pos="-0.115 -0.34 0" zaxis="-1 0 0" childclass="socket">
       <geom name="socket_m4" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_m4_latch"/>
+      <geom name="socket_m4_tag" class="tag" pos="0.039 0 -0.001" material="tag_18"/>
     </body>
     <!-- m5: Mengtian airlock cabin, top -->
     <body name="socket_m5" pos="0 -0.62 0.08" zaxis="0 0 1" childclass="socket">
       <geom name="socket_m5" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_m5_latch"/>
+      <geom name="socket_m5_tag" class="tag" pos="0.039 0 -0.001" material="tag_19"/>
     </body>
     <!-- m6: Mengtian resource cabin, top -->
     <body name="socket_m6" pos="0 -0.86 0.08" zaxis="0 0 1" childclass="socket">
       <geom name="socket_m6" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_m6_latch"/>
+      <geom name="socket_m6_tag" class="tag" pos="0.039 0 -0.001" material="tag_20"/>
     </body>
 
     <!-- The arm. Its root (foot_a) floats: whichever weld is active holds it. In the straight
@@ -318,6 +386,7 @@
       <freejoint name="root"/>
       <site name="foot_a_latch" type="box" size="0.004 0.004 0.001" rgba="0.1 0.9 0.1 1" group="3"/>
       <geom name="foot_a_plate" class="foot" fromto="0 0 0 0 0 0.02"/>
+      <camera name="foot_a_camera" pos="0.039 0 0.025" fovy="60"/>
       <body name="shoulder_roll_link" pos="0 0 0.025">
         <joint name="shoulder_roll" axis="0 0 1" range="-270 270"/>
         <geom name="shoulder_roll_housing" class="housing" fromto="0 0 -0.005 0 0 0.035"/>
@@ -347,6 +416,7 @@
                       <site name="foot_b_latch" type="box" size="0.004 0.004 0.001"
                             rgba="0.1 0.9 0.1 1" group="3"/>
                       <geom name="foot_b_plate" class="foot" fromto="0 0 0 0 0 0.02"/>
+                      <camera name="foot_b_camera" pos="0.039 0 0.025" fovy="60"/>
                     </body>
                   </body>
                 </body>

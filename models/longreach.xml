@@ -71,6 +71,22 @@
     <material name="boom" rgba="0.93 0.93 0.95 1" specular="0.5"/>
     <material name="joint" rgba="0.3 0.32 0.36 1" specular="0.4"/>
     <material name="foot" rgba="0.2 0.62 0.85 1" specular="0.5"/>
+
+    <!-- AprilTags (tag36h11, `walk tag ID` writes them): one per socket, id in the name. -->
+    <texture name="tag36h11_0" type="2d" file="tags/tag36h11_0.png"/>
+    <material name="tag_0" texture="tag36h11_0" specular="0" shininess="0"/>
+    <texture name="tag36h11_1" type="2d" file="tags/tag36h11_1.png"/>
+    <material name="tag_1" texture="tag36h11_1" specular="0" shininess="0"/>
+    <texture name="tag36h11_2" type="2d" file="tags/tag36h11_2.png"/>
+    <material name="tag_2" texture="tag36h11_2" specular="0" shininess="0"/>
+    <texture name="tag36h11_3" type="2d" file="tags/tag36h11_3.png"/>
+    <material name="tag_3" texture="tag36h11_3" specular="0" shininess="0"/>
+    <texture name="tag36h11_4" type="2d" file="tags/tag36h11_4.png"/>
+    <material name="tag_4" texture="tag36h11_4" specular="0" shininess="0"/>
+    <texture name="tag36h11_5" type="2d" file="tags/tag36h11_5.png"/>
+    <material name="tag_5" texture="tag36h11_5" specular="0" shininess="0"/>
+    <texture name="tag36h11_6" type="2d" file="tags/tag36h11_6.png"/>
+    <material name="tag_6" texture="tag36h11_6" specular="0" shininess="0"/>
   </asset>
 
   <default>
@@ -92,6 +108,9 @@
       <default class="foot">
         <geom type="cylinder" size="0.03" material="foot"/>
       </default>
+    </default>
+    <default class="tag">
+      <geom type="box" size="0.012 0.012 0.0005" contype="0" conaffinity="0" rgba="1 1 1 1"/>
     </default>
     <default class="socket">
       <geom type="cylinder" size="0.036" material="socket" contype="1" conaffinity="2"/>
@@ -129,37 +148,44 @@
     <body name="socket_top_aft" pos="0.05 0 0.175" childclass="socket">
       <geom name="socket_top_aft" fromto="0 0 -0.02 0 0 -0.0005"/>
       <site name="socket_top_aft_latch"/>
+      <geom name="socket_top_aft_tag" class="tag" pos="0.052 0 -0.001" material="tag_0"/>
     </body>
     <!-- port_fwd: +y side of the large section, axis orthogonal to top_aft's; x axis +z -->
     <body name="socket_port_fwd" pos="0.43 0.175 0" euler="-90 0 -90" childclass="socket">
       <geom name="socket_port_fwd" fromto="0 0 -0.02 0 0 -0.0005"/>
       <site name="socket_port_fwd_latch"/>
+      <geom name="socket_port_fwd_tag" class="tag" pos="0.052 0 -0.001" material="tag_1"/>
     </body>
     <!-- port_aft: +y side, 0.45 m straight along the module from port_fwd; x axis +x -->
     <body name="socket_port_aft" pos="-0.02 0.175 0" euler="-90 0 0" childclass="socket">
       <geom name="socket_port_aft" fromto="0 0 -0.02 0 0 -0.0005"/>
       <site name="socket_port_aft_latch"/>
+      <geom name="socket_port_aft_tag" class="tag" pos="0.052 0 -0.001" material="tag_2"/>
     </body>
     <!-- small_top: top of the small section -->
     <body name="socket_small_top" pos="-0.45 0 0.12" childclass="socket">
       <geom name="socket_small_top" fromto="0 0 -0.02 0 0 -0.0005"/>
       <site name="socket_small_top_latch"/>
+      <geom name="socket_small_top_tag" class="tag" pos="0.052 0 -0.001" material="tag_3"/>
     </body>
     <!-- keel: underside of the large section -->
     <body name="socket_keel" pos="0.20 0 -0.175" euler="180 0 0" childclass="socket">
       <geom name="socket_keel" fromto="0 0 -0.02 0 0 -0.0005"/>
       <site name="socket_keel_latch"/>
+      <geom name="socket_keel_tag" class="tag" pos="0.052 0 -0.001" material="tag_4"/>
     </body>
     <!-- stbd: -y side of the large section -->
     <body name="socket_stbd" pos="0.35 -0.175 0" euler="90 0 0" childclass="socket">
       <geom name="socket_stbd" fromto="0 0 -0.02 0 0 -0.0005"/>
       <site name="socket_stbd_latch"/>
+      <geom name="socket_stbd_tag" class="tag" pos="0.052 0 -0.001" material="tag_5"/>
     </body>
     <!-- top_fwd: top of the large section, 0.40 m along from top_aft, near the node; turned
          180 deg about z so foot_right docks from home without a half turn of j7 -->
     <body name="socket_top_fwd" pos="0.45 0 0.175" euler="0 0 180" childclass="socket">
       <geom name="socket_top_fwd" fromto="0 0 -0.02 0 0 -0.0005"/>
       <site name="socket_top_fwd_latch"/>
+      <geom name="socket_top_fwd_tag" class="tag" pos="0.052 0 -0.001" material="tag_6"/>
     </body>
 
     <!-- The arm. Its root (foot_left) floats: whichever weld is active holds it. In the straight
@@ -171,6 +197,7 @@
       <site name="foot_left_latch" type="box" size="0.006 0.006 0.001" rgba="0.1 0.9 0.1 1"
             group="3"/>
       <geom name="foot_left_plate" class="foot" fromto="0 0 0 0 0 0.025"/>
+      <camera name="foot_left_camera" pos="0.052 0 0.034" fovy="60"/>
       <body name="link1" pos="0 0 0.03">
         <joint name="j1" axis="0 0 1" range="-270 270"/>
         <geom name="j1_housing" class="housing" fromto="0 0 -0.005 0 0 0.026"/>
@@ -200,6 +227,7 @@
                       <site name="foot_right_latch" type="box" size="0.006 0.006 0.001"
                             rgba="0.1 0.9 0.1 1" group="3"/>
                       <geom name="foot_right_plate" class="foot" fromto="0 0 0 0 0 0.025"/>
+                      <camera name="foot_right_camera" pos="0.052 0 0.034" fovy="60"/>
                     </body>
                   </body>
                 </body>

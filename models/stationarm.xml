@@ -39,6 +39,22 @@
     <material name="boom" rgba="0.93 0.93 0.95 1" specular="0.5"/>
     <material name="joint" rgba="0.3 0.32 0.36 1" specular="0.4"/>
     <material name="foot" rgba="0.85 0.68 0.2 1" specular="0.5"/>
+
+    <!-- AprilTags (tag36h11, `walk tag ID` writes them): one per socket, id in the name. -->
+    <texture name="tag36h11_0" type="2d" file="tags/tag36h11_0.png"/>
+    <material name="tag_0" texture="tag36h11_0" specular="0" shininess="0"/>
+    <texture name="tag36h11_1" type="2d" file="tags/tag36h11_1.png"/>
+    <material name="tag_1" texture="tag36h11_1" specular="0" shininess="0"/>
+    <texture name="tag36h11_2" type="2d" file="tags/tag36h11_2.png"/>
+    <material name="tag_2" texture="tag36h11_2" specular="0" shininess="0"/>
+    <texture name="tag36h11_3" type="2d" file="tags/tag36h11_3.png"/>
+    <material name="tag_3" texture="tag36h11_3" specular="0" shininess="0"/>
+    <texture name="tag36h11_4" type="2d" file="tags/tag36h11_4.png"/>
+    <material name="tag_4" texture="tag36h11_4" specular="0" shininess="0"/>
+    <texture name="tag36h11_5" type="2d" file="tags/tag36h11_5.png"/>
+    <material name="tag_5" texture="tag36h11_5" specular="0" shininess="0"/>
+    <texture name="tag36h11_6" type="2d" file="tags/tag36h11_6.png"/>
+    <material name="tag_6" texture="tag36h11_6" specular="0" shininess="0"/>
   </asset>
 
   <default>
@@ -58,6 +74,9 @@
       <default class="foot">
         <geom type="cylinder" size="0.022" material="foot"/>
       </default>
+    </default>
+    <default class="tag">
+      <geom type="box" size="0.009 0.009 0.0005" contype="0" conaffinity="0" rgba="1 1 1 1"/>
     </default>
     <default class="socket">
       <geom type="cylinder" size="0.026" material="socket" contype="1" conaffinity="2"/>
@@ -91,36 +110,43 @@
     <body name="socket_s0" pos="0 0 0.115" childclass="socket">
       <geom name="socket_s0" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s0_latch"/>
+      <geom name="socket_s0_tag" class="tag" pos="0.039 0 -0.001" material="tag_0"/>
     </body>
     <!-- s1: +y side, axis orthogonal to s0 -->
     <body name="socket_s1" pos="0.25 0.115 0" euler="-90 0 180" childclass="socket">
       <geom name="socket_s1" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s1_latch"/>
+      <geom name="socket_s1_tag" class="tag" pos="0.039 0 -0.001" material="tag_1"/>
     </body>
     <!-- s2: +y side, straight along the module from s1 -->
     <body name="socket_s2" pos="-0.05 0.115 0" euler="-90 0 0" childclass="socket">
       <geom name="socket_s2" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s2_latch"/>
+      <geom name="socket_s2_tag" class="tag" pos="0.039 0 -0.001" material="tag_2"/>
     </body>
     <!-- s3: top of the small section -->
     <body name="socket_s3" pos="-0.30 0 0.08" childclass="socket">
       <geom name="socket_s3" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s3_latch"/>
+      <geom name="socket_s3_tag" class="tag" pos="0.039 0 -0.001" material="tag_3"/>
     </body>
     <!-- s4: underside of the large section -->
     <body name="socket_s4" pos="0.10 0 -0.115" euler="180 0 0" childclass="socket">
       <geom name="socket_s4" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s4_latch"/>
+      <geom name="socket_s4_tag" class="tag" pos="0.039 0 -0.001" material="tag_4"/>
     </body>
     <!-- s5: -y side -->
     <body name="socket_s5" pos="0.25 -0.115 0" euler="90 0 0" childclass="socket">
       <geom name="socket_s5" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s5_latch"/>
+      <geom name="socket_s5_tag" class="tag" pos="0.039 0 -0.001" material="tag_5"/>
     </body>
     <!-- s6: top, near the node -->
     <body name="socket_s6" pos="0.30 0 0.115" childclass="socket">
       <geom name="socket_s6" fromto="0 0 -0.015 0 0 -0.0005"/>
       <site name="socket_s6_latch"/>
+      <geom name="socket_s6_tag" class="tag" pos="0.039 0 -0.001" material="tag_6"/>
     </body>
 
     <!-- The arm. Its root (foot_a) floats: whichever weld is active holds it. In the straight
@@ -130,6 +156,7 @@
       <freejoint name="root"/>
       <site name="foot_a_latch" type="box" size="0.004 0.004 0.001" rgba="0.1 0.9 0.1 1" group="3"/>
       <geom name="foot_a_plate" class="foot" fromto="0 0 0 0 0 0.02"/>
+      <camera name="foot_a_camera" pos="0.039 0 0.025" fovy="60"/>
       <body name="shoulder_roll_link" pos="0 0 0.025">
         <joint name="shoulder_roll" axis="0 0 1" range="-270 270"/>
         <geom name="shoulder_roll_housing" class="housing" fromto="0 0 -0.005 0 0 0.035"/>
@@ -159,6 +186,7 @@
                       <site name="foot_b_latch" type="box" size="0.004 0.004 0.001"
                             rgba="0.1 0.9 0.1 1" group="3"/>
                       <geom name="foot_b_plate" class="foot" fromto="0 0 0 0 0 0.02"/>
+                      <camera name="foot_b_camera" pos="0.039 0 0.025" fovy="60"/>
                     </body>
                   </body>
                 </body>

@@ -32,6 +32,7 @@ pub mod media;
 pub mod model;
 pub mod output;
 pub mod planner;
+pub mod sensing;
 pub mod sim;
 pub mod sweep;
 #[cfg(test)]

@@ -14,9 +14,15 @@ pub fn shipped() -> Sim {
     Sim::load(Path::new(SHIPPED_MODEL)).unwrap()
 }
 
-/// The shipped model's MJCF text (for tests that edit it).
+/// The shipped model's MJCF text (for tests that edit it), its textures found where they are
+/// wherever the text is loaded from.
 pub fn shipped_xml() -> String {
-    std::fs::read_to_string(SHIPPED_MODEL).unwrap()
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/models/");
+    std::fs::read_to_string(SHIPPED_MODEL).unwrap().replacen(
+        "<compiler ",
+        &format!("<compiler texturedir=\"{dir}\" "),
+        1,
+    )
 }
 
 /// The straight arm with its shoulder yaw at `yaw` (chain order), the sweep [`thin_plate`]
@@ -68,5 +74,7 @@ pub fn failed_run(run: u64) -> RunRecord {
         min_clearance_mm: None,
         min_self_clearance_mm: None,
         unexpected_contacts: 0,
+        max_last_look_error_mm: None,
+        max_last_look_error_deg: None,
     }
 }

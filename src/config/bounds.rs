@@ -110,6 +110,8 @@ ranges! {
     CaptureCorrectionRangeDeg = closed("capture.correction_range_deg", 0.0, 90.0, "deg");
     CaptureLookS = closed("capture.look_s", 0.0, 10.0, "s");
     CaptureLooks = closed("capture.looks", 1.0, 10.0, "looks");
+    CaptureCameraWidth = closed("capture.camera_width", 16.0, 4096.0, "px");
+    CaptureCameraHeight = closed("capture.camera_height", 16.0, 4096.0, "px");
     PerturbSeed = closed("perturb.seed", 0.0, MAX_SEED as f64, "integer");
     PerturbSocketPositionMm = closed("perturb.socket_position_mm", 0.0, 100.0, "mm");
     PerturbSocketAngleDeg = closed("perturb.socket_angle_deg", 0.0, 45.0, "deg");

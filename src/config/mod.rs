@@ -16,6 +16,6 @@ pub use scenario::{Scenario, ScenarioError};
 pub use scenario_file::ScenarioFile;
 pub use validate::{validate, ConfigError};
 pub use walk_config::{
-    CaptureSettings, FrameSettings, Goal, MagnetSettings, OutputSettings, SafetySettings,
+    CaptureSettings, FrameSettings, Goal, MagnetSettings, OutputSettings, SafetySettings, Sensing,
     StepSettings, Transfer, WalkConfig,
 };

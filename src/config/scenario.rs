@@ -305,6 +305,18 @@ fn apply_capture(
     if let Some(v) = r.count(RangeKey::CaptureLooks, c.looks)? {
         s.looks = v;
     }
+    if let Some(v) = c.sensing {
+        s.sensing = v;
+    }
+    if let Some(v) = r.num(RangeKey::CaptureCameraWidth, c.camera_width.map(f64::from))? {
+        s.camera_size.0 = v as u32;
+    }
+    if let Some(v) = r.num(
+        RangeKey::CaptureCameraHeight,
+        c.camera_height.map(f64::from),
+    )? {
+        s.camera_size.1 = v as u32;
+    }
     Ok(())
 }
 

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 use stationarm_kinematics::trajectory::Profile;
 
-use super::walk_config::{Goal, Transfer, WalkConfig};
+use super::walk_config::{Goal, Sensing, Transfer, WalkConfig};
 use crate::media::{PngCompression, Quality};
 use crate::model::{ArmTask, Foot};
 
@@ -154,6 +154,12 @@ section!(
         look_s: f64,
         /// Looks per approach.
         looks: usize,
+        /// `truth` or `camera`.
+        sensing: Sensing,
+        /// Foot camera image width, px.
+        camera_width: u32,
+        /// Foot camera image height, px.
+        camera_height: u32,
     }
 );
 
@@ -317,6 +323,9 @@ impl CaptureSection {
             correction_range_deg: Some(c.correction_range_rad.to_degrees()),
             look_s: Some(c.look_s),
             looks: Some(c.looks),
+            sensing: Some(c.sensing),
+            camera_width: Some(c.camera_size.0),
+            camera_height: Some(c.camera_size.1),
         }
     }
 }

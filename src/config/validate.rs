@@ -131,7 +131,9 @@ fn validate_capture(cfg: &WalkConfig) -> Result<(), ConfigError> {
         c.correction_range_rad.to_degrees(),
     )?;
     num(RangeKey::CaptureLookS, c.look_s)?;
-    num(RangeKey::CaptureLooks, c.looks as f64)
+    num(RangeKey::CaptureLooks, c.looks as f64)?;
+    num(RangeKey::CaptureCameraWidth, f64::from(c.camera_size.0))?;
+    num(RangeKey::CaptureCameraHeight, f64::from(c.camera_size.1))
 }
 
 fn validate_output(cfg: &WalkConfig) -> Result<(), ConfigError> {

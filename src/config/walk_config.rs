@@ -119,6 +119,39 @@ impl Default for SafetySettings {
     }
 }
 
+/// How the swing foot measures the socket it docks on.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Sensing {
+    /// The socket's pose relative to the foot read from the simulation: perfect knowledge,
+    /// fast, for regression tests of the planner.
+    #[default]
+    Truth,
+    /// The foot's camera rendered and the socket's AprilTag found in the image
+    /// (`foot_<f>_camera`, `socket_<name>_tag`; models/README.md, "Cameras and tags").
+    Camera,
+}
+
+impl Sensing {
+    /// Its name in scenarios and reports: `truth`, `camera`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Sensing::Truth => "truth",
+            Sensing::Camera => "camera",
+        }
+    }
+}
+
 /// The final approach and the magnet's capture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CaptureSettings {
@@ -138,6 +171,10 @@ pub struct CaptureSettings {
     /// closes (each at a tenth of the distance of the one before), each correcting the rest of
     /// the approach to what it sees.
     pub looks: usize,
+    /// What a look measures the socket by.
+    pub sensing: Sensing,
+    /// The foot camera's image size, px (width, height), with `sensing = camera`.
+    pub camera_size: (u32, u32),
 }
 
 impl Default for CaptureSettings {
@@ -150,6 +187,8 @@ impl Default for CaptureSettings {
             correction_range_rad: 5f64.to_radians(),
             look_s: 0.2,
             looks: 3,
+            sensing: Sensing::Truth,
+            camera_size: (640, 480),
         }
     }
 }

@@ -1,9 +1,11 @@
 //! The final approach and the magnet's capture: the swing foot pauses at the pre-approach
-//! pose and measures the socket relative to itself (what a camera on the foot sees); within the
-//! correction range it corrects the approach line to it, approaches along the socket's axis,
-//! rests, and latches when the landing is within the capture tolerance. A miss backs off along
-//! the axis and tries again, up to `capture.retries` times; then the step aborts with the arm
-//! still held by the base foot.
+//! pose and measures the socket relative to itself — from the simulation's ground truth, or
+//! with `capture.sensing = "camera"` by what its camera sees of the socket's tag; within the
+//! correction range it corrects the approach line to it, closes along the socket's axis looking
+//! again nearer, rests, and latches when the landing is within the capture tolerance (with the
+//! camera, the landing as the camera sees it). A miss, or a tag the camera lost, backs off
+//! along the axis and tries again, up to `capture.retries` times; then the step aborts with the
+//! arm still held by the base foot.
 
 use nalgebra::Isometry3;
 use stationarm_kinematics::trajectory::{CartesianLine, JointTrajectory, PointToPoint, Profile};
@@ -13,10 +15,12 @@ use super::runner::Runner;
 use super::WalkError;
 use crate::config::WalkConfig;
 use crate::model::{ArmTask, ChainJoints, Foot};
+use crate::output::SightingReport;
 use crate::planner::{joint_limits, straight_line, ClearanceProbe, PlanError};
+use crate::sensing::{LostTag, SensingError};
 
 /// How a docking went.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Docking {
     /// Landing position error of the last approach, mm.
     pub position_mm: f64,
@@ -32,6 +36,10 @@ pub struct Docking {
     pub looks: usize,
     /// Whether the magnet could latch.
     pub captured: bool,
+    /// With camera sensing, each look's estimate against the truth.
+    pub sightings: Vec<SightingReport>,
+    /// With camera sensing, the last time the camera lost the socket's tag.
+    pub lost: Option<LostTag>,
 }
 
 /// Position error (mm) and orientation error (deg) between two latch sites.
@@ -101,13 +109,15 @@ pub fn dock(
         attempts: 0,
         looks: 0,
         captured: false,
+        sightings: Vec::new(),
+        lost: None,
     };
     while docking.attempts <= retries {
         docking.attempts += 1;
-        approach(runner, &setup, to, nominal, &mut docking)?;
+        let moved = approach(runner, &setup, to, nominal, &mut docking)?;
         runner.phase = "settle";
         runner.hold(cfg.step.settle_s)?;
-        let (pos_mm, ang_deg, captured) = capture_check(runner, &cfg, base.other(), to);
+        let (pos_mm, ang_deg, captured) = capture_check(runner, &cfg, base, to, &mut docking)?;
         (docking.position_mm, docking.orientation_deg) = (pos_mm, ang_deg);
         if captured {
             docking.captured = true;
@@ -116,7 +126,9 @@ pub fn dock(
         if docking.attempts > retries {
             break;
         }
-        back_off(runner, &setup)?;
+        if moved {
+            back_off(runner, &setup)?;
+        }
     }
     Ok(docking)
 }
@@ -133,37 +145,71 @@ fn stand_off(approach_m: f64, look: usize, looks: usize) -> f64 {
 }
 
 /// The socket `to` as the swing foot (the other of `base`) sees it, after the pause to look:
-/// its pose relative to the foot's latch site.
+/// its pose relative to the foot's latch site — the truth, or with the feet's cameras what the
+/// camera estimates (recorded in `docking` against the truth, with `purpose`). `None`: the
+/// camera lost the tag.
 fn look(
     runner: &mut Runner<'_>,
     base: Foot,
     to: usize,
     docking: &mut Docking,
-) -> Result<Isometry3<f64>, WalkError> {
+    purpose: &str,
+) -> Result<Option<Isometry3<f64>>, WalkError> {
     runner.phase = "look";
     runner.hold(runner.cfg().capture.look_s)?;
     docking.looks += 1;
-    Ok(runner.sim.foot_pose(base.other()).inverse() * runner.sim.socket_pose(to))
+    let swing = base.other();
+    let truth = runner.sim.foot_pose(swing).inverse() * runner.sim.socket_pose(to);
+    let Some(eyes) = runner.eyes.as_mut() else {
+        return Ok(Some(truth));
+    };
+    let mut report = SightingReport {
+        attempt: docking.attempts,
+        purpose: purpose.into(),
+        distance_mm: truth.translation.vector.norm() * 1000.0,
+        found: false,
+        error_mm: None,
+        error_deg: None,
+        reprojection_px: None,
+    };
+    let seen = match eyes.look(runner.sim.qpos(), swing, to) {
+        Ok(seen) => seen,
+        Err(SensingError::TagLost(lost)) => {
+            docking.sightings.push(report);
+            docking.lost = Some(lost);
+            return Ok(None);
+        }
+        Err(e) => return Err(e.into()),
+    };
+    let (mm, deg) = landing_error(&seen.socket_in_foot, &truth);
+    report.found = true;
+    (report.error_mm, report.error_deg) = (Some(mm), Some(deg));
+    report.reprojection_px = Some(seen.tag.reprojection_px);
+    docking.sightings.push(report);
+    Ok(Some(seen.socket_in_foot))
 }
 
 /// One approach to socket `to`: the swing foot looks at the socket from where it is; within
 /// the correction range the approach is corrected to what it sees (recorded in `docking` on
 /// the first attempt) and closed by `capture.looks` looks, each correcting the rest of the line
 /// to what the foot sees from nearer; else the first attempt plays the `nominal` approach and a
-/// later one a straight line to where the plan expected the socket.
+/// later one a straight line to where the plan expected the socket. Whether the foot moved off
+/// the pre-approach pose (not when the camera lost the tag there).
 fn approach(
     runner: &mut Runner<'_>,
     setup: &DockSetup<'_>,
     to: usize,
     nominal: &dyn JointTrajectory,
     docking: &mut Docking,
-) -> Result<(), WalkError> {
+) -> Result<bool, WalkError> {
     let DockSetup {
         cfg, chain, base, ..
     } = *setup;
     let (capture, step) = (&cfg.capture, &cfg.step);
     // The socket as the foot sees it, against where it should be from here.
-    let seen = look(runner, base, to, docking)?;
+    let Some(seen) = look(runner, base, to, docking, "approach")? else {
+        return Ok(false); // The camera lost the tag: nothing to approach.
+    };
     let expected = Isometry3::translation(0.0, 0.0, -step.approach_m);
     let off_mm = landing_error(&seen, &expected).0;
     let off_deg = orientation_error_deg(cfg.arm.task, &seen, &expected);
@@ -197,7 +243,7 @@ fn approach(
             }
         }
     }
-    Ok(())
+    Ok(true)
 }
 
 /// The looks after the first: each from where the foot stopped, the rest of the approach
@@ -219,7 +265,9 @@ fn close(
     } = *setup;
     let looks = cfg.capture.looks;
     for k in 1..looks {
-        let seen = look(runner, base, to, docking)?;
+        let Some(seen) = look(runner, base, to, docking, "closing")? else {
+            return Ok(());
+        };
         let q_now = runner.sim.joint_positions().into_chain(base);
         let Ok(fk_now) = chain.fk(&q_now) else {
             return Ok(());
@@ -234,27 +282,46 @@ fn close(
     Ok(())
 }
 
-/// The landing error of foot `swing` on socket `to` (mm, deg; the orientation judged on what
-/// the arm's task controls) and whether it is within the capture tolerance.
+/// The landing error of the swing foot (the other of `base`) on socket `to` (mm, deg; the
+/// orientation judged on what the arm's task controls) and whether the landing is within the
+/// capture tolerance: as it is, or with the feet's cameras as the camera sees it (a look, which
+/// fails the check when the tag is lost).
 fn capture_check(
-    runner: &Runner<'_>,
+    runner: &mut Runner<'_>,
     cfg: &WalkConfig,
-    swing: Foot,
+    base: Foot,
     to: usize,
-) -> (f64, f64, bool) {
-    let capture = &cfg.capture;
+    docking: &mut Docking,
+) -> Result<(f64, f64, bool), WalkError> {
+    let swing = base.other();
     let (foot, socket) = (runner.sim.foot_pose(swing), runner.sim.socket_pose(to));
-    let pos_mm = landing_error(&foot, &socket).0;
-    let ang_deg = orientation_error_deg(cfg.arm.task, &foot, &socket);
+    let (pos_mm, ang_deg) = (
+        landing_error(&foot, &socket).0,
+        orientation_error_deg(cfg.arm.task, &foot, &socket),
+    );
+    let judged = if runner.eyes.is_some() {
+        let Some(seen) = look(runner, base, to, docking, "capture")? else {
+            return Ok((pos_mm, ang_deg, false));
+        };
+        let on = Isometry3::identity();
+        (
+            landing_error(&seen, &on).0,
+            orientation_error_deg(cfg.arm.task, &seen, &on),
+        )
+    } else {
+        (pos_mm, ang_deg)
+    };
+    Ok((pos_mm, ang_deg, within_capture(cfg, judged)))
+}
+
+/// Whether a landing error (mm, deg) is within the capture tolerance for the arm's task.
+fn within_capture(cfg: &WalkConfig, (mm, deg): (f64, f64)) -> bool {
+    let capture = &cfg.capture;
     let orientation_ok = match cfg.arm.task {
-        ArmTask::Pose | ArmTask::PositionAxis => ang_deg <= capture.orientation_rad.to_degrees(),
+        ArmTask::Pose | ArmTask::PositionAxis => deg <= capture.orientation_rad.to_degrees(),
         ArmTask::Position => true,
     };
-    (
-        pos_mm,
-        ang_deg,
-        pos_mm <= capture.position_m * 1000.0 && orientation_ok,
-    )
+    mm <= capture.position_m * 1000.0 && orientation_ok
 }
 
 /// The approach corrected to `goal` (where the foot stops after this look: the socket as seen,

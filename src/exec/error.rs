@@ -6,6 +6,7 @@ use crate::media::{RenderError, VideoError};
 use crate::model::{Foot, ModelError};
 use crate::output::{OutputError, PlotError, WalkReport};
 use crate::planner::PlanError;
+use crate::sensing::{LostTag, SensingError};
 use crate::sim::SimError;
 
 /// Why a walk failed.
@@ -24,6 +25,23 @@ pub enum WalkError {
     /// Rendering failed.
     #[error(transparent)]
     Render(#[from] RenderError),
+    /// Camera sensing cannot work on this model or route (no foot cameras, a socket without a
+    /// tag, a task that lets the foot turn about its axis), or its renderer failed.
+    #[error(transparent)]
+    Sensing(#[from] SensingError),
+    /// The swing foot's camera lost the socket's tag on every approach; the arm is still held
+    /// by the base foot.
+    #[error("step {index}: foot {foot} could not dock on socket {socket}: the tag was lost on every approach; the arm is still held by the base foot")]
+    TagLost {
+        /// Step number, from 1.
+        index: usize,
+        /// Swing foot.
+        foot: Foot,
+        /// Target socket.
+        socket: String,
+        /// The last loss.
+        source: Box<LostTag>,
+    },
     /// The output folder cannot be used or written.
     #[error(transparent)]
     Output(#[from] OutputError),
@@ -164,6 +182,8 @@ impl WalkError {
     pub fn kind(&self) -> &'static str {
         match self {
             WalkError::NotCaptured { .. } => "not_captured",
+            WalkError::TagLost { .. } => "tag_lost",
+            WalkError::Sensing(SensingError::Render(_)) => "render",
             WalkError::Contact { .. } => "contact",
             WalkError::Stopped { .. } | WalkError::Sim(_) => "simulation",
             WalkError::Plan { .. }

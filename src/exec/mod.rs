@@ -6,6 +6,7 @@
 
 mod dock;
 mod error;
+mod eyes;
 mod monitor;
 mod output_estimate;
 mod progress;

@@ -10,6 +10,7 @@ use crate::config::WalkConfig;
 use crate::media::FramePipeline;
 use crate::model::{ChainJoints, Foot, ModelJoints};
 use crate::output::{Sample, TelemetryRow, TelemetryWriter};
+use crate::sensing::FootView;
 use crate::sim::Sim;
 
 /// Plot samples per simulated second (fewer than telemetry rows: plots need no more).
@@ -76,6 +77,8 @@ pub struct Runner<'a> {
     pub watch: StepWatch,
     /// What the arm is doing, for the telemetry: a phase's name, `look`, `settle`, `hold`, ...
     pub phase: &'static str,
+    /// The feet's cameras, with `capture.sensing = "camera"`.
+    pub eyes: Option<FootView>,
 }
 
 impl<'a> Runner<'a> {
@@ -102,6 +105,7 @@ impl<'a> Runner<'a> {
             status,
             watch: StepWatch::default(),
             phase: "rest",
+            eyes: None,
         }
     }
 

@@ -162,12 +162,21 @@ fn outcome(runner: &Runner<'_>, job: &StepJob<'_>, ran: &StepRun<'_>) -> StepOut
         landing_mm: docking.position_mm,
         landing_deg: docking.orientation_deg,
     };
-    let failure = (!docking.captured).then(|| WalkError::NotCaptured {
-        index,
-        foot: swing,
-        socket: name(to),
-        position_mm: docking.position_mm,
-        orientation_deg: docking.orientation_deg,
+    let failure = (!docking.captured).then(|| match &docking.lost {
+        // Lost on the last approach: the tag, not the landing, is why.
+        Some(lost) if docking.sightings.last().is_some_and(|s| !s.found) => WalkError::TagLost {
+            index,
+            foot: swing,
+            socket: name(to),
+            source: Box::new(lost.clone()),
+        },
+        _ => WalkError::NotCaptured {
+            index,
+            foot: swing,
+            socket: name(to),
+            position_mm: docking.position_mm,
+            orientation_deg: docking.orientation_deg,
+        },
     });
     StepOutcome {
         report: step_report(runner, job, ran),
@@ -252,6 +261,7 @@ fn step_report(runner: &Runner<'_>, job: &StepJob<'_>, ran: &StepRun<'_>) -> Ste
         correction_deg: docking.correction_deg,
         capture_attempts: docking.attempts,
         looks: docking.looks,
+        sightings: docking.sightings.clone(),
         peak_latch_force_n: watch.force_n,
         peak_latch_torque_nm: watch.torque_nm,
         slowdown: step.slowdown,

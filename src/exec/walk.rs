@@ -12,6 +12,7 @@ use std::time::Instant;
 
 use nalgebra::{Isometry3, Vector3};
 
+use super::eyes;
 use super::output_estimate::{check_estimate, estimate};
 use super::progress::{Progress, ProgressEvent};
 use super::recording::{self, Recording};
@@ -50,6 +51,7 @@ pub fn run_walk_with(
     let ctx = step_context(cfg, &solver);
     let t_plan = Instant::now();
     let route = plan_route(&mut sim, cfg, planner, &ctx, &start, progress)?;
+    eyes::check_route(cfg, &sim, &route)?;
     let planning_time_s = t_plan.elapsed().as_secs_f64();
     let total_time = planned_time(cfg, &route);
     check_estimate(
@@ -187,6 +189,7 @@ fn prepare(cfg: &WalkConfig) -> Result<(Sim, Stance), WalkError> {
             sim.socket_index(n)?;
         }
     }
+    eyes::check_model(cfg, &sim)?;
     if let Some(p) = &cfg.perturb {
         sim.perturb(p);
     }
@@ -336,6 +339,7 @@ fn start_runner<'a>(
         None => Ok((None, None)),
     };
     let (telemetry, pipeline) = outputs.map_err(|e| (0, e, holding(&sim)))?;
+    let eyes = eyes::open(walk.cfg, &sim).map_err(|e| (0, e, holding(&sim)))?;
     let camera = pipeline.as_ref().map(|(_, name)| name.clone());
     let status = Progress {
         sim_time: 0.0,
@@ -344,7 +348,7 @@ fn start_runner<'a>(
         step: 0,
         steps: walk.route.len(),
     };
-    let runner = Runner::new(
+    let mut runner = Runner::new(
         sim,
         walk.cfg,
         pipeline.map(|(p, _)| p),
@@ -352,6 +356,7 @@ fn start_runner<'a>(
         progress,
         status,
     );
+    runner.eyes = eyes;
     Ok((runner, camera))
 }
 

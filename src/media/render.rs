@@ -106,6 +106,15 @@ impl Renderer {
         }
     }
 
+    /// Draws from now on through the model's camera `camera` (a [`CameraChoice::Fixed`]; any
+    /// other choice is ignored).
+    pub fn use_camera(&mut self, camera: &CameraChoice) {
+        if let CameraChoice::Fixed { id, .. } = camera {
+            *self.inner.camera_mut() = MjvCamera::new_fixed(*id);
+            self.camera = camera.clone();
+        }
+    }
+
     /// Frame size, px.
     pub fn size(&self) -> (u32, u32) {
         (self.width, self.height)

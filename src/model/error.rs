@@ -98,6 +98,14 @@ pub enum ModelError {
         /// Name looked for.
         name: String,
     },
+    /// A foot camera or a socket tag that breaks its convention.
+    #[error("`{element}` {reason} (see models/README.md, \"Cameras and tags\")")]
+    BadSensor {
+        /// The camera's or tag geom's name.
+        element: String,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// The model defines no sockets.
     #[error(
         "model has no sockets (bodies named `socket_<name>` with a site `socket_<name>_latch`)"

@@ -1,9 +1,11 @@
 //! The station's sockets, found by the naming conventions: a body `socket_<name>`, its latch
-//! site `socket_<name>_latch`, and one weld per foot, `weld_<foot>_<name>`.
+//! site `socket_<name>_latch`, one weld per foot, `weld_<foot>_<name>`, and optionally a tag
+//! geom `socket_<name>_tag` (see [`super::socket_tag`]).
 
 use mujoco_rs::prelude::*;
 
 use super::conventions::{socket_site, FeetNames, SOCKET_PREFIX};
+use super::socket_tag::{check_unique_ids, socket_tag, SocketTag};
 use super::{Foot, ModelError};
 
 /// A base socket of the station.
@@ -17,6 +19,8 @@ pub struct Socket {
     pub site: usize,
     /// Weld id for each foot (A, B).
     pub welds: [usize; 2],
+    /// Its fiducial, `socket_<name>_tag`, when it has one.
+    pub tag: Option<SocketTag>,
 }
 
 pub(crate) fn id(
@@ -69,10 +73,12 @@ pub fn sockets(
             body: b,
             site,
             welds: [weld(Foot::A)?, weld(Foot::B)?],
+            tag: socket_tag(model, name, b, site)?,
         });
     }
     if out.is_empty() {
         return Err(ModelError::NoSockets);
     }
+    check_unique_ids(out.iter().map(|s| (s.name.as_str(), s.tag.as_ref())))?;
     Ok(out)
 }

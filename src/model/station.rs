@@ -1,5 +1,5 @@
 //! A loaded MJCF file with its conventions resolved: the arm, the sockets and their welds, the
-//! latch the model starts with. The model and every file it reads are opened as regular files
+//! latch the model starts with, the feet's cameras and the sockets' tags. The model and every file it reads are opened as regular files
 //! before MuJoCo compiles it.
 
 use std::path::{Path, PathBuf};
@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use mujoco_rs::prelude::*;
 
 use super::conventions::HOME_KEY;
+use super::foot_camera::{foot_cameras, FootCamera};
 use super::model_files::model_files;
 use super::sockets::{id, sockets, Socket};
 use super::{start_latch, Arm, ArmSpec, Foot, ModelError};
@@ -19,6 +20,8 @@ pub struct StationModel {
     pub arm: Arm,
     /// The sockets, in model order.
     pub sockets: Vec<Socket>,
+    /// Each foot's camera (A, B): both or neither.
+    pub cameras: [Option<FootCamera>; 2],
     /// The `home` keyframe's id.
     pub home_key: usize,
     /// The one latch active when the model starts: the foot and its socket's index.
@@ -95,8 +98,11 @@ impl StationModel {
         let feet = [arm.foot(super::Foot::A).body, arm.foot(super::Foot::B).body];
         let sockets = sockets(model, &spec.feet, feet)?;
         let start = start_latch::check(model, &sockets)?;
+        let ids = |f| (arm.foot(f).body, arm.foot(f).site);
+        let cameras = foot_cameras(model, &spec.feet, [ids(Foot::A), ids(Foot::B)])?;
         Ok(StationModel {
             arm,
+            cameras,
             sockets,
             home_key,
             start,

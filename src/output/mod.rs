@@ -26,7 +26,7 @@ pub use lock::Holder;
 pub use manifest::{Manifest, RunKind, RunState};
 pub use page::{walk_folder_page, walk_page, WalkPageInput};
 pub use plots::{plot_files, write_plots, PlotError, Sample, StepSpan};
-pub use report::{ArmReport, FailureReport, SocketReport, StepReport, WalkReport};
+pub use report::{ArmReport, FailureReport, SightingReport, SocketReport, StepReport, WalkReport};
 pub use rgb_png::encode_rgb_png;
 pub use sequence::Sequence;
 pub use telemetry::{TelemetryRow, TelemetryWriter};

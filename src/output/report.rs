@@ -86,9 +86,14 @@ pub struct StepReport {
     pub correction_deg: f64,
     /// Approaches made (1 + retries after a missed capture).
     pub capture_attempts: usize,
-    /// Looks at the socket over the approaches (`capture.looks` per corrected approach).
+    /// Looks at the socket over the approaches (`capture.looks` per corrected approach; with
+    /// camera sensing, also the look each capture check takes).
     #[serde(default)]
     pub looks: usize,
+    /// With camera sensing, each look: what the foot's camera estimated against where the
+    /// socket was (empty with ground-truth sensing).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sightings: Vec<SightingReport>,
     /// Largest constraint force on any active latch during the step, N.
     pub peak_latch_force_n: f64,
     /// Largest constraint torque on any active latch during the step, N·m.
@@ -97,6 +102,26 @@ pub struct StepReport {
     pub slowdown: f64,
     /// Whether the foot was latched at the end of the step.
     pub latched: bool,
+}
+
+/// One look through a foot's camera: the estimate of the socket's pose against the truth.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SightingReport {
+    /// The approach it belongs to, from 1.
+    pub attempt: usize,
+    /// `approach` (at the pre-approach pose), `closing` (nearer, as the foot closes) or
+    /// `capture` (landed, the capture check).
+    pub purpose: String,
+    /// How far the foot was from the socket, mm (true distance between the latch sites).
+    pub distance_mm: f64,
+    /// Whether the socket's tag was found; the numbers below are `null` when it was not.
+    pub found: bool,
+    /// Distance between the estimated and the true socket position, mm.
+    pub error_mm: Option<f64>,
+    /// Angle between the estimated and the true socket orientation, deg.
+    pub error_deg: Option<f64>,
+    /// RMS reprojection error of the tag's corners under the estimate, px.
+    pub reprojection_px: Option<f64>,
 }
 
 /// What stopped a walk.

@@ -241,6 +241,16 @@ fn quantiles(s: &Summary) -> Option<Markup> {
         ),
         ("Peak latch force", "N", s.latch_force_n),
         ("Peak latch torque", "N·m", s.latch_torque_nm),
+        (
+            "Camera's worst estimate error at the last look",
+            "mm",
+            s.last_look_error_mm,
+        ),
+        (
+            "Camera's worst estimate error at the last look",
+            "deg",
+            s.last_look_error_deg,
+        ),
     ];
     let mut rows: Vec<Vec<Cell>> = high
         .iter()
@@ -322,6 +332,8 @@ mod tests {
             min_clearance_mm: Some(9.0 - run as f64),
             min_self_clearance_mm: Some(20.0),
             unexpected_contacts: 0,
+            max_last_look_error_mm: None,
+            max_last_look_error_deg: None,
         };
         serde_json::to_string(&rec).unwrap() + "\n"
     }

@@ -42,6 +42,22 @@ pub struct RunRecord {
     pub min_self_clearance_mm: Option<f64>,
     /// Unexpected contacts over the run (distinct geom pairs per step, summed).
     pub unexpected_contacts: usize,
+    /// With camera sensing: the largest error, over the steps, of the camera's estimate of the
+    /// socket's position at the last look before landing (the one the landing follows), mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_last_look_error_mm: Option<f64>,
+    /// The same, of its orientation, deg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_last_look_error_deg: Option<f64>,
+}
+
+/// The found look a step's landing followed: its last before a capture check.
+fn last_look(step: &crate::output::StepReport) -> Option<&crate::output::SightingReport> {
+    step.sightings
+        .iter()
+        .rev()
+        .filter(|s| s.purpose != "capture")
+        .find(|s| s.found)
 }
 
 /// How a run is judged.
@@ -96,6 +112,14 @@ impl RunRecord {
             min_clearance_mm: min(steps.iter().map(|s| s.min_clearance_mm).collect()),
             min_self_clearance_mm: min(steps.iter().map(|s| s.min_self_clearance_mm).collect()),
             unexpected_contacts: steps.iter().map(|s| s.unexpected_contacts).sum(),
+            max_last_look_error_mm: max(steps
+                .iter()
+                .filter_map(|s| last_look(s)?.error_mm)
+                .collect()),
+            max_last_look_error_deg: max(steps
+                .iter()
+                .filter_map(|s| last_look(s)?.error_deg)
+                .collect()),
         };
         rec.success = rec.judge(judge);
         rec

@@ -65,6 +65,13 @@ pub struct Summary {
     pub latch_torque_nm: Option<Distribution>,
     /// Smallest clearance per run, mm.
     pub min_clearance_mm: Option<LowDistribution>,
+    /// With camera sensing: the worst error per run of the camera's estimate of the socket's
+    /// position at the last look before landing, mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_look_error_mm: Option<Distribution>,
+    /// The same, of its orientation, deg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_look_error_deg: Option<Distribution>,
 }
 
 /// Calls `f` for every record in `path` (blank lines skipped), read a line at a time within
@@ -78,13 +85,19 @@ pub fn for_each_record(path: &Path, mut f: impl FnMut(RunRecord)) -> Result<(), 
 
 type Metric = fn(&RunRecord) -> Option<f64>;
 
-const METRICS: [Metric; 5] = [
+/// The metrics summarised; the clearance (index [`CLEARANCE`]) is the one where small is bad.
+const METRICS: [Metric; 7] = [
     |r| r.max_landing_position_mm,
     |r| r.max_landing_orientation_deg,
     |r| r.peak_latch_force_n,
     |r| r.peak_latch_torque_nm,
     |r| r.min_clearance_mm,
+    |r| r.max_last_look_error_mm,
+    |r| r.max_last_look_error_deg,
 ];
+
+/// Index of the clearance in [`METRICS`].
+const CLEARANCE: usize = 4;
 
 /// The first pass's counts: runs, their outcomes, and the values of each metric.
 #[derive(Default)]
@@ -124,7 +137,7 @@ fn distribution(path: &Path, i: usize, n: u64) -> Result<Option<[f64; 3]>, Sweep
     if n == 0 {
         return Ok(None);
     }
-    let low = i == 4;
+    let low = i == CLEARANCE;
     let ranks = if low {
         [nearest_rank(0.5, n), nearest_rank(0.05, n), 0]
     } else {
@@ -182,6 +195,12 @@ pub fn summarize(
         landing_orientation_deg: high(dists[1]),
         latch_force_n: high(dists[2]),
         latch_torque_nm: high(dists[3]),
-        min_clearance_mm: dists[4].map(|[median, p05, min]| LowDistribution { median, p05, min }),
+        min_clearance_mm: dists[CLEARANCE].map(|[median, p05, min]| LowDistribution {
+            median,
+            p05,
+            min,
+        }),
+        last_look_error_mm: high(dists[5]),
+        last_look_error_deg: high(dists[6]),
     })
 }

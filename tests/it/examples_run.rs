@@ -56,3 +56,28 @@ fn a_users_planner_walks_where_it_is_safe_and_is_refused_where_it_is_not() {
         "{out}"
     );
 }
+
+#[test]
+fn foot_camera_finds_the_tag_and_writes_its_image_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("view.png");
+    let out = Command::new(example("foot_camera"))
+        .arg(&png)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("found tag 0 of s0"), "{stdout}");
+    let (w, h, _) = stationarm::media::read_png(&png).unwrap();
+    assert_eq!((w, h), (640, 480));
+    // A second run does not replace the image.
+    let again = Command::new(example("foot_camera"))
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert!(!again.status.success());
+}

@@ -24,7 +24,7 @@ const BLOCKER: &str =
 /// A copy of `models/css.xml` in `dir` with `geom` added to the station, and a scenario on it
 /// (`body` after the model line); the scenario's path.
 fn css_with(dir: &Path, geom: &str, body: &str) -> PathBuf {
-    let xml = std::fs::read_to_string(support::root().join("models/css.xml")).unwrap();
+    let xml = support::model_xml("css.xml");
     let anchor = "      <!-- Clutter on Mengtian";
     assert!(xml.contains(anchor));
     let xml = xml.replacen(anchor, &format!("      {geom}\n{anchor}"), 1);

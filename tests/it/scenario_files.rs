@@ -193,12 +193,16 @@ fn a_walk_report_names_the_program_and_the_hash_of_every_file_it_read() {
         .iter()
         .map(|f| (f.path.as_str(), f.sha256.as_str()))
         .collect();
-    let (scenario_path, model_path) = (scenario.display().to_string(), model.display().to_string());
-    assert_eq!(
-        listed,
-        [
-            (scenario_path.as_str(), sha(&scenario).as_str()),
-            (model_path.as_str(), sha(&model).as_str())
-        ]
-    );
+    // The scenario, the model, and the model's textures: the sockets' tags.
+    let mut read = vec![scenario.clone(), model.clone()];
+    read.extend((0..7).map(|i| support::root().join(format!("models/tags/tag36h11_{i}.png"))));
+    let expected: Vec<(String, String)> = read
+        .iter()
+        .map(|p| (p.display().to_string(), sha(p)))
+        .collect();
+    let expected: Vec<(&str, &str)> = expected
+        .iter()
+        .map(|(p, h)| (p.as_str(), h.as_str()))
+        .collect();
+    assert_eq!(listed, expected);
 }

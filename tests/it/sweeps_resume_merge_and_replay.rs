@@ -309,6 +309,8 @@ fn a_run_under_the_clearance_margin_or_with_a_contact_is_not_a_success() {
         min_clearance_mm: Some(10.0),
         min_self_clearance_mm: Some(12.0),
         unexpected_contacts: 0,
+        max_last_look_error_mm: None,
+        max_last_look_error_deg: None,
     };
     assert!(good.judge(&judge));
     assert!(!RunRecord {

@@ -241,7 +241,17 @@ pub fn report(quick: bool, export: Option<&Path>) -> Result<()> {
 /// figures; with `export`, writes them there.
 fn run(station: &Station, problems: usize, export: Option<&Path>) -> Result<()> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let shipped = std::fs::read_to_string(root.join(station.model))?;
+    // The problems are written elsewhere: the model's textures are found where they are.
+    let models = root
+        .join(station.model)
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
+    let shipped = std::fs::read_to_string(root.join(station.model))?.replacen(
+        "<compiler ",
+        &format!("<compiler texturedir=\"{}/\" ", models.display()),
+        1,
+    );
     let dir = tempfile::tempdir()?;
     let mut rng = ChaCha8Rng::seed_from_u64(station.seed);
     let planners: [(&str, &dyn StepPlanner); 2] = [

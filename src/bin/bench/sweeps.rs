@@ -1,4 +1,5 @@
-//! Sweeps: runs per second on 2 threads against 1.
+//! Sweeps: runs per second on 2 threads against 1, and the cost of a run docked by camera
+//! against one docked on the truth.
 
 use std::time::Instant;
 
@@ -9,10 +10,14 @@ use stationarm::sweep::{run_sweep, Bounds, Shard, SweepConfig};
 use crate::{goal, median};
 
 fn rate(runs: u64, threads: usize) -> Result<f64> {
-    let path = std::path::PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/default.toml"
-    ));
+    rate_of("default.toml", runs, threads)
+}
+
+/// Runs per second of a sweep of `scenarios/<scenario>`.
+fn rate_of(scenario: &str, runs: u64, threads: usize) -> Result<f64> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(scenario);
     let scenario = Scenario::load(&path)?;
     let dir = tempfile::tempdir()?;
     let cfg = SweepConfig {
@@ -57,5 +62,18 @@ pub fn report(quick: bool) -> Result<()> {
     println!("   1 thread  {one:>6.2} runs/s");
     println!("   2 threads {two:>6.2} runs/s");
     goal("sweep 2 threads / 1 thread", two / one, 1.8, true, "x");
+    let mut cameras = Vec::new();
+    for _ in 0..reps {
+        cameras.push(rate_of("camera.toml", runs, 1)?);
+    }
+    let camera = median(cameras);
+    println!("   1 thread, docked by camera {camera:>6.2} runs/s  (scenarios/camera.toml)");
+    goal(
+        "sweep run by camera / by truth",
+        one / camera,
+        3.0,
+        false,
+        "x",
+    );
     Ok(())
 }

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
-use stationarm::config::Transfer;
+use stationarm::config::{Sensing, Transfer};
 use stationarm::media::{PngCompression, Quality};
 use stationarm::model::Foot;
 use stationarm::trajectory::Profile;
@@ -70,6 +70,19 @@ pub enum Command {
     /// numbers give at the sweep's tolerances; a refusal names the file and the line. --verify
     /// K also replays K records and refuses the merge if one differs.
     Merge(MergeArgs),
+    /// Write the image of a tag36h11 AprilTag, for a socket's tag texture (models/README.md,
+    /// "Cameras and tags"): 10 x 10 cells, the white border cell included, each cell
+    /// CELL_PX pixels. Refuses a file that exists.
+    Tag {
+        /// The tag's id, 0 to 586.
+        id: u32,
+        /// Where to write the PNG [default: tag36h11_ID.png].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Pixels per cell, 1 to 100.
+        #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=100))]
+        cell_px: u32,
+    },
     /// Print a shell's completion script for walk: `walk completions bash > /etc/bash_completion.d/walk`.
     Completions {
         /// The shell.
@@ -238,6 +251,12 @@ pub struct WalkArgs {
     /// How the transfer passes its via points.
     #[arg(long, value_enum)]
     pub transfer: Option<Transfer>,
+    /// What the docking feet measure the sockets by: `truth` (the simulation's) or `camera`
+    /// (each foot's camera rendered and the socket's AprilTag found in it; the model needs
+    /// `foot_<f>_camera` cameras and `socket_<name>_tag` tags) (default: the scenario's
+    /// `[capture] sensing`, else truth).
+    #[arg(long, value_enum)]
+    pub sensing: Option<Sensing>,
     /// Rendering quality preset (default: the scenario's, else `default`).
     #[arg(long, value_enum)]
     pub quality: Option<Quality>,

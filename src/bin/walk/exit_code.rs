@@ -50,7 +50,10 @@ fn of_walk(e: &WalkError) -> u8 {
         | WalkError::NoRoute { .. }
         | WalkError::RouteOutOfTime { .. }
         | WalkError::GoalUndockable { .. } => PLANNING,
-        WalkError::NotCaptured { .. } | WalkError::Contact { .. } => DOCKING,
+        WalkError::NotCaptured { .. } | WalkError::Contact { .. } | WalkError::TagLost { .. } => {
+            DOCKING
+        }
+        WalkError::Sensing(stationarm::sensing::SensingError::Render(r)) => of_render(r),
         WalkError::Stopped { .. } | WalkError::BaseNotLatched { .. } => STOPPED,
         WalkError::Sim(SimError::Model(_)) => INPUT,
         WalkError::Sim(_) => STOPPED,

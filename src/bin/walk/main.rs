@@ -43,12 +43,36 @@ fn main() -> ExitCode {
         Some(Command::Sweep(args)) => sweep_cmd::sweep(args),
         Some(Command::Merge(args)) => sweep_cmd::merge(args),
         Some(Command::Completions { shell }) => completions(shell),
+        Some(Command::Tag { id, out, cell_px }) => tag(id, out, cell_px),
         None => walk_cmd::walk(cli.walk),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => console::fail(&e),
     }
+}
+
+/// Writes tag `id`'s image to `out` (default `tag36h11_<id>.png`), a file it creates.
+fn tag(id: u32, out: Option<std::path::PathBuf>, cell_px: u32) -> anyhow::Result<()> {
+    use std::io::Write;
+    let (side, gray) = stationarm::sensing::tag_image(id, cell_px)?;
+    let rgb: Vec<u8> = gray.iter().flat_map(|&g| [g, g, g]).collect();
+    let png = stationarm::media::encode_png(&rgb, side, side, png::Compression::High)?;
+    let out = out.unwrap_or_else(|| format!("{}_{id}.png", stationarm::model::TAG_FAMILY).into());
+    let mut file = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&out)
+        .map_err(|e| {
+            anyhow::anyhow!(
+                "cannot create {}: {e} (an existing file is never replaced)",
+                out.display()
+            )
+        })?;
+    file.write_all(&png)
+        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", out.display()))?;
+    console::note_line(&format!("wrote {} ({side} x {side} px)", out.display()));
+    Ok(())
 }
 
 /// Prints `shell`'s completion script for `walk`.

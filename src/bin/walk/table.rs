@@ -76,6 +76,8 @@ pub fn summary(s: &Summary) -> std::io::Result<()> {
     show("worst landing error (deg)", &s.landing_orientation_deg);
     show("peak latch force (N)", &s.latch_force_n);
     show("peak latch torque (N m)", &s.latch_torque_nm);
+    show("last-look estimate error (mm)", &s.last_look_error_mm);
+    show("last-look estimate error (deg)", &s.last_look_error_deg);
     if let Some(c) = &s.min_clearance_mm {
         text.push_str(&format!(
             "  {:<28} median {:.2}  p05 {:.2}  min {:.2}\n",

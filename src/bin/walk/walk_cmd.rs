@@ -102,6 +102,7 @@ fn apply_walk_options(args: &WalkArgs, cfg: &mut WalkConfig) -> Result<()> {
     cfg.start_foot = args.start_foot.unwrap_or(cfg.start_foot);
     cfg.step.profile = args.profile.unwrap_or(cfg.step.profile);
     cfg.step.transfer = args.transfer.unwrap_or(cfg.step.transfer);
+    cfg.capture.sensing = args.sensing.unwrap_or(cfg.capture.sensing);
     if let Some(v) = args.planning_budget {
         cfg.planning_budget_s = flag("--planning-budget", RangeKey::PlanningBudgetS, v)?;
     }

@@ -20,9 +20,21 @@ pub fn scenario_with(dir: &Path, body: &str) -> PathBuf {
     path
 }
 
-/// The shipped stationarm model's MJCF text (for tests that edit a copy).
+/// The shipped stationarm model's MJCF text (for tests that edit a copy), its textures found in
+/// `models/` wherever the copy is written.
 pub fn shipped_xml() -> String {
-    std::fs::read_to_string(model_path()).unwrap()
+    model_xml("stationarm.xml")
+}
+
+/// A shipped model's MJCF text (`models/<file>`), its textures found in `models/` wherever a
+/// copy of it is written.
+pub fn model_xml(file: &str) -> String {
+    let dir = root().join("models");
+    std::fs::read_to_string(dir.join(file)).unwrap().replacen(
+        "<compiler ",
+        &format!("<compiler texturedir=\"{}/\" ", dir.display()),
+        1,
+    )
 }
 
 /// Every shipped arm model with the arm spec its scenario gives (each test that must hold for

@@ -1,0 +1,275 @@
+//! Docking by what the foot's camera sees: the default walk docks by camera and each landing
+//! follows the camera's last estimate (not the truth); a model without foot cameras, or a
+//! route socket without a tag, is refused before anything moves; a hidden tag fails the step
+//! as a lost tag after the capture's retries; the conventions of cameras and tags are checked
+//! at load; the shipped tag textures and `walk tag` are the tag family's own images.
+
+use stationarm::config::{Sensing, WalkConfig};
+use stationarm::model::{ArmSpec, ModelError};
+use stationarm::sensing::{tag_image, Intrinsics, TagDetector};
+use stationarm::sim::{Sim, SimError};
+
+use crate::support::{self, fails_with_in, model_path};
+
+fn camera_walk() -> WalkConfig {
+    let mut cfg = WalkConfig::new(model_path());
+    cfg.capture.sensing = Sensing::Camera;
+    cfg
+}
+
+#[test]
+fn the_default_walk_docks_by_camera_and_each_landing_follows_the_cameras_last_estimate() {
+    let report = stationarm::exec::run_walk(&camera_walk()).unwrap();
+    assert_eq!(report.steps.len(), 2);
+    for step in &report.steps {
+        assert!(step.latched, "step {}", step.index);
+        assert_eq!(step.capture_attempts, 1, "step {}", step.index);
+        // The default three looks and the capture check's, all of them finding the tag.
+        let purposes: Vec<&str> = step.sightings.iter().map(|s| s.purpose.as_str()).collect();
+        assert_eq!(purposes, ["approach", "closing", "closing", "capture"]);
+        assert!(step.sightings.iter().all(|s| s.found));
+        assert_eq!(step.looks, 4);
+        // The landing is where the last closing look put the socket: its error is that
+        // estimate's error, which is not zero (the camera is not the truth).
+        let last = &step.sightings[2];
+        let estimate_mm = last.error_mm.unwrap();
+        assert!(estimate_mm > 1e-3, "step {}: {estimate_mm}", step.index);
+        let landing = step.landing_position_error_mm;
+        assert!(
+            (landing - estimate_mm).abs() < 0.03,
+            "step {}: landed {landing} mm off, the last estimate was {estimate_mm} mm off",
+            step.index
+        );
+        assert!(landing < 0.5, "step {}: {landing}", step.index);
+        // Each look nearer than the one before.
+        let d: Vec<f64> = step.sightings.iter().map(|s| s.distance_mm).collect();
+        assert!(d[0] > 30.0 && d[1] < 6.0 && d[2] < 1.0, "{d:?}");
+        assert!(step
+            .sightings
+            .iter()
+            .all(|s| s.reprojection_px.unwrap() < 0.5));
+    }
+}
+
+#[test]
+fn camera_sensing_on_a_model_without_foot_cameras_is_refused_before_anything_moves() {
+    let dir = tempfile::tempdir().unwrap();
+    let xml = support::shipped_xml()
+        .replace(
+            "<camera name=\"foot_a_camera\" pos=\"0.039 0 0.025\" fovy=\"60\"/>",
+            "",
+        )
+        .replace(
+            "<camera name=\"foot_b_camera\" pos=\"0.039 0 0.025\" fovy=\"60\"/>",
+            "",
+        );
+    assert!(!xml.contains("_camera\""));
+    std::fs::write(dir.path().join("m.xml"), xml).unwrap();
+    let out = dir.path().join("out");
+    let err = fails_with_in(
+        1,
+        Some(dir.path()),
+        &[
+            "--model",
+            "m.xml",
+            "--sensing",
+            "camera",
+            "--no-render",
+            "--out",
+            "out",
+        ],
+    );
+    assert!(err.contains("the model's feet have no cameras"), "{err}");
+    assert!(!out.exists(), "the refused walk opened its folder");
+    // With ground truth the same model walks.
+    let mut cfg = WalkConfig::new(dir.path().join("m.xml"));
+    cfg.capture.sensing = Sensing::Truth;
+    assert!(stationarm::exec::run_walk(&cfg).is_ok());
+}
+
+#[test]
+fn a_route_socket_without_a_tag_is_refused_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let tag =
+        "<geom name=\"socket_s2_tag\" class=\"tag\" pos=\"0.039 0 -0.001\" material=\"tag_2\"/>";
+    let xml = support::shipped_xml();
+    assert!(xml.contains(tag));
+    std::fs::write(dir.path().join("m.xml"), xml.replace(tag, "")).unwrap();
+    let err = fails_with_in(
+        1,
+        Some(dir.path()),
+        &[
+            "--model",
+            "m.xml",
+            "--sensing",
+            "camera",
+            "--no-render",
+            "--out",
+            "out",
+        ],
+    );
+    assert!(err.contains("socket `s2` has no tag"), "{err}");
+}
+
+#[test]
+fn a_hidden_tag_fails_the_step_as_lost_after_every_retry_with_the_arm_held() {
+    // s1's tag sunk into the hull: no camera sees it.
+    let dir = tempfile::tempdir().unwrap();
+    let tag = "name=\"socket_s1_tag\" class=\"tag\" pos=\"0.039 0 -0.001\"";
+    let xml = support::shipped_xml();
+    assert!(xml.contains(tag));
+    let xml = xml.replace(
+        tag,
+        "name=\"socket_s1_tag\" class=\"tag\" pos=\"0.039 0 -0.03\"",
+    );
+    std::fs::write(dir.path().join("m.xml"), xml).unwrap();
+    let err = fails_with_in(
+        3,
+        Some(dir.path()),
+        &[
+            "--model",
+            "m.xml",
+            "--sensing",
+            "camera",
+            "--no-render",
+            "--out",
+            "out",
+        ],
+    );
+    assert!(
+        err.contains("step 1: foot b could not dock on socket s1: the tag was lost")
+            && err.contains("tag 1 of socket `s1` is not in view of `foot_b_camera`"),
+        "{err}"
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/report.json")).unwrap())
+            .unwrap();
+    assert_eq!(report["failure"]["kind"], "tag_lost");
+    assert_eq!(report["failure"]["holding_foot"], "a");
+    let step = &report["steps"][0];
+    assert_eq!(step["capture_attempts"], 3, "the two retries were made");
+    assert!(step["sightings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|s| s["found"] == false && s["error_mm"].is_null()));
+}
+
+/// The shipped model with `edit` applied, loaded: the model error.
+fn refused(edit: impl Fn(String) -> String) -> String {
+    match Sim::from_xml_str(&edit(support::shipped_xml()), &ArmSpec::default()) {
+        Err(SimError::Model(e @ ModelError::BadSensor { .. })) => e.to_string(),
+        Err(e) => panic!("another error: {e}"),
+        Ok(_) => panic!("loaded"),
+    }
+}
+
+#[test]
+fn cameras_and_tags_that_break_their_conventions_are_refused_at_load_naming_them() {
+    let one_camera = refused(|x| {
+        x.replace(
+            "<camera name=\"foot_b_camera\" pos=\"0.039 0 0.025\" fovy=\"60\"/>",
+            "",
+        )
+    });
+    assert!(
+        one_camera.contains("`foot_b_camera` one foot has a camera"),
+        "{one_camera}"
+    );
+    let sideways = refused(|x| {
+        x.replacen(
+            "<camera name=\"foot_a_camera\" pos=\"0.039 0 0.025\" fovy=\"60\"/>",
+            "<camera name=\"foot_a_camera\" pos=\"0.039 0 0.025\" euler=\"90 0 0\" fovy=\"60\"/>",
+            1,
+        )
+    });
+    assert!(
+        sideways.contains("`foot_a_camera` looks 90.0 deg off the foot's axis"),
+        "{sideways}"
+    );
+    let twice = refused(|x| x.replace("material=\"tag_3\"", "material=\"tag_2\""));
+    assert!(
+        twice.contains("`socket_s3_tag` has tag id 2 as socket `s2` does"),
+        "{twice}"
+    );
+    let oblong = refused(|x| {
+        x.replace(
+            "<geom name=\"socket_s0_tag\" class=\"tag\"",
+            "<geom name=\"socket_s0_tag\" class=\"tag\" size=\"0.009 0.006 0.0005\"",
+        )
+    });
+    assert!(
+        oblong.contains("`socket_s0_tag` must be a box, square"),
+        "{oblong}"
+    );
+    let untextured = refused(|x| x.replace("material=\"tag_4\"", "material=\"socket\""));
+    assert!(
+        untextured
+            .contains("`socket_s4_tag` has no material with a 2D texture named `tag36h11_<id>`"),
+        "{untextured}"
+    );
+}
+
+/// The id the detector reads in a gray tag image, drawn on a white page around it.
+fn read_tag(side: u32, gray: &[u8]) -> Vec<u32> {
+    let pad = side / 2;
+    let page = side + 2 * pad;
+    let mut rgb = vec![255u8; (page * page * 3) as usize];
+    for y in 0..side {
+        for x in 0..side {
+            let v = gray[(y * side + x) as usize];
+            let at = (((y + pad) * page + x + pad) * 3) as usize;
+            rgb[at..at + 3].copy_from_slice(&[v, v, v]);
+        }
+    }
+    let k = Intrinsics::from_fovy(60.0, page, page);
+    TagDetector::new()
+        .unwrap()
+        .find(&rgb, page, page, &k, |_| Some(0.01))
+        .unwrap()
+        .iter()
+        .map(|s| s.id)
+        .collect()
+}
+
+#[test]
+fn the_shipped_tag_textures_are_the_familys_images_and_read_back_as_their_ids() {
+    let dir = support::root().join("models/tags");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 21, "{files:?}");
+    for file in files {
+        let name = file.file_stem().unwrap().to_str().unwrap();
+        let id: u32 = stationarm::model::tag_id_of_texture(name).expect(name);
+        let (w, h, rgb) = stationarm::media::read_png(&file).unwrap();
+        let (side, gray) = tag_image(id, 20).unwrap();
+        assert_eq!((w, h), (side, side), "{name}");
+        let drawn: Vec<u8> = rgb.chunks_exact(3).map(|p| p[0]).collect();
+        assert_eq!(drawn, gray, "{name} is not tag {id}'s image");
+        assert_eq!(read_tag(side, &gray), [id], "{name}");
+    }
+}
+
+#[test]
+fn walk_tag_writes_a_tag_the_detector_reads_back_and_never_replaces_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t.png");
+    support::walk()
+        .args(["tag", "123", "--cell-px", "8", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let (w, _, rgb) = stationarm::media::read_png(&out).unwrap();
+    assert_eq!(w, 80);
+    let gray: Vec<u8> = rgb.chunks_exact(3).map(|p| p[0]).collect();
+    assert_eq!(read_tag(w, &gray), [123]);
+    let before = std::fs::read(&out).unwrap();
+    let err = fails_with_in(1, Some(dir.path()), &["tag", "7", "--out", "t.png"]);
+    assert!(err.contains("an existing file is never replaced"), "{err}");
+    assert_eq!(std::fs::read(&out).unwrap(), before);
+    let err = fails_with_in(1, Some(dir.path()), &["tag", "587"]);
+    assert!(err.contains("the family's ids are 0 to 586"), "{err}");
+}
