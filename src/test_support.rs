@@ -48,6 +48,7 @@ pub fn perturbation() -> Perturbation {
         socket_angle: 0.03,
         joint_offset: 0.01,
         gain_error: 0.1,
+        ..Default::default()
     }
 }
 

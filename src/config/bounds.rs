@@ -117,6 +117,9 @@ ranges! {
     PerturbSocketAngleDeg = closed("perturb.socket_angle_deg", 0.0, 45.0, "deg");
     PerturbJointOffsetDeg = closed("perturb.joint_offset_deg", 0.0, 10.0, "deg");
     PerturbGainError = closed("perturb.gain_error", 0.0, 0.9, "fraction");
+    PerturbCameraPositionMm = closed("perturb.camera_position_mm", 0.0, 50.0, "mm");
+    PerturbCameraAngleDeg = closed("perturb.camera_angle_deg", 0.0, 10.0, "deg");
+    PerturbPixelNoise = closed("perturb.pixel_noise", 0.0, 64.0, "gray levels");
     MagnetForceN = open("magnet.force_n", 0.0, 1e6, "N");
     MagnetTorqueNm = open("magnet.torque_nm", 0.0, 1e6, "N·m");
     OutputFps = open("output.fps", 0.0, 1000.0, "frames per simulated second");

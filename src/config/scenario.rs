@@ -336,6 +336,9 @@ fn perturbation(r: &Reader<'_>, p: PerturbSection) -> Result<Perturbation, Scena
         socket_angle: get(RangeKey::PerturbSocketAngleDeg, p.socket_angle_deg)?.to_radians(),
         joint_offset: get(RangeKey::PerturbJointOffsetDeg, p.joint_offset_deg)?.to_radians(),
         gain_error: get(RangeKey::PerturbGainError, p.gain_error)?,
+        camera_position: get(RangeKey::PerturbCameraPositionMm, p.camera_position_mm)? / 1000.0,
+        camera_angle: get(RangeKey::PerturbCameraAngleDeg, p.camera_angle_deg)?.to_radians(),
+        pixel_noise: get(RangeKey::PerturbPixelNoise, p.pixel_noise)?,
     })
 }
 

@@ -176,6 +176,12 @@ section!(
         joint_offset_deg: f64,
         /// Largest relative gain error.
         gain_error: f64,
+        /// Largest foot camera mounting displacement, mm.
+        camera_position_mm: f64,
+        /// Largest foot camera mounting tilt, deg.
+        camera_angle_deg: f64,
+        /// Pixel noise of the foot cameras, gray levels (standard deviation).
+        pixel_noise: f64,
     }
 );
 
@@ -270,6 +276,9 @@ impl ScenarioFile {
                 socket_angle_deg: Some(p.socket_angle.to_degrees()),
                 joint_offset_deg: Some(p.joint_offset.to_degrees()),
                 gain_error: Some(p.gain_error),
+                camera_position_mm: Some(p.camera_position * 1000.0),
+                camera_angle_deg: Some(p.camera_angle.to_degrees()),
+                pixel_noise: Some(p.pixel_noise),
             }),
             magnet: some(MagnetSection {
                 force_n: cfg.magnet.force_n,

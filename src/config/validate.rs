@@ -104,6 +104,12 @@ pub fn validate(cfg: &WalkConfig) -> Result<(), ConfigError> {
         num(RangeKey::PerturbSocketAngleDeg, p.socket_angle.to_degrees())?;
         num(RangeKey::PerturbJointOffsetDeg, p.joint_offset.to_degrees())?;
         num(RangeKey::PerturbGainError, p.gain_error)?;
+        num(
+            RangeKey::PerturbCameraPositionMm,
+            p.camera_position * 1000.0,
+        )?;
+        num(RangeKey::PerturbCameraAngleDeg, p.camera_angle.to_degrees())?;
+        num(RangeKey::PerturbPixelNoise, p.pixel_noise)?;
     }
     if let Some(v) = cfg.magnet.force_n {
         num(RangeKey::MagnetForceN, v)?;

@@ -175,6 +175,7 @@ fn look(
     let seen = match eyes.look(runner.sim.qpos(), swing, to) {
         Ok(seen) => seen,
         Err(SensingError::TagLost(lost)) => {
+            runner.sighting = None;
             docking.sightings.push(report);
             docking.lost = Some(lost);
             return Ok(None);
@@ -185,6 +186,7 @@ fn look(
     report.found = true;
     (report.error_mm, report.error_deg) = (Some(mm), Some(deg));
     report.reprojection_px = Some(seen.tag.reprojection_px);
+    runner.sighting = Some([mm, deg, seen.tag.reprojection_px]);
     docking.sightings.push(report);
     Ok(Some(seen.socket_in_foot))
 }

@@ -1,7 +1,8 @@
 //! Camera sensing set up for a walk: refused before anything moves when it cannot work (no
 //! foot cameras, a socket of the route without a tag, a task that lets the foot land turned
 //! about its axis, away from where its camera looks for the tag), and the feet's view opened on
-//! the simulated (perturbed) model.
+//! the simulated (perturbed) model: the cameras where the errors put them, the pixel noise the
+//! perturbation asks for.
 
 use super::WalkError;
 use crate::config::{Sensing, WalkConfig};
@@ -47,5 +48,9 @@ pub fn open(cfg: &WalkConfig, sim: &Sim) -> Result<Option<FootView>, WalkError> 
         return Ok(None);
     }
     let (w, h) = cfg.capture.camera_size;
-    Ok(Some(FootView::new(sim.model(), sim.station(), w, h)?))
+    let mut view = FootView::new(sim.model(), sim.station(), w, h)?;
+    if let Some(p) = &cfg.perturb {
+        view.set_pixel_noise(p.pixel_noise, p.seed);
+    }
+    Ok(Some(view))
 }

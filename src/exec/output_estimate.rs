@@ -44,8 +44,9 @@ pub enum TooMuchOutput {
 pub fn estimate(out: &OutputSettings, sim_time_s: f64, joints: usize) -> OutputEstimate {
     let rows = (sim_time_s * out.telemetry_hz).ceil() as u64 + 1;
     // time, step, phase; four numbers per joint (angle, set-point, rate, torque: a torque of
-    // 1000 N·m or more takes 13 characters); latched; the feet's positions.
-    let row_bytes = 12 + 6 + 12 + 4 * joints as u64 * 14 + 5 + 6 * 11;
+    // 1000 N·m or more takes 13 characters); latched; the feet's positions; the camera's three
+    // columns (counted whatever the sensing: an upper bound).
+    let row_bytes = 12 + 6 + 12 + 4 * joints as u64 * 14 + 5 + 6 * 11 + 3 * 12;
     let (frames, frame_bytes) = match &out.frames {
         Some(f) => {
             let n = (sim_time_s * f.fps).floor() as u64 + 1;

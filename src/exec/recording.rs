@@ -138,11 +138,16 @@ fn frames_sequence() -> Sequence {
     }
 }
 
-/// The telemetry writer.
-pub fn telemetry(recording: &Recording, sim: &Sim) -> Result<TelemetryWriter, WalkError> {
+/// The telemetry writer (with the camera's columns when the walk docks by camera).
+pub fn telemetry(
+    recording: &Recording,
+    sim: &Sim,
+    cfg: &WalkConfig,
+) -> Result<TelemetryWriter, WalkError> {
     Ok(TelemetryWriter::create(
         &recording.folder.path(TELEMETRY)?,
         &sim.arm().joint_names(),
+        cfg.capture.sensing == crate::config::Sensing::Camera,
     )?)
 }
 

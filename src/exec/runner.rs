@@ -79,6 +79,9 @@ pub struct Runner<'a> {
     pub phase: &'static str,
     /// The feet's cameras, with `capture.sensing = "camera"`.
     pub eyes: Option<FootView>,
+    /// The latest camera look's estimate error (mm, deg) and reprojection error (px), for the
+    /// telemetry; `None` before the first and after a lost tag.
+    pub sighting: Option<[f64; 3]>,
 }
 
 impl<'a> Runner<'a> {
@@ -106,6 +109,7 @@ impl<'a> Runner<'a> {
             watch: StepWatch::default(),
             phase: "rest",
             eyes: None,
+            sighting: None,
         }
     }
 
@@ -149,6 +153,7 @@ impl<'a> Runner<'a> {
                     latched,
                     foot_a: self.sim.foot_pose(Foot::A).translation.vector.into(),
                     foot_b: self.sim.foot_pose(Foot::B).translation.vector.into(),
+                    sighting: self.sighting,
                 })?;
             }
         }

@@ -332,7 +332,7 @@ fn start_runner<'a>(
     progress: &'a mut dyn FnMut(&ProgressEvent),
 ) -> Result<(Runner<'a>, Option<String>), Failure> {
     let outputs = match recording {
-        Some(o) => recording::telemetry(o, &sim).and_then(|telemetry| {
+        Some(o) => recording::telemetry(o, &sim, walk.cfg).and_then(|telemetry| {
             let pipeline = recording::pipeline(o, &mut sim, walk.cfg, walk.start, walk.route)?;
             Ok((Some(telemetry), pipeline))
         }),

@@ -1,7 +1,9 @@
 //! `telemetry.csv`: one row per telemetry period — time, the step under way and its phase, each
 //! joint's measured and commanded angle, its rate and its servo's torque (columns named after
-//! the model's joints), which feet are latched, both feet's positions. Written with the `csv`
-//! crate (quoting, if a joint's name needs it).
+//! the model's joints), which feet are latched, both feet's positions; with camera sensing also
+//! the latest look's estimate error against the truth and its reprojection error (empty before
+//! the first look and after a lost tag). Written with the `csv` crate (quoting, if a joint's
+//! name needs it).
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -33,6 +35,9 @@ pub struct TelemetryRow<'a> {
     pub foot_a: [f64; 3],
     /// Foot B's latch origin, world, m.
     pub foot_b: [f64; 3],
+    /// The latest look's estimate error (mm, deg) and reprojection error (px), with camera
+    /// sensing; `None` before the first look and after a lost tag.
+    pub sighting: Option<[f64; 3]>,
 }
 
 /// Writes telemetry rows.
@@ -40,6 +45,8 @@ pub struct TelemetryWriter {
     csv: csv::Writer<BufWriter<File>>,
     path: PathBuf,
     field: String,
+    /// Whether the rows have the camera's columns.
+    sensing: bool,
 }
 
 fn fail(path: &Path) -> impl Fn(csv::Error) -> OutputError + '_ {
@@ -50,8 +57,9 @@ fn fail(path: &Path) -> impl Fn(csv::Error) -> OutputError + '_ {
 }
 
 impl TelemetryWriter {
-    /// Creates `path` and writes the header for joints `names`.
-    pub fn create(path: &Path, names: &[String]) -> Result<Self, OutputError> {
+    /// Creates `path` and writes the header for joints `names`, with the camera's columns when
+    /// `sensing`.
+    pub fn create(path: &Path, names: &[String], sensing: bool) -> Result<Self, OutputError> {
         let file = File::create(path).map_err(super::error::io_at(path))?;
         let mut csv = csv::WriterBuilder::new()
             .terminator(csv::Terminator::Any(b'\n'))
@@ -64,11 +72,15 @@ impl TelemetryWriter {
         for f in ["a", "b"] {
             header.extend(["x", "y", "z"].iter().map(|c| format!("foot_{f}_{c}")));
         }
+        if sensing {
+            header.extend(["seen_error_mm", "seen_error_deg", "reprojection_px"].map(String::from));
+        }
         csv.write_record(&header).map_err(fail(path))?;
         Ok(Self {
             csv,
             path: path.to_path_buf(),
             field: String::new(),
+            sensing,
         })
     }
 
@@ -91,6 +103,20 @@ impl TelemetryWriter {
         self.csv.write_field(r.latched).map_err(fail(&self.path))?;
         for v in r.foot_a.iter().chain(&r.foot_b) {
             self.number(*v, 6)?;
+        }
+        if self.sensing {
+            match r.sighting {
+                Some(s) => {
+                    for v in s {
+                        self.number(v, 6)?;
+                    }
+                }
+                None => {
+                    for _ in 0..3 {
+                        self.csv.write_field("").map_err(fail(&self.path))?;
+                    }
+                }
+            }
         }
         self.csv
             .write_record(None::<&[u8]>)

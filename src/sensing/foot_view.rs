@@ -9,6 +9,8 @@
 
 use mujoco_rs::prelude::*;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 use super::intrinsics::Intrinsics;
 use super::tag_detector::{TagDetector, TagSighting};
@@ -36,6 +38,26 @@ pub struct FootView {
     tags: Vec<Option<SocketTag>>,
     socket_names: Vec<String>,
     bound: usize,
+    noise: Option<PixelNoise>,
+}
+
+/// Gaussian noise on each pixel of the images a view looks at, drawn from a seeded stream (each
+/// look its own draw).
+struct PixelNoise {
+    sigma: f64,
+    rng: ChaCha8Rng,
+}
+
+impl PixelNoise {
+    /// `rgb` with noise of standard deviation `sigma` (gray levels) on every channel.
+    fn apply(&mut self, rgb: &mut [u8]) {
+        for v in rgb {
+            // Box–Muller: a standard normal from two uniforms.
+            let (u1, u2): (f64, f64) = (self.rng.gen_range(f64::EPSILON..1.0), self.rng.gen());
+            let n = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+            *v = (f64::from(*v) + self.sigma * n).round().clamp(0.0, 255.0) as u8;
+        }
+    }
 }
 
 impl FootView {
@@ -59,7 +81,18 @@ impl FootView {
             cameras: [a, b],
             tags: station.sockets.iter().map(|s| s.tag.clone()).collect(),
             socket_names: station.socket_names(),
+            noise: None,
         })
+    }
+
+    /// Adds Gaussian noise of standard deviation `sigma` (gray levels of 255) to every pixel
+    /// of the images [`FootView::look`] looks at, drawn from `seed`; 0 turns it off.
+    pub fn set_pixel_noise(&mut self, sigma: f64, seed: u64) {
+        self.noise = (sigma > 0.0).then(|| PixelNoise {
+            sigma,
+            // Its own stream: the perturbation's other draws do not move with the looks.
+            rng: ChaCha8Rng::seed_from_u64(seed ^ 0x6e6f_6973_655f_7078),
+        });
     }
 
     /// Image size, px.
@@ -67,7 +100,8 @@ impl FootView {
         self.renderer.size()
     }
 
-    /// What `foot`'s camera sees with the simulation at `qpos`: RGB, rows from the top.
+    /// What `foot`'s camera sees with the simulation at `qpos`: RGB, rows from the top (without
+    /// the pixel noise a look adds).
     pub fn image(&mut self, qpos: &[f64], foot: Foot) -> Result<Vec<u8>, SensingError> {
         let camera = &self.cameras[foot.index()];
         if self.bound != camera.id {
@@ -95,7 +129,10 @@ impl FootView {
         foot: Foot,
         socket: usize,
     ) -> Result<Sighting, SensingError> {
-        let rgb = self.image(qpos, foot)?;
+        let mut rgb = self.image(qpos, foot)?;
+        if let Some(noise) = &mut self.noise {
+            noise.apply(&mut rgb);
+        }
         self.find(&rgb, foot, socket)
     }
 
@@ -277,6 +314,60 @@ mod tests {
                 }
             ),
             other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_camera_mounted_off_its_drawing_misleads_the_estimate_by_its_mounting_error() {
+        // Only the cameras' mounts are off, by up to 2 mm: the estimate, which takes the camera
+        // as drawn, is off by about the camera's displacement.
+        let p = crate::sim::Perturbation {
+            seed: 5,
+            camera_position: 0.002,
+            ..Default::default()
+        };
+        let mut sim = shipped();
+        let nominal = sim.station().cameras[0].clone().unwrap();
+        sim.perturb(&p);
+        let m = sim.model();
+        let moved = (nalgebra::Vector3::from(m.cam_pos()[nominal.id])
+            - nominal_camera_pos(&nominal))
+        .norm()
+            * 1000.0;
+        assert!(moved > 0.5, "the draw moved the camera {moved} mm");
+        let mut view = FootView::new(sim.model(), sim.station(), 320, 240).unwrap();
+        let s0 = sim.socket_index("s0").unwrap();
+        let truth = hover(&mut sim, 0.004, 0.0, 0.0);
+        let seen = view.look(sim.qpos(), Foot::A, s0).unwrap();
+        let (mm, _) = apart(&seen.socket_in_foot, &truth);
+        assert!(
+            (mm - moved).abs() < 0.35,
+            "{mm:.3} mm off, the camera {moved:.3} mm"
+        );
+    }
+
+    /// Where the model draws `camera` in its foot's body (the shipped foot's body is its latch).
+    fn nominal_camera_pos(camera: &crate::model::FootCamera) -> nalgebra::Vector3<f64> {
+        camera.in_foot.translation.vector
+    }
+
+    #[test]
+    fn pixel_noise_is_drawn_from_its_seed_and_the_tag_is_still_found() {
+        let mut sim = shipped();
+        let s0 = sim.socket_index("s0").unwrap();
+        let truth = hover(&mut sim, 0.004, 0.0, 0.0);
+        let look = |sigma: f64, seed: u64| {
+            let mut view = FootView::new(sim.model(), sim.station(), 320, 240).unwrap();
+            view.set_pixel_noise(sigma, seed);
+            view.look(sim.qpos(), Foot::A, s0).unwrap().socket_in_foot
+        };
+        let (a, b, c) = (look(6.0, 1), look(6.0, 1), look(6.0, 2));
+        assert_eq!(a, b, "the same seed, the same look");
+        assert_ne!(a, c, "another seed, other noise");
+        assert_ne!(a, look(0.0, 1), "the noise changed what was seen");
+        for seen in [a, c] {
+            let (mm, deg) = apart(&seen, &truth);
+            assert!(mm < 0.5 && deg < 1.0, "{mm:.3} mm {deg:.3} deg");
         }
     }
 }

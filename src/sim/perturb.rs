@@ -1,5 +1,7 @@
 //! Errors of the simulated world against its drawing, drawn from a seed: socket poses, encoder
-//! biases, actuator gains. Planning keeps seeing the station as drawn (the probe's model).
+//! biases, actuator gains, the feet's camera mountings, the cameras' pixel noise. Planning keeps
+//! seeing the station as drawn (the probe's model), sensing the cameras as mounted in the
+//! drawing.
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
@@ -18,6 +20,21 @@ pub struct Perturbation {
     pub joint_offset: f64,
     /// Largest relative error of each actuator's gain (uniform in ±this).
     pub gain_error: f64,
+    /// Largest error of each foot camera's mounting position, m (random direction, size uniform
+    /// up to this).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub camera_position: f64,
+    /// Largest error of its mounting angle, rad (random axis, angle uniform up to this).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub camera_angle: f64,
+    /// Standard deviation of the noise on each pixel of the foot cameras' images, gray levels
+    /// of 255 (each look its own draw).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub pixel_noise: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// One draw of a [`Perturbation`].
@@ -28,6 +45,20 @@ pub(crate) struct Draw {
     pub bias: Vec<f64>,
     /// Gain factor per joint.
     pub gains: Vec<f64>,
+    /// Per foot (A, B): its camera's mounting error, displacement (m, the foot's axes) and
+    /// tilt.
+    pub cameras: [(Vector3<f64>, UnitQuaternion<f64>); 2],
+}
+
+/// A displacement of random direction and size uniform up to `position`, and a tilt about a
+/// random axis of angle uniform up to `angle`.
+fn offset(rng: &mut ChaCha8Rng, position: f64, angle: f64) -> (Vector3<f64>, UnitQuaternion<f64>) {
+    let d = unit(rng) * rng.gen_range(0.0..=position.max(0.0));
+    let axis = nalgebra::Unit::new_normalize(unit(rng));
+    (
+        d,
+        UnitQuaternion::from_axis_angle(&axis, rng.gen_range(0.0..=angle.max(0.0))),
+    )
 }
 
 fn unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
@@ -48,15 +79,7 @@ impl Perturbation {
     pub(crate) fn draw(&self, sockets: usize, joints: usize) -> Draw {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let sockets = (0..sockets)
-            .map(|_| {
-                let d = unit(&mut rng) * rng.gen_range(0.0..=self.socket_position.max(0.0));
-                let axis = nalgebra::Unit::new_normalize(unit(&mut rng));
-                let r = UnitQuaternion::from_axis_angle(
-                    &axis,
-                    rng.gen_range(0.0..=self.socket_angle.max(0.0)),
-                );
-                (d, r)
-            })
+            .map(|_| offset(&mut rng, self.socket_position, self.socket_angle))
             .collect();
         let bias = (0..joints)
             .map(|_| rng.gen_range(-1.0..=1.0) * self.joint_offset)
@@ -64,10 +87,14 @@ impl Perturbation {
         let gains = (0..joints)
             .map(|_| 1.0 + rng.gen_range(-1.0..=1.0) * self.gain_error)
             .collect();
+        // Drawn last, so the draws above are what they were before cameras had errors.
+        let cameras =
+            std::array::from_fn(|_| offset(&mut rng, self.camera_position, self.camera_angle));
         Draw {
             sockets,
             bias,
             gains,
+            cameras,
         }
     }
 }
@@ -88,4 +115,35 @@ impl Perturbation {
 pub(crate) fn rotate_quat(r: &UnitQuaternion<f64>, q: [f64; 4]) -> [f64; 4] {
     let out = r * UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]));
     [out.w, out.i, out.j, out.k]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Perturbation;
+
+    #[test]
+    fn camera_errors_leave_every_other_draw_of_a_seed_as_it_was() {
+        let p = Perturbation {
+            seed: 11,
+            socket_position: 0.003,
+            socket_angle: 0.03,
+            joint_offset: 0.003,
+            gain_error: 0.1,
+            ..Default::default()
+        };
+        let with = Perturbation {
+            camera_position: 0.002,
+            camera_angle: 0.02,
+            ..p
+        };
+        let (a, b) = (p.draw(7, 7), with.draw(7, 7));
+        assert_eq!((a.sockets, a.bias, a.gains), (b.sockets, b.bias, b.gains));
+        assert!(a
+            .cameras
+            .iter()
+            .all(|(d, r)| d.norm() == 0.0 && r.angle() == 0.0));
+        for (d, r) in b.cameras {
+            assert!(d.norm() > 0.0 && d.norm() <= 0.002 && r.angle() <= 0.02 + 1e-12);
+        }
+    }
 }

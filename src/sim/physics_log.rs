@@ -303,6 +303,7 @@ mod tests {
             socket_angle: 0.03,
             joint_offset: 0.01,
             gain_error: 0.2,
+            ..Default::default()
         });
         let ((), log) = record_physics(|| drive(&mut sim, 300));
         assert!(log.replay().unwrap().same_end);

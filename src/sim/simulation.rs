@@ -218,8 +218,8 @@ impl Sim {
         self.socket_pose(socket).rotation * Vector3::z()
     }
 
-    /// Moves the sockets off their drawn poses, biases the joint encoders and changes the
-    /// servo gains, all drawn from `p.seed`. Call before [`Sim::reset_home`].
+    /// Moves the sockets off their drawn poses, biases the joint encoders, changes the servo
+    /// gains and moves the feet's cameras on their mounts, all drawn from `p.seed`. Call before [`Sim::reset_home`].
     pub fn perturb(&mut self, p: &Perturbation) {
         let draw = p.draw(self.station.sockets.len(), self.station.arm.dof());
         self.bias = draw.bias;
@@ -242,6 +242,16 @@ impl Sim {
             }
             let q0 = model.body_quat()[*b];
             model.body_quat_mut()[*b] = rotate_quat(r, q0);
+        }
+        for (camera, (d, r)) in self.station.cameras.iter().zip(&draw.cameras) {
+            let Some(camera) = camera else { continue };
+            // A camera of a foot's body: the error in the body's axes, the tilt about itself.
+            let pos = &mut model.cam_pos_mut()[camera.id];
+            for i in 0..3 {
+                pos[i] += d[i];
+            }
+            let q0 = model.cam_quat()[camera.id];
+            model.cam_quat_mut()[camera.id] = rotate_quat(r, q0);
         }
         for (a, g) in actuators.iter().zip(&draw.gains) {
             // SAFETY: see above.

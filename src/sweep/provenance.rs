@@ -17,7 +17,7 @@ use crate::input_file::{read_text_bounded, Links, SWEEP_JSON_LIMIT};
 use crate::output::file_names::SWEEP_JSON;
 
 /// The largest perturbations of a sweep, in the units of the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Bounds {
     /// Socket displacement, mm.
     pub socket_mm: f64,
@@ -27,6 +27,19 @@ pub struct Bounds {
     pub joint_deg: f64,
     /// Relative gain error.
     pub gain: f64,
+    /// Foot camera mounting displacement, mm.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub camera_mm: f64,
+    /// Foot camera mounting tilt, deg.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub camera_deg: f64,
+    /// Foot cameras' pixel noise, gray levels (standard deviation).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub pixel_noise: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// What a sweep is.
@@ -182,6 +195,7 @@ pub(crate) mod tests {
                 socket_deg: 2.0,
                 joint_deg: 0.0,
                 gain: 0.0,
+                ..Default::default()
             },
             tolerance_mm: 0.5,
             tolerance_deg: 0.2,

@@ -122,6 +122,9 @@ pub fn perturbation(bounds: &Bounds, seed: u64) -> Perturbation {
         socket_angle: bounds.socket_deg.to_radians(),
         joint_offset: bounds.joint_deg.to_radians(),
         gain_error: bounds.gain,
+        camera_position: bounds.camera_mm / 1000.0,
+        camera_angle: bounds.camera_deg.to_radians(),
+        pixel_noise: bounds.pixel_noise,
     }
 }
 

@@ -273,3 +273,49 @@ fn walk_tag_writes_a_tag_the_detector_reads_back_and_never_replaces_a_file() {
     let err = fails_with_in(1, Some(dir.path()), &["tag", "587"]);
     assert!(err.contains("the family's ids are 0 to 586"), "{err}");
 }
+
+#[test]
+fn the_telemetry_of_a_camera_walk_carries_the_latest_looks_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    support::walk()
+        .args([
+            "--sensing",
+            "camera",
+            "--no-render",
+            "--no-plots",
+            "--no-page",
+            "-q",
+            "-o",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let csv = std::fs::read_to_string(out.join("telemetry.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        header[header.len() - 3..],
+        ["seen_error_mm", "seen_error_deg", "reprojection_px"]
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows[0].last(), Some(&""), "no look yet at t = 0");
+    let report: stationarm::output::WalkReport =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let last = report.steps.last().unwrap().sightings.last().unwrap();
+    let end = rows.last().unwrap();
+    let seen_mm: f64 = end[end.len() - 3].parse().unwrap();
+    assert!(
+        (seen_mm - last.error_mm.unwrap()).abs() < 1e-6,
+        "{seen_mm} vs {last:?}"
+    );
+    // Sensing the truth, the telemetry has no such columns.
+    let truth = dir.path().join("truth");
+    support::walk()
+        .args(["--no-render", "--no-plots", "--no-page", "-q", "-o"])
+        .arg(&truth)
+        .assert()
+        .success();
+    let header = std::fs::read_to_string(truth.join("telemetry.csv")).unwrap();
+    assert!(!header.lines().next().unwrap().contains("seen_error"));
+}

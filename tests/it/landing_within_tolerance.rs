@@ -135,6 +135,7 @@ fn perturbed_landing(looks: usize) -> (f64, Vec<usize>) {
         socket_angle: 2f64.to_radians(),
         joint_offset: 0.2f64.to_radians(),
         gain_error: 0.1,
+        ..Default::default()
     });
     let report = run_walk(&cfg).unwrap();
     assert!(report.steps.iter().all(|s| s.latched));

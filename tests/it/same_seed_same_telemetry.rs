@@ -25,6 +25,7 @@ fn telemetry_hash() -> String {
         socket_angle: 2f64.to_radians(),
         joint_offset: 0.2f64.to_radians(),
         gain_error: 0.1,
+        ..Default::default()
     });
     cfg.output.dir = Some(dir.path().join("run"));
     cfg.output.plots = false;

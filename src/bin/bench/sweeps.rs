@@ -31,6 +31,7 @@ fn rate_of(scenario: &str, runs: u64, threads: usize) -> Result<f64> {
             socket_deg: 2.0,
             joint_deg: 0.0,
             gain: 0.0,
+            ..Default::default()
         },
         shard: Shard::ALL,
         threads,

@@ -132,6 +132,17 @@ pub struct SweepArgs {
     /// Largest relative servo gain error (default: the scenario's, else 0).
     #[arg(long, allow_negative_numbers = true)]
     pub gain: Option<f64>,
+    /// Largest foot camera mounting displacement, mm, with camera sensing (default: the
+    /// scenario's, else 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub camera_mm: Option<f64>,
+    /// Largest foot camera mounting tilt, deg (default: the scenario's, else 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub camera_deg: Option<f64>,
+    /// Foot cameras' pixel noise, gray levels of 255, standard deviation (default: the
+    /// scenario's, else 0).
+    #[arg(long, allow_negative_numbers = true)]
+    pub pixel_noise: Option<f64>,
     /// A run succeeds when every landing is within this, mm.
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     pub tolerance_mm: f64,

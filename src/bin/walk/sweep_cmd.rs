@@ -42,6 +42,21 @@ fn sweep_bounds(args: &SweepArgs, scenario: &Scenario) -> Result<Bounds> {
             RangeKey::PerturbGainError,
             or(args.gain, p.map(|p| p.gain_error), 0.0),
         )?,
+        camera_mm: flag(
+            "--camera-mm",
+            RangeKey::PerturbCameraPositionMm,
+            or(args.camera_mm, p.map(|p| p.camera_position * 1000.0), 0.0),
+        )?,
+        camera_deg: flag(
+            "--camera-deg",
+            RangeKey::PerturbCameraAngleDeg,
+            or(args.camera_deg, p.map(|p| p.camera_angle.to_degrees()), 0.0),
+        )?,
+        pixel_noise: flag(
+            "--pixel-noise",
+            RangeKey::PerturbPixelNoise,
+            or(args.pixel_noise, p.map(|p| p.pixel_noise), 0.0),
+        )?,
     })
 }
 

@@ -24,6 +24,7 @@ pub fn sweep_config(runs: u64, out: &Path) -> SweepConfig {
             socket_deg: 2.0,
             joint_deg: 0.0,
             gain: 0.0,
+            ..Default::default()
         },
         shard: Shard::ALL,
         threads: 2,

@@ -321,6 +321,7 @@ fn a_position_axis_foot_turned_about_its_axis_still_corrects_to_a_moved_socket()
         socket_angle: 1.5f64.to_radians(),
         joint_offset: 0.3f64.to_radians(),
         gain_error: 0.1,
+        ..Default::default()
     }))
     .steps[0];
     assert!(step.latched && step.capture_attempts == 1, "{step:?}");
