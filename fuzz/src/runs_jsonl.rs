@@ -30,6 +30,7 @@ fn provenance() -> Provenance {
             socket_deg: 2.0,
             joint_deg: 0.0,
             gain: 0.0,
+            ..Default::default()
         },
         tolerance_mm: 0.5,
         tolerance_deg: 0.2,

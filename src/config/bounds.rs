@@ -121,6 +121,11 @@ ranges! {
     PerturbCameraAngleDeg = closed("perturb.camera_angle_deg", 0.0, 10.0, "deg");
     PerturbPixelNoise = closed("perturb.pixel_noise", 0.0, 64.0, "gray levels");
     MagnetForceN = open("magnet.force_n", 0.0, 1e6, "N");
+    ServoControlHz = closed("servo.control_hz", 1.0, 100_000.0, "Hz");
+    ServoTorqueLimitNm = open("servo.torque_limit_nm", 0.0, 1e4, "N·m");
+    ServoEncoderNoiseDeg = closed("servo.encoder_noise_deg", 0.0, 1.0, "deg");
+    ServoEncoderResolutionDeg = closed("servo.encoder_resolution_deg", 0.0, 1.0, "deg");
+    CaptureCameraLatencyS = closed("capture.camera_latency_s", 0.0, 1.0, "s");
     MagnetTorqueNm = open("magnet.torque_nm", 0.0, 1e6, "N·m");
     OutputFps = open("output.fps", 0.0, 1000.0, "frames per simulated second");
     OutputWidth = closed("output.width", 1.0, 8192.0, "px");

@@ -17,5 +17,5 @@ pub use scenario_file::ScenarioFile;
 pub use validate::{validate, ConfigError};
 pub use walk_config::{
     CaptureSettings, FrameSettings, Goal, MagnetSettings, OutputSettings, SafetySettings, Sensing,
-    StepSettings, Transfer, WalkConfig,
+    ServoSettings, StepSettings, Transfer, WalkConfig,
 };

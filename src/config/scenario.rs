@@ -128,6 +128,18 @@ impl Scenario {
         let m = file.magnet.unwrap_or_default();
         walk.magnet.force_n = r.num(RangeKey::MagnetForceN, m.force_n)?;
         walk.magnet.torque_nm = r.num(RangeKey::MagnetTorqueNm, m.torque_nm)?;
+        let s = file.servo.unwrap_or_default();
+        walk.servo.control_hz = r.num(RangeKey::ServoControlHz, s.control_hz)?;
+        walk.servo.torque_limit_nm = r.num(RangeKey::ServoTorqueLimitNm, s.torque_limit_nm)?;
+        walk.servo.encoder_noise_rad = r
+            .num(RangeKey::ServoEncoderNoiseDeg, s.encoder_noise_deg)?
+            .map(f64::to_radians);
+        walk.servo.encoder_resolution_rad = r
+            .num(
+                RangeKey::ServoEncoderResolutionDeg,
+                s.encoder_resolution_deg,
+            )?
+            .map(f64::to_radians);
         let (frames, render) = apply_output(&r, file.output.unwrap_or_default(), &mut walk)?;
         walk.output.frames = render.then(|| frames.clone());
         Ok(Scenario {
@@ -316,6 +328,9 @@ fn apply_capture(
         c.camera_height.map(f64::from),
     )? {
         s.camera_size.1 = v as u32;
+    }
+    if let Some(v) = r.num(RangeKey::CaptureCameraLatencyS, c.camera_latency_s)? {
+        s.camera_latency_s = v;
     }
     Ok(())
 }

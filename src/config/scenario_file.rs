@@ -50,6 +50,8 @@ section!(
         perturb: PerturbSection,
         /// `[magnet]`.
         magnet: MagnetSection,
+        /// `[servo]`.
+        servo: ServoSection,
         /// `[output]`.
         output: OutputSection,
     }
@@ -160,6 +162,8 @@ section!(
         camera_width: u32,
         /// Foot camera image height, px.
         camera_height: u32,
+        /// Foot camera latency, s.
+        camera_latency_s: f64,
     }
 );
 
@@ -182,6 +186,20 @@ section!(
         camera_angle_deg: f64,
         /// Pixel noise of the foot cameras, gray levels (standard deviation).
         pixel_noise: f64,
+    }
+);
+
+section!(
+    /// `[servo]`: the servos and encoders as on orbit.
+    ServoSection {
+        /// Set-point updates per second, Hz.
+        control_hz: f64,
+        /// Torque limit, N·m.
+        torque_limit_nm: f64,
+        /// Encoder noise (standard deviation), deg.
+        encoder_noise_deg: f64,
+        /// Encoder resolution, deg.
+        encoder_resolution_deg: f64,
     }
 );
 
@@ -284,6 +302,12 @@ impl ScenarioFile {
                 force_n: cfg.magnet.force_n,
                 torque_nm: cfg.magnet.torque_nm,
             }),
+            servo: some(ServoSection {
+                control_hz: cfg.servo.control_hz,
+                torque_limit_nm: cfg.servo.torque_limit_nm,
+                encoder_noise_deg: cfg.servo.encoder_noise_rad.map(f64::to_degrees),
+                encoder_resolution_deg: cfg.servo.encoder_resolution_rad.map(f64::to_degrees),
+            }),
             output: Some(OutputSection::from_config(cfg, render)),
         }
     }
@@ -335,6 +359,7 @@ impl CaptureSection {
             sensing: Some(c.sensing),
             camera_width: Some(c.camera_size.0),
             camera_height: Some(c.camera_size.1),
+            camera_latency_s: Some(c.camera_latency_s),
         }
     }
 }

@@ -111,6 +111,23 @@ pub fn validate(cfg: &WalkConfig) -> Result<(), ConfigError> {
         num(RangeKey::PerturbCameraAngleDeg, p.camera_angle.to_degrees())?;
         num(RangeKey::PerturbPixelNoise, p.pixel_noise)?;
     }
+    let s = &cfg.servo;
+    for (key, v) in [
+        (RangeKey::ServoControlHz, s.control_hz),
+        (RangeKey::ServoTorqueLimitNm, s.torque_limit_nm),
+        (
+            RangeKey::ServoEncoderNoiseDeg,
+            s.encoder_noise_rad.map(f64::to_degrees),
+        ),
+        (
+            RangeKey::ServoEncoderResolutionDeg,
+            s.encoder_resolution_rad.map(f64::to_degrees),
+        ),
+    ] {
+        if let Some(v) = v {
+            num(key, v)?;
+        }
+    }
     if let Some(v) = cfg.magnet.force_n {
         num(RangeKey::MagnetForceN, v)?;
     }
@@ -139,7 +156,8 @@ fn validate_capture(cfg: &WalkConfig) -> Result<(), ConfigError> {
     num(RangeKey::CaptureLookS, c.look_s)?;
     num(RangeKey::CaptureLooks, c.looks as f64)?;
     num(RangeKey::CaptureCameraWidth, f64::from(c.camera_size.0))?;
-    num(RangeKey::CaptureCameraHeight, f64::from(c.camera_size.1))
+    num(RangeKey::CaptureCameraHeight, f64::from(c.camera_size.1))?;
+    num(RangeKey::CaptureCameraLatencyS, c.camera_latency_s)
 }
 
 fn validate_output(cfg: &WalkConfig) -> Result<(), ConfigError> {

@@ -175,6 +175,9 @@ pub struct CaptureSettings {
     pub sensing: Sensing,
     /// The foot camera's image size, px (width, height), with `sensing = camera`.
     pub camera_size: (u32, u32),
+    /// How old the image a look estimates from is, s: the camera's latency (0: the state at
+    /// the end of the look's pause).
+    pub camera_latency_s: f64,
 }
 
 impl Default for CaptureSettings {
@@ -184,13 +187,28 @@ impl Default for CaptureSettings {
             orientation_rad: 2f64.to_radians(),
             retries: 2,
             correction_range_m: 0.025,
-            correction_range_rad: 5f64.to_radians(),
+            correction_range_rad: 10f64.to_radians(),
             look_s: 0.2,
             looks: 3,
             sensing: Sensing::Truth,
             camera_size: (640, 480),
+            camera_latency_s: 0.0,
         }
     }
+}
+
+/// The servos and encoders as on orbit: each off (`None`) by default.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ServoSettings {
+    /// Rate at which the servos' set-points are updated, Hz (`None`: every physics step);
+    /// between updates each servo holds its last set-point.
+    pub control_hz: Option<f64>,
+    /// Largest torque each servo puts on its joint, N·m (`None`: the model's `forcerange`).
+    pub torque_limit_nm: Option<f64>,
+    /// Standard deviation of each encoder reading's noise, rad.
+    pub encoder_noise_rad: Option<f64>,
+    /// Encoder resolution: readings are whole multiples of it, rad.
+    pub encoder_resolution_rad: Option<f64>,
 }
 
 /// Holding capacity of each latch (`None`: unlimited).
@@ -334,6 +352,8 @@ pub struct WalkConfig {
     pub perturb: Option<Perturbation>,
     /// Latch capacity.
     pub magnet: MagnetSettings,
+    /// Servos and encoders.
+    pub servo: ServoSettings,
     /// Outputs.
     pub output: OutputSettings,
 }
@@ -365,6 +385,7 @@ impl WalkConfig {
             ik: IkOptions::default(),
             perturb: None,
             magnet: MagnetSettings::default(),
+            servo: ServoSettings::default(),
             output: OutputSettings::default(),
         }
     }

@@ -3,9 +3,10 @@
 //! with `capture.sensing = "camera"` by what its camera sees of the socket's tag; within the
 //! correction range it corrects the approach line to it, closes along the socket's axis looking
 //! again nearer, rests, and latches when the landing is within the capture tolerance (with the
-//! camera, the landing as the camera sees it). A miss, or a tag the camera lost, backs off
-//! along the axis and tries again, up to `capture.retries` times; then the step aborts with the
-//! arm still held by the base foot.
+//! camera, the landing as the camera sees it). A tag the camera lost at the first look leaves
+//! the approach uncorrected, at a closing look stops the closing, at the capture check makes
+//! the landing a miss. A miss backs off along the axis and tries again, up to
+//! `capture.retries` times; then the step aborts with the arm still held by the base foot.
 
 use nalgebra::Isometry3;
 use stationarm_kinematics::trajectory::{CartesianLine, JointTrajectory, PointToPoint, Profile};
@@ -114,7 +115,7 @@ pub fn dock(
     };
     while docking.attempts <= retries {
         docking.attempts += 1;
-        let moved = approach(runner, &setup, to, nominal, &mut docking)?;
+        approach(runner, &setup, to, nominal, &mut docking)?;
         runner.phase = "settle";
         runner.hold(cfg.step.settle_s)?;
         let (pos_mm, ang_deg, captured) = capture_check(runner, &cfg, base, to, &mut docking)?;
@@ -126,9 +127,7 @@ pub fn dock(
         if docking.attempts > retries {
             break;
         }
-        if moved {
-            back_off(runner, &setup)?;
-        }
+        back_off(runner, &setup)?;
     }
     Ok(docking)
 }
@@ -160,6 +159,7 @@ fn look(
     docking.looks += 1;
     let swing = base.other();
     let truth = runner.sim.foot_pose(swing).inverse() * runner.sim.socket_pose(to);
+    let seen_qpos = runner.seen_qpos();
     let Some(eyes) = runner.eyes.as_mut() else {
         return Ok(Some(truth));
     };
@@ -172,7 +172,7 @@ fn look(
         error_deg: None,
         reprojection_px: None,
     };
-    let seen = match eyes.look(runner.sim.qpos(), swing, to) {
+    let seen = match eyes.look(&seen_qpos, swing, to) {
         Ok(seen) => seen,
         Err(SensingError::TagLost(lost)) => {
             runner.sighting = None;
@@ -195,42 +195,50 @@ fn look(
 /// the correction range the approach is corrected to what it sees (recorded in `docking` on
 /// the first attempt) and closed by `capture.looks` looks, each correcting the rest of the line
 /// to what the foot sees from nearer; else the first attempt plays the `nominal` approach and a
-/// later one a straight line to where the plan expected the socket. Whether the foot moved off
-/// the pre-approach pose (not when the camera lost the tag there).
+/// later one a straight line to where the plan expected the socket — also when the camera lost
+/// the socket's tag at the first look.
 fn approach(
     runner: &mut Runner<'_>,
     setup: &DockSetup<'_>,
     to: usize,
     nominal: &dyn JointTrajectory,
     docking: &mut Docking,
-) -> Result<bool, WalkError> {
+) -> Result<(), WalkError> {
     let DockSetup {
         cfg, chain, base, ..
     } = *setup;
     let (capture, step) = (&cfg.capture, &cfg.step);
-    // The socket as the foot sees it, against where it should be from here.
-    let Some(seen) = look(runner, base, to, docking, "approach")? else {
-        return Ok(false); // The camera lost the tag: nothing to approach.
-    };
+    // The socket as the foot sees it, against where it should be from here (a tag the camera
+    // lost is out of range: the approach is not corrected).
+    let seen = look(runner, base, to, docking, "approach")?;
     let expected = Isometry3::translation(0.0, 0.0, -step.approach_m);
-    let off_mm = landing_error(&seen, &expected).0;
-    let off_deg = orientation_error_deg(cfg.arm.task, &seen, &expected);
+    let off = seen.map(|seen| {
+        let mm = landing_error(&seen, &expected).0;
+        (
+            seen,
+            mm,
+            orientation_error_deg(cfg.arm.task, &seen, &expected),
+        )
+    });
     let q_now = runner.sim.joint_positions().into_chain(base);
-    let in_range = off_mm <= capture.correction_range_m * 1000.0
-        && off_deg <= capture.correction_range_rad.to_degrees();
     let fk_now = chain
         .fk(&q_now)
         .map_err(|e| plan_failed(runner, "correction", e.to_string()))?;
     let first_stop = Isometry3::translation(0.0, 0.0, stand_off(step.approach_m, 0, capture.looks));
     runner.phase = "approach";
-    let corrected = if in_range {
-        corrected_approach(runner, setup, &q_now, &(fk_now * seen * first_stop))?
-    } else {
-        None
+    let corrected = match off {
+        Some((seen, mm, deg))
+            if mm <= capture.correction_range_m * 1000.0
+                && deg <= capture.correction_range_rad.to_degrees() =>
+        {
+            let line = corrected_approach(runner, setup, &q_now, &(fk_now * seen * first_stop))?;
+            if docking.attempts == 1 && line.is_some() {
+                (docking.correction_mm, docking.correction_deg) = (mm, deg);
+            }
+            line
+        }
+        _ => None,
     };
-    if docking.attempts == 1 && corrected.is_some() {
-        (docking.correction_mm, docking.correction_deg) = (off_mm, off_deg);
-    }
     match &corrected {
         Some(line) => {
             runner.play(base, line)?;
@@ -245,7 +253,7 @@ fn approach(
             }
         }
     }
-    Ok(true)
+    Ok(())
 }
 
 /// The looks after the first: each from where the foot stopped, the rest of the approach

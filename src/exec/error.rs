@@ -29,9 +29,9 @@ pub enum WalkError {
     /// tag, a task that lets the foot turn about its axis), or its renderer failed.
     #[error(transparent)]
     Sensing(#[from] SensingError),
-    /// The swing foot's camera lost the socket's tag on every approach; the arm is still held
-    /// by the base foot.
-    #[error("step {index}: foot {foot} could not dock on socket {socket}: the tag was lost on every approach; the arm is still held by the base foot")]
+    /// The swing foot's camera lost the socket's tag on its last approach (after the capture's
+    /// retries); the arm is still held by the base foot.
+    #[error("step {index}: foot {foot} could not dock on socket {socket}: its camera lost the socket's tag on the last approach; the arm is still held by the base foot")]
     TagLost {
         /// Step number, from 1.
         index: usize,
@@ -54,6 +54,14 @@ pub enum WalkError {
     /// The run would write more than its limits allow.
     #[error(transparent)]
     TooMuchOutput(#[from] TooMuchOutput),
+    /// Servo set-points updated faster than the physics steps.
+    #[error("servo.control_hz = {hz} is above the physics rate ({physics_hz:.0} Hz, 1 / the model's timestep)")]
+    ControlRate {
+        /// Asked for.
+        hz: f64,
+        /// 1 / timestep.
+        physics_hz: f64,
+    },
     /// Telemetry faster than the physics.
     #[error("output.telemetry_hz = {hz} is above the physics rate ({physics_hz:.0} Hz, 1 / the model's timestep)")]
     TelemetryRate {

@@ -40,13 +40,20 @@ pub enum TooMuchOutput {
     },
 }
 
-/// The estimate for a walk of `sim_time_s` simulated seconds with `joints` joints.
-pub fn estimate(out: &OutputSettings, sim_time_s: f64, joints: usize) -> OutputEstimate {
+/// The estimate for a walk of `sim_time_s` simulated seconds with `joints` joints, its
+/// telemetry with the camera's columns when `camera`.
+pub fn estimate(
+    out: &OutputSettings,
+    sim_time_s: f64,
+    joints: usize,
+    camera: bool,
+) -> OutputEstimate {
     let rows = (sim_time_s * out.telemetry_hz).ceil() as u64 + 1;
     // time, step, phase; four numbers per joint (angle, set-point, rate, torque: a torque of
     // 1000 N·m or more takes 13 characters); latched; the feet's positions; the camera's three
-    // columns (counted whatever the sensing: an upper bound).
-    let row_bytes = 12 + 6 + 12 + 4 * joints as u64 * 14 + 5 + 6 * 11 + 3 * 12;
+    // columns.
+    let camera_bytes = if camera { 3 * 12 } else { 0 };
+    let row_bytes = 12 + 6 + 12 + 4 * joints as u64 * 14 + 5 + 6 * 11 + camera_bytes;
     let (frames, frame_bytes) = match &out.frames {
         Some(f) => {
             let n = (sim_time_s * f.fps).floor() as u64 + 1;

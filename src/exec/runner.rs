@@ -70,6 +70,10 @@ pub struct Runner<'a> {
     samples: Option<(Vec<Sample>, Every)>,
     clearance: Every,
     report: Every,
+    /// The servos' control updates, with `servo.control_hz`.
+    control: Option<Every>,
+    /// The simulation's recent states (time, `qpos`), kept for the camera's latency.
+    past: std::collections::VecDeque<(f64, Vec<f64>)>,
     progress: &'a mut dyn FnMut(&ProgressEvent),
     /// Progress so far.
     pub status: Progress,
@@ -104,6 +108,8 @@ impl<'a> Runner<'a> {
                 .then(|| (Vec::new(), Every::new(SAMPLE_HZ))),
             clearance: Every::new(cfg.output.clearance_hz),
             report: Every::new(REPORT_HZ),
+            control: cfg.servo.control_hz.map(Every::new),
+            past: Default::default(),
             progress,
             status,
             watch: StepWatch::default(),
@@ -169,13 +175,21 @@ impl<'a> Runner<'a> {
         Ok(())
     }
 
-    /// One physics step with set-point `q_model` (model order).
+    /// One physics step with set-point `q_model` (model order), handed to the servos when
+    /// their control update is due (every step without `servo.control_hz`).
     pub fn advance(&mut self, q_model: &ModelJoints, cmd: Command<'_>) -> Result<(), WalkError> {
-        self.sim.set_command(q_model);
+        let due = match &mut self.control {
+            Some(every) => every.due(self.sim.time()),
+            None => true,
+        };
+        if due {
+            self.sim.set_command(q_model);
+        }
         let index = self.status.step;
         self.sim
             .step_physics()
             .map_err(|source| WalkError::Stopped { index, source })?;
+        self.remember_state();
         let with_clearance = self.clearance.due(self.sim.time());
         let touched = self.watch.contacts.len();
         self.watch.measure(&mut self.sim, with_clearance);
@@ -189,6 +203,30 @@ impl<'a> Runner<'a> {
             });
         }
         self.record(cmd)
+    }
+
+    /// Keeps the state just reached while the camera's latency may ask for it.
+    fn remember_state(&mut self) {
+        let latency = self.cfg.capture.camera_latency_s;
+        if latency <= 0.0 || self.eyes.is_none() {
+            return;
+        }
+        let t = self.sim.time();
+        self.past.push_back((t, self.sim.qpos().to_vec()));
+        // Keep the newest state at least `latency` old, drop the older ones.
+        while self.past.len() > 1 && self.past[1].0 <= t - latency + 1e-9 {
+            self.past.pop_front();
+        }
+    }
+
+    /// The `qpos` a camera with `capture.camera_latency_s` sees now: the state that latency
+    /// ago (the oldest kept when the walk is younger than that), else the current one.
+    pub fn seen_qpos(&self) -> Vec<f64> {
+        let latency = self.cfg.capture.camera_latency_s;
+        match self.past.front() {
+            Some((_, q)) if latency > 0.0 => q.clone(),
+            _ => self.sim.qpos().to_vec(),
+        }
     }
 
     /// Holds the current command for `seconds`.

@@ -20,10 +20,10 @@ use super::route::plan_route;
 use super::runner::Runner;
 use super::step_exec::{execute_step, StepJob};
 use super::{error_chain, WalkError, WalkFailure};
-use crate::config::{input_files, validate, WalkConfig};
+use crate::config::{input_files, validate, Sensing, WalkConfig};
 use crate::output::{ArmReport, FailureReport, SocketReport, StepReport, StepSpan, WalkReport};
 use crate::planner::{PlannedRoute, SearchPlanner, Stance, StepContext, StepPlanner};
-use crate::sim::Sim;
+use crate::sim::{EncoderModel, Sim};
 use stationarm_kinematics::IkSolver;
 
 /// Runs a walk with the shipped planner and writes its outputs (when `cfg.output.dir` is
@@ -56,7 +56,12 @@ pub fn run_walk_with(
     let total_time = planned_time(cfg, &route);
     check_estimate(
         &cfg.output,
-        &estimate(&cfg.output, total_time, sim.arm().dof()),
+        &estimate(
+            &cfg.output,
+            total_time,
+            sim.arm().dof(),
+            cfg.capture.sensing == Sensing::Camera,
+        ),
         total_time,
     )
     .map_err(WalkError::from)?;
@@ -193,6 +198,7 @@ fn prepare(cfg: &WalkConfig) -> Result<(Sim, Stance), WalkError> {
     if let Some(p) = &cfg.perturb {
         sim.perturb(p);
     }
+    apply_servo_settings(cfg, &mut sim)?;
     let start_socket = sim.socket_index(&cfg.start)?;
     sim.reset_home(cfg.start_foot, start_socket)?;
     let start = Stance {
@@ -204,15 +210,37 @@ fn prepare(cfg: &WalkConfig) -> Result<(Sim, Stance), WalkError> {
     Ok((sim, start))
 }
 
+/// The servos and encoders as `[servo]` asks: the encoders' noise (drawn from the
+/// perturbation's seed) and resolution, the torque limit; a control rate above the physics
+/// rate refused.
+fn apply_servo_settings(cfg: &WalkConfig, sim: &mut Sim) -> Result<(), WalkError> {
+    let s = &cfg.servo;
+    let physics_hz = 1.0 / sim.timestep();
+    if let Some(hz) = s.control_hz {
+        if hz > physics_hz * (1.0 + 1e-9) {
+            return Err(WalkError::ControlRate { hz, physics_hz });
+        }
+    }
+    sim.set_encoder_model(EncoderModel {
+        noise_rad: s.encoder_noise_rad.unwrap_or(0.0),
+        resolution_rad: s.encoder_resolution_rad.unwrap_or(0.0),
+        seed: cfg.perturb.map_or(0, |p| p.seed),
+    });
+    if let Some(nm) = s.torque_limit_nm {
+        sim.limit_servo_torques(nm);
+    }
+    Ok(())
+}
+
 /// Simulated time the planned walk takes (without capture retries), s.
 fn planned_time(cfg: &WalkConfig, route: &PlannedRoute) -> f64 {
     // Each look after the first also closes a line of a few millimetres (measured about 0.25 s
     // at the default speeds).
     let closing = (cfg.capture.looks.saturating_sub(1)) as f64 * CLOSING_LINE_S;
-    let per_step = cfg.capture.looks as f64 * cfg.capture.look_s
-        + closing
-        + cfg.step.settle_s
-        + cfg.step.hold_s;
+    // With the camera the capture check takes one look more.
+    let looks = cfg.capture.looks + usize::from(cfg.capture.sensing == Sensing::Camera);
+    let per_step =
+        looks as f64 * cfg.capture.look_s + closing + cfg.step.settle_s + cfg.step.hold_s;
     route.iter().map(|s| s.planned.duration() + per_step).sum()
 }
 
@@ -230,17 +258,25 @@ fn skeleton(walk: &WalkContext<'_>, sim: &Sim, planning_time_s: f64) -> WalkRepo
     } = *walk;
     let name = |s: usize| sim.sockets()[s].name.clone();
     let arm = sim.arm();
-    let (files, notes) = match input_files(cfg.output.scenario.as_deref().map(Path::new), cfg) {
+    let (files, mut notes) = match input_files(cfg.output.scenario.as_deref().map(Path::new), cfg) {
         Ok(files) => (files, Vec::new()),
         Err(e) => (
             Vec::new(),
             vec![format!("the files read could not be hashed: {e}")],
         ),
     };
+    if sim.station().cameras.iter().any(Option::is_none) {
+        notes.push(
+            "the model has no foot cameras (`foot_<f>_camera`): the feet sense the sockets from \
+             the simulation's truth"
+                .into(),
+        );
+    }
     WalkReport {
         program: format!("stationarm {}", env!("CARGO_PKG_VERSION")),
         model: cfg.model.display().to_string(),
         files,
+        sensing: cfg.capture.sensing.as_str().into(),
         arm: ArmReport {
             joints: arm.joint_names(),
             feet: [arm.feet_names().a.clone(), arm.feet_names().b.clone()],

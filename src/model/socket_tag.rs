@@ -18,6 +18,9 @@ pub const TAG_CELLS: u32 = 10;
 /// Cells across its black square, the edge the AprilTag pose is measured by.
 pub const TAG_BLACK_CELLS: u32 = 8;
 
+/// Largest angle between a tag's face and the socket's axis, deg.
+pub const MAX_TAG_TILT_DEG: f64 = 30.0;
+
 /// A socket's tag as the model draws it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SocketTag {
@@ -75,16 +78,35 @@ pub fn socket_tag(
              the image)"
         ))
     })?;
+    let mat = model.geom_matid()[geom] as usize;
+    if model.mat_texrepeat()[mat] != [1.0, 1.0] || model.mat_texuniform()[mat] {
+        return Err(bad(
+            "has a material that repeats its texture (texrepeat must be \"1 1\", texuniform \
+             false): the tag would not fill the face once"
+                .into(),
+        ));
+    }
     let geom_pose = body_local_pose(&model.geom_pos()[geom], &model.geom_quat()[geom]);
     let latch = body_local_pose(&model.site_pos()[site], &model.site_quat()[site]);
     // The +z face's centre; AprilTag's y and z are the box's −y and −z.
     let face = Translation3::new(0.0, 0.0, size[2])
         * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
+    let in_socket = latch.inverse() * geom_pose * face;
+    // AprilTag's z goes into the face: a tag facing the approaching foot has it along −z.
+    let facing = (in_socket.rotation * -Vector3::z())
+        .angle(&Vector3::z())
+        .to_degrees();
+    if facing > MAX_TAG_TILT_DEG {
+        return Err(bad(format!(
+            "faces {facing:.1} deg away from the socket's axis (at most {MAX_TAG_TILT_DEG} deg): \
+             its +z face must face the approaching foot"
+        )));
+    }
     Ok(Some(SocketTag {
         geom,
         id,
         edge_m: 2.0 * size[0] * f64::from(TAG_BLACK_CELLS) / f64::from(TAG_CELLS),
-        in_socket: latch.inverse() * geom_pose * face,
+        in_socket,
     }))
 }
 

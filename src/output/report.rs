@@ -36,6 +36,10 @@ pub struct ArmReport {
     pub ik: [String; 2],
 }
 
+fn truth() -> String {
+    "truth".into()
+}
+
 /// One step as measured.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StepReport {
@@ -153,6 +157,9 @@ pub struct WalkReport {
     /// came from one), the model, the files the model reads, the D-H table.
     #[serde(default)]
     pub files: Vec<ContentFile>,
+    /// What the docking feet sensed the sockets by: `truth` or `camera`.
+    #[serde(default = "truth")]
+    pub sensing: String,
     /// The arm.
     pub arm: ArmReport,
     /// All sockets of the model.

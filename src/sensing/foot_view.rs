@@ -49,13 +49,16 @@ struct PixelNoise {
 }
 
 impl PixelNoise {
-    /// `rgb` with noise of standard deviation `sigma` (gray levels) on every channel.
+    /// `rgb` with noise of standard deviation `sigma` (gray levels) on each pixel, the same on
+    /// its three channels (so its gray level gets all of it).
     fn apply(&mut self, rgb: &mut [u8]) {
-        for v in rgb {
+        for px in rgb.chunks_exact_mut(3) {
             // Box–Muller: a standard normal from two uniforms.
             let (u1, u2): (f64, f64) = (self.rng.gen_range(f64::EPSILON..1.0), self.rng.gen());
-            let n = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
-            *v = (f64::from(*v) + self.sigma * n).round().clamp(0.0, 255.0) as u8;
+            let n = self.sigma * (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+            for v in px {
+                *v = (f64::from(*v) + n).round().clamp(0.0, 255.0) as u8;
+            }
         }
     }
 }

@@ -9,16 +9,19 @@ use crate::model::TAG_CELLS;
 
 /// How many tags the `tag36h11` family has (ids 0 to this − 1).
 pub fn family_size() -> u32 {
-    with_family(|fam| fam.ncodes)
+    // SAFETY: `fam` is live for the closure (`with_family`).
+    with_family(|fam| unsafe { (*fam).ncodes })
 }
 
 /// Runs `f` on a freshly created `tag36h11` family, destroyed afterwards.
-fn with_family<R>(f: impl FnOnce(&sys::apriltag_family_t) -> R) -> R {
-    // SAFETY: tag36h11_create returns a new, fully initialised family (or aborts); it is
-    // destroyed once below, after its last use.
+fn with_family<R>(f: impl FnOnce(*mut sys::apriltag_family_t) -> R) -> R {
+    // SAFETY: tag36h11_create returns a new, fully initialised family (its allocations are
+    // not checked by the C library: a failed one crashes it); destroyed once below, after its
+    // last use.
     let fam = unsafe { sys::tag36h11_create() };
-    // SAFETY: `fam` is valid until destroyed below.
-    let out = f(unsafe { &*fam });
+    // SAFETY: `fam` is valid until destroyed below; `f` only reads it or passes it to C
+    // functions that read it.
+    let out = f(fam);
     // SAFETY: created above, destroyed once.
     unsafe { sys::tag36h11_destroy(fam) };
     out
@@ -33,11 +36,14 @@ pub fn tag_image(id: u32, cell_px: u32) -> Result<(u32, Vec<u8>), SensingError> 
     }
     let cells = TAG_CELLS as usize;
     let mut grid = vec![0u8; cells * cells];
-    with_family(|fam| {
-        let fam = std::ptr::from_ref(fam).cast_mut();
+    let drawn = with_family(|fam| {
         // SAFETY: `fam` is a live family and `id` below its code count, as
-        // `apriltag_to_image` asserts; it returns a new image it owns, destroyed below.
+        // `apriltag_to_image` asserts; it returns a new image (null if it could not make one),
+        // destroyed below.
         let im = unsafe { sys::apriltag_to_image(fam, id as i32) };
+        if im.is_null() {
+            return false;
+        }
         // SAFETY: a valid image of `height` rows `stride` bytes apart.
         let (w, h, stride, buf) = unsafe {
             let im = &*im;
@@ -56,7 +62,11 @@ pub fn tag_image(id: u32, cell_px: u32) -> Result<(u32, Vec<u8>), SensingError> 
         }
         // SAFETY: the image created above, destroyed once.
         unsafe { sys::image_u8_destroy(im) };
+        true
     });
+    if !drawn {
+        return Err(SensingError::Detector(format!("could not draw tag {id}")));
+    }
     let k = cell_px.max(1) as usize;
     let side = cells * k;
     let pixels = (0..side * side)

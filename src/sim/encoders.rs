@@ -1,21 +1,43 @@
 //! The arm's joints as a real arm's controller sees them: encoder readings (true angles plus
-//! the perturbation's bias), rates and accelerations, and the servos' set-points in the same
-//! encoder terms (the gear applied).
+//! the perturbation's bias, with the encoders' noise and resolution), rates and accelerations,
+//! and the servos' set-points in the same encoder terms (the gear applied): a servo closes its
+//! loop on the reading, so it brings the reading, not the true angle, to its set-point.
 
+use super::encoder_model::EncoderModel;
 use super::simulation::Sim;
 use crate::model::ModelJoints;
 
 impl Sim {
-    /// Measured joint angles (encoder readings, bias included), radians, model order.
+    /// Measured joint angles (encoder readings: bias, noise and resolution included), radians,
+    /// model order.
     pub fn joint_positions(&self) -> ModelJoints {
         let qpos = self.data.qpos();
+        let tick = self.physics_tick();
         self.station
             .arm
             .joints()
             .iter()
             .zip(&self.bias)
-            .map(|(j, b)| qpos[j.qpos_adr] + b)
+            .enumerate()
+            .map(|(k, (j, b))| {
+                let biased = qpos[j.qpos_adr] + b;
+                if self.encoder.is_ideal() {
+                    biased
+                } else {
+                    self.encoder.read(biased, tick, k)
+                }
+            })
             .collect()
+    }
+
+    /// Physics steps taken since time 0.
+    fn physics_tick(&self) -> u64 {
+        (self.data.time() / self.timestep()).round().max(0.0) as u64
+    }
+
+    /// Sets the encoders' noise and resolution (ideal by default).
+    pub fn set_encoder_model(&mut self, encoder: EncoderModel) {
+        self.encoder = encoder;
     }
 
     /// Measured joint rates, rad/s, model order.
@@ -59,17 +81,29 @@ impl Sim {
             .arm
             .joints()
             .iter()
-            .zip(&self.bias)
-            .map(|(j, b)| ctrl[j.servo.actuator] / j.servo.gear + b)
+            .zip(self.bias.iter().zip(&self.servo_offset))
+            .map(|(j, (b, o))| ctrl[j.servo.actuator] / j.servo.gear + b + o)
             .collect()
     }
 
     /// Sets the servos' set-points, in encoder terms, radians (model order): the servo brings
-    /// the encoder reading (not the true angle) to `q`.
+    /// the encoder reading (not the true angle) to `q`, reading the encoders now.
     pub fn set_command(&mut self, q: &ModelJoints) {
+        if !self.encoder.is_ideal() {
+            let true_q: Vec<f64> = {
+                let qpos = self.data.qpos();
+                let joints = self.station.arm.joints();
+                joints.iter().map(|j| qpos[j.qpos_adr]).collect()
+            };
+            let read = self.joint_positions();
+            for (k, o) in self.servo_offset.iter_mut().enumerate() {
+                *o = read[k] - true_q[k] - self.bias[k];
+            }
+        }
         let ctrl = self.data.ctrl_mut();
-        for ((j, v), b) in self.station.arm.joints().iter().zip(q).zip(&self.bias) {
-            ctrl[j.servo.actuator] = (v - b) * j.servo.gear;
+        let joints = self.station.arm.joints().iter().zip(q);
+        for ((j, v), (b, o)) in joints.zip(self.bias.iter().zip(&self.servo_offset)) {
+            ctrl[j.servo.actuator] = (v - b - o) * j.servo.gear;
         }
     }
 

@@ -6,6 +6,7 @@
 //! `mj_step` calls and replays), planning.
 
 mod clearance;
+mod encoder_model;
 mod encoders;
 mod error;
 mod home_clearance;
@@ -18,6 +19,7 @@ mod probe;
 mod simulation;
 
 pub use clearance::Clearance;
+pub use encoder_model::EncoderModel;
 pub use error::SimError;
 pub use latch::{LatchLoads, HOLD_ANGLE, HOLD_POSITION};
 pub use motion::{ArmPose, MotionBound};

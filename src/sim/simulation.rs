@@ -13,6 +13,7 @@ use mujoco_rs::prelude::*;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use super::clearance::{Clearance, GeomPairs};
+use super::encoder_model::EncoderModel;
 use super::perturb::{rotate_quat, Perturbation};
 use super::placement::{iso_from, place, place_on};
 use super::probe::Probe;
@@ -44,6 +45,11 @@ pub struct Sim {
     nominal_sockets: Vec<Isometry3<f64>>,
     /// Encoder bias: measured = true + bias, rad, model order.
     pub(super) bias: Vec<f64>,
+    /// The encoders' noise and resolution.
+    pub(super) encoder: EncoderModel,
+    /// Per joint, what the servo's last update read beyond the biased true angle (the noise and
+    /// the rounding to a count; 0 with ideal encoders), rad, model order.
+    pub(super) servo_offset: Vec<f64>,
     /// MuJoCo's warning counters after the last step.
     warnings: [i32; WARNING_NAMES.len()],
     /// Largest distance from a joint axis to a point of the arm's geoms, m.
@@ -78,6 +84,7 @@ impl Sim {
         let probe = Probe::new(model.clone());
         let data = MjData::new(Box::new(model));
         let bias = vec![0.0; station.arm.dof()];
+        let servo_offset = bias.clone();
         let mut sim = Sim {
             data,
             station,
@@ -86,6 +93,8 @@ impl Sim {
             probe,
             nominal_sockets: Vec::new(),
             bias,
+            encoder: EncoderModel::default(),
+            servo_offset,
             warnings: [0; WARNING_NAMES.len()],
             arm_extent,
             physics: Duration::ZERO,
@@ -261,6 +270,25 @@ impl Sim {
             model.actuator_biasprm_mut()[*a][1] = -kp;
         }
         self.data.forward();
+    }
+
+    /// Limits each arm servo's torque on its joint to ±`nm` N·m (MuJoCo's `forcerange`, the
+    /// gear applied), whatever the model says. Changes the simulated servos only.
+    pub fn limit_servo_torques(&mut self, nm: f64) {
+        let servos: Vec<(usize, f64)> = self
+            .station
+            .arm
+            .joints()
+            .iter()
+            .map(|j| (j.servo.actuator, j.servo.gear.abs().max(1e-12)))
+            .collect();
+        // SAFETY: the force limit flag and range of position actuators are plain numbers:
+        // writing them changes no sizes or indices; the next step reads them.
+        let model = unsafe { self.data.model_mut() };
+        for (a, gear) in servos {
+            model.actuator_forcelimited_mut()[a] = true;
+            model.actuator_forcerange_mut()[a] = [-nm / gear, nm / gear];
+        }
     }
 
     /// Simulated time, s.

@@ -137,13 +137,23 @@ fn provenance(s: &Summary) -> Markup {
     } else {
         format!("{} ({} shards)", p.shard_text(), p.shard.count)
     };
-    let bounds = format!(
+    let mut bounds = format!(
         "sockets ±{} mm, ±{} deg · encoder bias ±{} deg · servo gain ±{} %",
         plain(b.socket_mm),
         plain(b.socket_deg),
         plain(b.joint_deg),
         plain(b.gain * 100.0)
     );
+    if b.camera_mm != 0.0 || b.camera_deg != 0.0 {
+        bounds.push_str(&format!(
+            " · foot cameras ±{} mm, ±{} deg",
+            plain(b.camera_mm),
+            plain(b.camera_deg)
+        ));
+    }
+    if b.pixel_noise != 0.0 {
+        bounds.push_str(&format!(" · pixel noise σ {}", plain(b.pixel_noise)));
+    }
     let code = |s: &str| html! { code { (s) } };
     let items = [
         ("Program", html! { (p.program) }),

@@ -147,6 +147,21 @@ impl Provenance {
                 b.joint_deg,
             ),
             ("bounds.gain", RangeKey::PerturbGainError, b.gain),
+            (
+                "bounds.camera_mm",
+                RangeKey::PerturbCameraPositionMm,
+                b.camera_mm,
+            ),
+            (
+                "bounds.camera_deg",
+                RangeKey::PerturbCameraAngleDeg,
+                b.camera_deg,
+            ),
+            (
+                "bounds.pixel_noise",
+                RangeKey::PerturbPixelNoise,
+                b.pixel_noise,
+            ),
         ];
         for (field, key, value) in numbers {
             bounds::check(key, value).map_err(|e| (field.to_string(), e.to_string()))?;
@@ -241,7 +256,7 @@ pub(crate) mod tests {
     #[test]
     fn every_number_out_of_its_range_is_named() {
         assert_eq!(sample().check_ranges(), Ok(()));
-        let cases: [(&str, Edit); 11] = [
+        let cases: [(&str, Edit); 14] = [
             ("runs", |p| p.runs = u64::MAX),
             ("runs", |p| p.runs = 0),
             ("shard", |p| p.shard = Shard { index: 0, count: 0 }),
@@ -258,6 +273,9 @@ pub(crate) mod tests {
             ("clearance_mm", |p| p.clearance_mm = -1.0),
             ("bounds.socket_mm", |p| p.bounds.socket_mm = 1e9),
             ("bounds.gain", |p| p.bounds.gain = 1.0),
+            ("bounds.camera_mm", |p| p.bounds.camera_mm = -7.0),
+            ("bounds.camera_deg", |p| p.bounds.camera_deg = 90.0),
+            ("bounds.pixel_noise", |p| p.bounds.pixel_noise = 1e9),
         ];
         for (field, edit) in cases {
             let mut p = sample();

@@ -51,12 +51,13 @@ pub struct RunRecord {
     pub max_last_look_error_deg: Option<f64>,
 }
 
-/// The found look a step's landing followed: its last before a capture check.
+/// The found look a step's last landing followed: its last approach's last look before the
+/// capture check.
 fn last_look(step: &crate::output::StepReport) -> Option<&crate::output::SightingReport> {
     step.sightings
         .iter()
         .rev()
-        .filter(|s| s.purpose != "capture")
+        .filter(|s| s.attempt == step.capture_attempts && s.purpose != "capture")
         .find(|s| s.found)
 }
 

@@ -20,6 +20,8 @@ fn camera_walk() -> WalkConfig {
 #[test]
 fn the_default_walk_docks_by_camera_and_each_landing_follows_the_cameras_last_estimate() {
     let report = stationarm::exec::run_walk(&camera_walk()).unwrap();
+    assert_eq!(report.sensing, "camera");
+    assert!(report.notes.is_empty(), "{:?}", report.notes);
     assert_eq!(report.steps.len(), 2);
     for step in &report.steps {
         assert!(step.latched, "step {}", step.index);
@@ -36,7 +38,7 @@ fn the_default_walk_docks_by_camera_and_each_landing_follows_the_cameras_last_es
         assert!(estimate_mm > 1e-3, "step {}: {estimate_mm}", step.index);
         let landing = step.landing_position_error_mm;
         assert!(
-            (landing - estimate_mm).abs() < 0.03,
+            (landing - estimate_mm).abs() < 0.005,
             "step {}: landed {landing} mm off, the last estimate was {estimate_mm} mm off",
             step.index
         );
@@ -81,10 +83,19 @@ fn camera_sensing_on_a_model_without_foot_cameras_is_refused_before_anything_mov
     );
     assert!(err.contains("the model's feet have no cameras"), "{err}");
     assert!(!out.exists(), "the refused walk opened its folder");
-    // With ground truth the same model walks.
+    // With ground truth the same model walks, and says how it sensed.
     let mut cfg = WalkConfig::new(dir.path().join("m.xml"));
     cfg.capture.sensing = Sensing::Truth;
-    assert!(stationarm::exec::run_walk(&cfg).is_ok());
+    let report = stationarm::exec::run_walk(&cfg).unwrap();
+    assert_eq!(report.sensing, "truth");
+    assert!(
+        report
+            .notes
+            .iter()
+            .any(|n| n.contains("the model has no foot cameras")),
+        "{:?}",
+        report.notes
+    );
 }
 
 #[test]
@@ -137,7 +148,7 @@ fn a_hidden_tag_fails_the_step_as_lost_after_every_retry_with_the_arm_held() {
         ],
     );
     assert!(
-        err.contains("step 1: foot b could not dock on socket s1: the tag was lost")
+        err.contains("step 1: foot b could not dock on socket s1: its camera lost the socket's tag on the last approach")
             && err.contains("tag 1 of socket `s1` is not in view of `foot_b_camera`"),
         "{err}"
     );
@@ -318,4 +329,73 @@ fn the_telemetry_of_a_camera_walk_carries_the_latest_looks_errors() {
         .success();
     let header = std::fs::read_to_string(truth.join("telemetry.csv")).unwrap();
     assert!(!header.lines().next().unwrap().contains("seen_error"));
+}
+
+#[test]
+fn a_camera_mounted_off_its_drawing_lands_the_foot_off_by_the_cameras_error() {
+    // Only the cameras are off their mounts (up to 1.5 mm, no tilt): the truth would land on
+    // the socket; the camera, taken as drawn, puts the socket where its displacement says, and
+    // the foot lands off by about that.
+    let model = model_path();
+    let (p, moved) = (0..)
+        .map(|seed| stationarm::sim::Perturbation {
+            seed,
+            camera_position: 0.0015,
+            ..Default::default()
+        })
+        .find_map(|p| {
+            let mut sim = Sim::load(&model).unwrap();
+            let drawn: Vec<_> = sim.station().cameras.iter().flatten().cloned().collect();
+            sim.perturb(&p);
+            let moved: Vec<f64> = drawn
+                .iter()
+                .map(|c| {
+                    let now = nalgebra::Vector3::from(sim.model().cam_pos()[c.id]);
+                    (now - c.in_foot.translation.vector).norm() * 1000.0
+                })
+                .collect();
+            moved.iter().all(|&m| m > 0.8).then_some((p, moved))
+        })
+        .unwrap();
+    let mut cfg = camera_walk();
+    cfg.perturb = Some(p);
+    let report = stationarm::exec::run_walk(&cfg).unwrap();
+    for step in &report.steps {
+        let swing = if step.swing_foot == stationarm::model::Foot::A {
+            0
+        } else {
+            1
+        };
+        let landed = step.landing_position_error_mm;
+        assert!(
+            (landed - moved[swing]).abs() < 0.35,
+            "step {}: landed {landed} mm off, its camera is {} mm off",
+            step.index,
+            moved[swing]
+        );
+    }
+}
+
+#[test]
+fn a_tag_that_repeats_its_texture_or_faces_away_is_refused_at_load() {
+    let repeated = refused(|x| {
+        x.replace(
+            "<material name=\"tag_5\" texture=\"tag36h11_5\"",
+            "<material name=\"tag_5\" texture=\"tag36h11_5\" texrepeat=\"2 2\"",
+        )
+    });
+    assert!(
+        repeated.contains("`socket_s5_tag` has a material that repeats its texture"),
+        "{repeated}"
+    );
+    let away = refused(|x| {
+        x.replace(
+            "<geom name=\"socket_s6_tag\" class=\"tag\"",
+            "<geom name=\"socket_s6_tag\" class=\"tag\" euler=\"180 0 0\"",
+        )
+    });
+    assert!(
+        away.contains("`socket_s6_tag` faces 180.0 deg away from the socket's axis"),
+        "{away}"
+    );
 }

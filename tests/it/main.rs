@@ -37,6 +37,7 @@ mod runaway_settings_refused;
 mod runs_keep_what_they_did_not_write;
 mod same_seed_same_telemetry;
 mod scenario_files;
+mod servos_and_sensors_as_on_orbit;
 mod sharded_sweeps_merge_byte_for_byte;
 mod sweeps_land_within_tolerance;
 mod sweeps_resume_merge_and_replay;

@@ -209,12 +209,13 @@ pub struct WalkArgs {
     /// Replay one run of a sweep as a walk: DIR/runs.jsonl:INDEX (the sweep's scenario, with
     /// that run's perturbation), into out/replay_INDEX unless -o says otherwise. The run is what
     /// the sweep ran: the options that would change it (--scenario, --model, --route, --start,
-    /// --goal, --start-foot, --profile, --transfer, --planning-budget) cannot be given with it.
+    /// --goal, --start-foot, --profile, --transfer, --sensing, --planning-budget) cannot be
+    /// given with it.
     #[arg(
         long,
         conflicts_with_all = [
             "scenario", "model", "route", "start", "goal", "start_foot", "profile",
-            "transfer", "planning_budget",
+            "transfer", "sensing", "planning_budget",
         ]
     )]
     pub replay: Option<String>,

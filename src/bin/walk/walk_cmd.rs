@@ -183,6 +183,9 @@ fn print_report(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> Resul
     if !a.is_empty() {
         say!("inverse kinematics: {a} from foot A, {b} from foot B")?;
     }
+    if r.sensing == "camera" {
+        say!("docking sensed by the feet's cameras (report.json: each look's estimate against the truth)")?;
+    }
     let Some(dir) = dir else { return Ok(()) };
     let out = dir.display();
     let there = |rel: &str| dir.join(rel).is_file();

@@ -317,6 +317,7 @@ fn replay_with_options_that_change_the_run_is_refused_not_replayed_on_them() {
         ("--start-foot", "b"),
         ("--profile", "quintic"),
         ("--transfer", "blend"),
+        ("--sensing", "camera"),
         ("--planning-budget", "5"),
     ] {
         let err = fails(&["--replay", &run, flag, value, "--no-render"]);
