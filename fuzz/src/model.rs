@@ -297,6 +297,14 @@ pub fn load(data: &[u8]) -> Option<std::result::Result<(), String>> {
         dh: input.check_dh.then(|| Path::new(DH_TABLE).to_path_buf()),
         ..ArmSpec::default()
     };
+    // Written elsewhere, the model finds its textures (the sockets' tags) where they are.
+    let models = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/");
+    let compiler = b"<compiler ";
+    if let Some(at) = text.windows(compiler.len()).position(|w| w == compiler) {
+        let attr = format!("texturedir=\"{models}\" ");
+        let end = at + compiler.len();
+        text.splice(end..end, attr.bytes());
+    }
     let dir = tempfile::tempdir().expect("a temporary folder");
     let path = dir.path().join("model.xml");
     std::fs::write(&path, &text).expect("the model written");
