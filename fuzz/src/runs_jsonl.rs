@@ -32,6 +32,7 @@ fn provenance() -> Provenance {
             gain: 0.0,
             ..Default::default()
         },
+        sensing: stationarm::config::Sensing::Truth,
         tolerance_mm: 0.5,
         tolerance_deg: 0.2,
         clearance_mm: 5.0,

@@ -126,6 +126,8 @@ ranges! {
     ServoEncoderNoiseDeg = closed("servo.encoder_noise_deg", 0.0, 1.0, "deg");
     ServoEncoderResolutionDeg = closed("servo.encoder_resolution_deg", 0.0, 1.0, "deg");
     CaptureCameraLatencyS = closed("capture.camera_latency_s", 0.0, 1.0, "s");
+    CaptureCameraHz = closed("capture.camera_hz", 0.1, 1000.0, "Hz");
+    ServoDelayS = closed("servo.delay_s", 0.0, 1.0, "s");
     MagnetTorqueNm = open("magnet.torque_nm", 0.0, 1e6, "N·m");
     OutputFps = open("output.fps", 0.0, 1000.0, "frames per simulated second");
     OutputWidth = closed("output.width", 1.0, 8192.0, "px");

@@ -130,6 +130,7 @@ impl Scenario {
         walk.magnet.torque_nm = r.num(RangeKey::MagnetTorqueNm, m.torque_nm)?;
         let s = file.servo.unwrap_or_default();
         walk.servo.control_hz = r.num(RangeKey::ServoControlHz, s.control_hz)?;
+        walk.servo.delay_s = r.num(RangeKey::ServoDelayS, s.delay_s)?;
         walk.servo.torque_limit_nm = r.num(RangeKey::ServoTorqueLimitNm, s.torque_limit_nm)?;
         walk.servo.encoder_noise_rad = r
             .num(RangeKey::ServoEncoderNoiseDeg, s.encoder_noise_deg)?
@@ -332,6 +333,9 @@ fn apply_capture(
     if let Some(v) = r.num(RangeKey::CaptureCameraLatencyS, c.camera_latency_s)? {
         s.camera_latency_s = v;
     }
+    s.camera_hz = r
+        .num(RangeKey::CaptureCameraHz, c.camera_hz)?
+        .or(s.camera_hz);
     Ok(())
 }
 

@@ -164,6 +164,8 @@ section!(
         camera_height: u32,
         /// Foot camera latency, s.
         camera_latency_s: f64,
+        /// Foot camera frame rate, Hz.
+        camera_hz: f64,
     }
 );
 
@@ -194,6 +196,8 @@ section!(
     ServoSection {
         /// Set-point updates per second, Hz.
         control_hz: f64,
+        /// Set-point delay, s.
+        delay_s: f64,
         /// Torque limit, N·m.
         torque_limit_nm: f64,
         /// Encoder noise (standard deviation), deg.
@@ -304,6 +308,7 @@ impl ScenarioFile {
             }),
             servo: some(ServoSection {
                 control_hz: cfg.servo.control_hz,
+                delay_s: cfg.servo.delay_s,
                 torque_limit_nm: cfg.servo.torque_limit_nm,
                 encoder_noise_deg: cfg.servo.encoder_noise_rad.map(f64::to_degrees),
                 encoder_resolution_deg: cfg.servo.encoder_resolution_rad.map(f64::to_degrees),
@@ -360,6 +365,7 @@ impl CaptureSection {
             camera_width: Some(c.camera_size.0),
             camera_height: Some(c.camera_size.1),
             camera_latency_s: Some(c.camera_latency_s),
+            camera_hz: c.camera_hz,
         }
     }
 }

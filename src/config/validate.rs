@@ -114,6 +114,8 @@ pub fn validate(cfg: &WalkConfig) -> Result<(), ConfigError> {
     let s = &cfg.servo;
     for (key, v) in [
         (RangeKey::ServoControlHz, s.control_hz),
+        (RangeKey::ServoDelayS, s.delay_s),
+        (RangeKey::CaptureCameraHz, cfg.capture.camera_hz),
         (RangeKey::ServoTorqueLimitNm, s.torque_limit_nm),
         (
             RangeKey::ServoEncoderNoiseDeg,

@@ -178,6 +178,9 @@ pub struct CaptureSettings {
     /// How old the image a look estimates from is, s: the camera's latency (0: the state at
     /// the end of the look's pause).
     pub camera_latency_s: f64,
+    /// The camera's frame rate, Hz: a look estimates from the last frame taken (`None`: a
+    /// frame at the end of each look's pause).
+    pub camera_hz: Option<f64>,
 }
 
 impl Default for CaptureSettings {
@@ -193,6 +196,7 @@ impl Default for CaptureSettings {
             sensing: Sensing::Truth,
             camera_size: (640, 480),
             camera_latency_s: 0.0,
+            camera_hz: None,
         }
     }
 }
@@ -203,6 +207,8 @@ pub struct ServoSettings {
     /// Rate at which the servos' set-points are updated, Hz (`None`: every physics step);
     /// between updates each servo holds its last set-point.
     pub control_hz: Option<f64>,
+    /// How long a set-point takes to reach the servos, s (`None`: at once).
+    pub delay_s: Option<f64>,
     /// Largest torque each servo puts on its joint, N·m (`None`: the model's `forcerange`).
     pub torque_limit_nm: Option<f64>,
     /// Standard deviation of each encoder reading's noise, rad.

@@ -145,14 +145,15 @@ fn stand_off(approach_m: f64, look: usize, looks: usize) -> f64 {
 
 /// The socket `to` as the swing foot (the other of `base`) sees it, after the pause to look:
 /// its pose relative to the foot's latch site — the truth, or with the feet's cameras what the
-/// camera estimates (recorded in `docking` against the truth, with `purpose`). `None`: the
+/// camera estimates (recorded in `docking` against the truth, with `purpose`, and against
+/// `expected`, where the foot expects the socket from here: the correction). `None`: the
 /// camera lost the tag.
 fn look(
     runner: &mut Runner<'_>,
     base: Foot,
     to: usize,
     docking: &mut Docking,
-    purpose: &str,
+    (purpose, expected): (&str, Isometry3<f64>),
 ) -> Result<Option<Isometry3<f64>>, WalkError> {
     runner.phase = "look";
     runner.hold(runner.cfg().capture.look_s)?;
@@ -171,6 +172,8 @@ fn look(
         error_mm: None,
         error_deg: None,
         reprojection_px: None,
+        correction_mm: None,
+        correction_deg: None,
     };
     let seen = match eyes.look(&seen_qpos, swing, to) {
         Ok(seen) => seen,
@@ -186,6 +189,8 @@ fn look(
     report.found = true;
     (report.error_mm, report.error_deg) = (Some(mm), Some(deg));
     report.reprojection_px = Some(seen.tag.reprojection_px);
+    let (c_mm, c_deg) = landing_error(&seen.socket_in_foot, &expected);
+    (report.correction_mm, report.correction_deg) = (Some(c_mm), Some(c_deg));
     runner.sighting = Some([mm, deg, seen.tag.reprojection_px]);
     docking.sightings.push(report);
     Ok(Some(seen.socket_in_foot))
@@ -210,8 +215,8 @@ fn approach(
     let (capture, step) = (&cfg.capture, &cfg.step);
     // The socket as the foot sees it, against where it should be from here (a tag the camera
     // lost is out of range: the approach is not corrected).
-    let seen = look(runner, base, to, docking, "approach")?;
     let expected = Isometry3::translation(0.0, 0.0, -step.approach_m);
+    let seen = look(runner, base, to, docking, ("approach", expected))?;
     let off = seen.map(|seen| {
         let mm = landing_error(&seen, &expected).0;
         (
@@ -275,7 +280,10 @@ fn close(
     } = *setup;
     let looks = cfg.capture.looks;
     for k in 1..looks {
-        let Some(seen) = look(runner, base, to, docking, "closing")? else {
+        // The foot stopped where the look before put the socket this far below it.
+        let expected =
+            Isometry3::translation(0.0, 0.0, -stand_off(cfg.step.approach_m, k - 1, looks));
+        let Some(seen) = look(runner, base, to, docking, ("closing", expected))? else {
             return Ok(());
         };
         let q_now = runner.sim.joint_positions().into_chain(base);
@@ -310,7 +318,8 @@ fn capture_check(
         orientation_error_deg(cfg.arm.task, &foot, &socket),
     );
     let judged = if runner.eyes.is_some() {
-        let Some(seen) = look(runner, base, to, docking, "capture")? else {
+        let on = ("capture", Isometry3::identity());
+        let Some(seen) = look(runner, base, to, docking, on)? else {
             return Ok((pos_mm, ang_deg, false));
         };
         let on = Isometry3::identity();
@@ -637,5 +646,46 @@ mod tests {
             mm < 1e-9 && (deg - 1.2f64.to_degrees()).abs() < 1e-9,
             "{mm} {deg}"
         );
+    }
+
+    #[test]
+    fn a_look_sees_the_last_camera_frame_its_latency_ago() {
+        // Frames at 10 Hz, 30 ms late: at t = 0.423 s a look sees the state of t = 0.37 s.
+        let mut cfg = shipped_config();
+        cfg.capture.sensing = crate::config::Sensing::Camera;
+        (cfg.capture.camera_hz, cfg.capture.camera_latency_s) = (Some(10.0), 0.03);
+        let state_at = |t: f64, cfg: &crate::config::WalkConfig| {
+            let (sim, _) = at_home();
+            let mut quiet = |_: &crate::exec::ProgressEvent| {};
+            let status = Progress {
+                sim_time: 0.0,
+                total_time: 0.0,
+                frames: 0,
+                step: 1,
+                steps: 1,
+            };
+            let mut runner = Runner::new(sim, cfg, None, None, &mut quiet, status);
+            runner.eyes = Some(
+                crate::sensing::FootView::new(runner.sim.model(), runner.sim.station(), 32, 24)
+                    .unwrap(),
+            );
+            let home = runner.sim.joint_positions().into_chain(Foot::A);
+            let mut goal = home.to_vec();
+            goal[0] += 0.5;
+            let limits = joint_limits(&cfg.step, home.len());
+            let mv = PointToPoint::new(&home, &goal, &limits, Profile::Trapezoid).unwrap();
+            let n = (t / runner.sim.timestep()).round() as usize;
+            for k in 1..=n {
+                let q = ChainJoints::new(mv.position(k as f64 * runner.sim.timestep()));
+                runner
+                    .advance(&q.into_model(Foot::A), crate::exec::runner::Command::Hold)
+                    .unwrap();
+            }
+            (runner.sim.qpos().to_vec(), runner.seen_qpos())
+        };
+        let (now, seen) = state_at(0.423, &cfg);
+        let (then, _) = state_at(0.37, &cfg);
+        assert_ne!(now, then, "the arm moved");
+        assert_eq!(seen, then);
     }
 }

@@ -72,8 +72,11 @@ pub struct Runner<'a> {
     report: Every,
     /// The servos' control updates, with `servo.control_hz`.
     control: Option<Every>,
-    /// The simulation's recent states (time, `qpos`), kept for the camera's latency.
+    /// The simulation's recent states (time, `qpos`), kept for the camera's latency and frame
+    /// rate.
     past: std::collections::VecDeque<(f64, Vec<f64>)>,
+    /// Set-points on their way to the servos, with `servo.delay_s`: (when they arrive, angles).
+    in_flight: std::collections::VecDeque<(f64, ModelJoints)>,
     progress: &'a mut dyn FnMut(&ProgressEvent),
     /// Progress so far.
     pub status: Progress,
@@ -110,6 +113,7 @@ impl<'a> Runner<'a> {
             report: Every::new(REPORT_HZ),
             control: cfg.servo.control_hz.map(Every::new),
             past: Default::default(),
+            in_flight: Default::default(),
             progress,
             status,
             watch: StepWatch::default(),
@@ -178,12 +182,34 @@ impl<'a> Runner<'a> {
     /// One physics step with set-point `q_model` (model order), handed to the servos when
     /// their control update is due (every step without `servo.control_hz`).
     pub fn advance(&mut self, q_model: &ModelJoints, cmd: Command<'_>) -> Result<(), WalkError> {
+        let t = self.sim.time();
         let due = match &mut self.control {
-            Some(every) => every.due(self.sim.time()),
+            Some(every) => every.due(t),
             None => true,
         };
-        if due {
-            self.sim.set_command(q_model);
+        match self.cfg.servo.delay_s {
+            None => {
+                if due {
+                    self.sim.set_command(q_model);
+                }
+            }
+            Some(delay) => {
+                if due {
+                    self.in_flight.push_back((t + delay, q_model.clone()));
+                }
+                // The latest set-point that has reached the servos by now.
+                let mut arrived = None;
+                while self
+                    .in_flight
+                    .front()
+                    .is_some_and(|(at, _)| *at <= t + 1e-9)
+                {
+                    arrived = self.in_flight.pop_front().map(|(_, q)| q);
+                }
+                if let Some(q) = arrived {
+                    self.sim.set_command(&q);
+                }
+            }
         }
         let index = self.status.step;
         self.sim
@@ -205,28 +231,45 @@ impl<'a> Runner<'a> {
         self.record(cmd)
     }
 
-    /// Keeps the state just reached while the camera's latency may ask for it.
+    /// The oldest a look's image can be, s: the camera's latency and, with a frame rate, one
+    /// frame period (0: every look sees the current state).
+    fn longest_image_age(&self) -> f64 {
+        let c = &self.cfg.capture;
+        c.camera_latency_s + c.camera_hz.map_or(0.0, |hz| 1.0 / hz)
+    }
+
+    /// Keeps the state just reached while a look's image may be that old.
     fn remember_state(&mut self) {
-        let latency = self.cfg.capture.camera_latency_s;
-        if latency <= 0.0 || self.eyes.is_none() {
+        let age = self.longest_image_age();
+        if age <= 0.0 || self.eyes.is_none() {
             return;
         }
         let t = self.sim.time();
         self.past.push_back((t, self.sim.qpos().to_vec()));
-        // Keep the newest state at least `latency` old, drop the older ones.
-        while self.past.len() > 1 && self.past[1].0 <= t - latency + 1e-9 {
+        // Keep the newest state at least `age` old, drop the older ones.
+        while self.past.len() > 1 && self.past[1].0 <= t - age + 1e-9 {
             self.past.pop_front();
         }
     }
 
-    /// The `qpos` a camera with `capture.camera_latency_s` sees now: the state that latency
-    /// ago (the oldest kept when the walk is younger than that), else the current one.
+    /// The `qpos` the feet's cameras show now: the state when their last frame was taken
+    /// (`capture.camera_hz`: frames at whole periods of simulated time) and
+    /// `capture.camera_latency_s` before that — the newest state kept that old (the oldest kept
+    /// when the walk is younger than that); the current state without either.
     pub fn seen_qpos(&self) -> Vec<f64> {
-        let latency = self.cfg.capture.camera_latency_s;
-        match self.past.front() {
-            Some((_, q)) if latency > 0.0 => q.clone(),
-            _ => self.sim.qpos().to_vec(),
+        let c = &self.cfg.capture;
+        let t = self.sim.time();
+        let frame = c.camera_hz.map_or(t, |hz| (t * hz + 1e-9).floor() / hz);
+        let at = frame - c.camera_latency_s;
+        if self.longest_image_age() <= 0.0 || at >= t - 1e-12 {
+            return self.sim.qpos().to_vec();
         }
+        self.past
+            .iter()
+            .rev()
+            .find(|(ts, _)| *ts <= at + 1e-9)
+            .or(self.past.front())
+            .map_or_else(|| self.sim.qpos().to_vec(), |(_, q)| q.clone())
     }
 
     /// Holds the current command for `seconds`.

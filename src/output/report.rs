@@ -126,6 +126,13 @@ pub struct SightingReport {
     pub error_deg: Option<f64>,
     /// RMS reprojection error of the tag's corners under the estimate, px.
     pub reprojection_px: Option<f64>,
+    /// How far the estimated socket is from where the foot expected it at this look — the
+    /// correction the look makes (at the capture check: the landing as the camera sees it), mm.
+    #[serde(default)]
+    pub correction_mm: Option<f64>,
+    /// The same, as an angle, deg.
+    #[serde(default)]
+    pub correction_deg: Option<f64>,
 }
 
 /// What stopped a walk.

@@ -167,6 +167,7 @@ fn provenance(s: &Summary) -> Markup {
         ),
         ("Shard", html! { (shard) }),
         ("Perturbation bounds", html! { (bounds) }),
+        ("Docking sensed by", html! { (p.sensing.as_str()) }),
         ("Success judged at", judged),
         (
             "Completed",

@@ -12,6 +12,7 @@ use super::content::first_change;
 use super::error::SweepError;
 use super::Shard;
 use crate::config::bounds::{self, RangeKey};
+use crate::config::Sensing;
 use crate::input_file::ContentFile;
 use crate::input_file::{read_text_bounded, Links, SWEEP_JSON_LIMIT};
 use crate::output::file_names::SWEEP_JSON;
@@ -71,6 +72,13 @@ pub struct Provenance {
     pub clearance_mm: f64,
     /// This shard.
     pub shard: Shard,
+    /// What the docking feet sense the sockets by (the scenario's `[capture] sensing`).
+    #[serde(default, skip_serializing_if = "is_truth")]
+    pub sensing: Sensing,
+}
+
+fn is_truth(s: &Sensing) -> bool {
+    *s == Sensing::Truth
 }
 
 impl Provenance {
@@ -212,6 +220,7 @@ pub(crate) mod tests {
                 gain: 0.0,
                 ..Default::default()
             },
+            sensing: Sensing::Truth,
             tolerance_mm: 0.5,
             tolerance_deg: 0.2,
             clearance_mm: 5.0,

@@ -96,6 +96,7 @@ impl SweepConfig {
             tolerance_deg: self.tolerance_deg,
             clearance_mm: self.walk.safety.clearance_m * 1000.0,
             shard: self.shard,
+            sensing: self.walk.capture.sensing,
         })
     }
 

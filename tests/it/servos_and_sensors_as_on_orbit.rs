@@ -162,3 +162,58 @@ fn a_camera_that_sees_the_past_steers_the_foot_by_where_it_was() {
     );
     assert!(err.contains("step 1"), "{err}");
 }
+
+#[test]
+fn a_delayed_set_point_reaches_the_servo_that_much_later() {
+    // The same walk with and without a 50 ms delay: the set-point a servo holds at t is the
+    // one the undelayed walk held at t − 50 ms (read at 1 kHz, over the first transfer, which
+    // both plan from the same start).
+    let plain = tempfile::tempdir().unwrap();
+    let late = tempfile::tempdir().unwrap();
+    let every_step = "[output]\ntelemetry_hz = 1000.0\n";
+    let (header, a) = walk_with(plain.path(), every_step);
+    let (_, b) = walk_with(
+        late.path(),
+        &format!("[servo]\ndelay_s = 0.05\n{every_step}"),
+    );
+    let (cmd, phase) = (
+        column(&header, "q_cmd_shoulder_pitch"),
+        column(&header, "phase"),
+    );
+    // The first transfer: both walks plan it from the same start.
+    let first: Vec<usize> = (1..a.len())
+        .take_while(|&i| a[i][phase] != "look")
+        .filter(|&i| a[i][phase] == "transfer")
+        .collect();
+    assert!(first.len() > 1000, "{}", first.len());
+    let moving = first
+        .iter()
+        .filter(|&&i| a[i][cmd] != a[i - 1][cmd])
+        .count();
+    assert!(moving > 500, "the set-point moves: {moving}");
+    for &i in &first[..first.len() - 50] {
+        assert_eq!(b[i + 50][cmd], a[i][cmd], "row {i}");
+    }
+}
+
+#[test]
+fn a_camera_frame_rate_slower_than_the_looks_still_docks_on_older_frames() {
+    let dir = tempfile::tempdir().unwrap();
+    walk_with(
+        dir.path(),
+        "[capture]\nsensing = \"camera\"\ncamera_hz = 2.0\n",
+    );
+    let report: stationarm::output::WalkReport =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("out/report.json")).unwrap())
+            .unwrap();
+    assert!(report.steps.iter().all(|s| s.latched));
+    let now = tempfile::tempdir().unwrap();
+    walk_with(now.path(), "[capture]\nsensing = \"camera\"\n");
+    let current: stationarm::output::WalkReport =
+        serde_json::from_str(&std::fs::read_to_string(now.path().join("out/report.json")).unwrap())
+            .unwrap();
+    assert_ne!(
+        report.steps[0].sightings, current.steps[0].sightings,
+        "2 frames a second: some look saw an older frame"
+    );
+}
