@@ -39,6 +39,7 @@ pub use foot_camera::{foot_camera_name, FootCamera, MAX_CAMERA_TILT_DEG};
 pub use joint_order::{ChainJoints, ModelJoints};
 pub(crate) use kinematic_path::element_name;
 pub use kinematic_path::{derive_path, KinematicPath};
+pub use local_pose::body_local_pose;
 pub use mirror::symmetry_signs;
 pub use model_files::{model_files, Referenced};
 pub use mujoco_log::install_log_handler;

@@ -2,15 +2,20 @@
 //! Planned configurations are placed in it kinematically to measure their clearance, and a
 //! planned motion is simulated on it to predict the latch load before the arm moves. The
 //! simulation proper is untouched.
+//!
+//! A clearance is measured with the base foot's own socket where the base foot is: a foot
+//! latched on a socket stands on it, so when the base pose (measured, after a landing on a
+//! socket that is not where it is drawn) is off the socket's drawing, the probe draws that
+//! socket under the foot for the measurement, and the rest of the station as drawn.
 
 use mujoco_rs::prelude::*;
 use nalgebra::Isometry3;
 
 use super::clearance::Clearance;
 use super::latch::{weld_in_place, weld_load};
-use super::placement::place_on;
+use super::placement::{iso_from, place_on};
 use super::{Sim, SimError};
-use crate::model::{Foot, ModelJoints};
+use crate::model::{body_local_pose, Foot, ModelJoints};
 
 /// A data for kinematic probes and load predictions, on the model as drawn.
 pub struct Probe {
@@ -25,6 +30,19 @@ impl Probe {
     }
 }
 
+/// How far from its drawn latch site a base pose may be and still stand on that socket, m.
+const SEAT_RANGE_M: f64 = 0.05;
+
+/// Sets a static body's position and MuJoCo quaternion in `data`'s model (the next kinematics
+/// places it there).
+fn set_body_pose(data: &mut MjData<Box<MjModel>>, body: usize, pos: [f64; 3], quat: [f64; 4]) {
+    // SAFETY: a body's position and orientation are plain numbers: writing them changes no
+    // sizes or indices, and the next kinematics recomputes everything derived from them.
+    let model = unsafe { data.model_mut() };
+    model.body_pos_mut()[body] = pos;
+    model.body_quat_mut()[body] = quat;
+}
+
 impl Sim {
     /// Clearance of a configuration that is only planned: `base` latched at `base_pose`
     /// (world), joints at `q` (model order, true angles). Distances beyond `reach` (m) read as
@@ -36,9 +54,51 @@ impl Sim {
         q: &ModelJoints,
         reach: f64,
     ) -> Clearance {
+        let seated = self.seat_base_socket(base_pose);
         let (probe, station, pairs) = self.probe_parts();
         place_on(&mut probe.data, &station.arm, base, base_pose, q);
-        pairs.measure(&mut probe.data, station.arm.foot(base).body, reach)
+        let c = pairs.measure(&mut probe.data, station.arm.foot(base).body, reach);
+        if let Some((body, pos, quat)) = seated {
+            set_body_pose(&mut self.probe.data, body, pos, quat);
+        }
+        c
+    }
+
+    /// Draws the socket a base foot at `base_pose` stands on under it in the probe — the
+    /// socket whose drawn latch site is nearest, within [`SEAT_RANGE_M`] — when its drawing is
+    /// off that pose at all; returns the socket body and its drawn position and quaternion, to
+    /// put back.
+    fn seat_base_socket(
+        &mut self,
+        base_pose: &Isometry3<f64>,
+    ) -> Option<(usize, [f64; 3], [f64; 4])> {
+        let (s, gap) = (0..self.station.sockets.len())
+            .map(|s| {
+                let d =
+                    self.nominal_socket_pose(s).translation.vector - base_pose.translation.vector;
+                (s, d.norm())
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let drawn = self.nominal_socket_pose(s);
+        let turn = (drawn.rotation.inverse() * base_pose.rotation).angle();
+        if gap > SEAT_RANGE_M || (gap <= 1e-9 && turn <= 1e-9) {
+            return None;
+        }
+        let socket = &self.station.sockets[s];
+        let data = &mut self.probe.data;
+        // The parent's pose as drawn (a data never placed yet has none).
+        data.kinematics();
+        let model = data.model();
+        let (body, site) = (socket.body, socket.site);
+        let latch_in_body = body_local_pose(&model.site_pos()[site], &model.site_quat()[site]);
+        let parent = model.body_parentid()[body] as usize;
+        let parent_pose = iso_from(&data.xpos()[parent], &data.xmat()[parent]);
+        let local = parent_pose.inverse() * base_pose * latch_in_body.inverse();
+        let drawn = (model.body_pos()[body], model.body_quat()[body]);
+        let q = local.rotation;
+        let t = local.translation.vector;
+        set_body_pose(data, body, [t.x, t.y, t.z], [q.w, q.i, q.j, q.k]);
+        Some((body, drawn.0, drawn.1))
     }
 
     /// The smallest distance from `foot`'s own geoms to the station, with its pair, when its

@@ -161,3 +161,33 @@ fn each_look_of_the_closed_approach_leaves_a_tenth_of_the_landing_error() {
         "three looks: {three} mm, one: {one} mm"
     );
 }
+
+#[test]
+fn a_base_socket_off_its_drawing_is_measured_where_the_base_foot_stands() {
+    // Seed 1281890470531174 of the sweep's harsher bounds tilts s1 by nearly 3 deg: foot B lands
+    // on it, and step 2's lift-off passes the wrist housing by s1 as s1 really is — 8 mm and
+    // more — but within 1.6 mm of s1 as drawn, where the planner once measured it and refused.
+    let mut cfg = WalkConfig::new(support::model_path());
+    cfg.output.dir = None;
+    cfg.output.frames = None;
+    cfg.perturb = Some(stationarm::sim::Perturbation {
+        seed: 1281890470531174,
+        socket_position: 0.005,
+        socket_angle: 3f64.to_radians(),
+        joint_offset: 0.3f64.to_radians(),
+        gain_error: 0.15,
+        ..Default::default()
+    });
+    let report = run_walk(&cfg).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(report.steps.len(), 2);
+    for s in &report.steps {
+        assert!(s.latched, "step {}", s.index);
+        assert!(
+            s.min_clearance_mm >= 5.0,
+            "step {}: {} mm",
+            s.index,
+            s.min_clearance_mm
+        );
+        assert_eq!(s.unexpected_contacts, 0);
+    }
+}
