@@ -54,6 +54,13 @@ pub enum WalkError {
     /// The run would write more than its limits allow.
     #[error(transparent)]
     TooMuchOutput(#[from] TooMuchOutput),
+    /// The arm touches the station at home on its start socket, before anything moves: the
+    /// station as perturbed starts in collision.
+    #[error("the arm touches the station before anything moves ({between}): the station as perturbed starts in collision")]
+    StartsInCollision {
+        /// The two geoms.
+        between: String,
+    },
     /// Servo set-points updated faster than the physics steps.
     #[error("servo.control_hz = {hz} is above the physics rate ({physics_hz:.0} Hz, 1 / the model's timestep)")]
     ControlRate {
@@ -191,6 +198,7 @@ impl WalkError {
         match self {
             WalkError::NotCaptured { .. } => "not_captured",
             WalkError::TagLost { .. } => "tag_lost",
+            WalkError::StartsInCollision { .. } => "starts_in_collision",
             WalkError::Sensing(SensingError::Render(_)) => "render",
             WalkError::Contact { .. } => "contact",
             WalkError::Stopped { .. } | WalkError::Sim(_) => "simulation",

@@ -201,6 +201,7 @@ fn prepare(cfg: &WalkConfig) -> Result<(Sim, Stance), WalkError> {
     apply_servo_settings(cfg, &mut sim)?;
     let start_socket = sim.socket_index(&cfg.start)?;
     sim.reset_home(cfg.start_foot, start_socket)?;
+    check_start_clear(&sim)?;
     let start = Stance {
         base: cfg.start_foot,
         base_socket: start_socket,
@@ -208,6 +209,22 @@ fn prepare(cfg: &WalkConfig) -> Result<(Sim, Stance), WalkError> {
         q: sim.joint_positions(),
     };
     Ok((sim, start))
+}
+
+/// Refuses a start in contact with the station: on a perturbed station the arm at home on its
+/// start socket can already touch it (a socket moved into the hull under the base foot) before
+/// anything moves — not a failure of the walk.
+fn check_start_clear(sim: &Sim) -> Result<(), WalkError> {
+    let mut touching = None;
+    sim.for_each_unexpected_contact(|a, b| {
+        touching.get_or_insert((a, b));
+    });
+    match touching {
+        None => Ok(()),
+        Some((a, b)) => Err(WalkError::StartsInCollision {
+            between: format!("{} and {}", sim.geom_name(a), sim.geom_name(b)),
+        }),
+    }
 }
 
 /// The servos and encoders as `[servo]` asks: the encoders' noise (drawn from the

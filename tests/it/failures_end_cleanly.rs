@@ -96,3 +96,35 @@ fn a_mujoco_warning_is_reported_through_our_error_and_leaves_no_log_file() {
         "MuJoCo wrote its log file into the user's folder"
     );
 }
+
+#[test]
+fn a_station_perturbed_into_the_arm_is_told_apart_from_a_walk_that_touched_it() {
+    // Seed 6 moves s0 by up to 15 mm into the hull under foot A at home: the walk is refused
+    // before anything moves, with its own kind (a sweep lists it apart from contacts during a
+    // walk) and exit 4.
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = support::scenario_with(
+        dir.path(),
+        "[perturb]\nseed = 6\nsocket_position_mm = 15.0\n",
+    );
+    let err = fails_with_in(
+        4,
+        None,
+        &[
+            "--scenario",
+            scenario.to_str().unwrap(),
+            "--no-render",
+            "-o",
+            dir.path().join("o").to_str().unwrap(),
+        ],
+    );
+    assert!(
+        err.contains(
+            "the arm touches the station before anything moves (foot_a_plate and hull_large)"
+        ),
+        "{err}"
+    );
+    let cfg = stationarm::config::Scenario::load(&scenario).unwrap().walk;
+    let e = stationarm::exec::run_walk(&cfg).unwrap_err();
+    assert_eq!(e.kind(), "starts_in_collision");
+}

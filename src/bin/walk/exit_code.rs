@@ -54,7 +54,9 @@ fn of_walk(e: &WalkError) -> u8 {
             DOCKING
         }
         WalkError::Sensing(stationarm::sensing::SensingError::Render(r)) => of_render(r),
-        WalkError::Stopped { .. } | WalkError::BaseNotLatched { .. } => STOPPED,
+        WalkError::Stopped { .. }
+        | WalkError::BaseNotLatched { .. }
+        | WalkError::StartsInCollision { .. } => STOPPED,
         WalkError::Sim(SimError::Model(_)) => INPUT,
         WalkError::Sim(_) => STOPPED,
         WalkError::Render(r) => of_render(r),
