@@ -56,7 +56,7 @@ pub enum WalkError {
     TooMuchOutput(#[from] TooMuchOutput),
     /// The arm touches the station at home on its start socket, before anything moves: the
     /// station as perturbed starts in collision.
-    #[error("the arm touches the station before anything moves ({between}): the station as perturbed starts in collision")]
+    #[error("the arm touches the station before anything moves ({between}): the walk starts in collision (a socket perturbed into the hull under the base foot, or a contact the model does not exclude)")]
     StartsInCollision {
         /// The two geoms.
         between: String,

@@ -9,13 +9,13 @@
 //! socket under the foot for the measurement, and the rest of the station as drawn.
 
 use mujoco_rs::prelude::*;
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use super::clearance::Clearance;
 use super::latch::{weld_in_place, weld_load};
 use super::placement::{iso_from, place_on};
 use super::{Sim, SimError};
-use crate::model::{body_local_pose, Foot, ModelJoints};
+use crate::model::{body_local_pose, ArmTask, Foot, ModelJoints};
 
 /// A data for kinematic probes and load predictions, on the model as drawn.
 pub struct Probe {
@@ -65,9 +65,9 @@ impl Sim {
     }
 
     /// Draws the socket a base foot at `base_pose` stands on under it in the probe — the
-    /// socket whose drawn latch site is nearest, within [`SEAT_RANGE_M`] — when its drawing is
-    /// off that pose at all; returns the socket body and its drawn position and quaternion, to
-    /// put back.
+    /// socket whose drawn latch site is nearest, within [`SEAT_RANGE_M`], as far as the arm's
+    /// task pins it to the foot — when its drawing is off that at all; returns the socket body
+    /// and its drawn position and quaternion, to put back.
     fn seat_base_socket(
         &mut self,
         base_pose: &Isometry3<f64>,
@@ -80,10 +80,26 @@ impl Sim {
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))?;
         let drawn = self.nominal_socket_pose(s);
-        let turn = (drawn.rotation.inverse() * base_pose.rotation).angle();
+        // The socket under the foot as far as the arm's task pins it: a `pose` foot lands with
+        // the socket's whole pose, a `position_axis` one with its axis (free to turn about it),
+        // a `position` one only on its point.
+        let rotation = match self.station.arm.task() {
+            ArmTask::Pose => base_pose.rotation,
+            ArmTask::PositionAxis => {
+                let (from, to) = (
+                    drawn.rotation * Vector3::z(),
+                    base_pose.rotation * Vector3::z(),
+                );
+                UnitQuaternion::rotation_between(&from, &to).unwrap_or_default() * drawn.rotation
+            }
+            ArmTask::Position => drawn.rotation,
+        };
+        let seat = Isometry3::from_parts(base_pose.translation, rotation);
+        let turn = (drawn.rotation.inverse() * seat.rotation).angle();
         if gap > SEAT_RANGE_M || (gap <= 1e-9 && turn <= 1e-9) {
             return None;
         }
+        let base_pose = &seat;
         let socket = &self.station.sockets[s];
         let data = &mut self.probe.data;
         // The parent's pose as drawn (a data never placed yet has none).
