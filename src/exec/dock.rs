@@ -488,6 +488,15 @@ mod tests {
     ) -> R {
         let mut cfg = shipped_config();
         (cfg.safety.clearance_m, cfg.safety.self_clearance_m) = margins;
+        on_runner_with(&cfg, f)
+    }
+
+    /// `f` on a runner of `cfg` on the shipped model with foot A latched on s0 at home (s0's
+    /// pose given to `f`).
+    fn on_runner_with<R>(
+        cfg: &crate::config::WalkConfig,
+        f: impl FnOnce(&mut Runner<'_>, &Isometry3<f64>) -> R,
+    ) -> R {
         let (sim, pose) = at_home();
         let mut quiet = |_: &crate::exec::ProgressEvent| {};
         let status = Progress {
@@ -497,7 +506,7 @@ mod tests {
             step: 1,
             steps: 1,
         };
-        let mut runner = Runner::new(sim, &cfg, None, None, &mut quiet, status);
+        let mut runner = Runner::new(sim, cfg, None, None, &mut quiet, status);
         f(&mut runner, &pose)
     }
 
@@ -655,33 +664,25 @@ mod tests {
         cfg.capture.sensing = crate::config::Sensing::Camera;
         (cfg.capture.camera_hz, cfg.capture.camera_latency_s) = (Some(10.0), 0.03);
         let state_at = |t: f64, cfg: &crate::config::WalkConfig| {
-            let (sim, _) = at_home();
-            let mut quiet = |_: &crate::exec::ProgressEvent| {};
-            let status = Progress {
-                sim_time: 0.0,
-                total_time: 0.0,
-                frames: 0,
-                step: 1,
-                steps: 1,
-            };
-            let mut runner = Runner::new(sim, cfg, None, None, &mut quiet, status);
-            runner.eyes = Some(
-                crate::sensing::FootView::new(runner.sim.model(), runner.sim.station(), 32, 24)
-                    .unwrap(),
-            );
-            let home = runner.sim.joint_positions().into_chain(Foot::A);
-            let mut goal = home.to_vec();
-            goal[0] += 0.5;
-            let limits = joint_limits(&cfg.step, home.len());
-            let mv = PointToPoint::new(&home, &goal, &limits, Profile::Trapezoid).unwrap();
-            let n = (t / runner.sim.timestep()).round() as usize;
-            for k in 1..=n {
-                let q = ChainJoints::new(mv.position(k as f64 * runner.sim.timestep()));
-                runner
-                    .advance(&q.into_model(Foot::A), crate::exec::runner::Command::Hold)
-                    .unwrap();
-            }
-            (runner.sim.qpos().to_vec(), runner.seen_qpos())
+            on_runner_with(cfg, |runner, _| {
+                runner.eyes = Some(
+                    crate::sensing::FootView::new(runner.sim.model(), runner.sim.station(), 32, 24)
+                        .unwrap(),
+                );
+                let home = runner.sim.joint_positions().into_chain(Foot::A);
+                let mut goal = home.to_vec();
+                goal[0] += 0.5;
+                let limits = joint_limits(&cfg.step, home.len());
+                let mv = PointToPoint::new(&home, &goal, &limits, Profile::Trapezoid).unwrap();
+                let n = (t / runner.sim.timestep()).round() as usize;
+                for k in 1..=n {
+                    let q = ChainJoints::new(mv.position(k as f64 * runner.sim.timestep()));
+                    runner
+                        .advance(&q.into_model(Foot::A), crate::exec::runner::Command::Hold)
+                        .unwrap();
+                }
+                (runner.sim.qpos().to_vec(), runner.seen_qpos())
+            })
         };
         let (now, seen) = state_at(0.423, &cfg);
         let (then, _) = state_at(0.37, &cfg);

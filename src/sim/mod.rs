@@ -23,6 +23,7 @@ pub use encoder_model::EncoderModel;
 pub use error::SimError;
 pub use latch::{LatchLoads, HOLD_ANGLE, HOLD_POSITION};
 pub use motion::{ArmPose, MotionBound};
+pub(crate) use perturb::is_zero;
 pub use perturb::Perturbation;
 pub use physics_log::{record_physics, PhysicsLog, Replayed};
 pub use probe::Probe;

@@ -33,7 +33,9 @@ pub struct Perturbation {
     pub pixel_noise: f64,
 }
 
-fn is_zero(v: &f64) -> bool {
+/// Whether a bound is 0 (serde leaves such a field out, so records of sweeps without it stay
+/// as they were).
+pub(crate) fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
 

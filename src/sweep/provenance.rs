@@ -29,18 +29,14 @@ pub struct Bounds {
     /// Relative gain error.
     pub gain: f64,
     /// Foot camera mounting displacement, mm.
-    #[serde(default, skip_serializing_if = "is_zero")]
+    #[serde(default, skip_serializing_if = "crate::sim::is_zero")]
     pub camera_mm: f64,
     /// Foot camera mounting tilt, deg.
-    #[serde(default, skip_serializing_if = "is_zero")]
+    #[serde(default, skip_serializing_if = "crate::sim::is_zero")]
     pub camera_deg: f64,
     /// Foot cameras' pixel noise, gray levels (standard deviation).
-    #[serde(default, skip_serializing_if = "is_zero")]
+    #[serde(default, skip_serializing_if = "crate::sim::is_zero")]
     pub pixel_noise: f64,
-}
-
-fn is_zero(v: &f64) -> bool {
-    *v == 0.0
 }
 
 /// What a sweep is.
