@@ -30,6 +30,9 @@ pub struct StepWatch {
     pub torque_nm: f64,
     /// The last clearance measured and the arm's configuration then.
     last: Option<(Clearance, ArmPose)>,
+    /// Set when a measurement brings the arm closer to the station than before in this step:
+    /// the distance, m, and the pair (arm geom, station geom); taken by the runner.
+    pub closer: Option<(f64, (usize, usize))>,
     /// Clearance measurements made (the rest were skipped as unable to set a new minimum).
     pub clearance_measurements: usize,
 }
@@ -44,6 +47,7 @@ impl Default for StepWatch {
             contacts: BTreeSet::new(),
             force_n: 0.0,
             torque_nm: 0.0,
+            closer: None,
             last: None,
             clearance_measurements: 0,
         }
@@ -80,6 +84,9 @@ impl StepWatch {
         if with_clearance && !self.cannot_come_closer(sim) {
             let c = sim.clearance_now(foot, CLEARANCE_REACH);
             self.clearance_measurements += 1;
+            if c.station < self.station_m {
+                self.closer = Some((c.station, c.station_pair));
+            }
             self.station_m = self.station_m.min(c.station);
             self.self_m = self.self_m.min(c.self_links);
             if c.self_links < 0.0 {

@@ -43,6 +43,10 @@ pub struct Recording {
     pub notes: Vec<String>,
     /// The scenario file, for the report page.
     pub scenario: Option<String>,
+    /// Per planned step, the swing foot's planned path (world, m), for the page's 3D replay.
+    pub planned_tracks: Vec<Vec<[f32; 3]>>,
+    /// The page's 3D replay, once the walk has run (with the page).
+    pub replay: Option<crate::output::Replay3d>,
 }
 
 fn video_choice(cfg: &WalkConfig, notes: &mut Vec<String>) -> VideoChoice {
@@ -107,6 +111,8 @@ pub fn open(cfg: &WalkConfig, steps: usize) -> Result<Option<Recording>, WalkErr
         video,
         notes,
         scenario: cfg.output.scenario.clone(),
+        planned_tracks: Vec::new(),
+        replay: None,
     }))
 }
 
@@ -182,6 +188,35 @@ fn framing(sim: &Sim, start: &Stance, route: &PlannedRoute, aspect: f64) -> Fram
         span,
         aspect,
     }
+}
+
+/// Points along each planned step's phases per step.
+const TRACK_SAMPLES_PER_PHASE: u32 = 24;
+
+/// Each planned step's swing-foot path, world, from the nominal socket poses: where the planner
+/// meant the foot to go.
+pub fn planned_tracks(sim: &Sim, start: &Stance, route: &PlannedRoute) -> Vec<Vec<[f32; 3]>> {
+    let mut base = (start.base, start.base_socket);
+    let mut out = Vec::with_capacity(route.len());
+    for step in route.iter() {
+        let chain = sim.arm().chain(base.0);
+        let base_pose = sim.nominal_socket_pose(base.1);
+        let mut track = Vec::new();
+        for phase in &step.planned.phases {
+            let t = &phase.trajectory;
+            for k in 0..=TRACK_SAMPLES_PER_PHASE {
+                let q =
+                    t.position(t.duration() * f64::from(k) / f64::from(TRACK_SAMPLES_PER_PHASE));
+                if let Ok(tip) = chain.fk(&q) {
+                    let p = (base_pose * tip).translation.vector;
+                    track.push([p.x as f32, p.y as f32, p.z as f32]);
+                }
+            }
+        }
+        out.push(track);
+        base = (step.next.base, step.next.base_socket);
+    }
+    out
 }
 
 /// The frames pipeline (with the video behind it), when the walk renders.
@@ -287,6 +322,7 @@ pub fn write_report(recording: &mut Recording, report: &WalkReport) -> Result<()
             recording.folder.root(),
             report,
             recording.scenario.as_deref(),
+            recording.replay.as_ref(),
         );
         recording.folder.write_atomic(page, html.as_bytes())?;
     }

@@ -9,7 +9,7 @@ use super::WalkError;
 use crate::config::WalkConfig;
 use crate::media::FramePipeline;
 use crate::model::{ChainJoints, Foot, ModelJoints};
-use crate::output::{Sample, TelemetryRow, TelemetryWriter};
+use crate::output::{Motion, ReplayEvent, Sample, TelemetryRow, TelemetryWriter, REPLAY_HZ};
 use crate::sensing::FootView;
 use crate::sim::Sim;
 
@@ -68,6 +68,10 @@ pub struct Runner<'a> {
     frames: Option<(FramePipeline, Every)>,
     telemetry: Option<(TelemetryWriter, Every)>,
     samples: Option<(Vec<Sample>, Every)>,
+    /// The 3D replay's poses, with the page: the motion, its timer, the moving bodies' ids.
+    replay: Option<(Motion, Every, Vec<usize>)>,
+    /// The 3D replay's events so far, and the current step's closest approach.
+    events: (Vec<ReplayEvent>, Option<ReplayEvent>),
     clearance: Every,
     report: Every,
     /// The servos' control updates, with `servo.control_hz`.
@@ -102,6 +106,10 @@ impl<'a> Runner<'a> {
         status: Progress,
     ) -> Self {
         let fps = cfg.output.frames.as_ref().map_or(1.0, |f| f.fps);
+        let replay = (cfg.output.page && cfg.output.dir.is_some()).then(|| {
+            let bodies = sim.geometry().body_ids;
+            (Motion::default(), Every::new(REPLAY_HZ), bodies)
+        });
         Self {
             sim,
             cfg,
@@ -109,6 +117,8 @@ impl<'a> Runner<'a> {
             telemetry: telemetry.map(|w| (w, Every::new(cfg.output.telemetry_hz))),
             samples: (cfg.output.plots && cfg.output.dir.is_some())
                 .then(|| (Vec::new(), Every::new(SAMPLE_HZ))),
+            replay,
+            events: Default::default(),
             clearance: Every::new(cfg.output.clearance_hz),
             report: Every::new(REPORT_HZ),
             control: cfg.servo.control_hz.map(Every::new),
@@ -130,6 +140,7 @@ impl<'a> Runner<'a> {
 
     /// Resets the clearance timer at the start of a step (the first measurement is now).
     pub fn start_step(&mut self, watch: StepWatch) {
+        self.events.0.extend(self.events.1.take());
         self.watch = watch;
         self.clearance.next = self.sim.time();
     }
@@ -170,6 +181,17 @@ impl<'a> Runner<'a> {
         if let Some((samples, every)) = &mut self.samples {
             if every.due(t) {
                 samples.push(sample(&self.sim, cmd, self.phase));
+            }
+        }
+        if let Some((motion, every, bodies)) = &mut self.replay {
+            if every.due(t) {
+                motion.begin(t, self.status.step, self.phase);
+                self.sim.push_body_poses(bodies, &mut motion.poses);
+                for foot in Foot::BOTH {
+                    let p = self.sim.foot_pose(foot).translation.vector;
+                    motion.feet.extend(p.iter().map(|&v| v as f32));
+                }
+                motion.round_last(7 * bodies.len());
             }
         }
         if self.report.due(t) {
@@ -219,9 +241,14 @@ impl<'a> Runner<'a> {
         let with_clearance = self.clearance.due(self.sim.time());
         let touched = self.watch.contacts.len();
         self.watch.measure(&mut self.sim, with_clearance);
+        if let Some((d, pair)) = self.watch.closer.take() {
+            self.events.1 = Some(self.event("closest", pair, Some(d * 1000.0)));
+        }
         if self.watch.contacts.len() > touched {
             // The walk stops at its first contact, so the watch holds just the new pairs.
             let (a, b) = self.watch.contacts.iter().next().copied().unwrap_or((0, 0));
+            let contact = self.event("contact", (a, b), None);
+            self.events.0.push(contact);
             return Err(WalkError::Contact {
                 index,
                 time: self.sim.time(),
@@ -292,6 +319,32 @@ impl<'a> Runner<'a> {
             self.advance(&q, Command::Trajectory { traj, t, base })?;
         }
         Ok(())
+    }
+
+    /// An event of the current step, now, between geoms `pair`.
+    fn event(
+        &self,
+        kind: &'static str,
+        pair: (usize, usize),
+        distance_mm: Option<f64>,
+    ) -> ReplayEvent {
+        ReplayEvent {
+            t: self.sim.time(),
+            kind,
+            step: self.status.step,
+            geoms: [pair.0, pair.1],
+            names: [self.sim.geom_name(pair.0), self.sim.geom_name(pair.1)],
+            distance_mm,
+        }
+    }
+
+    /// The 3D replay's motion and events (in time order), with the page; `None` without.
+    pub fn take_replay(&mut self) -> Option<(Motion, Vec<ReplayEvent>)> {
+        let (motion, _, _) = self.replay.take()?;
+        let (mut events, last) = std::mem::take(&mut self.events);
+        events.extend(last);
+        events.sort_by(|a, b| a.t.total_cmp(&b.t));
+        Some((motion, events))
     }
 
     /// Ends the run: flushes telemetry, waits for every frame; returns the frames' counts and

@@ -21,7 +21,10 @@ use super::runner::Runner;
 use super::step_exec::{execute_step, StepJob};
 use super::{error_chain, WalkError, WalkFailure};
 use crate::config::{input_files, validate, Sensing, WalkConfig};
-use crate::output::{ArmReport, FailureReport, SocketReport, StepReport, StepSpan, WalkReport};
+use crate::output::{
+    ArmReport, FailureReport, Replay3d, SocketReport, StepReport, StepSpan, WalkReport,
+    MAX_REPLAY_SAMPLES,
+};
 use crate::planner::{PlannedRoute, SearchPlanner, Stance, StepContext, StepPlanner};
 use crate::sim::{EncoderModel, Sim};
 use stationarm_kinematics::IkSolver;
@@ -75,6 +78,9 @@ pub fn run_walk_with(
     };
     let mut report = skeleton(&walk, &sim, planning_time_s);
     let mut recording = recording::open(cfg, route.len())?;
+    if let Some(o) = recording.as_mut().filter(|_| cfg.output.page) {
+        o.planned_tracks = recording::planned_tracks(&sim, &start, &route);
+    }
     let result = walk_and_write(&walk, sim, recording.as_mut(), progress, &mut report);
     report.wall_time_s = wall.elapsed().as_secs_f64();
     conclude(report, recording.as_mut(), result)
@@ -418,12 +424,22 @@ fn start_runner<'a>(
 fn finish(
     runner: &mut Runner<'_>,
     cfg: &WalkConfig,
-    recording: Option<&mut Recording>,
+    mut recording: Option<&mut Recording>,
     camera: Option<String>,
     spans: &[StepSpan],
     report: &mut WalkReport,
 ) -> Option<WalkError> {
     let names = runner.sim.arm().joint_names();
+    if let (Some(o), Some((motion, events))) = (recording.as_deref_mut(), runner.take_replay()) {
+        o.replay = Some(Replay3d {
+            geometry: runner.sim.geometry(),
+            sockets: report.sockets.clone(),
+            route: report.planned_route.clone(),
+            motion: motion.thinned(MAX_REPLAY_SAMPLES),
+            planned: std::mem::take(&mut o.planned_tracks),
+            events,
+        });
+    }
     match runner.finish() {
         Ok((stats, samples)) => {
             report.frames = stats.frames;

@@ -16,6 +16,7 @@ mod perturb;
 mod physics_log;
 mod placement;
 mod probe;
+mod shapes;
 mod simulation;
 
 pub use clearance::Clearance;

@@ -1,7 +1,9 @@
 //! The report pages in a real browser: a short walk's `report.html` and a 4-run sweep's load in
 //! headless Chromium without console errors or missing files; the DOM holds one step row per
 //! step with its landing figures, the plots, one socket mark per socket in each station view,
-//! a key frame per step; the screenshot is not blank. The sweep's page shows the success rate,
+//! a key frame per step; the screenshot is not blank. Its 3D replay draws (WebGL through
+//! Chromium's software renderer) and scrubbing moves the arm: the canvas's pixels differ between
+//! two times; the vendored three.js is the pinned one. The sweep's page shows the success rate,
 //! the histograms and, judged strictly, the failures with their replay commands. Without a
 //! Chromium the browser checks are a missing prerequisite (`support::prerequisite_missing`: a
 //! failure under CI, a recorded skip elsewhere); the page's own checks still run.
@@ -61,6 +63,8 @@ fn browse(exe: &Path, page: &Path, args: &[String]) -> BrowserRun {
         "--disable-sync",
     ])
     .args(["--enable-logging=stderr", "--v=0", "--hide-scrollbars"])
+    // WebGL without a GPU, for the 3D replay: Chromium's software renderer, opted into.
+    .arg("--enable-unsafe-swiftshader")
     .arg(format!("--user-data-dir={}", profile.path().display()))
     .args(args)
     .arg(&url)
@@ -83,8 +87,10 @@ fn browse(exe: &Path, page: &Path, args: &[String]) -> BrowserRun {
     }
 }
 
-/// The console messages (the pages have no script: any is an error), uncaught exceptions and
-/// failed loads Chromium logged.
+/// The console messages (the pages' only script, the 3D replay, logs nothing: any is an error),
+/// uncaught exceptions and failed loads Chromium logged; but the messages of Chromium's own
+/// software WebGL, which it echoes to the console (`GL Driver Message`: a read of the pixels
+/// stalls it).
 fn console_errors(stderr: &str) -> Vec<&str> {
     stderr
         .lines()
@@ -94,7 +100,7 @@ fn console_errors(stderr: &str) -> Vec<&str> {
                 || l.contains("Failed to load resource")
                 || l.contains("ERR_FILE_NOT_FOUND")
         })
-        .filter(|l| !l.contains("stationarm-probe: ok"))
+        .filter(|l| !l.contains("stationarm-probe: ok") && !l.contains("GL Driver Message"))
         .collect()
 }
 
@@ -106,11 +112,32 @@ const PROBE: &str = "<script>window.addEventListener('load', () => {
   document.body.setAttribute('data-broken', bad.join(' '));
   document.body.setAttribute('data-images', String(document.images.length));
   if (bad.length) { console.error('broken: ' + bad.join(' ')); } else { console.log('stationarm-probe: ok'); }
+  const r = window.stationarmReplay;
+  const c = document.querySelector('#replay3d canvas');
+  if (!r || !c) { document.body.setAttribute('data-replay', 'none'); return; }
+  const grab = (t) => {
+    r.setTime(t);
+    const g = document.createElement('canvas');
+    g.width = c.width; g.height = c.height;
+    const x = g.getContext('2d');
+    x.drawImage(c, 0, 0);
+    return x.getImageData(0, 0, g.width, g.height).data;
+  };
+  const a = grab(0), b = grab(r.duration / 2);
+  let drawn = 0, moved = 0;
+  for (let i = 0; i < a.length; i += 4) {
+    if (Math.abs(a[i] - 0xf4) + Math.abs(a[i + 1] - 0xf6) + Math.abs(a[i + 2] - 0xf8) > 30) drawn++;
+    if (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]) > 30) moved++;
+  }
+  document.body.setAttribute('data-replay', [a.length / 4, drawn, moved, r.duration].join(' '));
 });</script>";
 
 /// What loading a page gave: the DOM as Chromium built it, what did not load, the console.
 struct Loaded {
     dom: String,
+    /// The 3D replay's canvas: pixels, pixels drawn at t = 0 (not the background), pixels that
+    /// changed between t = 0 and half the walk, the replay's duration (s); `None`: no replay.
+    replay: Option<[f64; 4]>,
     broken: Vec<String>,
     images: usize,
     errors: Vec<String>,
@@ -148,6 +175,10 @@ fn load(exe: &Path, page: &Path) -> Loaded {
             .map(str::to_string)
             .collect(),
         images: attr("data-images").parse().unwrap(),
+        replay: Some(attr("data-replay")).filter(|r| r != "none").map(|r| {
+            let v: Vec<f64> = r.split(' ').map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3]]
+        }),
         errors: console_errors(&run.stderr)
             .into_iter()
             .map(str::to_string)
@@ -198,10 +229,27 @@ fn sources(html: &str) -> Vec<String> {
         .collect()
 }
 
-/// No script, nothing from the network, every referenced file there.
+/// No script but the 3D replay's four, inline; nothing from the network, every referenced file
+/// there.
 fn check_self_contained(html: &str, dir: &Path) {
-    let external = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
-    assert!(!html.contains("<script"), "a script");
+    let scripts: Vec<&str> = html.split("<script").skip(1).collect();
+    assert_eq!(
+        scripts.len(),
+        4,
+        "the replay's data, three.js, its controls, the replay"
+    );
+    assert!(
+        scripts
+            .iter()
+            .all(|s| !s[..s.find('>').unwrap()].contains("src")),
+        "a script from a file"
+    );
+    // The scripts' text aside (three.js names the XHTML namespace and links its changelog).
+    let outside: String = html
+        .split("<script")
+        .map(|part| part.split_once("</script>").map_or(part, |(_, rest)| rest))
+        .collect();
+    let external = outside.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
     assert!(
         !external.contains("http://") && !external.contains("https://"),
         "a network reference"
@@ -229,7 +277,7 @@ fn short_walk(dir: &Path) -> WalkReport {
     if !dir.join("report.html").is_file() {
         // Until the walk writes its page itself.
         let t = Instant::now();
-        let page = walk_folder_page(dir, &report, None);
+        let page = walk_folder_page(dir, &report, None, None);
         eprintln!("page built in {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
         std::fs::write(dir.join("report.html"), page).unwrap();
     }
@@ -293,6 +341,44 @@ fn check_walk_dom(dom: &str, report: &WalkReport) {
         frames.contains(&last),
         "the last step's key frame is not the last frame {last}"
     );
+}
+
+/// The 3D replay drew the scene (a good part of the canvas is not background) and scrubbing to
+/// half the walk moved the arm (pixels changed); it spans the walk.
+fn check_replay(replay: Option<[f64; 4]>, report: &WalkReport) {
+    let [pixels, drawn, moved, duration] = replay.expect("the page has no 3D replay");
+    eprintln!("3D replay: {pixels} pixels, {drawn} drawn, {moved} moved by scrubbing");
+    assert!(pixels >= 320.0 * 180.0, "a {pixels}-pixel canvas");
+    assert!(
+        drawn > 0.05 * pixels,
+        "only {drawn} of {pixels} pixels drawn"
+    );
+    assert!(moved > 0.002 * pixels, "scrubbing moved {moved} pixels");
+    assert!(
+        (duration - report.sim_time_s).abs() < 0.1,
+        "the replay covers {duration} s of a {} s walk",
+        report.sim_time_s
+    );
+}
+
+/// The vendored three.js is the pinned release: its files hash as `vendor/three-0.147.0/README.md`
+/// says.
+#[test]
+fn the_vendored_three_js_is_the_pinned_one() {
+    let dir = support::root().join("vendor/three-0.147.0");
+    let readme = std::fs::read_to_string(dir.join("README.md")).unwrap();
+    for file in ["three.min.js", "OrbitControls.js", "LICENSE"] {
+        let out = Command::new("sha256sum")
+            .arg(dir.join(file))
+            .output()
+            .unwrap();
+        let hash = String::from_utf8_lossy(&out.stdout);
+        let hash = hash.split_whitespace().next().unwrap();
+        assert!(
+            readme.contains(&format!("`{file}`")) && readme.contains(&format!("`{hash}`")),
+            "{file} hashes to {hash}, which vendor/three-0.147.0/README.md does not pin"
+        );
+    }
 }
 
 /// Checks a screenshot: many colours, and no uniform band in the page's lower part (steps
@@ -369,6 +455,7 @@ fn a_walks_page_loads_in_chromium_with_its_table_plots_station_and_frames() {
         loaded.images
     );
     check_walk_dom(&loaded.dom, &report);
+    check_replay(loaded.replay, &report);
     let shot = tmp.path().join("shot.png");
     let run = browse(
         &exe,

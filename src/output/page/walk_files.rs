@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::walk_page::{walk_page, WalkPageInput};
 use crate::output::file_names::{frame_name, FRAMES, TELEMETRY};
-use crate::output::WalkReport;
+use crate::output::{Replay3d, WalkReport};
 
 /// Most points of the feet's tracks a page draws.
 pub const TRACK_POINTS: usize = 1500;
@@ -81,8 +81,14 @@ pub fn key_frames(report: &WalkReport) -> Vec<(usize, String)> {
 
 /// The page of the walk in folder `dir` whose report is `report` (the telemetry read from
 /// `dir`, the frames, video and plots shown only where their files exist), from scenario
-/// `scenario`. A missing or unreadable `telemetry.csv` only leaves the tracks out.
-pub fn walk_folder_page(dir: &Path, report: &WalkReport, scenario: Option<&str>) -> String {
+/// `scenario`, with its 3D replay when there is one. A missing or unreadable `telemetry.csv`
+/// only leaves the tracks out.
+pub fn walk_folder_page(
+    dir: &Path,
+    report: &WalkReport,
+    scenario: Option<&str>,
+    replay: Option<&Replay3d>,
+) -> String {
     let exists = |rel: &str| dir.join(rel).is_file();
     let track = feet_track(&dir.join(TELEMETRY), TRACK_POINTS).unwrap_or_default();
     let frames: Vec<(usize, String)> = key_frames(report)
@@ -98,6 +104,7 @@ pub fn walk_folder_page(dir: &Path, report: &WalkReport, scenario: Option<&str>)
         scenario,
         feet_track: &track,
         key_frames: &frames,
+        replay,
     })
 }
 

@@ -5,9 +5,10 @@
 use maud::{html, Markup};
 
 use super::html::{document, facts, fixed, kpis, notes, num, section, url};
+use super::replay_section::replay;
 use super::station_section::station;
 use super::step_table::steps;
-use crate::output::{StepReport, WalkReport};
+use crate::output::{Replay3d, StepReport, WalkReport};
 
 /// What a walk's page is made of: plain data, all of it already in memory.
 #[derive(Debug, Clone, Copy)]
@@ -23,14 +24,17 @@ pub struct WalkPageInput<'a> {
     /// A frame per step: the step number and the frame's path relative to the page (see
     /// [`key_frames`](super::key_frames)); every path must exist.
     pub key_frames: &'a [(usize, String)],
+    /// The 3D replay, when the walk recorded one.
+    pub replay: Option<&'a Replay3d>,
 }
 
-/// The page of a walk, one self-contained HTML document (inline style and SVG, no script);
-/// the frames, video and plots it shows are referenced relative to the page, from the
-/// report's own lists.
+/// The page of a walk, one self-contained HTML document (inline style and SVG; script only for
+/// the 3D replay, inline too); the frames, video and plots it shows are referenced relative to
+/// the page, from the report's own lists.
 pub fn walk_page(input: &WalkPageInput<'_>) -> String {
     let r = input.report;
-    let sections: [(&str, Option<Markup>); 6] = [
+    let sections: [(&str, Option<Markup>); 7] = [
+        ("3D replay", input.replay.map(replay)),
         ("Station and route", Some(station(r, input.feet_track))),
         ("Key frames", key_frames_section(r, input.key_frames)),
         ("Video", video(r)),
@@ -345,6 +349,7 @@ mod tests {
             scenario: Some("a&b.toml"),
             feet_track: &[],
             key_frames: &[],
+            replay: None,
         });
         for raw in ["<s&1>", "m<1>", "<it>", "<note>", "j\"1", "a&b"] {
             assert!(!page.contains(raw), "{raw} unescaped");
@@ -407,6 +412,7 @@ mod tests {
                 [0.1, 0.0, 0.1, 0.2, 0.1, 0.0],
             ],
             key_frames: &frames,
+            replay: None,
         });
         assert!(!page.contains("<script"), "a script got through");
         assert!(
