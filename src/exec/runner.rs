@@ -183,16 +183,12 @@ impl<'a> Runner<'a> {
                 samples.push(sample(&self.sim, cmd, self.phase));
             }
         }
-        if let Some((motion, every, bodies)) = &mut self.replay {
-            if every.due(t) {
-                motion.begin(t, self.status.step, self.phase);
-                self.sim.push_body_poses(bodies, &mut motion.poses);
-                for foot in Foot::BOTH {
-                    let p = self.sim.foot_pose(foot).translation.vector;
-                    motion.feet.extend(p.iter().map(|&v| v as f32));
-                }
-                motion.round_last(7 * bodies.len());
-            }
+        if self
+            .replay
+            .as_mut()
+            .is_some_and(|(_, every, _)| every.due(t))
+        {
+            self.record_pose();
         }
         if self.report.due(t) {
             self.status.sim_time = t;
@@ -338,8 +334,27 @@ impl<'a> Runner<'a> {
         }
     }
 
-    /// The 3D replay's motion and events (in time order), with the page; `None` without.
+    /// Records the moving bodies' poses and the feet now, for the 3D replay.
+    fn record_pose(&mut self) {
+        let Some((motion, _, bodies)) = &mut self.replay else {
+            return;
+        };
+        motion.begin(self.sim.time(), self.status.step, self.phase);
+        self.sim.push_body_poses(bodies, &mut motion.poses);
+        for foot in Foot::BOTH {
+            let p = self.sim.foot_pose(foot).translation.vector;
+            motion.feet.extend(p.iter().map(|&v| v as f32));
+        }
+        motion.round_last(7 * bodies.len());
+    }
+
+    /// The 3D replay's motion, ending on the last state, and events (in time order), with the
+    /// page; `None` without.
     pub fn take_replay(&mut self) -> Option<(Motion, Vec<ReplayEvent>)> {
+        let last = self.replay.as_ref()?.0.times.last().copied();
+        if last.is_some_and(|t| f64::from(t) < self.sim.time() - 1e-6) {
+            self.record_pose();
+        }
         let (motion, _, _) = self.replay.take()?;
         let (mut events, last) = std::mem::take(&mut self.events);
         events.extend(last);

@@ -5,8 +5,8 @@ use maud::{html, Markup};
 
 use super::run_scan::{cause, Scan};
 use super::{Judgement, RunRecord, Summary};
-use crate::output::file_names::RUNS;
-use crate::output::page::html::{column, num, plain, table, Cell, Column};
+use crate::output::file_names::{PAGE, RUNS};
+use crate::output::page::html::{column, num, plain, table, url, Cell, Column};
 
 /// `text` quoted for a POSIX shell where it needs it.
 fn shell_quote(text: &str) -> String {
@@ -74,12 +74,14 @@ const FAILED_HEAD: [Column; 8] = [
     column("Replay", "", "run it as a single walk"),
 ];
 
-/// The row of failed run `r`, judged by `judge`, replayed from `runs` (the path of its
-/// `runs.jsonl` as the user named the folder).
-fn row(r: &RunRecord, judge: &Judgement, runs: &str) -> Vec<Cell> {
+/// The row of failed run `r`, judged by `judge`, replayed from `dir` (the sweep's folder as the
+/// user named it) into its `replay_<run>/`, whose page the row links.
+fn row(r: &RunRecord, judge: &Judgement, dir: &str) -> Vec<Cell> {
     let error: String = why(r, judge).chars().take(240).collect();
     let opt = |v: Option<f64>| v.map_or_else(|| "–".into(), num);
-    let replay = shell_quote(&format!("{runs}:{}", r.run));
+    let replay = shell_quote(&format!("{}:{}", in_dir(dir, RUNS), r.run));
+    let folder = replay_folder(r.run);
+    let into = shell_quote(&in_dir(dir, &folder));
     vec![
         Cell::num(r.run),
         Cell::num(r.seed),
@@ -88,8 +90,25 @@ fn row(r: &RunRecord, judge: &Judgement, runs: &str) -> Vec<Cell> {
         Cell::num(opt(r.max_landing_position_mm)),
         Cell::num(opt(r.min_clearance_mm)),
         Cell::text(error),
-        Cell::text(html! { code.replay { "walk --replay " (replay) } }),
+        Cell::text(html! {
+            code.replay { "walk --replay " (replay) " -o " (into) }
+            " " a href=(url(&format!("{folder}/{PAGE}"))) { "its 3D replay, once run" }
+        }),
     ]
+}
+
+/// The folder a failed run's replay command writes, inside the sweep's folder.
+pub fn replay_folder(run: u64) -> String {
+    format!("replay_{run}")
+}
+
+/// `name` inside the folder `dir` as the user named it (`name` alone for none).
+fn in_dir(dir: &str, name: &str) -> String {
+    if dir.is_empty() {
+        name.to_string()
+    } else {
+        format!("{dir}/{name}")
+    }
 }
 
 /// The section of the failed runs of `summary`'s sweep (none when none failed), judged by
@@ -104,12 +123,7 @@ pub(super) fn failed_runs(
         return None;
     }
     let dir = replay_dir.trim_end_matches('/');
-    let runs = if dir.is_empty() {
-        RUNS.to_string()
-    } else {
-        format!("{dir}/{RUNS}")
-    };
-    let rows = scan.failed.iter().map(|r| row(r, judge, &runs));
+    let rows = scan.failed.iter().map(|r| row(r, judge, dir));
     let failed = summary.runs - summary.successes;
     let shown = if failed as usize > scan.failed.len() {
         format!(
@@ -120,7 +134,7 @@ pub(super) fn failed_runs(
         format!("All {failed} failed runs.")
     };
     Some(html! {
-        p { (shown) " Replay one as a single walk (with frames and plots) with its command." }
+        p { (shown) " Replay one as a single walk (with frames, plots and its report page with the 3D replay) with its command." }
         (table("failed", &FAILED_HEAD, rows))
     })
 }

@@ -550,8 +550,14 @@ fn a_sweeps_page_shows_the_success_rate_histograms_and_failures_with_replays() {
     let failed = between(&dom, "<table class=\"failed\">", "</table>");
     for run in 0..4 {
         assert!(
-            failed.contains(&format!("walk --replay 'sweep dir/runs.jsonl:{run}'")),
+            failed.contains(&format!(
+                "walk --replay 'sweep dir/runs.jsonl:{run}' -o 'sweep dir/replay_{run}'"
+            )),
             "no replay of run {run}: {failed}"
+        );
+        assert!(
+            failed.contains(&format!("href=\"replay_{run}/report.html\"")),
+            "no link to run {run}'s replay page: {failed}"
         );
     }
     assert!(dom.matches("<svg class=\"hist\"").count() == 5 && dom.contains("class=\"failed\""));

@@ -255,6 +255,8 @@
   // What a test or a script can drive: the time, a redraw.
   window.stationarmReplay = { duration, setTime, draw, get time() { return now; } };
   resize();
+  // Opens at `#t=SECONDS`, else at a contact (where a failed walk stopped), else at the start.
   const asked = /(?:^|[#&])t=([0-9.]+)/.exec(location.hash);
-  setTime(asked ? asked[1] : 0);
+  const contact = data.events.find((e) => e.kind === 'contact');
+  setTime(asked ? asked[1] : contact ? contact.t : 0);
 })();
