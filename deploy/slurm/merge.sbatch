@@ -9,21 +9,43 @@
 #   OUT         sweep folder holding shard-0 ... shard-<SHARDS-1>   [out/sweep]
 #   SHARDS      shards in the sweep                  [4]
 #   MERGE_ARGS  more `walk merge` flags, e.g. "--tolerance-mm 1" when the sweep had them   []
+#   IMAGE       run walk from this container image instead of WALK (deploy/README.md, "Container
+#               image"), e.g. registry.example.com/stationarm:0.1.0 or a .sif file   []
+#   CONTAINER   what runs IMAGE: podman (`podman run`) or apptainer (`apptainer exec`)   [podman]
 #SBATCH --job-name=stationarm-merge
 #SBATCH --cpus-per-task=1
 set -euo pipefail
 
-walk=${WALK:-target/release/walk}
 runs=${RUNS:-100}
 out=${OUT:-out/sweep}
 shards=${SHARDS:-4}
 read -r -a extra <<<"${MERGE_ARGS:-}"
 
+# The walk to run: WALK, or with IMAGE the image's, the submission folder and OUT bind-mounted
+# at their own paths (so relative and absolute paths mean inside what they mean outside).
+if [[ -n ${IMAGE:-} ]]; then
+    mkdir -p "$out"
+    here=$PWD
+    out_abs=$(cd "$out" && pwd)
+    case ${CONTAINER:-podman} in
+    podman)
+        walk=(podman run --rm --network=none --userns=keep-id --security-opt label=disable
+            -v "$here:$here" -v "$out_abs:$out_abs" -w "$here" "$IMAGE" walk) ;;
+    apptainer)
+        walk=(apptainer exec --bind "$here" --bind "$out_abs" --pwd "$here" "$IMAGE" walk) ;;
+    *)
+        echo "Error: CONTAINER is '$CONTAINER'; it must be podman or apptainer" >&2
+        exit 1 ;;
+    esac
+else
+    walk=("${WALK:-target/release/walk}")
+fi
+
 dirs=()
 for ((i = 0; i < shards; i++)); do
     dirs+=("$out/shard-$i")
 done
-"$walk" merge "${dirs[@]}" -o "$out/merged" "${extra[@]}"
+"${walk[@]}" merge "${dirs[@]}" -o "$out/merged" "${extra[@]}"
 
 merged=$(wc -l <"$out/merged/runs.jsonl")
 if ((merged != runs)); then

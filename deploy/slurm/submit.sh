@@ -5,12 +5,18 @@
 # Run it from the folder the paths are relative to (the repository root for the defaults).
 # The options go to both jobs. Environment: WALK SCENARIO RUNS SEED OUT SWEEP_ARGS MERGE_ARGS
 # (see sweep.sbatch and merge.sbatch), SHARDS [4] and CPUS_PER_TASK [1] (threads per shard).
+# With IMAGE set, walk runs from that container image (CONTAINER: podman or apptainer) instead
+# of the binary WALK, and SCENARIO defaults to the image's /opt/stationarm/scenarios/default.toml.
 # Logs: OUT/logs/sweep-<job>_<task>.out and OUT/logs/merge-<job>.out.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 export WALK=${WALK:-target/release/walk}
-export SCENARIO=${SCENARIO:-scenarios/default.toml}
+if [[ -n ${IMAGE:-} ]]; then
+    export SCENARIO=${SCENARIO:-/opt/stationarm/scenarios/default.toml}
+else
+    export SCENARIO=${SCENARIO:-scenarios/default.toml}
+fi
 export RUNS=${RUNS:-100}
 export SEED=${SEED:-2026}
 export OUT=${OUT:-out/sweep}

@@ -5,12 +5,16 @@
 #
 # Environment (exported at submission; paths are relative to the submission folder):
 #   WALK        the walk binary                      [target/release/walk]
-#   SCENARIO    scenario file every run walks        [scenarios/default.toml]
+#   SCENARIO    scenario file every run walks        [scenarios/default.toml;
+#               with IMAGE, the image's /opt/stationarm/scenarios/default.toml]
 #   RUNS        runs in the whole sweep              [100]
 #   SEED        seed of the sweep                    [2026]
 #   OUT         sweep folder; this task writes OUT/shard-<i>/{runs.jsonl,summary.json} [out/sweep]
 #   SHARDS      shards in the sweep                  [SLURM_ARRAY_TASK_COUNT]
 #   SWEEP_ARGS  more `walk sweep` flags, e.g. "--socket-mm 10 --joint-deg 0.2"   []
+#   IMAGE       run walk from this container image instead of WALK (deploy/README.md, "Container
+#               image"), e.g. registry.example.com/stationarm:0.1.0 or a .sif file   []
+#   CONTAINER   what runs IMAGE: podman (`podman run`) or apptainer (`apptainer exec`)   [podman]
 # Threads: SLURM_CPUS_PER_TASK (sbatch --cpus-per-task), else 1.
 #
 # The array must be 0-based (--array=0-3). To rerun some shards of a 4-shard sweep, submit just
@@ -21,8 +25,11 @@
 set -euo pipefail
 
 : "${SLURM_ARRAY_TASK_ID:?not an array task: submit with sbatch --array=0-N}"
-walk=${WALK:-target/release/walk}
-scenario=${SCENARIO:-scenarios/default.toml}
+if [[ -n ${IMAGE:-} ]]; then
+    scenario=${SCENARIO:-/opt/stationarm/scenarios/default.toml}
+else
+    scenario=${SCENARIO:-scenarios/default.toml}
+fi
 runs=${RUNS:-100}
 seed=${SEED:-2026}
 out=${OUT:-out/sweep}
@@ -30,7 +37,27 @@ shards=${SHARDS:-${SLURM_ARRAY_TASK_COUNT:?SLURM_ARRAY_TASK_COUNT unset: give SH
 threads=${SLURM_CPUS_PER_TASK:-1}
 read -r -a extra <<<"${SWEEP_ARGS:-}"
 
+# The walk to run: WALK, or with IMAGE the image's, the submission folder and OUT bind-mounted
+# at their own paths (so relative and absolute paths mean inside what they mean outside).
+if [[ -n ${IMAGE:-} ]]; then
+    mkdir -p "$out"
+    here=$PWD
+    out_abs=$(cd "$out" && pwd)
+    case ${CONTAINER:-podman} in
+    podman)
+        walk=(podman run --rm --network=none --userns=keep-id --security-opt label=disable
+            -v "$here:$here" -v "$out_abs:$out_abs" -w "$here" "$IMAGE" walk) ;;
+    apptainer)
+        walk=(apptainer exec --bind "$here" --bind "$out_abs" --pwd "$here" "$IMAGE" walk) ;;
+    *)
+        echo "Error: CONTAINER is '$CONTAINER'; it must be podman or apptainer" >&2
+        exit 1 ;;
+    esac
+else
+    walk=("${WALK:-target/release/walk}")
+fi
+
 shard=$SLURM_ARRAY_TASK_ID
 echo "stationarm sweep: shard $shard/$shards of $runs runs, seed $seed, $threads threads on ${SLURMD_NODENAME:-$HOSTNAME}"
-exec "$walk" sweep --scenario "$scenario" --runs "$runs" --seed "$seed" \
+exec "${walk[@]}" sweep --scenario "$scenario" --runs "$runs" --seed "$seed" \
     --shard "$shard/$shards" --threads "$threads" -o "$out/shard-$shard" "${extra[@]}"
