@@ -161,6 +161,8 @@ fn outcome(runner: &Runner<'_>, job: &StepJob<'_>, ran: &StepRun<'_>) -> StepOut
         t1: runner.sim.time(),
         landing_mm: docking.position_mm,
         landing_deg: docking.orientation_deg,
+        tolerance_mm: runner.cfg().capture.position_m * 1000.0,
+        tolerance_deg: runner.cfg().capture.orientation_rad.to_degrees(),
     };
     let failure = (!docking.captured).then(|| match &docking.lost {
         // Lost on the last approach: the tag, not the landing, is why.

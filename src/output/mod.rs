@@ -10,6 +10,7 @@ mod created_paths;
 mod error;
 pub mod file_names;
 mod folder;
+mod landing_plot;
 mod lock;
 mod manifest;
 pub mod page;

@@ -1,6 +1,8 @@
 //! Plots written with each run (plotters, SVG and PNG): each step's joint positions, velocities
 //! and accelerations against time, commanded and measured (like the seed report's figures 5
-//! and 7), and the landing errors. Joint names and count come from the model.
+//! and 7), each phase a shaded band, and the landing errors (`landing_plot.rs`). Joint names
+//! and count come from the model. Every text is at least 12 px at the plot's own size (the
+//! report page never shows a plot smaller than 11/12 of it).
 
 use std::path::{Path, PathBuf};
 
@@ -9,6 +11,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::file_names::{step_plot_stem, LANDING_PLOT_STEM, PLOT_EXTENSIONS};
+use super::landing_plot::draw_landing;
 use super::rgb_png::encode_rgb_png;
 
 /// One sample for plotting: measured and commanded joint positions, velocities and
@@ -69,6 +72,10 @@ pub struct StepSpan {
     pub landing_mm: f64,
     /// Landing orientation error, deg.
     pub landing_deg: f64,
+    /// The capture tolerance the landing was judged by: position, mm.
+    pub tolerance_mm: f64,
+    /// Orientation, deg.
+    pub tolerance_deg: f64,
 }
 
 /// A plot could not be drawn or written.
@@ -81,9 +88,24 @@ pub struct PlotError {
     pub message: String,
 }
 
-const SIZE: (u32, u32) = (960, 540);
-const JOINT_SIZE: (u32, u32) = (960, 1080);
-const COLORS: [RGBColor; 10] = [
+/// The landing plot's size, px.
+pub(super) const SIZE: (u32, u32) = (960, 540);
+/// A joint plot's size, px.
+pub const JOINT_SIZE: (u32, u32) = (960, 1080);
+/// Tick labels, axis names, legends (plotters writes a size `s` as `s / 1.24` px in SVG and
+/// draws it so in PNG: 15 is 12.1 px).
+pub(super) const LABEL_FONT: f64 = 15.0;
+/// The phases' names.
+const PHASE_FONT: f64 = 16.0;
+/// Captions.
+pub(super) const CAPTION_FONT: f64 = 24.0;
+
+/// The plots' font of size `size`.
+pub(super) fn font(size: f64) -> FontDesc<'static> {
+    ("sans-serif", size).into_font()
+}
+
+pub(super) const COLORS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -127,9 +149,9 @@ where
         draw_panel(area, span, names, &pts, quantity, caption).map_err(|e| e.to_string())?;
     }
     root.draw(&Text::new(
-        "solid: measured, dashed: commanded",
-        (70, JOINT_SIZE.1 as i32 - 18),
-        ("sans-serif", 13).into_font(),
+        "solid: measured, dashed: commanded; shaded: the phases",
+        (70, JOINT_SIZE.1 as i32 - 20),
+        font(LABEL_FONT),
     ))
     .map_err(err)?;
     root.present().map_err(err)
@@ -173,17 +195,19 @@ where
     // The phases are named in the top panel only.
     let caption_row = caption.is_some();
     if let Some(c) = caption {
-        builder.caption(c, ("sans-serif", 20));
+        builder.caption(c, font(CAPTION_FONT));
     }
     let mut chart = builder
         .margin(10)
-        .x_label_area_size(34)
-        .y_label_area_size(64)
+        .x_label_area_size(40)
+        .y_label_area_size(76)
         .build_cartesian_2d(span.t0..span.t1.max(span.t0 + 1e-3), (lo - pad)..(hi + pad))?;
     chart
         .configure_mesh()
         .x_desc("simulated time (s)")
         .y_desc(quantity.label())
+        .label_style(font(LABEL_FONT))
+        .axis_desc_style(font(LABEL_FONT))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
     draw_phase_marks(&mut chart, pts, (lo - pad, hi + pad), caption_row)?;
@@ -193,7 +217,7 @@ where
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .label_font(("sans-serif", 12))
+            .label_font(font(LABEL_FONT))
             .position(SeriesLabelPosition::UpperRight)
             .draw()?;
     }
@@ -217,8 +241,21 @@ fn phase_starts(pts: &[&Sample]) -> Vec<(f64, &'static str)> {
     out
 }
 
-/// A thin vertical line where each phase begins (but the first), over the value range `y`,
-/// and with `named`, the phase's name beside it at the top.
+/// The colour of a phase's band (the page's 3D replay uses the same).
+fn phase_colour(name: &str) -> RGBColor {
+    match name {
+        "lift-off" | "back-off" => RGBColor(127, 167, 214),
+        "transfer" => RGBColor(31, 78, 140),
+        "look" => RGBColor(155, 107, 194),
+        "approach" => RGBColor(224, 160, 64),
+        "settle" => RGBColor(27, 127, 75),
+        "hold" => RGBColor(179, 38, 30),
+        _ => RGBColor(184, 192, 204),
+    }
+}
+
+/// A light band over each phase of the step, over the value range `y`, a thin line where each
+/// begins (but the first), and with `named`, the phase's name at the top.
 fn draw_phase_marks<DB: DrawingBackend>(
     chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     pts: &[&Sample],
@@ -230,18 +267,28 @@ where
 {
     let grey = RGBColor(150, 150, 150);
     let starts = phase_starts(pts);
+    let end = pts.last().map_or(0.0, |s| s.t);
+    let (t_lo, t_hi) = (chart.x_range().start, chart.x_range().end);
+    let px_per_s = f64::from(chart.plotting_area().dim_in_pixel().0) / (t_hi - t_lo).max(1e-9);
     for (k, &(t, name)) in starts.iter().enumerate() {
+        let until = starts.get(k + 1).map_or(end, |next| next.0);
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(t, y0), (until, y1)],
+            phase_colour(name).mix(0.12).filled(),
+        )))?;
         if k > 0 {
             chart.draw_series(std::iter::once(PathElement::new(
                 vec![(t, y0), (t, y1)],
                 grey.stroke_width(1),
             )))?;
         }
-        if named {
+        // A name is written where its band is wide enough for it (about 0.6 em a letter).
+        let fits = (until - t) * px_per_s >= 0.6 * PHASE_FONT / 1.24 * (name.len() as f64 + 1.0);
+        if named && fits {
             chart.draw_series(std::iter::once(Text::new(
                 name,
                 (t, y1),
-                ("sans-serif", 13).into_font().color(&RGBColor(90, 90, 90)),
+                font(PHASE_FONT).color(&RGBColor(70, 70, 70)),
             )))?;
         }
     }
@@ -277,60 +324,6 @@ where
         ))?;
     }
     Ok(())
-}
-
-/// One panel of the landing chart: title, unit, value of a step, colour.
-type Panel = (&'static str, &'static str, fn(&StepSpan) -> f64, RGBColor);
-
-/// Draws the landing errors of every step.
-fn draw_landing<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    spans: &[StepSpan],
-) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    root.fill(&WHITE).map_err(err)?;
-    let (left, right) = root.split_horizontally(SIZE.0 / 2);
-    let n = spans.len().max(1) as f64;
-    let position: Panel = (
-        "landing position error",
-        "error (µm)",
-        |s| s.landing_mm * 1000.0,
-        COLORS[0],
-    );
-    let orientation: Panel = (
-        "landing orientation error",
-        "error (millidegrees)",
-        |s| s.landing_deg * 1000.0,
-        COLORS[3],
-    );
-    for (area, (title, unit, value, color)) in [(left, position), (right, orientation)] {
-        let top = spans.iter().map(value).fold(0.0, f64::max).max(1e-6) * 1.2;
-        let mut chart = ChartBuilder::on(&area)
-            .caption(title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(36)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.5..(n + 0.5), 0.0..top)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("step")
-            .y_desc(unit)
-            .x_labels(spans.len().max(1))
-            .x_label_formatter(&|x| format!("{x:.0}"))
-            .draw()
-            .map_err(err)?;
-        chart
-            .draw_series(spans.iter().map(|s| {
-                let x = s.index as f64;
-                Rectangle::new([(x - 0.3, 0.0), (x + 0.3, value(s))], color.filled())
-            }))
-            .map_err(err)?;
-    }
-    root.present().map_err(err)
 }
 
 fn write_both(
@@ -455,6 +448,8 @@ mod tests {
             t1: 3.9,
             landing_mm: 0.001,
             landing_deg: 0.001,
+            tolerance_mm: 0.5,
+            tolerance_deg: 2.0,
         };
         write_plots(dir.path(), &["j1".into()], &samples, &[span]).unwrap();
         let svg = std::fs::read_to_string(dir.path().join("step_01_joints.svg")).unwrap();

@@ -112,6 +112,16 @@ const PROBE: &str = "<script>window.addEventListener('load', () => {
   document.body.setAttribute('data-broken', bad.join(' '));
   document.body.setAttribute('data-images', String(document.images.length));
   if (bad.length) { console.error('broken: ' + bad.join(' ')); } else { console.log('stationarm-probe: ok'); }
+  let svgText = Infinity;
+  for (const t of document.querySelectorAll('svg text')) {
+    const m = t.getScreenCTM();
+    if (m && t.getBoundingClientRect().width > 0) {
+      svgText = Math.min(svgText, parseFloat(getComputedStyle(t).fontSize) * Math.hypot(m.a, m.b));
+    }
+  }
+  document.body.setAttribute('data-svg-text', String(svgText));
+  document.body.setAttribute('data-plot-scales', [...document.querySelectorAll('.plots img')]
+    .map((i) => i.getAttribute('src') + '=' + i.getBoundingClientRect().width / i.naturalWidth).join(' '));
   const r = window.stationarmReplay;
   const c = document.querySelector('#replay3d canvas');
   if (!r || !c) { document.body.setAttribute('data-replay', 'none'); return; }
@@ -138,6 +148,10 @@ struct Loaded {
     /// The 3D replay's canvas: pixels, pixels drawn at t = 0 (not the background), pixels that
     /// changed between t = 0 and half the walk, the replay's duration (s); `None`: no replay.
     replay: Option<[f64; 4]>,
+    /// The smallest text of the inline SVG figures as displayed, px (infinite: none).
+    svg_text_px: f64,
+    /// Each plot image's path and its displayed width over its own.
+    plot_scales: Vec<(String, f64)>,
     broken: Vec<String>,
     images: usize,
     errors: Vec<String>,
@@ -146,6 +160,11 @@ struct Loaded {
 
 /// Loads `page` in Chromium (`--dump-dom`), through a probing copy beside it.
 fn load(exe: &Path, page: &Path) -> Loaded {
+    load_at(exe, page, None)
+}
+
+/// [`load`] in a window `width` px wide (Chromium's default without).
+fn load_at(exe: &Path, page: &Path, width: Option<u32>) -> Loaded {
     let html = std::fs::read_to_string(page).unwrap();
     let probe = page.with_extension("probe.html");
     std::fs::write(
@@ -153,7 +172,9 @@ fn load(exe: &Path, page: &Path) -> Loaded {
         html.replacen("</body>", &format!("{PROBE}</body>"), 1),
     )
     .unwrap();
-    let run = browse(exe, &probe, &["--dump-dom".to_string()]);
+    let mut args = vec!["--dump-dom".to_string()];
+    args.extend(width.map(|w| format!("--window-size={w},1000")));
+    let run = browse(exe, &probe, &args);
     std::fs::remove_file(&probe).unwrap();
     assert!(
         run.stdout.contains("</html>"),
@@ -175,6 +196,14 @@ fn load(exe: &Path, page: &Path) -> Loaded {
             .map(str::to_string)
             .collect(),
         images: attr("data-images").parse().unwrap(),
+        svg_text_px: attr("data-svg-text").parse().unwrap(),
+        plot_scales: attr("data-plot-scales")
+            .split_whitespace()
+            .map(|p| {
+                let (src, scale) = p.rsplit_once('=').unwrap();
+                (src.to_string(), scale.parse().unwrap())
+            })
+            .collect(),
         replay: Some(attr("data-replay")).filter(|r| r != "none").map(|r| {
             let v: Vec<f64> = r.split(' ').map(|x| x.parse().unwrap()).collect();
             [v[0], v[1], v[2], v[3]]
@@ -361,6 +390,40 @@ fn check_replay(replay: Option<[f64; 4]>, report: &WalkReport) {
     );
 }
 
+/// The smallest displayed text of a figure, px.
+const MIN_TEXT_PX: f64 = 11.0;
+
+/// The smallest `font-size` an SVG file's text has.
+fn smallest_font(svg: &str) -> f64 {
+    svg.split("font-size=\"")
+        .skip(1)
+        .map(|s| {
+            s[..s.find('"').unwrap()]
+                .trim_end_matches("px")
+                .parse::<f64>()
+                .unwrap()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Every figure's text as `loaded` displayed it is at least [`MIN_TEXT_PX`]: the inline SVGs'
+/// as measured, each plot's smallest font (read from its file in `dir`) times its scale.
+fn check_text_sizes(loaded: &Loaded, dir: &Path, width: u32) {
+    assert!(
+        loaded.svg_text_px >= MIN_TEXT_PX - 1e-6,
+        "at {width} px an inline figure's text is {:.1} px",
+        loaded.svg_text_px
+    );
+    for (src, scale) in &loaded.plot_scales {
+        let font = smallest_font(&std::fs::read_to_string(dir.join(src)).unwrap());
+        assert!(
+            font * scale >= MIN_TEXT_PX - 1e-6,
+            "at {width} px {src}'s text is {font:.1} px × {scale:.2} = {:.1} px",
+            font * scale
+        );
+    }
+}
+
 /// The vendored three.js is the pinned release: its files hash as `vendor/three-0.147.0/README.md`
 /// says.
 #[test]
@@ -456,6 +519,16 @@ fn a_walks_page_loads_in_chromium_with_its_table_plots_station_and_frames() {
     );
     check_walk_dom(&loaded.dom, &report);
     check_replay(loaded.replay, &report);
+    for width in [1280, 400] {
+        let at = load_at(&exe, &page, Some(width));
+        eprintln!(
+            "at {width} px: inline figures' text {:.1} px, plots shown at {:?}",
+            at.svg_text_px, at.plot_scales
+        );
+        assert!(at.plot_scales.len() > report.steps.len(), "the plots");
+        assert!(at.svg_text_px.is_finite(), "the station views' text");
+        check_text_sizes(&at, &dir, width);
+    }
     let shot = tmp.path().join("shot.png");
     let run = browse(
         &exe,
@@ -534,6 +607,11 @@ fn a_sweeps_page_shows_the_success_rate_histograms_and_failures_with_replays() {
         Ok(exe) => {
             let loaded = load(&exe, &file);
             assert_eq!(loaded.errors, Vec::<String>::new(), "console errors");
+            for width in [1280, 400] {
+                let at = load_at(&exe, &file, Some(width));
+                assert!(at.svg_text_px.is_finite(), "the histograms' text");
+                check_text_sizes(&at, &out, width);
+            }
             loaded.dom
         }
         Err(why) => {

@@ -11,6 +11,7 @@
 //! the page through it).
 
 pub(crate) mod html;
+mod outline;
 mod replay_section;
 mod station_section;
 mod step_table;

@@ -5,16 +5,22 @@
 use maud::{html, Markup};
 
 use super::html::{column, fixed, table, Cell, Column};
+use super::outline::still_shape_points;
 use super::svg::{station_views, Scene};
-use crate::output::WalkReport;
+use crate::output::{Replay3d, WalkReport};
 
 /// The station section of the page of the walk `r`, whose feet's positions over the walk are
-/// `track` (foot A xyz, foot B xyz, world, m; empty draws the route as straight lines).
-pub(super) fn station(r: &WalkReport, track: &[[f64; 6]]) -> Markup {
+/// `track` (foot A xyz, foot B xyz, world, m; empty draws the route as straight lines), with
+/// the station's outline from the model's shapes in `replay` (none without).
+pub(super) fn station(r: &WalkReport, track: &[[f64; 6]], replay: Option<&Replay3d>) -> Markup {
+    let outlines = replay.map_or_else(Vec::new, |r| {
+        still_shape_points(&r.geometry.shapes, &r.geometry.meshes)
+    });
     let scene = Scene {
         sockets: &r.sockets,
         route: &r.route,
         track,
+        outlines: &outlines,
     };
     let [top, side] = station_views(&scene);
     html! {
@@ -33,6 +39,7 @@ pub(super) fn station(r: &WalkReport, track: &[[f64; 6]]) -> Markup {
             span { "○ other socket" }
             span { "◎ start (green ring)" }
             span { "→ socket axis; ⊙ towards the viewer, × away" }
+            @if !outlines.is_empty() { span { i.swatch {} "the station's shapes, outlined" } }
         }
         h3 { "Sockets" }
         (sockets_table(r))

@@ -1,5 +1,6 @@
 //! Inline SVG drawings of the pages: the station seen from above (x–y) and from the side
-//! (x–z) with its sockets, their axes and the feet's tracks; histograms of a sweep's runs.
+//! (x–z) with its outline, its sockets, their axes and the feet's tracks; histograms of a
+//! sweep's runs.
 //! Written with maud like the rest of the page. An SVG element without content is written with
 //! an empty body (`line … {}`, an explicit end tag): HTML's parser keeps a void-style `<line>`
 //! open in inline SVG. The number lists of a polyline's `points` and of the "away" cross's path
@@ -50,6 +51,9 @@ pub struct Scene<'a> {
     pub route: &'a [String],
     /// Feet positions over the walk: foot A xyz, foot B xyz, world, m.
     pub track: &'a [[f64; 6]],
+    /// Points on each still shape of the model, world, m: drawn as its outline (none: no
+    /// outline).
+    pub outlines: &'a [Vec<[f64; 3]>],
 }
 
 /// Width of a station view, SVG units.
@@ -152,6 +156,17 @@ fn station_view(scene: &Scene<'_>, frame: &Frame, plane: Plane) -> Markup {
                 }
             }
             (grid(frame, plane))
+            clipPath id={ "clip-" (n) } {
+                rect x=(MARGIN) y=(MARGIN) width=(Px(w - 2.0 * MARGIN)) height=(Px(h - 2.0 * MARGIN)) {}
+            }
+            g.outline fill="#dde3ea" fill-opacity="0.7" stroke="#8e99a8" stroke-width="0.8"
+                clip-path={ "url(#clip-" (n) ")" } {
+                @for shape in scene.outlines {
+                    @if let Some(points) = outline_points(shape, frame, plane) {
+                        polygon points=(points) {}
+                    }
+                }
+            }
             g font-size="12" font-style="italic" fill="#5b6575" {
                 text x=(Px(w - MARGIN + 6.0)) y=(Px(h - MARGIN + 4.0)) { (axes[plane.right]) }
                 text x=(MARGIN) y=(Px(MARGIN - 8.0)) text-anchor="middle" { (axes[plane.up]) }
@@ -234,7 +249,7 @@ fn grid(frame: &Frame, plane: Plane) -> Markup {
             rect x=(MARGIN) y=(MARGIN) width=(Px(w - 2.0 * MARGIN)) height=(Px(h - 2.0 * MARGIN))
                 fill="none" stroke="#c3c9d1" {}
         }
-        g.ticks font-size="10" fill="#5b6575" {
+        g.ticks font-size="12" fill="#5b6575" {
             @for Tick { vertical, at: (x, y), text } in &ticks {
                 @if *vertical {
                     text x=(Px(*x)) y=(Px(h - MARGIN + 13.0)) text-anchor="middle" { (text) }
@@ -248,6 +263,28 @@ fn grid(frame: &Frame, plane: Plane) -> Markup {
 
 /// One foot's track (`foot`: 0 for A, 3 for B) as a polyline's points, points closer than a
 /// pixel to the last one kept dropped; none without a finite point.
+/// A still shape's outline seen in `plane`: the convex hull of its points, as a polygon's
+/// points; none when it is smaller than a unit of the page.
+fn outline_points(shape: &[[f64; 3]], frame: &Frame, plane: Plane) -> Option<String> {
+    let page: Vec<(f64, f64)> = shape.iter().map(|&p| frame.px(plane, p)).collect();
+    let hull = super::outline::convex_hull(&page);
+    let (lo, hi) = hull.iter().fold(
+        (
+            (f64::INFINITY, f64::INFINITY),
+            (f64::NEG_INFINITY, f64::NEG_INFINITY),
+        ),
+        |(lo, hi), &(x, y)| ((lo.0.min(x), lo.1.min(y)), (hi.0.max(x), hi.1.max(y))),
+    );
+    if hull.len() < 3 || (hi.0 - lo.0).max(hi.1 - lo.1) < 1.0 {
+        return None;
+    }
+    let mut points = String::new();
+    for (x, y) in hull {
+        let _ = write!(points, "{x:.1},{y:.1} ");
+    }
+    Some(points.trim_end().to_string())
+}
+
 fn track_points(track: &[[f64; 6]], foot: usize, frame: &Frame, plane: Plane) -> Option<String> {
     let mut points = String::new();
     let mut last: Option<(f64, f64)> = None;
@@ -459,7 +496,7 @@ fn hist_axes(h: &Histogram<'_>, most: u64, (left, top, pw, ph): (f64, f64, f64, 
         .as_ref()
         .filter(|(v, _)| *v >= h.lo && *v <= h.hi && h.hi > h.lo);
     html! {
-        g font-size="11" fill="#5b6575" {
+        g font-size="12" fill="#5b6575" {
             text x=(Px(left - 5.0)) y=(Px(top + 4.0)) text-anchor="end" { (most) }
             text x=(Px(left - 5.0)) y=(Px(top + ph + 4.0)) text-anchor="end" { "0" }
             @for (f, anchor) in [(0.0, "start"), (0.5, "middle"), (1.0, "end")] {

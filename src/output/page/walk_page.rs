@@ -35,7 +35,10 @@ pub fn walk_page(input: &WalkPageInput<'_>) -> String {
     let r = input.report;
     let sections: [(&str, Option<Markup>); 7] = [
         ("3D replay", input.replay.map(replay)),
-        ("Station and route", Some(station(r, input.feet_track))),
+        (
+            "Station and route",
+            Some(station(r, input.feet_track, input.replay)),
+        ),
         ("Key frames", key_frames_section(r, input.key_frames)),
         ("Video", video(r)),
         ("Steps", Some(steps(r))),
@@ -94,10 +97,6 @@ fn figure(v: Option<f64>, unit: &str) -> Markup {
 fn key_figures(r: &WalkReport) -> Markup {
     let worst = |f: fn(&StepReport) -> f64| r.steps.iter().map(f).reduce(f64::max);
     let least = |f: fn(&StepReport) -> f64| r.steps.iter().map(f).reduce(f64::min);
-    let length = |v: Option<f64>| match v {
-        Some(mm) if mm.abs() < 0.1 => figure(Some(mm * 1000.0), "µm"),
-        _ => figure(v, "mm"),
-    };
     let latched = r.steps.iter().filter(|s| s.latched).count();
     let planned = r.planned_route.len().saturating_sub(1);
     let contacts: usize = r.steps.iter().map(|s| s.unexpected_contacts).sum();
@@ -116,7 +115,7 @@ fn key_figures(r: &WalkReport) -> Markup {
             ),
             (
                 "worst landing error",
-                length(worst(|s| s.landing_position_error_mm)),
+                figure(worst(|s| s.landing_position_error_mm), "mm"),
                 "big",
             ),
             (
