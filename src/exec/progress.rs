@@ -24,4 +24,14 @@ pub enum ProgressEvent {
     Planning(PlanningProgress),
     /// Walking (reported every 50 ms of simulated time).
     Walking(Progress),
+    /// A phase began: the step (0 before the first), the phase (the telemetry's `phase`), the
+    /// simulated time, s.
+    Phase {
+        /// The walking step.
+        step: usize,
+        /// `lift-off`, `transfer`, `look`, `approach`, `settle`, `back-off`, `hold`, ...
+        phase: &'static str,
+        /// When, s.
+        t: f64,
+    },
 }

@@ -88,6 +88,8 @@ pub struct Runner<'a> {
     pub watch: StepWatch,
     /// What the arm is doing, for the telemetry: a phase's name, `look`, `settle`, `hold`, ...
     pub phase: &'static str,
+    /// The step and phase last reported as begun.
+    reported_phase: (usize, &'static str),
     /// The feet's cameras, with `capture.sensing = "camera"`.
     pub eyes: Option<FootView>,
     /// The latest camera look's estimate error (mm, deg) and reprojection error (px), for the
@@ -128,6 +130,7 @@ impl<'a> Runner<'a> {
             status,
             watch: StepWatch::default(),
             phase: "rest",
+            reported_phase: (0, ""),
             eyes: None,
             sighting: None,
         }
@@ -147,6 +150,14 @@ impl<'a> Runner<'a> {
 
     fn record(&mut self, cmd: Command<'_>) -> Result<(), WalkError> {
         let t = self.sim.time();
+        if self.reported_phase != (self.status.step, self.phase) {
+            self.reported_phase = (self.status.step, self.phase);
+            (self.progress)(&ProgressEvent::Phase {
+                step: self.status.step,
+                phase: self.phase,
+                t,
+            });
+        }
         if let Some((pipeline, every)) = &mut self.frames {
             while every.due(t) {
                 pipeline.submit(self.sim.qpos())?;

@@ -139,10 +139,11 @@ pub fn run_one(cfg: &SweepConfig, run: u64) -> RunRecord {
 }
 
 /// Runs this shard's runs (those not finished yet when resuming), appending each record as it
-/// finishes; then writes the summary. `on_run(done, total)` is called after each run.
+/// finishes; then writes the summary. `on_run(done, total, record)` is called after each run
+/// (`done` counts this sweep's runs so far, `record` is the run just written).
 pub fn run_sweep(
     cfg: &SweepConfig,
-    on_run: &(dyn Fn(u64, u64) + Sync),
+    on_run: &(dyn Fn(u64, u64, &RunRecord) + Sync),
 ) -> Result<SweepOutcome, SweepError> {
     let provenance = cfg.provenance()?;
     plan_nominal(cfg)?;
@@ -209,7 +210,7 @@ fn run_pool(
     cfg: &SweepConfig,
     runs_path: &Path,
     done: &HashSet<u64>,
-    on_run: &(dyn Fn(u64, u64) + Sync),
+    on_run: &(dyn Fn(u64, u64, &RunRecord) + Sync),
 ) -> Result<(u64, Vec<(u64, u64)>), SweepError> {
     let file = OpenOptions::new()
         .create(true)
@@ -248,7 +249,7 @@ fn run_pool(
                         slot.get_or_insert(e);
                     }
                 }
-                on_run(counter.fetch_add(1, Ordering::Relaxed) + 1, todo);
+                on_run(counter.fetch_add(1, Ordering::Relaxed) + 1, todo, &rec);
             });
     });
     if let Some(e) = error.into_inner().ok().flatten() {

@@ -309,6 +309,64 @@ fn quiet_writes_only_errors() {
 }
 
 #[test]
+fn verbose_writes_each_phase_as_it_begins_and_each_step_s_details() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = walk_s0_s1("-v", &dir.path().join("out"));
+    assert!(run.status.success(), "{run:?}");
+    let err = String::from_utf8_lossy(&run.stderr);
+    let phases: Vec<&str> = err.lines().filter(|l| l.starts_with("t = ")).collect();
+    for phase in [
+        "step 1  transfer",
+        "step 1  approach",
+        "step 1  settle",
+        "step 1  hold",
+    ] {
+        assert!(
+            phases.iter().any(|l| l.ends_with(phase)),
+            "no `{phase}` in {err}"
+        );
+    }
+    let times: Vec<f64> = phases
+        .iter()
+        .map(|l| {
+            l[4..]
+                .trim_start()
+                .split(' ')
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap()
+        })
+        .collect();
+    assert!(times.windows(2).all(|w| w[1] >= w[0]), "{err}");
+    assert!(err.contains("step 1 s0 -> s1: via "), "{err}");
+    // Standard output is what it is without -v.
+    let plain = walk_s0_s1("--force", &dir.path().join("plain"));
+    let lines = |o: &[u8]| String::from_utf8_lossy(o).lines().count();
+    assert_eq!(lines(&run.stdout), lines(&plain.stdout));
+    let both = fails(&["-q", "-v"]);
+    assert!(both.contains("cannot be used with"), "{both}");
+}
+
+#[test]
+fn verbose_sweeps_write_a_line_per_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = support::walk()
+        .args(["sweep", "--runs", "2", "-v", "-o"])
+        .arg(dir.path().join("sweep"))
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{run:?}");
+    let err = String::from_utf8_lossy(&run.stderr);
+    for k in 0..2 {
+        assert!(
+            err.contains(&format!("run {k} (seed ")),
+            "no line of run {k}: {err}"
+        );
+    }
+}
+
+#[test]
 fn completions_are_printed_for_each_shell() {
     for shell in ["bash", "elvish", "fish", "powershell", "zsh"] {
         let run = support::walk()

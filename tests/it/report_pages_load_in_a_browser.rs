@@ -576,7 +576,7 @@ fn the_browser_check_sees_a_missing_image() {
 fn a_sweeps_page_shows_the_success_rate_histograms_and_failures_with_replays() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("sweep dir");
-    let outcome = run_sweep(&support::sweep_config(4, &out), &|_, _| {}).unwrap();
+    let outcome = run_sweep(&support::sweep_config(4, &out), &|_, _, _| {}).unwrap();
     let runs = out.join("runs.jsonl");
     let input = |summary| SweepPageInput {
         summary,

@@ -20,7 +20,7 @@ fn config(runs: u64, shard: Shard, out: &Path) -> SweepConfig {
 fn hundred_perturbed_walks_land_within_tolerance() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("sweep");
-    let outcome = run_sweep(&config(100, Shard::ALL, &out), &|_, _| {}).unwrap();
+    let outcome = run_sweep(&config(100, Shard::ALL, &out), &|_, _, _| {}).unwrap();
     let s = &outcome.summary;
     eprintln!("{}", serde_json::to_string_pretty(s).unwrap());
     assert_eq!(s.runs, 100);
@@ -51,12 +51,12 @@ fn hundred_perturbed_walks_land_within_tolerance() {
 fn shards_merge_into_the_summary_of_the_whole_sweep_byte_for_byte() {
     let dir = tempfile::tempdir().unwrap();
     let whole = dir.path().join("whole");
-    run_sweep(&config(6, Shard::ALL, &whole), &|_, _| {}).unwrap();
+    run_sweep(&config(6, Shard::ALL, &whole), &|_, _, _| {}).unwrap();
     let shards: Vec<PathBuf> = (0..3)
         .map(|i| {
             let d = dir.path().join(format!("shard{i}"));
             let outcome =
-                run_sweep(&config(6, Shard { index: i, count: 3 }, &d), &|_, _| {}).unwrap();
+                run_sweep(&config(6, Shard { index: i, count: 3 }, &d), &|_, _, _| {}).unwrap();
             assert_eq!(outcome.ran, 2);
             d
         })

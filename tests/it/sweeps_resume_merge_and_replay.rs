@@ -33,7 +33,7 @@ fn each_finished_run_is_on_disk_before_the_next_one_starts() {
     let out = dir.path().join("sweep");
     let runs = out.join("runs.jsonl");
     let seen = std::sync::Mutex::new(Vec::new());
-    run_sweep(&config(3, &out), &|done, _| {
+    run_sweep(&config(3, &out), &|done, _, _| {
         seen.lock().unwrap().push((done, lines(&runs)))
     })
     .unwrap();
@@ -44,10 +44,10 @@ fn each_finished_run_is_on_disk_before_the_next_one_starts() {
 fn a_killed_sweep_resumes_to_the_summary_of_an_uninterrupted_one() {
     let dir = tempfile::tempdir().unwrap();
     let whole = dir.path().join("whole");
-    run_sweep(&config(5, &whole), &|_, _| {}).unwrap();
+    run_sweep(&config(5, &whole), &|_, _, _| {}).unwrap();
     // The same sweep, "killed" after two runs and in the middle of writing the third line.
     let cut = dir.path().join("cut");
-    run_sweep(&config(5, &cut), &|_, _| {}).unwrap();
+    run_sweep(&config(5, &cut), &|_, _, _| {}).unwrap();
     let text = fs::read_to_string(cut.join("runs.jsonl")).unwrap();
     let kept: Vec<&str> = text.lines().take(2).collect();
     fs::write(
@@ -62,7 +62,7 @@ fn a_killed_sweep_resumes_to_the_summary_of_an_uninterrupted_one() {
     fs::remove_file(cut.join("summary.json")).unwrap();
     let mut cfg = config(5, &cut);
     cfg.resume = true;
-    let outcome = run_sweep(&cfg, &|_, _| {}).unwrap();
+    let outcome = run_sweep(&cfg, &|_, _, _| {}).unwrap();
     assert_eq!((outcome.skipped, outcome.ran), (2, 3));
     assert_eq!(lines(&cut.join("runs.jsonl")), 5);
     assert_eq!(
@@ -73,7 +73,7 @@ fn a_killed_sweep_resumes_to_the_summary_of_an_uninterrupted_one() {
     let mut other = config(5, &cut);
     other.resume = true;
     other.seed = 78;
-    let err = run_sweep(&other, &|_, _| {}).unwrap_err().to_string();
+    let err = run_sweep(&other, &|_, _, _| {}).unwrap_err().to_string();
     assert!(
         err.contains("other settings") && err.contains("seed"),
         "{err}"

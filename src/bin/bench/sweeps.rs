@@ -43,7 +43,7 @@ fn rate_of(scenario: &str, runs: u64, threads: usize) -> Result<f64> {
         command_line: vec![],
     };
     let t = Instant::now();
-    run_sweep(&cfg, &|_, _| {})?;
+    run_sweep(&cfg, &|_, _, _| {})?;
     Ok(runs as f64 / t.elapsed().as_secs_f64())
 }
 

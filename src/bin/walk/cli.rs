@@ -40,6 +40,11 @@ pub struct Cli {
     /// Write only errors: no progress, no summary, no table
     #[arg(short, long, global = true)]
     pub quiet: bool,
+    /// Write what happens as it happens, on standard error: each phase of each step with its
+    /// simulated time, then each step's details (via height, transfer segments, camera looks,
+    /// corrections, captures, latch loads); a sweep writes a line per finished run
+    #[arg(short, long, global = true, conflicts_with = "quiet")]
+    pub verbose: bool,
     /// Options of a walk.
     #[command(flatten)]
     pub walk: WalkArgs,

@@ -18,6 +18,19 @@ pub fn quiet() -> bool {
     QUIET.load(Ordering::Relaxed)
 }
 
+/// Whether `--verbose` was given: what happens is written as it happens.
+static VERBOSE: AtomicBool = AtomicBool::new(false);
+
+/// Writes the details too from now on (`--verbose`).
+pub fn set_verbose() {
+    VERBOSE.store(true, Ordering::Relaxed);
+}
+
+/// Whether the details are written.
+pub fn verbose() -> bool {
+    VERBOSE.load(Ordering::Relaxed)
+}
+
 /// [`print()`], unless `--quiet` was given.
 pub fn say(text: &str) -> std::io::Result<()> {
     if quiet() {

@@ -39,6 +39,9 @@ fn main() -> ExitCode {
     if cli.quiet {
         console::set_quiet();
     }
+    if cli.verbose {
+        console::set_verbose();
+    }
     let result = match cli.command {
         Some(Command::Sweep(args)) => sweep_cmd::sweep(args),
         Some(Command::Merge(args)) => sweep_cmd::merge(args),

@@ -101,12 +101,47 @@ fn sweep_config(args: &SweepArgs) -> Result<SweepConfig> {
     })
 }
 
+/// A sweep's progress bar on a terminal: runs, rate, time left, successes so far.
+fn sweep_bar() -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{bar:30}] {pos}/{len} runs, {per_sec}, ETA {eta}, {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar
+}
+
+/// `run 7 (seed 42): failed, contact at step 2; worst landing 0.250 mm / 0.010 deg`: a
+/// finished run, for `--verbose`.
+fn run_line(rec: &stationarm::sweep::RunRecord) -> String {
+    let outcome = if rec.success {
+        "succeeded".to_string()
+    } else {
+        let cause = rec.failure.as_deref().unwrap_or("failed");
+        match rec.failed_step {
+            Some(step) => format!("failed, {cause} at step {step}"),
+            None => format!("failed, {cause}"),
+        }
+    };
+    let num = |v: Option<f64>, d: usize| v.map_or_else(|| "–".into(), |v| format!("{v:.d$}"));
+    format!(
+        "run {} (seed {}): {outcome}; worst landing {} mm / {} deg",
+        rec.run,
+        rec.seed,
+        num(rec.max_landing_position_mm, 3),
+        num(rec.max_landing_orientation_deg, 3),
+    )
+}
+
 /// Off a terminal, a sweep prints a progress line at most this often, s.
 const PROGRESS_EVERY_S: f64 = 10.0;
 
-/// `sweep: 120/1000 runs (12 %) in 48 s, about 352 s left`: the progress of a sweep off a
-/// terminal, its time left extrapolated from the runs done so far.
-fn progress_line(done: u64, total: u64, elapsed_s: f64) -> String {
+/// `sweep: 120/1000 runs (12 %), 118 succeeded, in 48 s, about 352 s left`: the progress of a
+/// sweep off a terminal, its time left extrapolated from the runs done so far.
+fn progress_line(done: u64, total: u64, succeeded: u64, elapsed_s: f64) -> String {
     let percent = 100.0 * done as f64 / total.max(1) as f64;
     let left = if done > 0 {
         format!(
@@ -116,7 +151,9 @@ fn progress_line(done: u64, total: u64, elapsed_s: f64) -> String {
     } else {
         String::new()
     };
-    format!("sweep: {done}/{total} runs ({percent:.0} %) in {elapsed_s:.0} s{left}")
+    format!(
+        "sweep: {done}/{total} runs ({percent:.0} %), {succeeded} succeeded, in {elapsed_s:.0} s{left}"
+    )
 }
 
 /// Runs `walk sweep`.
@@ -125,12 +162,23 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
     let (shard, threads) = (cfg.shard, cfg.threads);
     let started = std::time::Instant::now();
     let terminal = std::io::stderr().is_terminal() && !crate::console::quiet();
+    let bar = terminal.then(sweep_bar);
     let next_line = std::sync::Mutex::new(PROGRESS_EVERY_S);
-    let outcome = run_sweep(&cfg, &|done, total| {
-        if terminal {
-            if done % 10 == 0 || done == total {
-                eprint!("\r{done}/{total} runs");
+    let succeeded = std::sync::atomic::AtomicU64::new(0);
+    let outcome = run_sweep(&cfg, &|done, total, rec| {
+        use std::sync::atomic::Ordering;
+        let ok =
+            succeeded.fetch_add(u64::from(rec.success), Ordering::Relaxed) + u64::from(rec.success);
+        if crate::console::verbose() {
+            match &bar {
+                Some(bar) => bar.println(run_line(rec)),
+                None => crate::console::note_line(&run_line(rec)),
             }
+        }
+        if let Some(bar) = &bar {
+            bar.set_length(total);
+            bar.set_position(done);
+            bar.set_message(format!("{ok} succeeded"));
             return;
         }
         // Off a terminal (a Slurm or Kubernetes log): a line now and then.
@@ -140,11 +188,11 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
             .unwrap_or_else(std::sync::PoisonError::into_inner);
         if elapsed >= *next && done < total {
             *next = elapsed + PROGRESS_EVERY_S;
-            crate::console::note_line(&progress_line(done, total, elapsed));
+            crate::console::note_line(&progress_line(done, total, ok, elapsed));
         }
     })?;
-    if terminal {
-        eprintln!();
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
     }
     if args.json {
         crate::console::print(&serde_json::to_string_pretty(&outcome.summary)?)?;
@@ -218,9 +266,28 @@ mod tests {
     #[test]
     fn a_progress_line_gives_the_runs_done_the_time_and_the_time_left() {
         assert_eq!(
-            progress_line(120, 1000, 48.0),
-            "sweep: 120/1000 runs (12 %) in 48 s, about 352 s left"
+            progress_line(120, 1000, 118, 48.0),
+            "sweep: 120/1000 runs (12 %), 118 succeeded, in 48 s, about 352 s left"
         );
-        assert_eq!(progress_line(0, 10, 10.0), "sweep: 0/10 runs (0 %) in 10 s");
+        assert_eq!(
+            progress_line(0, 10, 0, 10.0),
+            "sweep: 0/10 runs (0 %), 0 succeeded, in 10 s"
+        );
+    }
+
+    #[test]
+    fn a_run_line_gives_the_outcome_and_the_worst_landing() {
+        let rec: stationarm::sweep::RunRecord = serde_json::from_str(
+            r#"{"run":7,"seed":42,"completed":true,"success":false,"steps":2,"failed_step":2,
+                "failure":"contact","error":"touched","max_landing_position_mm":0.25,
+                "max_landing_orientation_deg":0.01,"peak_latch_force_n":0.1,
+                "peak_latch_torque_nm":0.01,"min_clearance_mm":-0.1,"min_self_clearance_mm":9.0,
+                "unexpected_contacts":1}"#,
+        )
+        .unwrap();
+        let line = super::run_line(&rec);
+        for part in ["run 7", "seed 42", "contact", "step 2", "0.250 mm"] {
+            assert!(line.contains(part), "{part} missing: {line}");
+        }
     }
 }

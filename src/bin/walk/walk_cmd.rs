@@ -167,6 +167,9 @@ pub fn walk(args: WalkArgs) -> Result<()> {
             started.elapsed().as_secs_f64(),
             r.frames
         ));
+        if crate::console::verbose() {
+            step_details(r);
+        }
         if args.json {
             crate::console::print(&serde_json::to_string_pretty(r)?)?;
         } else {
@@ -240,6 +243,56 @@ fn print_report(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> Resul
     Ok(())
 }
 
+/// `t =   5.120 s  step 1  approach`: a phase beginning, for `--verbose`.
+fn phase_line(step: usize, phase: &str, t: f64) -> String {
+    let step = if step == 0 {
+        "start ".to_string()
+    } else {
+        format!("step {step}")
+    };
+    format!("t = {t:8.3} s  {step}  {phase}")
+}
+
+/// Each step's details, for `--verbose`: how it was planned, looked, corrected and captured.
+fn step_details(r: &stationarm::output::WalkReport) {
+    for s in &r.steps {
+        let mut line = format!(
+            "step {} {} -> {}: via {:.0} mm, {} transfer segment(s){}, {} capture attempt(s), peak latch {:.3} N / {:.4} N·m, slowdown {:.2}",
+            s.index,
+            s.from,
+            s.to,
+            s.via_height_m * 1000.0,
+            s.transfer_segments,
+            if s.replanned { ", replanned" } else { "" },
+            s.capture_attempts,
+            s.peak_latch_force_n,
+            s.peak_latch_torque_nm,
+            s.slowdown,
+        );
+        if s.looks > 0 {
+            line.push_str(&format!(
+                "; {} look(s), correction {:.3} mm / {:.3} deg",
+                s.looks, s.correction_mm, s.correction_deg
+            ));
+        }
+        crate::console::note_line(&line);
+        for look in &s.sightings {
+            let num =
+                |v: Option<f64>, d: usize| v.map_or_else(|| "–".into(), |v| format!("{v:.d$}"));
+            crate::console::note_line(&format!(
+                "  {} look of approach {}, {:.1} mm off: {}, error {} mm / {} deg, reprojection {} px",
+                look.purpose,
+                look.attempt,
+                look.distance_mm,
+                if look.found { "tag seen" } else { "tag lost" },
+                num(look.error_mm, 3),
+                num(look.error_deg, 3),
+                num(look.reprojection_px, 2),
+            ));
+        }
+    }
+}
+
 /// Runs `f` with a progress display on stderr: a bar on a terminal; otherwise nothing while
 /// walking, and a line every 2 s while planning takes longer than 2 s.
 fn with_progress<T>(f: impl FnOnce(&mut dyn FnMut(&ProgressEvent)) -> T) -> T {
@@ -264,6 +317,13 @@ fn with_progress<T>(f: impl FnOnce(&mut dyn FnMut(&ProgressEvent)) -> T) -> T {
                 "planning: {} steps evaluated in {:.0} s",
                 p.evaluated, p.elapsed_s
             ));
+        }
+        (ProgressEvent::Phase { step, phase, t }, _) if crate::console::verbose() => {
+            let line = phase_line(*step, phase, *t);
+            match &bar {
+                Some(bar) => bar.println(line),
+                None => crate::console::note_line(&line),
+            }
         }
         (ProgressEvent::Walking(p), Some(bar)) => {
             let done = if p.total_time > 0.0 {
