@@ -5,7 +5,8 @@
 //! step before the arm moves ([`planner`], with a [`planner::StepPlanner`] the user may
 //! replace), executed in MuJoCo with every safety check at run time ([`exec`]), and written
 //! to an output folder the run owns ([`output`]), with frames and video ([`media`]). Sweeps run
-//! many walks on perturbed stations ([`sweep`]). The pure core — chains, D-H tables, IK,
+//! many walks on perturbed stations ([`sweep`]). An arm from a URDF or a plain MJCF file and a
+//! station are composed into such a model by [`compose`]. The pure core — chains, D-H tables, IK,
 //! trajectories — is the `stationarm-kinematics` crate, re-exported as [`kinematics`] and
 //! [`trajectory`].
 //!
@@ -25,6 +26,7 @@
 pub use stationarm_kinematics as kinematics;
 pub use stationarm_kinematics::trajectory;
 
+pub mod compose;
 pub mod config;
 pub mod exec;
 pub mod input_file;

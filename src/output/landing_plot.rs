@@ -6,7 +6,8 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::plots::{font, StepSpan, CAPTION_FONT, COLORS, LABEL_FONT, SIZE};
+use super::plot_style::{font, CAPTION_FONT, COLORS, LABEL_FONT, SIZE};
+use super::step_span::StepSpan;
 
 /// One panel: title, axis name, unit, a step's value, the tolerance of a step, colour.
 type Panel = (
@@ -158,7 +159,8 @@ mod tests {
     #[test]
     fn the_landing_plot_draws_the_tolerance_in_mm_and_deg() {
         let dir = tempfile::tempdir().unwrap();
-        super::super::write_plots(dir.path(), &["j1".into()], &[], &[span(1, 1e-4)]).unwrap();
+        super::super::plots::write_plots(dir.path(), &["j1".into()], &[], &[span(1, 1e-4)])
+            .unwrap();
         let svg = std::fs::read_to_string(dir.path().join("landing.svg")).unwrap();
         for text in [
             "error (mm)",

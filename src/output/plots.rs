@@ -12,7 +12,9 @@ use plotters::prelude::*;
 
 use super::file_names::{step_plot_stem, LANDING_PLOT_STEM, PLOT_EXTENSIONS};
 use super::landing_plot::draw_landing;
+use super::plot_style::{font, CAPTION_FONT, COLORS, JOINT_SIZE, LABEL_FONT, PHASE_FONT, SIZE};
 use super::rgb_png::encode_rgb_png;
+use super::step_span::StepSpan;
 
 /// One sample for plotting: measured and commanded joint positions, velocities and
 /// accelerations, model order.
@@ -57,27 +59,6 @@ impl Quantity {
     }
 }
 
-/// A step's time span and label.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StepSpan {
-    /// Step number, from 1.
-    pub index: usize,
-    /// Label, e.g. `s0 -> s1 (foot b)`.
-    pub label: String,
-    /// Start and end, simulated seconds.
-    pub t0: f64,
-    /// End, s.
-    pub t1: f64,
-    /// Landing position error, mm.
-    pub landing_mm: f64,
-    /// Landing orientation error, deg.
-    pub landing_deg: f64,
-    /// The capture tolerance the landing was judged by: position, mm.
-    pub tolerance_mm: f64,
-    /// Orientation, deg.
-    pub tolerance_deg: f64,
-}
-
 /// A plot could not be drawn or written.
 #[derive(Debug, thiserror::Error)]
 #[error("could not write plot {path}: {message}")]
@@ -87,36 +68,6 @@ pub struct PlotError {
     /// Reason.
     pub message: String,
 }
-
-/// The landing plot's size, px.
-pub(super) const SIZE: (u32, u32) = (960, 540);
-/// A joint plot's size, px.
-pub const JOINT_SIZE: (u32, u32) = (960, 1080);
-/// Tick labels, axis names, legends (plotters writes a size `s` as `s / 1.24` px in SVG and
-/// draws it so in PNG: 15 is 12.1 px).
-pub(super) const LABEL_FONT: f64 = 15.0;
-/// The phases' names.
-const PHASE_FONT: f64 = 16.0;
-/// Captions.
-pub(super) const CAPTION_FONT: f64 = 24.0;
-
-/// The plots' font of size `size`.
-pub(super) fn font(size: f64) -> FontDesc<'static> {
-    ("sans-serif", size).into_font()
-}
-
-pub(super) const COLORS: [RGBColor; 10] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-    RGBColor(188, 189, 34),
-    RGBColor(23, 190, 207),
-];
 
 /// Draws one step's three panels (positions, rates, accelerations), measured solid and
 /// commanded dashed.

@@ -76,6 +76,12 @@ impl Sim {
         Sim::from_model(load_mjcf_str(xml)?, spec)
     }
 
+    /// A simulation of a model already compiled (a composed one), checked as [`Sim::load`]
+    /// checks a file's.
+    pub fn from_compiled(model: MjModel, spec: &ArmSpec) -> Result<Sim, SimError> {
+        Sim::from_model(model, spec)
+    }
+
     fn from_model(model: MjModel, spec: &ArmSpec) -> Result<Sim, SimError> {
         let station = StationModel::new(&model, spec)?;
         let socket_bodies: Vec<usize> = station.sockets.iter().map(|s| s.body).collect();

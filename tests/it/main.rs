@@ -18,6 +18,7 @@ mod clearance_and_contacts;
 mod cluttered_station;
 mod code_map_is_true;
 mod command_line;
+mod composes_a_model;
 mod container_recipe;
 mod docks_by_camera;
 mod examples_run;

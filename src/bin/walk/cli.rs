@@ -88,12 +88,98 @@ pub enum Command {
         #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=100))]
         cell_px: u32,
     },
+    /// Work on models: `walk model compose` makes one that follows the conventions from an arm
+    /// and a station.
+    #[command(subcommand)]
+    Model(ModelCommand),
     /// Print a shell's completion script for walk: `walk completions bash > /etc/bash_completion.d/walk`.
     Completions {
         /// The shell.
         #[arg(value_enum)]
         shell: clap_complete::Shell,
     },
+}
+
+/// `walk model ...`.
+#[derive(Debug, Subcommand)]
+pub enum ModelCommand {
+    /// Compose a model that walks from an arm (URDF, or MJCF without sockets, welds, servos or
+    /// keyframe) and a station (MJCF with sockets and no arm), through MuJoCo's model-editing
+    /// API.
+    ///
+    /// The arm is attached to the station; its links FOOT_A and FOOT_B become the feet
+    /// `foot_a` (FOOT_A must be the arm's root link; it gets the free joint) and `foot_b`, each
+    /// with a latch site at its link's origin (plus --latch-offset-a/-b) whose z is the link's z,
+    /// or the link's z turned half a turn where that points out of the arm. One weld per (foot,
+    /// socket), foot A's on --start active; the feet excluded from contact with the sockets; one
+    /// position servo per hinge over the hinge's range (--kp, --kv); --armature on each hinge
+    /// without one; the arm's geoms collide with the station's, not with each other. `home`:
+    /// --home, or the first of all-zero and 200 seeded draws that keeps --margin-mm from the
+    /// station and between the links. The result passes the checks `walk` makes of any model,
+    /// or nothing is written. Refuses an OUT that exists.
+    Compose(ComposeArgs),
+}
+
+/// `walk model compose` (the help is the `Compose` variant's documentation).
+#[derive(Debug, clap::Args)]
+pub struct ComposeArgs {
+    /// The arm: a URDF file or an MJCF file.
+    #[arg(long, value_name = "ARM")]
+    pub arm: PathBuf,
+    /// The station: an MJCF file with sockets (`socket_<name>` bodies with a
+    /// `socket_<name>_latch` site) and no arm.
+    #[arg(long, value_name = "STATION")]
+    pub station: PathBuf,
+    /// The arm's end links, foot A first (foot A: the arm's root link).
+    #[arg(
+        long,
+        value_name = "FOOT_A,FOOT_B",
+        value_delimiter = ',',
+        required = true
+    )]
+    pub feet: Vec<String>,
+    /// The model to write.
+    #[arg(short, long, value_name = "MODEL.xml")]
+    pub out: PathBuf,
+    /// The socket foot A is latched to at start [default: the station's first].
+    #[arg(long)]
+    pub start: Option<String>,
+    /// Foot A's latch site in its link's frame, mm.
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub latch_offset_a: Option<Vec<f64>>,
+    /// Foot B's latch site in its link's frame, mm.
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub latch_offset_b: Option<Vec<f64>>,
+    /// The `home` posture, deg, one angle per hinge in model order [default: found].
+    #[arg(
+        long,
+        value_name = "DEG,...",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub home: Option<Vec<f64>>,
+    /// The servos' position gain, N·m/rad.
+    #[arg(long, default_value_t = 40.0)]
+    pub kp: f64,
+    /// The servos' velocity gain, N·m·s/rad.
+    #[arg(long, default_value_t = 2.5)]
+    pub kv: f64,
+    /// The armature given to each hinge that has none, kg·m².
+    #[arg(long, default_value_t = 0.002)]
+    pub armature: f64,
+    /// The clearance `home` keeps from the station and between the links, mm.
+    #[arg(long, default_value_t = 5.0)]
+    pub margin_mm: f64,
 }
 
 // Monte Carlo sweep (the help is the `Sweep` variant's documentation).

@@ -6,6 +6,7 @@
 mod cli;
 mod console;
 mod exit_code;
+mod model_cmd;
 mod sweep_cmd;
 mod table;
 mod walk_cmd;
@@ -45,6 +46,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Sweep(args)) => sweep_cmd::sweep(args),
         Some(Command::Merge(args)) => sweep_cmd::merge(args),
+        Some(Command::Model(cli::ModelCommand::Compose(args))) => model_cmd::compose_cmd(args),
         Some(Command::Completions { shell }) => completions(shell),
         Some(Command::Tag { id, out, cell_px }) => tag(id, out, cell_px),
         None => walk_cmd::walk(cli.walk),

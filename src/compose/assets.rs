@@ -1,0 +1,72 @@
+//! The files a composed model reads (meshes, textures, height fields, skins): made absolute
+//! before the parts are joined, since each part's names are relative to its own file and its own
+//! `meshdir` / `texturedir`, then written relative to the folder the model goes to where they lie
+//! inside it (absolute otherwise).
+
+use std::path::{Path, PathBuf};
+
+use mujoco_rs::prelude::*;
+
+/// Every asset file of `spec` (read from `file`) made absolute.
+pub fn make_absolute(spec: &mut MjSpec, file: &Path) {
+    let base =
+        std::path::absolute(super::folder_of(file)).unwrap_or_else(|_| super::folder_of(file));
+    let meshdir = base.join(spec.compiler().meshdir());
+    let texturedir = base.join(spec.compiler().texturedir());
+    let abs = |dir: &Path, name: &str| -> Option<String> {
+        (!name.is_empty() && Path::new(name).is_relative())
+            .then(|| dir.join(name).display().to_string())
+    };
+    for m in spec.mesh_iter_mut() {
+        if let Some(p) = abs(&meshdir, m.file()) {
+            m.set_file(&p);
+        }
+    }
+    for h in spec.hfield_iter_mut() {
+        if let Some(p) = abs(&meshdir, h.file()) {
+            h.set_file(&p);
+        }
+    }
+    for s in spec.skin_iter_mut() {
+        if let Some(p) = abs(&meshdir, s.file()) {
+            s.set_file(&p);
+        }
+    }
+    for t in spec.texture_iter_mut() {
+        if let Some(p) = abs(&texturedir, t.file()) {
+            t.set_file(&p);
+        }
+    }
+    spec.compiler_mut().set_meshdir("");
+    spec.compiler_mut().set_texturedir("");
+}
+
+/// Every asset file of `spec` under `dir` made relative to it.
+pub fn make_relative(spec: &mut MjSpec, dir: &Path) {
+    let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
+    let rel = |name: &str| -> Option<String> {
+        let p = PathBuf::from(name);
+        let inside = p.strip_prefix(&dir).ok()?;
+        Some(inside.display().to_string())
+    };
+    for m in spec.mesh_iter_mut() {
+        if let Some(p) = rel(m.file()) {
+            m.set_file(&p);
+        }
+    }
+    for h in spec.hfield_iter_mut() {
+        if let Some(p) = rel(h.file()) {
+            h.set_file(&p);
+        }
+    }
+    for s in spec.skin_iter_mut() {
+        if let Some(p) = rel(s.file()) {
+            s.set_file(&p);
+        }
+    }
+    for t in spec.texture_iter_mut() {
+        if let Some(p) = rel(t.file()) {
+            t.set_file(&p);
+        }
+    }
+}

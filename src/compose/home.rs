@@ -1,0 +1,160 @@
+//! The `home` keyframe: foot A's latch site on the start socket's, the arm's hinges at the
+//! posture given or, without one, the first candidate (all hinges at 0, then seeded draws
+//! widening over the ranges) that keeps the margin from the station and between the links.
+//! Every candidate is compiled and checked as a loaded model is (`Sim`), so the one kept passes
+//! the load checks; the draws are seeded, so the same files give the same posture.
+
+use mujoco_rs::prelude::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::arm_part::ArmInfo;
+use super::kinematics::wxyz;
+use super::station_part::SocketPart;
+use super::{ComposeError, ComposeRequest};
+use crate::model::{ArmSpec, Foot, ModelError, HOME_KEY};
+use crate::sim::{Sim, SimError};
+
+/// Candidates drawn at most after the all-zero posture.
+const DRAWS: usize = 200;
+/// The draws' seed.
+const SEED: u64 = 2026;
+/// Distances beyond this say nothing more (m).
+const REACH: f64 = 0.1;
+
+/// The posture kept.
+pub struct Chosen {
+    /// The hinges, rad, model order.
+    pub q: Vec<f64>,
+    /// Which candidate (0: all at zero); `None`: given.
+    pub candidate: Option<usize>,
+    /// Its clearance, m.
+    pub clearance_m: f64,
+}
+
+/// Adds `home` to `spec` and returns the posture.
+pub fn choose(
+    spec: &mut MjSpec,
+    sockets: &[SocketPart],
+    arm: &ArmInfo,
+    start: &SocketPart,
+    req: &ComposeRequest,
+) -> Result<Chosen, ComposeError> {
+    let candidates = candidates(arm, req.home.as_deref())?;
+    let socket = sockets
+        .iter()
+        .position(|s| s.name == start.name)
+        .unwrap_or(0);
+    let root = start.latch * arm.latch_in_foot[Foot::A.index()].inverse();
+    spec.add_key().with_name(HOME_KEY);
+    let mut best = f64::NEG_INFINITY;
+    let tried = candidates.len();
+    for (k, q) in candidates.into_iter().enumerate() {
+        let model = compile_with(spec, arm, &root, &q)?;
+        let clearance = match Sim::from_compiled(model, &ArmSpec::default()) {
+            Ok(mut sim) => {
+                sim.reset_home(Foot::A, socket)
+                    .map_err(ComposeError::Check)?;
+                sim.clearance_now(Foot::A, REACH).min()
+            }
+            Err(SimError::Model(ModelError::HomeInCollision { distance_mm, .. })) => {
+                distance_mm / 1000.0
+            }
+            Err(e) => return Err(ComposeError::Check(e)),
+        };
+        best = best.max(clearance);
+        if clearance >= req.margin_m {
+            return Ok(Chosen {
+                q,
+                candidate: req.home.is_none().then_some(k),
+                clearance_m: clearance,
+            });
+        }
+    }
+    Err(ComposeError::NoClearHome {
+        socket: start.name.clone(),
+        margin_mm: req.margin_m * 1000.0,
+        tried,
+        best_mm: best * 1000.0,
+    })
+}
+
+/// The postures to try: the one given (checked against the arm), else zero and the draws.
+fn candidates(arm: &ArmInfo, given: Option<&[f64]>) -> Result<Vec<Vec<f64>>, ComposeError> {
+    if let Some(q) = given {
+        if q.len() != arm.hinges.len() {
+            return Err(ComposeError::HomeLength {
+                given: q.len(),
+                hinges: arm.hinges.len(),
+                names: arm
+                    .hinges
+                    .iter()
+                    .map(|h| h.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            });
+        }
+        return Ok(vec![q.to_vec()]);
+    }
+    let zero: Vec<f64> = arm
+        .hinges
+        .iter()
+        .map(|h| 0f64.clamp(h.range[0], h.range[1]))
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(SEED);
+    let mut out = vec![zero.clone()];
+    for k in 0..DRAWS {
+        let spread = 0.05 + 0.6 * k as f64 / DRAWS as f64;
+        out.push(
+            arm.hinges
+                .iter()
+                .zip(&zero)
+                .map(|(h, z)| {
+                    let half = (h.range[1] - h.range[0]) / 2.0 * spread;
+                    (z + rng.gen_range(-half..=half)).clamp(h.range[0], h.range[1])
+                })
+                .collect(),
+        );
+    }
+    Ok(out)
+}
+
+/// `spec` compiled with `home` at root pose `root` and hinges `q`.
+fn compile_with(
+    spec: &mut MjSpec,
+    arm: &ArmInfo,
+    root: &nalgebra::Isometry3<f64>,
+    q: &[f64],
+) -> Result<MjModel, ComposeError> {
+    let spec_error = |e: MjEditError| ComposeError::Spec {
+        what: "compile the composed model".into(),
+        message: e.to_string(),
+    };
+    let mut qpos = {
+        let model = spec.compile().map_err(spec_error)?;
+        let mut qpos = model.qpos0().to_vec();
+        let adr = |name: &str| {
+            model
+                .name_to_id(MjtObjBase::mjOBJ_JOINT, name)
+                .map(|j| model.jnt_qposadr()[j] as usize)
+        };
+        if let Some(a) = adr("root") {
+            qpos[a..a + 3].copy_from_slice(root.translation.vector.as_slice());
+            qpos[a + 3..a + 7].copy_from_slice(&wxyz(&root.rotation));
+        }
+        for (h, v) in arm.hinges.iter().zip(q) {
+            if let Some(a) = adr(&h.name) {
+                qpos[a] = *v;
+            }
+        }
+        qpos
+    };
+    let key = spec.key_mut(HOME_KEY).ok_or_else(|| ComposeError::Spec {
+        what: "find the home keyframe".into(),
+        message: "it was not added".into(),
+    })?;
+    key.set_qpos(&qpos);
+    key.set_ctrl(q);
+    qpos.clear();
+    spec.compile().map_err(spec_error)
+}
