@@ -303,6 +303,9 @@ pub struct OutputSettings {
     pub command_line: Vec<String>,
     /// The scenario file the run came from, as given, for the report page.
     pub scenario: Option<String>,
+    /// Show the walk live in MuJoCo's viewer at this many simulated seconds per wall second
+    /// (`walk --view`, a build with the `viewer` feature); `None`: no window.
+    pub view: Option<f64>,
 }
 
 impl Default for OutputSettings {
@@ -320,6 +323,7 @@ impl Default for OutputSettings {
             max_output_bytes: 1 << 30,
             command_line: Vec::new(),
             scenario: None,
+            view: None,
         }
     }
 }

@@ -7,6 +7,7 @@
 mod dock;
 mod error;
 mod eyes;
+mod live;
 mod monitor;
 mod output_estimate;
 mod progress;

@@ -92,6 +92,8 @@ pub struct Runner<'a> {
     reported_phase: (usize, &'static str),
     /// The feet's cameras, with `capture.sensing = "camera"`.
     pub eyes: Option<FootView>,
+    /// The live viewer, with `output.view`.
+    pub live: Option<super::live::Live>,
     /// The latest camera look's estimate error (mm, deg) and reprojection error (px), for the
     /// telemetry; `None` before the first and after a lost tag.
     pub sighting: Option<[f64; 3]>,
@@ -132,6 +134,7 @@ impl<'a> Runner<'a> {
             phase: "rest",
             reported_phase: (0, ""),
             eyes: None,
+            live: None,
             sighting: None,
         }
     }
@@ -245,6 +248,9 @@ impl<'a> Runner<'a> {
             .step_physics()
             .map_err(|source| WalkError::Stopped { index, source })?;
         self.remember_state();
+        if let Some(live) = &mut self.live {
+            live.after_step(&mut self.sim)?;
+        }
         let with_clearance = self.clearance.due(self.sim.time());
         let touched = self.watch.contacts.len();
         self.watch.measure(&mut self.sim, with_clearance);

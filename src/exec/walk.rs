@@ -49,6 +49,7 @@ pub fn run_walk_with(
     progress: &mut dyn FnMut(&ProgressEvent),
 ) -> Result<WalkReport, WalkFailure> {
     let wall = Instant::now();
+    super::live::Live::check(cfg)?;
     let (mut sim, start) = prepare(cfg)?;
     let solver = cfg.solver();
     let ctx = step_context(cfg, &solver);
@@ -399,6 +400,7 @@ fn start_runner<'a>(
     };
     let (telemetry, pipeline) = outputs.map_err(|e| (0, e, holding(&sim)))?;
     let eyes = eyes::open(walk.cfg, &sim).map_err(|e| (0, e, holding(&sim)))?;
+    let live = super::live::Live::open(walk.cfg, &sim).map_err(|e| (0, e, holding(&sim)))?;
     let camera = pipeline.as_ref().map(|(_, name)| name.clone());
     let status = Progress {
         sim_time: 0.0,
@@ -416,6 +418,7 @@ fn start_runner<'a>(
         status,
     );
     runner.eyes = eyes;
+    runner.live = live;
     Ok((runner, camera))
 }
 

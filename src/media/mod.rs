@@ -1,5 +1,6 @@
 //! What a user looks at: frames rendered off-screen (one GL context or several), PNG files,
-//! the video (MP4 through ffmpeg, or an animated PNG), the cameras.
+//! the video (MP4 through ffmpeg, or an animated PNG), the cameras, and with the `viewer`
+//! feature the live viewer (`walk --view`).
 //!
 //! Owns: the GL contexts (each used only by the thread that created it) and the render worker
 //! processes. Must not touch: the simulation's `MjData` (renderers draw recorded states on
@@ -8,6 +9,8 @@
 mod camera;
 mod child_watch;
 mod frame_job;
+#[cfg(feature = "viewer")]
+mod live_view;
 mod pipeline;
 mod png_file;
 mod quality;
@@ -25,6 +28,8 @@ pub use camera::{
     FOLLOW_CAMERA, PREFERRED_CAMERA, ROUTE_CAMERA,
 };
 pub use frame_job::PipelineSettings;
+#[cfg(feature = "viewer")]
+pub use live_view::LiveView;
 pub use pipeline::{
     default_contexts, rounded_state, FramePipeline, PipelineStats, STATE_RESOLUTION,
 };
@@ -70,6 +75,12 @@ pub enum RenderError {
     /// MuJoCo's renderer failed to draw a frame.
     #[error("rendering a frame failed: {0}")]
     Render(String),
+    /// The live viewer could not open or draw (no display, no GL on it).
+    #[error("the viewer failed: {0} (`walk --view` needs a desktop: a display in $DISPLAY or $WAYLAND_DISPLAY with OpenGL)")]
+    Viewer(String),
+    /// `--view` asked of a build without the viewer.
+    #[error("this walk was built without the viewer: build it with `cargo build --release --features viewer` for --view")]
+    NoViewer,
     /// A PNG could not be encoded.
     #[error("PNG encoding failed: {0}")]
     Encode(String),

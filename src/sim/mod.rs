@@ -11,6 +11,8 @@ mod encoders;
 mod error;
 mod home_clearance;
 mod latch;
+#[cfg(feature = "viewer")]
+mod live;
 mod motion;
 mod perturb;
 mod physics_log;

@@ -29,6 +29,8 @@ mod frames_pipeline;
 mod frames_show_the_arm;
 mod ik_roundtrip;
 mod landing_within_tolerance;
+#[cfg(feature = "viewer")]
+mod live_viewer;
 mod module_layers_hold;
 mod one_foot_always_latched;
 mod one_run_per_folder;

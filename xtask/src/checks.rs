@@ -16,9 +16,9 @@ pub fn all() -> Result<()> {
             "clippy",
             "--workspace",
             "--all-targets",
-            // The fuzz targets too, type-checked without building libFuzzer.
+            // The fuzz targets too, type-checked without building libFuzzer; and the viewer.
             "--features",
-            "stationarm-fuzz/targets",
+            "stationarm-fuzz/targets,stationarm/viewer",
             "--",
             "-D",
             "warnings",

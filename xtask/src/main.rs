@@ -134,7 +134,7 @@ fn test(args: &[String]) -> ExitCode {
         .and_then(|()| {
             timed("tests", &|| {
                 cargo_with(
-                    &["test", "--workspace"],
+                    &["test", "--workspace", "--features", TEST_FEATURES],
                     args,
                     &[(summary::SKIPS_VAR, &skips)],
                 )
@@ -155,11 +155,22 @@ fn test(args: &[String]) -> ExitCode {
     }
 }
 
+/// The features the tests build with: the live viewer, so `walk --view` is tested too.
+pub const TEST_FEATURES: &str = "stationarm/viewer";
+
 /// Builds every target the tests run, in the `test` profile, so the summary times the build
 /// and the tests apart.
 fn build() -> Result<()> {
     cargo(
-        &["build", "--workspace", "--all-targets", "--profile", "test"],
+        &[
+            "build",
+            "--workspace",
+            "--all-targets",
+            "--profile",
+            "test",
+            "--features",
+            TEST_FEATURES,
+        ],
         &[],
     )
 }

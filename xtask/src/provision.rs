@@ -33,10 +33,20 @@ const RUN_PACKAGES: &[&str] = &[
 ];
 
 /// What the tests need besides [`RUN_PACKAGES`] (whose ffmpeg and ffprobe the MP4 and
-/// child-process tests use): headless Chromium (the report pages are loaded in a real browser)
-/// and Slurm with MUNGE (a single-node cluster runs a sharded sweep). No test installs
+/// child-process tests use): headless Chromium (the report pages are loaded in a real browser),
+/// Slurm with MUNGE (a single-node cluster runs a sharded sweep), and Xvfb with the X11
+/// libraries winit opens (the live viewer is shown on a virtual desktop). No test installs
 /// anything; one whose program is missing fails under CI and is a reported skip elsewhere.
-const TEST_PACKAGES: &[&str] = &["chromium", "slurm-wlm", "munge"];
+const TEST_PACKAGES: &[&str] = &[
+    "chromium",
+    "slurm-wlm",
+    "munge",
+    "xvfb",
+    "libxkbcommon-x11-0",
+    "libxcursor1",
+    "libxrandr2",
+    "libxi6",
+];
 
 /// The workspace root (the folder above `xtask/`).
 pub fn project_root() -> PathBuf {

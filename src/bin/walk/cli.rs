@@ -382,6 +382,15 @@ pub struct WalkArgs {
     /// Do not write report.html.
     #[arg(long)]
     pub no_page: bool,
+    /// Show the walk live in MuJoCo's viewer on the desktop (a build with `--features viewer`):
+    /// orbit and zoom with the mouse, Enter in the terminal pauses and resumes; closing the
+    /// window lets the walk finish without it. The walk and its outputs are the same as without.
+    #[arg(long)]
+    pub view: bool,
+    /// Simulated seconds shown per wall-clock second with --view (0.05 to 100) [default: 1,
+    /// real time].
+    #[arg(long, value_name = "SPEED", requires = "view")]
+    pub view_speed: Option<f64>,
     /// Most frames the run may write (default 100000).
     #[arg(long, allow_negative_numbers = true)]
     pub max_frames: Option<i64>,

@@ -87,7 +87,9 @@ fn of_output(e: &OutputError) -> u8 {
 
 fn of_render(e: &RenderError) -> u8 {
     match e {
-        RenderError::UnknownCamera { .. } | RenderError::BadSize { .. } => INPUT,
+        RenderError::UnknownCamera { .. } | RenderError::BadSize { .. } | RenderError::NoViewer => {
+            INPUT
+        }
         _ => OUTPUT,
     }
 }

@@ -72,6 +72,13 @@ fn config(args: &WalkArgs, scenario: Scenario) -> Result<WalkConfig> {
     cfg.output.video |= args.video;
     cfg.output.plots &= !args.no_plots;
     cfg.output.page &= !args.no_page;
+    if args.view {
+        let speed = args.view_speed.unwrap_or(1.0);
+        if !(0.05..=100.0).contains(&speed) {
+            anyhow::bail!("--view-speed {speed} is out of range [0.05, 100]");
+        }
+        cfg.output.view = Some(speed);
+    }
     cfg.output.frames = (scenario.render && !args.no_render).then_some(frames);
     cfg.output.command_line = std::env::args().collect();
     Ok(cfg)
