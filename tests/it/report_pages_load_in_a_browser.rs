@@ -358,6 +358,12 @@ fn check_walk_dom(dom: &str, report: &WalkReport) {
             svg.contains("class=\"track track-b\""),
             "{view}: no track of the swing foot"
         );
+        let outline = between(svg, "<g class=\"outline\"", "</g>");
+        assert!(
+            outline.matches("<polygon").count() >= 5,
+            "{view}: the station's outline has {} shapes",
+            outline.matches("<polygon").count()
+        );
     }
     let frames = between(dom, "<div class=\"frames\">", "</div>");
     assert_eq!(
