@@ -261,8 +261,6 @@ fn grid(frame: &Frame, plane: Plane) -> Markup {
     }
 }
 
-/// One foot's track (`foot`: 0 for A, 3 for B) as a polyline's points, points closer than a
-/// pixel to the last one kept dropped; none without a finite point.
 /// A still shape's outline seen in `plane`: the convex hull of its points, as a polygon's
 /// points; none when it is smaller than a unit of the page.
 fn outline_points(shape: &[[f64; 3]], frame: &Frame, plane: Plane) -> Option<String> {
@@ -285,6 +283,8 @@ fn outline_points(shape: &[[f64; 3]], frame: &Frame, plane: Plane) -> Option<Str
     Some(points.trim_end().to_string())
 }
 
+/// One foot's track (`foot`: 0 for A, 3 for B) as a polyline's points, points closer than a
+/// pixel to the last one kept dropped; none without a finite point.
 fn track_points(track: &[[f64; 6]], foot: usize, frame: &Frame, plane: Plane) -> Option<String> {
     let mut points = String::new();
     let mut last: Option<(f64, f64)> = None;
