@@ -88,7 +88,7 @@ metadata:
   name: stationarm-merge
 spec:
   completions: 1
-  backoffLimit: 1
+  backoffLimit: 0               # not retried: a retry would wait WAIT_TIMEOUT_S for the shards again
   template:
     metadata:
       labels:

@@ -10,7 +10,9 @@
 #   SHARDS      shards in the sweep                  [4]
 #   MERGE_ARGS  more `walk merge` flags, e.g. "--tolerance-mm 1" when the sweep had them   []
 #   IMAGE       run walk from this container image instead of WALK (deploy/README.md, "Container
-#               image"), e.g. registry.example.com/stationarm:0.1.0 or a .sif file   []
+#               image"), e.g. registry.example.com/stationarm:0.1.0 or a .sif file; apptainer
+#               needs a .sif or docker://...: a value that is neither an existing file nor a URI
+#               is given to it as docker://IMAGE   []
 #   CONTAINER   what runs IMAGE: podman (`podman run`) or apptainer (`apptainer exec`)   [podman]
 #SBATCH --job-name=stationarm-merge
 #SBATCH --cpus-per-task=1
@@ -32,7 +34,10 @@ if [[ -n ${IMAGE:-} ]]; then
         walk=(podman run --rm --network=none --userns=keep-id --security-opt label=disable
             -v "$here:$here" -v "$out_abs:$out_abs" -w "$here" "$IMAGE" walk) ;;
     apptainer)
-        walk=(apptainer exec --bind "$here" --bind "$out_abs" --pwd "$here" "$IMAGE" walk) ;;
+        # A registry reference (no file, no scheme) is pulled from a registry, as podman does.
+        image=$IMAGE
+        [[ -e $image || $image == *://* ]] || image=docker://$image
+        walk=(apptainer exec --bind "$here" --bind "$out_abs" --pwd "$here" "$image" walk) ;;
     *)
         echo "Error: CONTAINER is '$CONTAINER'; it must be podman or apptainer" >&2
         exit 1 ;;

@@ -13,7 +13,9 @@
 #   SHARDS      shards in the sweep                  [SLURM_ARRAY_TASK_COUNT]
 #   SWEEP_ARGS  more `walk sweep` flags, e.g. "--socket-mm 10 --joint-deg 0.2"   []
 #   IMAGE       run walk from this container image instead of WALK (deploy/README.md, "Container
-#               image"), e.g. registry.example.com/stationarm:0.1.0 or a .sif file   []
+#               image"), e.g. registry.example.com/stationarm:0.1.0 or a .sif file; apptainer
+#               needs a .sif or docker://...: a value that is neither an existing file nor a URI
+#               is given to it as docker://IMAGE   []
 #   CONTAINER   what runs IMAGE: podman (`podman run`) or apptainer (`apptainer exec`)   [podman]
 # Threads: SLURM_CPUS_PER_TASK (sbatch --cpus-per-task), else 1.
 #
@@ -48,7 +50,10 @@ if [[ -n ${IMAGE:-} ]]; then
         walk=(podman run --rm --network=none --userns=keep-id --security-opt label=disable
             -v "$here:$here" -v "$out_abs:$out_abs" -w "$here" "$IMAGE" walk) ;;
     apptainer)
-        walk=(apptainer exec --bind "$here" --bind "$out_abs" --pwd "$here" "$IMAGE" walk) ;;
+        # A registry reference (no file, no scheme) is pulled from a registry, as podman does.
+        image=$IMAGE
+        [[ -e $image || $image == *://* ]] || image=docker://$image
+        walk=(apptainer exec --bind "$here" --bind "$out_abs" --pwd "$here" "$image" walk) ;;
     *)
         echo "Error: CONTAINER is '$CONTAINER'; it must be podman or apptainer" >&2
         exit 1 ;;
