@@ -61,7 +61,9 @@ pub fn read(
         path: path.to_path_buf(),
         message,
     };
+    crate::model::check_model_input(path).map_err(ComposeError::Input)?;
     let mut spec = MjSpec::from_xml(path).map_err(|e| read_error(e.to_string()))?;
+    super::assets::refuse_cube_faces(&mut spec, path)?;
     spec.compiler_mut().set_fusestatic(false);
     let model = spec.compile().map_err(|e| read_error(e.to_string()))?;
     let [a, b] = feet_ids(&model, feet)?;

@@ -1,11 +1,41 @@
 //! The files a composed model reads (meshes, textures, height fields, skins): made absolute
 //! before the parts are joined, since each part's names are relative to its own file and its own
 //! `meshdir` / `texturedir`, then written relative to the folder the model goes to where they lie
-//! inside it (absolute otherwise).
+//! inside it (absolute otherwise). A cube or skybox texture given a file per face is refused:
+//! `mujoco-rs` can set those six paths but not read them, so they could not be carried over.
 
 use std::path::{Path, PathBuf};
 
 use mujoco_rs::prelude::*;
+
+use super::ComposeError;
+
+/// Refuses a cube or skybox texture of `spec` (read from `file`) that takes its faces from
+/// files of their own (`fileright` ... `fileback`): one with neither a `file` nor a builtin
+/// pattern.
+pub fn refuse_cube_faces(spec: &mut MjSpec, file: &Path) -> Result<(), ComposeError> {
+    for t in spec.texture_iter_mut() {
+        let cube = matches!(
+            t.type_(),
+            MjtTexture::mjTEXTURE_CUBE | MjtTexture::mjTEXTURE_SKYBOX
+        );
+        if cube
+            && t.file().is_empty()
+            && t.builtin() == mujoco_rs::wrappers::mj_editing::MjtBuiltin::mjBUILTIN_NONE
+        {
+            let name = t.name();
+            return Err(ComposeError::CubeFaces {
+                path: file.to_path_buf(),
+                texture: if name.is_empty() {
+                    "(unnamed)".into()
+                } else {
+                    name.to_string()
+                },
+            });
+        }
+    }
+    Ok(())
+}
 
 /// Every asset file of `spec` (read from `file`) made absolute.
 pub fn make_absolute(spec: &mut MjSpec, file: &Path) {

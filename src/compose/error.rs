@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use crate::model::ModelError;
 use crate::sim::SimError;
 
 /// A composition refused.
@@ -14,6 +15,18 @@ pub enum ComposeError {
         path: PathBuf,
         /// MuJoCo's message.
         message: String,
+    },
+    /// An input file is not one MuJoCo may be given: not a regular file, larger than a model is
+    /// read, or reading a file that is a directory, a FIFO or a device.
+    #[error("{0}")]
+    Input(#[source] ModelError),
+    /// A cube or skybox texture given a file per face, whose paths compose cannot carry over.
+    #[error("{}: texture `{texture}` gives a file per face (fileright ... fileback), which compose cannot carry over to the model it writes: give it one `file` (a cube or skybox texture reads its faces from one image with `gridsize` and `gridlayout`)", path.display())]
+    CubeFaces {
+        /// The file with the texture.
+        path: PathBuf,
+        /// The texture's name (`(unnamed)` without one).
+        texture: String,
     },
     /// The station has no socket.
     #[error("{} has no socket: a station needs bodies `socket_<name>`, each with a site `socket_<name>_latch` whose z axis is the socket's outward axis", path.display())]
@@ -82,6 +95,28 @@ pub enum ComposeError {
     /// The composed model fails the checks every model passes at load.
     #[error("the composed model fails the load checks: {0}")]
     Check(#[source] SimError),
+    /// Something is already where the model goes.
+    #[error("{} exists: compose writes a new file and never replaces one", path.display())]
+    Exists {
+        /// The model's path.
+        path: PathBuf,
+    },
+    /// The model could not be written.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        /// The model's path.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The file written, loaded back, fails the checks every model passes at load.
+    #[error("the model written for {} fails the load checks (nothing was written): {source}", path.display())]
+    Written {
+        /// The model's path.
+        path: PathBuf,
+        /// Why it fails.
+        source: SimError,
+    },
     /// MuJoCo's model-editing API refused an operation.
     #[error("cannot {what}: {message}")]
     Spec {

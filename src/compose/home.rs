@@ -1,8 +1,10 @@
 //! The `home` keyframe: foot A's latch site on the start socket's, the arm's hinges at the
 //! posture given or, without one, the first candidate (all hinges at 0, then seeded draws
-//! widening over the ranges) that keeps the margin from the station and between the links.
-//! Every candidate is compiled and checked as a loaded model is (`Sim`), so the one kept passes
-//! the load checks; the draws are seeded, so the same files give the same posture.
+//! widening over the ranges) that keeps the margin from the station and between the links,
+//! measured out to the margin (and at least [`REACH`]). Every candidate is compiled and checked
+//! as a loaded model is (`Sim`), so the one kept passes the load checks (a draw whose home for
+//! foot B cannot be mirrored is passed over); the draws are seeded, so the same files give the
+//! same posture.
 
 use mujoco_rs::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -12,14 +14,16 @@ use super::arm_part::ArmInfo;
 use super::kinematics::wxyz;
 use super::station_part::SocketPart;
 use super::{ComposeError, ComposeRequest};
-use crate::model::{ArmSpec, Foot, ModelError, HOME_KEY};
+use crate::model::{ArmSpec, FeetNames, Foot, ModelError, HOME_KEY};
 use crate::sim::{Sim, SimError};
 
 /// Candidates drawn at most after the all-zero posture.
 const DRAWS: usize = 200;
 /// The draws' seed.
 const SEED: u64 = 2026;
-/// Distances beyond this say nothing more (m).
+/// How far clearance is measured at least (m); farther when the margin asked is larger, so
+/// that a margin can always be met and a clearance reported is never a cap taken for a
+/// measurement.
 const REACH: f64 = 0.1;
 
 /// The posture kept.
@@ -28,8 +32,10 @@ pub struct Chosen {
     pub q: Vec<f64>,
     /// Which candidate (0: all at zero); `None`: given.
     pub candidate: Option<usize>,
-    /// Its clearance, m.
+    /// Its clearance, m (when `at_least`, the distance measured out to).
     pub clearance_m: f64,
+    /// Whether nothing came within `clearance_m`: the clearance is at least that.
+    pub at_least: bool,
 }
 
 /// Adds `home` to `spec` and returns the posture.
@@ -47,7 +53,9 @@ pub fn choose(
         .unwrap_or(0);
     let root = start.latch * arm.latch_in_foot[Foot::A.index()].inverse();
     spec.add_key().with_name(HOME_KEY);
+    let reach = REACH.max(req.margin_m);
     let mut best = f64::NEG_INFINITY;
+    let mut unmirrored = None;
     let tried = candidates.len();
     for (k, q) in candidates.into_iter().enumerate() {
         let model = compile_with(spec, arm, &root, &q)?;
@@ -55,10 +63,17 @@ pub fn choose(
             Ok(mut sim) => {
                 sim.reset_home(Foot::A, socket)
                     .map_err(ComposeError::Check)?;
-                sim.clearance_now(Foot::A, REACH).min()
+                sim.clearance_now(Foot::A, reach).min()
             }
+            // Refused by the load check: never kept, whatever the margin.
             Err(SimError::Model(ModelError::HomeInCollision { distance_mm, .. })) => {
-                distance_mm / 1000.0
+                best = best.max(distance_mm / 1000.0);
+                continue;
+            }
+            // A drawn posture the other foot's home cannot be mirrored from: the next draw.
+            Err(e @ SimError::Model(ModelError::Mirror { .. })) if req.home.is_none() => {
+                unmirrored = Some(e);
+                continue;
             }
             Err(e) => return Err(ComposeError::Check(e)),
         };
@@ -68,8 +83,12 @@ pub fn choose(
                 q,
                 candidate: req.home.is_none().then_some(k),
                 clearance_m: clearance,
+                at_least: clearance >= reach,
             });
         }
+    }
+    if let (Some(e), true) = (unmirrored, best == f64::NEG_INFINITY) {
+        return Err(ComposeError::Check(e));
     }
     Err(ComposeError::NoClearHome {
         socket: start.name.clone(),
@@ -138,7 +157,7 @@ fn compile_with(
                 .name_to_id(MjtObjBase::mjOBJ_JOINT, name)
                 .map(|j| model.jnt_qposadr()[j] as usize)
         };
-        if let Some(a) = adr("root") {
+        if let Some(a) = free_joint_of_foot_a(&model) {
             qpos[a..a + 3].copy_from_slice(root.translation.vector.as_slice());
             qpos[a + 3..a + 7].copy_from_slice(&wxyz(&root.rotation));
         }
@@ -157,4 +176,15 @@ fn compile_with(
     key.set_ctrl(q);
     qpos.clear();
     spec.compile().map_err(spec_error)
+}
+
+/// The `qpos` address of foot A's free joint, whatever its name (composing names the one it
+/// adds `root`; an MJCF arm may bring its own).
+fn free_joint_of_foot_a(model: &MjModel) -> Option<usize> {
+    let foot = model.name_to_id(MjtObjBase::mjOBJ_BODY, &FeetNames::default().body(Foot::A))?;
+    (0..model.jnt_type().len())
+        .find(|&j| {
+            model.jnt_type()[j] == MjtJoint::mjJNT_FREE && model.jnt_bodyid()[j] as usize == foot
+        })
+        .map(|j| model.jnt_qposadr()[j] as usize)
 }

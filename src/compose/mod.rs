@@ -5,7 +5,11 @@
 //! with its range, and a `home` keyframe (given or found clear of the station). The model is
 //! then checked as `walk` loads any model (`Sim`), so what comes out walks or is refused here.
 //!
-//! Owns: `walk model compose`'s work (the file is written by the caller). Must not touch: the
+//! The inputs are checked as `walk` checks a model before MuJoCo reads them (regular files
+//! within the size limit), and the model is written only as a new file that loads back
+//! ([`write_new`]).
+//!
+//! Owns: `walk model compose`'s work, the model's file included. Must not touch: the
 //! simulation's data (checks go through `Sim`), planning, the output folders.
 
 mod arm_part;
@@ -15,12 +19,14 @@ mod home;
 mod kinematics;
 mod station_part;
 mod wiring;
+mod write;
 
 use std::path::{Path, PathBuf};
 
 use mujoco_rs::prelude::*;
 
 pub use error::ComposeError;
+pub use write::write_new;
 
 /// What to compose.
 #[derive(Debug, Clone, PartialEq)]
@@ -62,13 +68,22 @@ pub struct Composed {
     pub joints: Vec<(String, f64)>,
     /// How `home` was chosen: given, or the candidate found clear.
     pub home_found: Option<usize>,
-    /// The smallest distance from `home` to the station and between the arm's links, m.
+    /// The smallest distance from `home` to the station and between the arm's links, m: as
+    /// measured, or, when [`Composed::home_clearance_at_least`], the distance measured out to.
     pub home_clearance_m: f64,
+    /// Whether nothing came within `home_clearance_m` of the arm (measured out to the margin,
+    /// and at least 100 mm): the clearance is at least that.
+    pub home_clearance_at_least: bool,
 }
 
 /// Composes the model `req` asks for.
 pub fn compose(req: &ComposeRequest) -> Result<Composed, ComposeError> {
     crate::model::install_log_handler();
+    if req.feet[0] == req.feet[1] {
+        return Err(ComposeError::Feet {
+            message: format!("`{}` is given for both feet", req.feet[0]),
+        });
+    }
     let station = station_part::read(&req.station)?;
     let start = station.start(req.start.as_deref())?;
     let arm = arm_part::read(&req.arm, &req.feet, &req.latch_offset_m)?;
@@ -101,6 +116,7 @@ pub fn compose(req: &ComposeRequest) -> Result<Composed, ComposeError> {
             .collect(),
         home_found: chosen.candidate,
         home_clearance_m: chosen.clearance_m,
+        home_clearance_at_least: chosen.at_least,
     })
 }
 

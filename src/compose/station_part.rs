@@ -56,7 +56,9 @@ pub fn read(path: &Path) -> Result<StationPart, ComposeError> {
         path: path.to_path_buf(),
         message,
     };
+    crate::model::check_model_input(path).map_err(ComposeError::Input)?;
     let mut spec = MjSpec::from_xml(path).map_err(|e| read_error(e.to_string()))?;
+    super::assets::refuse_cube_faces(&mut spec, path)?;
     let model = spec.compile().map_err(|e| read_error(e.to_string()))?;
     let name = |kind, id| crate::model::element_name(&model, kind, id, "");
     if let Some(j) = (0..model.njnt() as usize).next() {

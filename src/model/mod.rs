@@ -50,4 +50,4 @@ pub use socket_tag::{
     socket_tag_name, tag_id_of_texture, SocketTag, TAG_BLACK_CELLS, TAG_CELLS, TAG_FAMILY,
 };
 pub use sockets::Socket;
-pub use station::{load_mjcf, load_mjcf_str, StationModel};
+pub use station::{check_model_input, load_mjcf, load_mjcf_str, StationModel};

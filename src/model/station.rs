@@ -38,6 +38,17 @@ fn one_line(text: &str) -> String {
 /// opens it (opening a FIFO to look never blocks).
 pub fn load_mjcf(path: &Path) -> Result<MjModel, ModelError> {
     super::install_log_handler();
+    check_model_input(path)?;
+    MjModel::from_xml(path).map_err(|e| ModelError::Load {
+        path: path.to_path_buf(),
+        message: one_line(&e.to_string()),
+    })
+}
+
+/// Checks a model file (MJCF, or a URDF MuJoCo reads) before MuJoCo opens it, as
+/// [`load_mjcf`] does: a regular file, of at most [`crate::input_file::MODEL_LIMIT`] bytes, and
+/// no file it reads a directory, a FIFO or a device.
+pub fn check_model_input(path: &Path) -> Result<(), ModelError> {
     match open_regular(path, Links::Follow) {
         Ok(_) => {}
         Err(e) if e.is_missing() => {
@@ -47,11 +58,7 @@ pub fn load_mjcf(path: &Path) -> Result<MjModel, ModelError> {
         }
         Err(e) => return Err(ModelError::File(e)),
     }
-    check_referenced(path)?;
-    MjModel::from_xml(path).map_err(|e| ModelError::Load {
-        path: path.to_path_buf(),
-        message: one_line(&e.to_string()),
-    })
+    check_referenced(path)
 }
 
 /// Opens every file the model at `path` reads (includes, meshes, textures, height fields,

@@ -144,7 +144,39 @@ fn what_cannot_be_composed_is_refused_on_one_line_and_nothing_is_written() {
     )
     .unwrap();
     let shipped = support::model_path();
-    let cases: [(Vec<&str>, &str); 5] = [
+    // Larger than a model is read (sparse: no disk used).
+    let huge = dir.path().join("huge.xml");
+    std::fs::File::create(&huge)
+        .unwrap()
+        .set_len(65 << 20)
+        .unwrap();
+    let cases: [(Vec<&str>, &str); 7] = [
+        (
+            vec![
+                "--arm",
+                arm,
+                "--station",
+                station,
+                "--feet",
+                "base_plate,base_plate",
+                "-o",
+                o,
+            ],
+            "--feet gives `base_plate` twice",
+        ),
+        (
+            vec![
+                "--arm",
+                huge.to_str().unwrap(),
+                "--station",
+                station,
+                "--feet",
+                "base_plate,tool_plate",
+                "-o",
+                o,
+            ],
+            "is larger than 67108864 bytes",
+        ),
         (
             vec![
                 "--arm",
@@ -261,6 +293,12 @@ fn the_command_writes_the_model_and_says_how_to_walk_it() {
     );
     let sim = stationarm::sim::Sim::load(&out).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(sim.arm().dof(), 7);
+    // The model alone: the temporary file it was checked in is gone.
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, ["relay.xml"], "{names:?}");
 }
 
 #[test]
@@ -278,4 +316,140 @@ fn an_mjcf_arm_s_own_servos_and_keyframes_are_replaced() {
     let composed = compose(&request(arm, ["foot_a", "foot_b"], dir.path())).unwrap();
     assert!(!composed.xml.contains("<motor") && !composed.xml.contains("own_key"));
     assert_eq!(composed.xml.matches("<key ").count(), 1, "home only");
+}
+
+#[test]
+fn the_same_link_for_both_feet_is_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let req = request(relay_arm(), ["tool_plate", "tool_plate"], dir.path());
+    let err = compose(&req).unwrap_err().to_string();
+    assert!(err.contains("`tool_plate` is given for both feet"), "{err}");
+}
+
+/// The first 7 numbers of `composed`'s `home` keyframe (the arm's free joint comes first: the
+/// station has no joint), loaded from `dir/NAME`.
+fn home_root(composed: &stationarm::compose::Composed, dir: &Path, name: &str) -> Vec<f64> {
+    let path = dir.join(name);
+    std::fs::write(&path, &composed.xml).unwrap();
+    let model = stationarm::model::load_mjcf(&path).unwrap_or_else(|e| panic!("{e}"));
+    model.key_qpos()[..7].to_vec()
+}
+
+#[test]
+fn an_mjcf_arm_s_own_free_joint_on_foot_a_is_placed_on_the_start_socket() {
+    let dir = tempfile::tempdir().unwrap();
+    let plain = compose(&request(
+        parts("stationarm_arm.xml"),
+        ["foot_a", "foot_b"],
+        dir.path(),
+    ))
+    .unwrap();
+    let arm = dir.path().join("arm_with_free_joint.xml");
+    let text = std::fs::read_to_string(parts("stationarm_arm.xml"))
+        .unwrap()
+        .replacen(
+            "<body name=\"foot_a\" childclass=\"arm\">",
+            "<body name=\"foot_a\" childclass=\"arm\"><freejoint name=\"float\"/>",
+            1,
+        );
+    assert!(text.contains("\"float\""));
+    std::fs::write(&arm, text).unwrap();
+    let own = compose(&request(arm, ["foot_a", "foot_b"], dir.path())).unwrap();
+    assert!(own.xml.contains("name=\"float\"") && !own.xml.contains("name=\"root\""));
+    let (want, got) = (
+        home_root(&plain, dir.path(), "plain.xml"),
+        home_root(&own, dir.path(), "own.xml"),
+    );
+    for (w, g) in want.iter().zip(&got) {
+        assert!((w - g).abs() < 1e-9, "home's root {got:?}, not {want:?}");
+    }
+}
+
+/// The relay arm stretched `k` times along its links (every origin and cylinder length; the
+/// radii kept), so that its links keep more than 100 mm from each other.
+fn stretched_relay_arm(dir: &Path, k: f64) -> PathBuf {
+    let text = std::fs::read_to_string(relay_arm()).unwrap();
+    let scale = |text: &str, attr: &str| {
+        let mut out = String::new();
+        let mut rest = text;
+        let key = format!("{attr}=\"");
+        while let Some(at) = rest.find(&key) {
+            let (head, tail) = rest.split_at(at + key.len());
+            let end = tail.find('"').unwrap();
+            let scaled: Vec<String> = tail[..end]
+                .split_whitespace()
+                .map(|v| format!("{}", v.parse::<f64>().unwrap() * k))
+                .collect();
+            out.push_str(head);
+            out.push_str(&scaled.join(" "));
+            rest = &tail[end..];
+        }
+        out.push_str(rest);
+        out
+    };
+    let path = dir.join("stretched.urdf");
+    std::fs::write(&path, scale(&scale(&text, "xyz"), "length")).unwrap();
+    path
+}
+
+#[test]
+fn a_margin_past_100_mm_is_measured_out_to_it_and_a_clearance_past_reach_says_at_least() {
+    let dir = tempfile::tempdir().unwrap();
+    // Its links and the station keep more than 150 mm from each other at all-zero.
+    let arm = stretched_relay_arm(dir.path(), 6.0);
+    let mut req = request(arm.clone(), ["base_plate", "tool_plate"], dir.path());
+    req.margin_m = 0.15;
+    let c = compose(&req).unwrap_or_else(|e| panic!("{e}"));
+    assert!(c.home_clearance_m >= 0.15, "{}", c.home_clearance_m);
+    assert!(c.home_clearance_at_least);
+    // A smaller margin is measured out to 100 mm: nothing closer says "at least 100".
+    req.margin_m = 0.05;
+    let c = compose(&req).unwrap_or_else(|e| panic!("{e}"));
+    assert!(c.home_clearance_at_least && (c.home_clearance_m - 0.1).abs() < 1e-12);
+    // The command says so, and never gives the distance measured out to as the clearance.
+    let out = dir.path().join("stretched.xml");
+    let run = support::walk()
+        .args(["model", "compose", "--arm"])
+        .arg(&arm)
+        .arg("--station")
+        .arg(parts("module_station.xml"))
+        .args([
+            "--feet",
+            "base_plate,tool_plate",
+            "--margin-mm",
+            "150",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{run:?}");
+    assert!(
+        text.contains("at least 150.0 mm clear of the station"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_texture_with_a_file_per_face_is_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let station = dir.path().join("station.xml");
+    let text = std::fs::read_to_string(parts("module_station.xml"))
+        .unwrap()
+        .replacen(
+            "<asset>",
+            "<asset><texture name=\"sky_faces\" type=\"skybox\" fileright=\"r.png\" \
+             fileleft=\"l.png\" fileup=\"u.png\" filedown=\"d.png\" filefront=\"f.png\" \
+             fileback=\"b.png\"/>",
+            1,
+        );
+    std::fs::write(&station, text).unwrap();
+    let mut req = request(relay_arm(), ["base_plate", "tool_plate"], dir.path());
+    req.station = station;
+    let err = compose(&req).unwrap_err().to_string();
+    assert!(
+        err.contains("texture `sky_faces` gives a file per face") && err.contains("station.xml"),
+        "{err}"
+    );
 }

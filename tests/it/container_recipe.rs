@@ -7,12 +7,13 @@
 //! as well as from the `WALK` binary.
 //!
 //! The image itself is built, and `walk --version` run in it, only where `podman` is on PATH
-//! and can pull the base images; elsewhere (the normal case) that test prints a line and
-//! passes: a container tool is an optional capability, not a prerequisite.
+//! and can pull the base images; elsewhere (the normal case) that test is skipped through
+//! `support::prerequisite_not_provisioned`: recorded with the other skips, and not a failure
+//! under CI, since provisioning installs no container tool and a CI machine may not reach a
+//! registry.
 
 use std::collections::BTreeMap;
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
@@ -24,11 +25,6 @@ use crate::support::children::{bounded, script};
 const WALK: &str = env!("CARGO_BIN_EXE_walk");
 const MANIFEST: &str = "deploy/k8s/sweep-job.yaml";
 const CONTAINERFILE: &str = "deploy/Containerfile";
-
-/// A line on the real stderr, seen also when libtest captures the test's output.
-fn say(text: &str) {
-    let _ = writeln!(std::io::stderr(), "{text}");
-}
 
 fn read(rel: &str) -> String {
     let path = support::root().join(rel);
@@ -292,6 +288,13 @@ fn the_merge_job_starts_with_the_sweep_and_waits_for_its_shards() {
         (600..=24 * 3600).contains(&timeout),
         "WAIT_TIMEOUT_S={timeout}"
     );
+    // A retried pod would wait for the shards again: the merge fails after WAIT_TIMEOUT_S, not
+    // a multiple of it.
+    assert_eq!(
+        merge["spec"]["backoffLimit"].as_u64(),
+        Some(0),
+        "{MANIFEST}: the merge Job must not be retried"
+    );
     let header: String = read(MANIFEST)
         .lines()
         .take_while(|l| l.starts_with('#'))
@@ -551,12 +554,17 @@ fn the_containerfile_builds_walk_on_debian_12_and_runs_it_as_a_non_root_user() {
         .find_map(|l| l.strip_prefix("USER "))
         .expect("the runtime stage sets a USER");
     let uid = user.split(':').next().unwrap();
+    let gid = user.split(':').nth(1).unwrap_or(uid);
     assert!(
         uid != "0" && uid != "root" && uid.parse::<u32>().is_ok_and(|u| u >= 1000),
         "USER {user}: a numeric non-root uid (Kubernetes' runAsNonRoot checks it)"
     );
+    // The group is made with its number first: `useradd --user-group` would take the next
+    // free gid, not necessarily the one USER, README and the manifest's fsGroup name.
     assert!(has(runtime, &|l| l.starts_with("RUN ")
-        && l.contains(&format!("useradd --uid {uid}"))));
+        && l.contains(&format!("groupadd --gid {gid}"))
+        && l.contains(&format!("useradd --uid {uid} --gid {gid}"))
+        && !l.contains("--user-group")));
     assert!(has(runtime, &|l| l.starts_with("WORKDIR /")));
 
     // Labelled with the program's version.
@@ -710,6 +718,12 @@ fn slurm_scripts_run_walk_from_the_binary_or_from_the_image() {
         let work = tmp.path().join(tool);
         let mut env = fake.to_vec();
         env.push(("CONTAINER", tool.to_string()));
+        if tool == "apptainer" {
+            // Apptainer runs a .sif or a URI: a registry reference is given as docker://.
+            if let Some(fake_image) = env.iter_mut().find(|(k, _)| *k == "FAKE_IMAGE") {
+                fake_image.1 = format!("docker://{image}");
+            }
+        }
         let by_image = slurm_sweep(&work, &bin, &env);
         assert_eq!(
             text(&by_image),
@@ -795,8 +809,9 @@ fn run(cmd: &mut Command) -> Output {
 #[test]
 fn the_image_builds_and_runs_walk_where_a_container_tool_can_build() {
     let Some(tool) = container_tool() else {
-        say("container_recipe: no podman or buildah on PATH: the image is not built here");
-        return;
+        return support::prerequisite_not_provisioned(
+            "no podman or buildah on PATH: the image is not built here",
+        );
     };
     let bases: Vec<String> = instructions()
         .iter()
@@ -806,12 +821,11 @@ fn the_image_builds_and_runs_walk_where_a_container_tool_can_build() {
     for base in &bases {
         let pulled = run(Command::new(&tool).args(["pull", "-q", base]));
         if !pulled.status.success() {
-            say(&format!(
-                "container_recipe: {} cannot pull {base}: the image is not built here ({})",
+            return support::prerequisite_not_provisioned(&format!(
+                "{} cannot pull {base}: the image is not built here ({})",
                 tool.display(),
                 text(&pulled.stderr).trim()
             ));
-            return;
         }
     }
     let tag = format!(

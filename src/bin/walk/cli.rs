@@ -108,15 +108,16 @@ pub enum ModelCommand {
     /// API.
     ///
     /// The arm is attached to the station; its links FOOT_A and FOOT_B become the feet
-    /// `foot_a` (FOOT_A must be the arm's root link; it gets the free joint) and `foot_b`, each
-    /// with a latch site at its link's origin (plus --latch-offset-a/-b) whose z is the link's z,
-    /// or the link's z turned half a turn where that points out of the arm. One weld per (foot,
+    /// `foot_a` (FOOT_A must be the arm's root link; it gets the free joint, or keeps its own)
+    /// and `foot_b`, each with a latch site at its link's origin (plus --latch-offset-a/-b)
+    /// whose z is the link's z, or the link's z turned half a turn where that points out of the
+    /// arm. One weld per (foot,
     /// socket), foot A's on --start active; the feet excluded from contact with the sockets; one
     /// position servo per hinge over the hinge's range (--kp, --kv); --armature on each hinge
     /// without one; the arm's geoms collide with the station's, not with each other. `home`:
     /// --home, or the first of all-zero and 200 seeded draws that keeps --margin-mm from the
-    /// station and between the links. The result passes the checks `walk` makes of any model,
-    /// or nothing is written. Refuses an OUT that exists.
+    /// station and between the links. The file written passes the checks `walk` makes of any
+    /// model, or nothing is written. Refuses an OUT that exists.
     Compose(ComposeArgs),
 }
 
@@ -177,7 +178,8 @@ pub struct ComposeArgs {
     /// The armature given to each hinge that has none, kg·m².
     #[arg(long, default_value_t = 0.002)]
     pub armature: f64,
-    /// The clearance `home` keeps from the station and between the links, mm.
+    /// The clearance `home` keeps from the station and between the links, mm (measured out to
+    /// it, or to 100 mm when less).
     #[arg(long, default_value_t = 5.0)]
     pub margin_mm: f64,
 }

@@ -1,11 +1,11 @@
 //! `walk model compose`: the settings checked, the model composed, written to a file that did
-//! not exist, and what was made printed with the command that walks it.
+//! not exist (once the file written loads back as a model), and what was made printed with the
+//! command that walks it.
 
-use std::io::Write;
 use std::path::Path;
 
-use anyhow::{bail, Context, Result};
-use stationarm::compose::{compose, ComposeRequest};
+use anyhow::{bail, Result};
+use stationarm::compose::{compose, write_new, ComposeRequest};
 
 use crate::cli::ComposeArgs;
 use crate::say;
@@ -15,13 +15,7 @@ pub fn compose_cmd(args: ComposeArgs) -> Result<()> {
     let req = request(&args)?;
     refuse_existing(&args.out)?;
     let composed = compose(&req)?;
-    let mut file = std::fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&args.out)
-        .with_context(|| format!("cannot create {}", args.out.display()))?;
-    file.write_all(composed.xml.as_bytes())
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    write_new(&composed.xml, &args.out)?;
     let out = args.out.display();
     say!(
         "wrote {out}: {} hinges ({}), feet {} -> foot_a, {} -> foot_b, {} sockets ({}), foot A on {} at start",
@@ -43,8 +37,13 @@ pub fn compose_cmd(args: ComposeArgs) -> Result<()> {
         Some(0) => "all hinges at 0".to_string(),
         Some(k) => format!("draw {k}"),
     };
+    let at_least = if composed.home_clearance_at_least {
+        "at least "
+    } else {
+        ""
+    };
     say!(
-        "home (deg): {} ({how}), {:.1} mm clear of the station and between the links",
+        "home (deg): {} ({how}), {at_least}{:.1} mm clear of the station and between the links",
         home.join(", "),
         composed.home_clearance_m * 1000.0
     )?;
@@ -94,6 +93,12 @@ fn request(args: &ComposeArgs) -> Result<ComposeRequest> {
         bail!(
             "--feet takes FOOT_A,FOOT_B, the arm's two end links; got {}",
             args.feet.join(",")
+        );
+    }
+    if args.feet[0] == args.feet[1] {
+        bail!(
+            "--feet gives `{}` twice: FOOT_A and FOOT_B are the arm's two end links, two different links",
+            args.feet[0]
         );
     }
     let home = match &args.home {

@@ -2,7 +2,9 @@
 //! environment variable `CI` set to anything but the empty string) the test fails saying so.
 //! Elsewhere it is skipped, never silently: the skip goes to stderr (past libtest's capture)
 //! and, as a line `TEST: WHY`, to the file `$STATIONARM_TEST_SKIPS` names, which `cargo xtask
-//! test` sets, clears first and lists at its end.
+//! test` sets, clears first and lists at its end. A prerequisite provisioning cannot supply (a
+//! container tool and network access to pull base images) is recorded the same way but never
+//! fails, under CI either.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -23,6 +25,22 @@ pub fn prerequisite_missing(why: &str) {
     let _ = writeln!(std::io::stderr(), "SKIPPED {test}: {why}");
     record(&format!(
         "{test}: {}",
+        why.lines().next().unwrap_or_default()
+    ));
+}
+
+/// Call where a prerequisite of this test is missing that `cargo xtask test` does not provision
+/// and a CI machine cannot be expected to have (a container tool, network access to a
+/// registry), `why` saying which; the test then returns. The skip is recorded as
+/// [`prerequisite_missing`] records it, under CI too, and never fails the test.
+pub fn prerequisite_not_provisioned(why: &str) {
+    let test = std::thread::current()
+        .name()
+        .unwrap_or("a test run off libtest's threads")
+        .to_string();
+    let _ = writeln!(std::io::stderr(), "SKIPPED {test}: {why} (not provisioned)");
+    record(&format!(
+        "{test}: {} (not provisioned)",
         why.lines().next().unwrap_or_default()
     ));
 }
