@@ -67,8 +67,8 @@ impl TempFile {
             path: out.to_path_buf(),
         };
         match std::fs::hard_link(&self.path, out) {
-            Ok(()) => return Ok(()),
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => return Err(exists()),
+            Ok(()) => Ok(()),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Err(exists()),
             Err(link_error) => match rename_no_replace(&self.path, out) {
                 Ok(()) => {
                     self.armed = false;
