@@ -2,12 +2,15 @@
 //! empty, not the file system's root, not a file), the bookkeeping folder (not a link, a
 //! folder), the earlier run's manifest, the first entry no manifest lists, and the refusal of
 //! foreign entries (unless `--force`) and of another kind of run's outputs (unless `--force`).
+//! In a sweep's or a merge's folder, a failed run's replay folder (`replay_<run>/`, holding the
+//! manifest of the `walk --replay` that wrote it) is not foreign: the page's replay command
+//! writes it there, and the sweep neither lists nor touches it.
 
 use std::fs;
 use std::path::{Component, Path};
 
 use super::error::{io_at, OutputError};
-use super::file_names::{MANIFEST, META_DIR};
+use super::file_names::{is_replay_dir, MANIFEST, META_DIR};
 use super::manifest::{Manifest, RunKind};
 use crate::input_file::{read_text_bounded, Links, MANIFEST_LIMIT};
 
@@ -122,6 +125,9 @@ fn first_foreign(
             return Err(OutputError::Symlink { path: full });
         }
         let is_dir = meta.is_dir();
+        if rel.is_empty() && is_dir && !listed && is_replay_of_a_run(&full, &name, earlier) {
+            continue;
+        }
         let ours = match (is_dir, earlier) {
             (true, Some(m)) if m.lists_dir(&path) => match first_foreign(&full, &path, earlier)? {
                 Some(inner) => return Ok(Some(inner)),
@@ -135,6 +141,20 @@ fn first_foreign(
         }
     }
     Ok(None)
+}
+
+/// Whether `full` (named `name`, a folder, not a link) in a sweep's or a merge's folder (whose
+/// manifest is `earlier`) is one of its failed runs' replay folders: named `replay_<run>` and
+/// holding the manifest of the `walk --replay` that wrote it.
+fn is_replay_of_a_run(full: &Path, name: &str, earlier: Option<&Manifest>) -> bool {
+    let of_sweep = earlier.is_some_and(|m| matches!(m.kind, RunKind::Sweep | RunKind::Merge));
+    of_sweep
+        && is_replay_dir(name)
+        && matches!(
+            read_manifest(full),
+            Ok(Some(m)) if m.kind == RunKind::Walk
+                && m.command.iter().any(|a| a == "--replay" || a.starts_with("--replay="))
+        )
 }
 
 #[cfg(test)]
@@ -204,6 +224,44 @@ mod tests {
         assert_eq!(
             first_foreign(tmp.path(), "", Some(&earlier)).unwrap(),
             Some("mine/".into())
+        );
+    }
+
+    #[test]
+    fn a_replay_folder_is_not_foreign_in_a_sweep_s_folder_only() {
+        let tmp = tempfile::tempdir().unwrap();
+        fs::write(tmp.path().join("runs.jsonl"), "").unwrap();
+        let mut sweep = manifest(&["runs.jsonl"], &[]);
+        sweep.kind = RunKind::Sweep;
+        let replay = tmp.path().join("replay_3");
+        fs::create_dir_all(replay.join(META_DIR)).unwrap();
+        // Without a replay's manifest: foreign.
+        assert_eq!(
+            first_foreign(tmp.path(), "", Some(&sweep)).unwrap(),
+            Some("replay_3/".into())
+        );
+        let mut walk = manifest(&["report.json"], &[]);
+        walk.command = vec!["walk".into(), "--replay".into(), "out/runs.jsonl:3".into()];
+        fs::write(
+            replay.join(META_DIR).join(MANIFEST),
+            serde_json::to_string(&walk).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(first_foreign(tmp.path(), "", Some(&sweep)).unwrap(), None);
+        // A walk's folder, or a name that is not a run's, keeps it foreign.
+        let mut walk_dir = manifest(&["runs.jsonl"], &[]);
+        walk_dir.kind = RunKind::Walk;
+        assert_eq!(
+            first_foreign(tmp.path(), "", Some(&walk_dir)).unwrap(),
+            Some("replay_3/".into())
+        );
+        fs::rename(&replay, tmp.path().join("replay_x")).unwrap();
+        assert_eq!(
+            first_foreign(tmp.path(), "", Some(&sweep)).unwrap(),
+            Some("replay_x/".into())
+        );
+        assert!(
+            is_replay_dir("replay_12") && !is_replay_dir("replay_") && !is_replay_dir("replay_1a")
         );
     }
 }

@@ -11,6 +11,21 @@ pub const MANIFEST: &str = "manifest.json";
 /// The lock, inside [`META_DIR`]: one run per folder.
 pub const LOCK: &str = "lock";
 
+/// What the folder a failed sweep run's replay command writes, inside the sweep's folder,
+/// starts with (`replay_17` for run 17).
+pub const REPLAY_DIR_PREFIX: &str = "replay_";
+
+/// The folder run `run`'s replay command writes, inside the sweep's folder.
+pub fn replay_dir(run: u64) -> String {
+    format!("{REPLAY_DIR_PREFIX}{run}")
+}
+
+/// Whether `name` is a run's replay folder's name (`replay_` and a run number).
+pub fn is_replay_dir(name: &str) -> bool {
+    name.strip_prefix(REPLAY_DIR_PREFIX)
+        .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+}
+
 /// A walk's report.
 pub const REPORT: &str = "report.json";
 /// A walk's telemetry.

@@ -97,9 +97,10 @@ fn row(r: &RunRecord, judge: &Judgement, dir: &str) -> Vec<Cell> {
     ]
 }
 
-/// The folder a failed run's replay command writes, inside the sweep's folder.
+/// The folder a failed run's replay command writes, inside the sweep's folder (a resume, a
+/// rerun or a merge into that folder leaves it be).
 pub fn replay_folder(run: u64) -> String {
-    format!("replay_{run}")
+    crate::output::file_names::replay_dir(run)
 }
 
 /// `name` inside the folder `dir` as the user named it (`name` alone for none).

@@ -287,6 +287,46 @@ fn every_run_of_a_sweep_replays_as_one_walk_with_its_seed() {
 }
 
 #[test]
+fn a_replay_into_the_sweep_s_folder_as_its_page_says_is_kept_by_a_resume_and_a_rerun() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = shard(dir.path(), "a", &[]);
+    // The replay command the page and the summary give: into `replay_<run>` inside the sweep.
+    let replay = out.join("replay_2");
+    walk()
+        .args([
+            "--replay",
+            &format!("{}:2", out.join("runs.jsonl").display()),
+            "--no-render",
+            "-o",
+            replay.to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    let report = fs::read(replay.join("report.json")).unwrap();
+    let sweep = |extra: &[&str]| {
+        walk()
+            .args(["sweep", "--runs", "4", "--threads", "1", "-o"])
+            .arg(&out)
+            .args(extra)
+            .assert()
+            .success();
+    };
+    sweep(&["--resume"]);
+    sweep(&[]);
+    assert_eq!(fs::read(replay.join("report.json")).unwrap(), report);
+    // A folder of the user's by that name is still theirs: the sweep refuses it.
+    let mine = out.join("replay_3");
+    fs::create_dir_all(&mine).unwrap();
+    walk()
+        .args(["sweep", "--runs", "4", "--threads", "1", "--resume", "-o"])
+        .arg(&out)
+        .assert()
+        .failure()
+        .stderr(predicate::str::contains("replay_3/"));
+    assert!(mine.is_dir());
+}
+
+#[test]
 fn a_run_under_the_clearance_margin_or_with_a_contact_is_not_a_success() {
     let judge = Judgement {
         tolerance_mm: 0.5,

@@ -213,7 +213,8 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
     table::summary(&outcome.summary)?;
     let out = args.out.display();
     for (run, seed) in &outcome.failed {
-        say!("  replay failed run {run} (seed {seed}): walk --replay {out}/runs.jsonl:{run} -o {out}/replay_{run}")?;
+        let into = stationarm::output::file_names::replay_dir(*run);
+        say!("  replay failed run {run} (seed {seed}): walk --replay {out}/runs.jsonl:{run} -o {out}/{into}")?;
     }
     say!("runs: {out}/runs.jsonl, summary: {out}/summary.json, page: {out}/report.html")?;
     Ok(())

@@ -47,7 +47,9 @@ fn load(args: &WalkArgs) -> Result<Scenario> {
     check_content(p, Path::new(&p.scenario), &scenario.walk)
         .map_err(|e| anyhow::anyhow!("cannot replay {spec}: {e}"))?;
     scenario.walk.perturb = Some(perturbation(&p.bounds, target.record.seed));
-    scenario.walk.output.dir = Some(PathBuf::from(format!("out/replay_{}", target.record.run)));
+    scenario.walk.output.dir = Some(PathBuf::from("out").join(
+        stationarm::output::file_names::replay_dir(target.record.run),
+    ));
     Ok(scenario)
 }
 
