@@ -15,6 +15,8 @@ const SHOWN_HZ: f64 = 60.0;
 #[cfg(feature = "viewer")]
 pub struct Live {
     view: crate::media::LiveView,
+    /// The copy of the state the viewer is given (its window may write into it).
+    mirror: crate::sim::LiveMirror,
     /// Simulated time between two frames shown, s.
     period: f64,
     /// When the next frame is due, simulated s.
@@ -36,6 +38,7 @@ impl Live {
         let view = crate::media::LiveView::open(sim.model(), speed)?;
         Ok(Some(Live {
             view,
+            mirror: crate::sim::LiveMirror::of(sim),
             period: speed / SHOWN_HZ,
             next: sim.time(),
         }))
@@ -57,21 +60,21 @@ impl Live {
 
     /// After a physics step: shows the state when a frame is due.
     #[cfg(feature = "viewer")]
-    pub fn after_step(&mut self, sim: &mut Sim) -> Result<(), WalkError> {
+    pub fn after_step(&mut self, sim: &Sim) -> Result<(), WalkError> {
         let t = sim.time();
         if t + 1e-9 < self.next || !self.view.is_open() {
             return Ok(());
         }
         self.next = t + self.period;
         if let Some(viewer) = self.view.viewer() {
-            sim.show_in(viewer);
+            sim.show_in(&mut self.mirror, viewer);
         }
         Ok(self.view.show(t)?)
     }
 
     /// Never called: no viewer exists in this build.
     #[cfg(not(feature = "viewer"))]
-    pub fn after_step(&mut self, _sim: &mut Sim) -> Result<(), WalkError> {
+    pub fn after_step(&mut self, _sim: &Sim) -> Result<(), WalkError> {
         match self.0 {}
     }
 }

@@ -249,7 +249,7 @@ impl<'a> Runner<'a> {
             .map_err(|source| WalkError::Stopped { index, source })?;
         self.remember_state();
         if let Some(live) = &mut self.live {
-            live.after_step(&mut self.sim)?;
+            live.after_step(&self.sim)?;
         }
         let with_clearance = self.clearance.due(self.sim.time());
         let touched = self.watch.contacts.len();

@@ -82,15 +82,21 @@ impl LiveView {
         }
         let start = *self.sim_start.get_or_insert(t);
         let due = Duration::from_secs_f64(((t - start) / self.speed).max(0.0));
+        // When the current pause began: its whole wall time, drawing included, is left out
+        // of the clock when it ends.
+        let mut paused_at: Option<Instant> = None;
         loop {
             self.draw()?;
             if !self.open {
                 return Ok(());
             }
             if self.paused.load(Ordering::Relaxed) {
+                paused_at.get_or_insert_with(Instant::now);
                 std::thread::sleep(IDLE_REDRAW);
-                self.paused_for += IDLE_REDRAW;
                 continue;
+            }
+            if let Some(at) = paused_at.take() {
+                self.paused_for += at.elapsed();
             }
             let shown = self.started.elapsed().saturating_sub(self.paused_for);
             if shown >= due {

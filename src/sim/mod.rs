@@ -25,6 +25,8 @@ pub use clearance::Clearance;
 pub use encoder_model::EncoderModel;
 pub use error::SimError;
 pub use latch::{LatchLoads, HOLD_ANGLE, HOLD_POSITION};
+#[cfg(feature = "viewer")]
+pub use live::LiveMirror;
 pub use motion::{ArmPose, MotionBound};
 pub(crate) use perturb::is_zero;
 pub use perturb::Perturbation;

@@ -131,7 +131,7 @@ fn the_viewer_shows_the_walk_on_a_desktop_and_the_arm_moves_in_it() {
         .args([
             "--view",
             "--view-speed",
-            "5",
+            "2",
             "--no-render",
             "--no-plots",
             "--no-page",
@@ -151,7 +151,13 @@ fn the_viewer_shows_the_walk_on_a_desktop_and_the_arm_moves_in_it() {
         std::thread::sleep(wait);
         read_xwd(&server.screen)
     };
+    // At twice real time the 19.6 s walk is shown for at least 9.8 s: both shots fall within it.
     let (first, second) = (at(4.0), at(6.0));
+    let mut walk = walk;
+    assert!(
+        walk.try_wait().unwrap().is_none(),
+        "the walk ended before the second shot: it was not paced to the clock"
+    );
     let run = walk.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(run.status.success(), "{stderr}");
@@ -176,5 +182,34 @@ fn the_viewer_shows_the_walk_on_a_desktop_and_the_arm_moves_in_it() {
         report["steps"].as_array().unwrap().len(),
         2,
         "the whole walk"
+    );
+    // The walk is the one without a window: the same landings to the last digit.
+    let plain = tmp.path().join("plain");
+    let status = Command::new(assert_cmd::cargo::cargo_bin("walk"))
+        .args(["--no-render", "--no-plots", "--no-page", "-o"])
+        .arg(&plain)
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let without: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(plain.join("report.json")).unwrap()).unwrap();
+    let landings = |r: &serde_json::Value| -> Vec<(f64, f64)> {
+        r["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| {
+                (
+                    s["landing_position_error_mm"].as_f64().unwrap(),
+                    s["landing_orientation_error_deg"].as_f64().unwrap(),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(
+        landings(&report),
+        landings(&without),
+        "the window changed the walk"
     );
 }
