@@ -10,6 +10,7 @@ use crate::config::WalkConfig;
 use crate::media::FramePipeline;
 use crate::model::{ChainJoints, Foot, ModelJoints};
 use crate::output::{Motion, ReplayEvent, Sample, TelemetryRow, TelemetryWriter, REPLAY_HZ};
+use crate::planner::CLEARANCE_REACH;
 use crate::sensing::FootView;
 use crate::sim::Sim;
 
@@ -171,6 +172,7 @@ impl<'a> Runner<'a> {
             while every.due(t) {
                 let (q, c) = (self.sim.joint_positions(), self.sim.command());
                 let (qd, tau) = (self.sim.joint_velocities(), self.sim.joint_torques());
+                let base = self.watch.base.map(|(foot, _)| foot);
                 let latched = match (self.sim.latched(Foot::A), self.sim.latched(Foot::B)) {
                     (Some(_), Some(_)) => "a+b",
                     (Some(_), None) => "a",
@@ -188,6 +190,12 @@ impl<'a> Runner<'a> {
                     latched,
                     foot_a: self.sim.foot_pose(Foot::A).translation.vector.into(),
                     foot_b: self.sim.foot_pose(Foot::B).translation.vector.into(),
+                    latch_loads: self.sim.latch_loads(),
+                    contacts: self.sim.unexpected_contacts(),
+                    clearance: base.map(|f| {
+                        let c = self.sim.clearance_now(f, CLEARANCE_REACH);
+                        (c.station, c.self_links)
+                    }),
                     sighting: self.sighting,
                 })?;
             }

@@ -1,6 +1,7 @@
 //! `telemetry.csv`: one row per telemetry period — time, the step under way and its phase, each
 //! joint's measured and commanded angle, its rate and its servo's torque (columns named after
-//! the model's joints), which feet are latched, both feet's positions; with camera sensing also
+//! the model's joints), which feet are latched, both feet's positions, each held latch's load,
+//! the unexpected contacts (count, deepest) and the clearance; with camera sensing also
 //! the latest look's estimate error against the truth and its reprojection error (empty before
 //! the first look and after a lost tag). Written with the `csv` crate (quoting, if a joint's
 //! name needs it).
@@ -35,6 +36,13 @@ pub struct TelemetryRow<'a> {
     pub foot_a: [f64; 3],
     /// Foot B's latch origin, world, m.
     pub foot_b: [f64; 3],
+    /// Each foot's latch load (force N, torque N·m) while its weld is active.
+    pub latch_loads: [Option<(f64, f64)>; 2],
+    /// Unexpected contacts in the last physics step and the deepest one's penetration, m.
+    pub contacts: (usize, f64),
+    /// Clearance to the station and between the arm's links, m (capped at the watch's reach),
+    /// while a foot is the base.
+    pub clearance: Option<(f64, f64)>,
     /// The latest look's estimate error (mm, deg) and reprojection error (px), with camera
     /// sensing; `None` before the first look and after a lost tag.
     pub sighting: Option<[f64; 3]>,
@@ -72,6 +80,18 @@ impl TelemetryWriter {
         for f in ["a", "b"] {
             header.extend(["x", "y", "z"].iter().map(|c| format!("foot_{f}_{c}")));
         }
+        for f in ["a", "b"] {
+            header.extend([format!("latch_{f}_force_n"), format!("latch_{f}_torque_nm")]);
+        }
+        header.extend(
+            [
+                "contacts",
+                "deepest_contact_mm",
+                "clearance_mm",
+                "self_clearance_mm",
+            ]
+            .map(String::from),
+        );
         if sensing {
             header.extend(["seen_error_mm", "seen_error_deg", "reprojection_px"].map(String::from));
         }
@@ -91,6 +111,14 @@ impl TelemetryWriter {
         self.csv.write_field(&self.field).map_err(fail(&self.path))
     }
 
+    /// A number, or an empty field for `None`.
+    fn maybe(&mut self, v: Option<f64>, decimals: usize) -> Result<(), OutputError> {
+        match v {
+            Some(v) => self.number(v, decimals),
+            None => self.csv.write_field("").map_err(fail(&self.path)),
+        }
+    }
+
     /// Writes one row.
     pub fn row(&mut self, r: &TelemetryRow<'_>) -> Result<(), OutputError> {
         self.number(r.time_s, 4)?;
@@ -104,6 +132,15 @@ impl TelemetryWriter {
         for v in r.foot_a.iter().chain(&r.foot_b) {
             self.number(*v, 6)?;
         }
+        for load in r.latch_loads {
+            self.maybe(load.map(|l| l.0), 4)?;
+            self.maybe(load.map(|l| l.1), 4)?;
+        }
+        let count = r.contacts.0.to_string();
+        self.csv.write_field(&count).map_err(fail(&self.path))?;
+        self.number(1000.0 * r.contacts.1, 3)?;
+        self.maybe(r.clearance.map(|c| 1000.0 * c.0), 3)?;
+        self.maybe(r.clearance.map(|c| 1000.0 * c.1), 3)?;
         if self.sensing {
             match r.sighting {
                 Some(s) => {

@@ -376,6 +376,22 @@ impl Sim {
         }
     }
 
+    /// The unexpected contacts of the last step (as [`Sim::for_each_unexpected_contact`]): how
+    /// many, and the deepest one's penetration, m (0 without any).
+    pub fn unexpected_contacts(&self) -> (usize, f64) {
+        let geom_body = self.data.model().geom_bodyid();
+        let arm = &self.station.arm;
+        let mut out = (0, 0.0f64);
+        for c in self.data.contact() {
+            let a = arm.is_arm_body(geom_body[c.geom[0] as usize] as usize);
+            let b = arm.is_arm_body(geom_body[c.geom[1] as usize] as usize);
+            if a != b {
+                out = (out.0 + 1, out.1.max(-c.dist));
+            }
+        }
+        out
+    }
+
     /// Name of geom `id` (or `geom<id>`).
     pub fn geom_name(&self, id: usize) -> String {
         crate::model::element_name(self.data.model(), MjtObjBase::mjOBJ_GEOM, id, "geom")

@@ -14,7 +14,7 @@ use stationarm::sim::Perturbation;
 
 use crate::support;
 
-const GOLDEN: &str = "59c9de1ecbca1aa45d18362fa9dacfba9a0dd9b531ae127fabfcd1b8e550995a";
+const GOLDEN: &str = "f564db193d8f735e765578eaf7c223438762a7a2757ea987c406d960119d6c24";
 
 fn telemetry_hash() -> String {
     let dir = tempfile::tempdir().unwrap();
@@ -95,5 +95,63 @@ fn each_row_names_its_step_and_phase_and_gives_rates_and_torques() {
     assert_eq!(
         phases("2"),
         [&["lift-off", "transfer"][..], &closing[..]].concat()
+    );
+}
+
+#[test]
+fn each_row_gives_the_latch_loads_the_contacts_and_the_clearance() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cfg = WalkConfig::new(support::model_path());
+    cfg.output.dir = Some(dir.path().join("run"));
+    cfg.output.frames = None;
+    cfg.output.plots = false;
+    cfg.output.page = false;
+    let report = run_walk(&cfg).unwrap();
+    let text = std::fs::read_to_string(dir.path().join("run/telemetry.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let number = |r: &[&str], c: &str| -> Option<f64> {
+        let v = r[col(c)];
+        (!v.is_empty()).then(|| v.parse().unwrap())
+    };
+    let mut clearance_min = f64::INFINITY;
+    for r in &rows {
+        // A load exactly while that foot's weld holds, and a load is a magnitude.
+        for f in ["a", "b"] {
+            let held = r[col("latched")].contains(f);
+            let force = number(r, &format!("latch_{f}_force_n"));
+            assert_eq!(force.is_some(), held, "foot {f} at {}", r[0]);
+            assert!(force.unwrap_or(0.0) >= 0.0);
+            assert_eq!(number(r, &format!("latch_{f}_torque_nm")).is_some(), held);
+        }
+        assert_eq!(
+            number(r, "contacts"),
+            Some(0.0),
+            "the default walk touches nothing"
+        );
+        assert_eq!(number(r, "deepest_contact_mm"), Some(0.0));
+        if let Some(c) = number(r, "clearance_mm") {
+            clearance_min = clearance_min.min(c);
+            assert!(number(r, "self_clearance_mm").unwrap() > 0.0);
+        }
+    }
+    // The base foot holds the arm against the servos: some load is felt.
+    let felt = rows
+        .iter()
+        .filter_map(|r| number(r, "latch_a_force_n"))
+        .fold(0.0, f64::max);
+    assert!(felt > 1e-3, "no latch load at all: {felt} N");
+    // The per-sample clearance is the step's: its smallest sample is no lower than the step's
+    // minimum (measured more often) and within a few mm of it.
+    let step_min = report
+        .steps
+        .iter()
+        .map(|s| s.min_clearance_mm)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        clearance_min >= step_min - 1e-3 && clearance_min < step_min + 3.0,
+        "samples {clearance_min} mm, steps {step_min} mm"
     );
 }
