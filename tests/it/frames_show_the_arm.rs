@@ -85,8 +85,9 @@ fn walk_frames_have_the_requested_size_and_change_as_the_arm_moves() {
     );
     let telemetry = std::fs::read_to_string(dir.join("telemetry.csv")).unwrap();
     let header = telemetry.lines().next().unwrap();
-    // time, step, phase; q, q_cmd, qd, tau per joint; latched; the feet's positions.
-    assert_eq!(header.split(',').count(), 3 + 4 * 7 + 1 + 6);
+    // time, step, phase; q, q_cmd, qd, tau per joint; latched; the feet's positions; the
+    // latches' force and torque; contacts, the deepest; the two clearances.
+    assert_eq!(header.split(',').count(), 3 + 4 * 7 + 1 + 6 + 4 + 2 + 2);
     assert!(
         header.contains("q_shoulder_roll") && header.contains("q_cmd_wrist_roll"),
         "{header}"
