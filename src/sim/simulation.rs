@@ -360,36 +360,35 @@ impl Sim {
     /// anything else that is not a foot on a socket: touches of the station, which a correct
     /// walk never makes. No allocation.
     pub fn for_each_unexpected_contact(&self, mut f: impl FnMut(usize, usize)) {
-        let geom_body = self.data.model().geom_bodyid();
-        let arm = &self.station.arm;
-        for c in self.data.contact() {
-            let (g0, g1) = (c.geom[0] as usize, c.geom[1] as usize);
-            let a = arm.is_arm_body(geom_body[g0] as usize);
-            let b = arm.is_arm_body(geom_body[g1] as usize);
-            if a != b {
-                if a {
-                    f(g0, g1)
-                } else {
-                    f(g1, g0)
-                }
-            }
+        for (arm, other, _) in self.unexpected() {
+            f(arm, other);
         }
     }
 
     /// The unexpected contacts of the last step (as [`Sim::for_each_unexpected_contact`]): how
     /// many, and the deepest one's penetration, m (0 without any).
     pub fn unexpected_contacts(&self) -> (usize, f64) {
+        self.unexpected()
+            .fold((0, 0.0f64), |(n, deepest), (_, _, depth)| {
+                (n + 1, deepest.max(depth))
+            })
+    }
+
+    /// The contacts of the last step between the arm and anything else (the exclusions keep a
+    /// foot on a socket out of them): (arm geom, other geom, penetration m).
+    fn unexpected(&self) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
         let geom_body = self.data.model().geom_bodyid();
         let arm = &self.station.arm;
-        let mut out = (0, 0.0f64);
-        for c in self.data.contact() {
-            let a = arm.is_arm_body(geom_body[c.geom[0] as usize] as usize);
-            let b = arm.is_arm_body(geom_body[c.geom[1] as usize] as usize);
-            if a != b {
-                out = (out.0 + 1, out.1.max(-c.dist));
+        self.data.contact().iter().filter_map(move |c| {
+            let (g0, g1) = (c.geom[0] as usize, c.geom[1] as usize);
+            let a = arm.is_arm_body(geom_body[g0] as usize);
+            let b = arm.is_arm_body(geom_body[g1] as usize);
+            match (a, b) {
+                (true, false) => Some((g0, g1, -c.dist)),
+                (false, true) => Some((g1, g0, -c.dist)),
+                _ => None,
             }
-        }
-        out
+        })
     }
 
     /// Name of geom `id` (or `geom<id>`).
@@ -497,6 +496,25 @@ mod tests {
         assert_eq!(sim.physics_time(), after);
         sim.step_physics().unwrap();
         assert!(sim.physics_time() > after, "it accumulates");
+    }
+
+    #[test]
+    fn an_arm_sunk_into_the_hull_has_unexpected_contacts_counted_with_their_depth() {
+        let mut sim = shipped();
+        sim.reset_home(Foot::A, 0).unwrap();
+        sim.step_physics().unwrap();
+        assert_eq!(sim.unexpected_contacts(), (0, 0.0), "home touches nothing");
+        // The whole arm 30 mm down its base socket's axis, into the hull.
+        let down = sim.socket_axis(0) * -0.03;
+        let root = nalgebra::Translation3::from(down) * sim.root_pose();
+        let q = sim.joint_positions();
+        sim.set_configuration(&root, &q);
+        sim.step_physics().unwrap();
+        let (n, deepest) = sim.unexpected_contacts();
+        let mut each = 0;
+        sim.for_each_unexpected_contact(|_, _| each += 1);
+        assert!(n > 0 && n == each, "{n} contacts, {each} listed");
+        assert!(deepest > 0.0 && deepest < 0.05, "deepest {deepest} m");
     }
 
     #[test]
