@@ -57,15 +57,9 @@ pub fn read(
     feet: &[String; 2],
     offset: &[[f64; 3]; 2],
 ) -> Result<ArmPart, ComposeError> {
-    let read_error = |message: String| ComposeError::Read {
-        path: path.to_path_buf(),
-        message,
-    };
-    crate::model::check_model_input(path).map_err(ComposeError::Input)?;
-    let mut spec = MjSpec::from_xml(path).map_err(|e| read_error(e.to_string()))?;
-    super::assets::refuse_cube_faces(&mut spec, path)?;
-    spec.compiler_mut().set_fusestatic(false);
-    let model = spec.compile().map_err(|e| read_error(e.to_string()))?;
+    let (spec, model) = super::read_part(path, |spec| {
+        spec.compiler_mut().set_fusestatic(false);
+    })?;
     let [a, b] = feet_ids(&model, feet)?;
     let down = path_or_err(&model, a, b, feet)?;
     if model.body_parentid()[a] != 0 {

@@ -164,6 +164,25 @@ fn save(spec: &MjSpec) -> Result<String, ComposeError> {
     }
 }
 
+/// The part at `path` read as `walk` reads a model file (a regular file within the size limit,
+/// its files checked), refused when a cube texture gives a file per face, then compiled after
+/// `prepare` has set what the compile needs: the spec and its model.
+fn read_part(
+    path: &Path,
+    prepare: impl FnOnce(&mut MjSpec),
+) -> Result<(MjSpec, MjModel), ComposeError> {
+    let read_error = |e: MjEditError| ComposeError::Read {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    crate::model::check_model_input(path).map_err(ComposeError::Input)?;
+    let mut spec = MjSpec::from_xml(path).map_err(read_error)?;
+    assets::refuse_cube_faces(&mut spec, path)?;
+    prepare(&mut spec);
+    let model = spec.compile().map_err(read_error)?;
+    Ok((spec, model))
+}
+
 /// `path`'s folder (`.` for a bare file name).
 fn folder_of(path: &Path) -> PathBuf {
     match path.parent() {

@@ -52,14 +52,7 @@ impl StationPart {
 
 /// Reads the station at `path`.
 pub fn read(path: &Path) -> Result<StationPart, ComposeError> {
-    let read_error = |message: String| ComposeError::Read {
-        path: path.to_path_buf(),
-        message,
-    };
-    crate::model::check_model_input(path).map_err(ComposeError::Input)?;
-    let mut spec = MjSpec::from_xml(path).map_err(|e| read_error(e.to_string()))?;
-    super::assets::refuse_cube_faces(&mut spec, path)?;
-    let model = spec.compile().map_err(|e| read_error(e.to_string()))?;
+    let (spec, model) = super::read_part(path, |_| {})?;
     let name = |kind, id| crate::model::element_name(&model, kind, id, "");
     if let Some(j) = (0..model.njnt() as usize).next() {
         return Err(ComposeError::StationHasArm {
