@@ -129,14 +129,7 @@ fn perturbed_landing(looks: usize) -> (f64, Vec<usize>) {
     cfg.output.dir = None;
     cfg.output.frames = None;
     cfg.capture.looks = looks;
-    cfg.perturb = Some(stationarm::sim::Perturbation {
-        seed: 7,
-        socket_position: 0.003,
-        socket_angle: 2f64.to_radians(),
-        joint_offset: 0.2f64.to_radians(),
-        gain_error: 0.1,
-        ..Default::default()
-    });
+    cfg.perturb = Some(support::perturbed(7, [3.0, 2.0, 0.2, 0.1]));
     let report = run_walk(&cfg).unwrap();
     assert!(report.steps.iter().all(|s| s.latched));
     let worst = report
@@ -166,18 +159,11 @@ fn each_look_of_the_closed_approach_leaves_a_tenth_of_the_landing_error() {
 fn a_base_socket_off_its_drawing_is_measured_where_the_base_foot_stands() {
     // Seed 1281890470531174 of the sweep's harsher bounds tilts s1 by nearly 3 deg: foot B lands
     // on it, and step 2's lift-off passes the wrist housing by s1 as s1 really is — 8 mm and
-    // more — but within 1.6 mm of s1 as drawn, where the planner once measured it and refused.
+    // more — but within 1.6 mm of s1 as drawn, where a planner measuring s1 as drawn refuses.
     let mut cfg = WalkConfig::new(support::model_path());
     cfg.output.dir = None;
     cfg.output.frames = None;
-    cfg.perturb = Some(stationarm::sim::Perturbation {
-        seed: 1281890470531174,
-        socket_position: 0.005,
-        socket_angle: 3f64.to_radians(),
-        joint_offset: 0.3f64.to_radians(),
-        gain_error: 0.15,
-        ..Default::default()
-    });
+    cfg.perturb = Some(support::perturbed(1281890470531174, [5.0, 3.0, 0.3, 0.15]));
     let report = run_walk(&cfg).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(report.steps.len(), 2);
     for s in &report.steps {

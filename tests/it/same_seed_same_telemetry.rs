@@ -10,7 +10,6 @@
 use sha2::{Digest, Sha256};
 use stationarm::config::WalkConfig;
 use stationarm::exec::run_walk;
-use stationarm::sim::Perturbation;
 
 use crate::support;
 
@@ -19,14 +18,7 @@ const GOLDEN: &str = "f564db193d8f735e765578eaf7c223438762a7a2757ea987c406d96011
 fn telemetry_hash() -> String {
     let dir = tempfile::tempdir().unwrap();
     let mut cfg = WalkConfig::new(support::model_path());
-    cfg.perturb = Some(Perturbation {
-        seed: 7,
-        socket_position: 0.003,
-        socket_angle: 2f64.to_radians(),
-        joint_offset: 0.2f64.to_radians(),
-        gain_error: 0.1,
-        ..Default::default()
-    });
+    cfg.perturb = Some(support::perturbed(7, [3.0, 2.0, 0.2, 0.1]));
     cfg.output.dir = Some(dir.path().join("run"));
     cfg.output.plots = false;
     cfg.output.page = false;
@@ -49,8 +41,8 @@ fn same_seed_same_telemetry() {
     );
 }
 
-#[test]
-fn each_row_names_its_step_and_phase_and_gives_rates_and_torques() {
+/// The default walk's report and its `telemetry.csv`.
+fn default_walk_telemetry() -> (stationarm::output::WalkReport, String) {
     let dir = tempfile::tempdir().unwrap();
     let mut cfg = WalkConfig::new(support::model_path());
     cfg.output.dir = Some(dir.path().join("run"));
@@ -59,6 +51,12 @@ fn each_row_names_its_step_and_phase_and_gives_rates_and_torques() {
     cfg.output.page = false;
     let report = run_walk(&cfg).unwrap();
     let text = std::fs::read_to_string(dir.path().join("run/telemetry.csv")).unwrap();
+    (report, text)
+}
+
+#[test]
+fn each_row_names_its_step_and_phase_and_gives_rates_and_torques() {
+    let (report, text) = default_walk_telemetry();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
@@ -100,14 +98,7 @@ fn each_row_names_its_step_and_phase_and_gives_rates_and_torques() {
 
 #[test]
 fn each_row_gives_the_latch_loads_the_contacts_and_the_clearance() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut cfg = WalkConfig::new(support::model_path());
-    cfg.output.dir = Some(dir.path().join("run"));
-    cfg.output.frames = None;
-    cfg.output.plots = false;
-    cfg.output.page = false;
-    let report = run_walk(&cfg).unwrap();
-    let text = std::fs::read_to_string(dir.path().join("run/telemetry.csv")).unwrap();
+    let (report, text) = default_walk_telemetry();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();

@@ -14,5 +14,5 @@ mod walk_binary;
 pub use busy::with_cores_busy;
 pub use prerequisites::{on_path, prerequisite_missing, prerequisite_not_provisioned};
 pub use repo::{model_path, model_scenarios, model_xml, models, root, scenario_with, shipped_xml};
-pub use sweeps::sweep_config;
+pub use sweeps::{perturbed, sweep_config};
 pub use walk_binary::{error_line_with_code, fails, fails_in, fails_with, fails_with_in, walk};
