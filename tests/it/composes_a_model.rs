@@ -65,6 +65,15 @@ fn relay_arm() -> PathBuf {
     support::root().join("tests/it/fixtures/relay_arm.urdf")
 }
 
+/// `from` with `edit` applied, written to `to` (which it returns); the edit must change it.
+fn edited(from: &Path, to: PathBuf, edit: impl FnOnce(&str) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(from).unwrap();
+    let new = edit(&text);
+    assert_ne!(new, text, "the edit of {} changed nothing", from.display());
+    std::fs::write(&to, new).unwrap();
+    to
+}
+
 #[test]
 fn a_urdf_arm_written_for_the_test_composes_and_walks() {
     let dir = tempfile::tempdir().unwrap();
@@ -125,24 +134,19 @@ fn what_cannot_be_composed_is_refused_on_one_line_and_nothing_is_written() {
         station.to_str().unwrap(),
         out.to_str().unwrap(),
     );
-    let continuous = dir.path().join("continuous.urdf");
-    std::fs::write(
-        &continuous,
-        // A continuous joint, without limits.
-        std::fs::read_to_string(relay_arm())
-            .unwrap()
-            .replacen(
-                "name=\"j_yaw_1\" type=\"revolute\"",
-                "name=\"j_yaw_1\" type=\"continuous\"",
-                1,
-            )
-            .replacen(
-                "<limit lower=\"-2.1\" upper=\"2.1\" effort=\"20\" velocity=\"1.5\"/>",
-                "",
-                1,
-            ),
-    )
-    .unwrap();
+    // A continuous joint, without limits.
+    let continuous = edited(&relay_arm(), dir.path().join("continuous.urdf"), |t| {
+        t.replacen(
+            "name=\"j_yaw_1\" type=\"revolute\"",
+            "name=\"j_yaw_1\" type=\"continuous\"",
+            1,
+        )
+        .replacen(
+            "<limit lower=\"-2.1\" upper=\"2.1\" effort=\"20\" velocity=\"1.5\"/>",
+            "",
+            1,
+        )
+    });
     let shipped = support::model_path();
     // Larger than a model is read (sparse: no disk used).
     let huge = dir.path().join("huge.xml");
@@ -304,15 +308,17 @@ fn the_command_writes_the_model_and_says_how_to_walk_it() {
 #[test]
 fn an_mjcf_arm_s_own_servos_and_keyframes_are_replaced() {
     let dir = tempfile::tempdir().unwrap();
-    let arm = dir.path().join("arm_with_servos.xml");
-    let text = std::fs::read_to_string(parts("stationarm_arm.xml"))
-        .unwrap()
-        .replace(
-            "</mujoco>",
-            "<actuator><motor name=\"own\" joint=\"shoulder_roll\"/></actuator>\n\
-             <keyframe><key name=\"own_key\" qpos=\"0 0 0 0 0 0 0\"/></keyframe>\n</mujoco>",
-        );
-    std::fs::write(&arm, text).unwrap();
+    let arm = edited(
+        &parts("stationarm_arm.xml"),
+        dir.path().join("arm_with_servos.xml"),
+        |t| {
+            t.replace(
+                "</mujoco>",
+                "<actuator><motor name=\"own\" joint=\"shoulder_roll\"/></actuator>\n\
+                 <keyframe><key name=\"own_key\" qpos=\"0 0 0 0 0 0 0\"/></keyframe>\n</mujoco>",
+            )
+        },
+    );
     let composed = compose(&request(arm, ["foot_a", "foot_b"], dir.path())).unwrap();
     assert!(!composed.xml.contains("<motor") && !composed.xml.contains("own_key"));
     assert_eq!(composed.xml.matches("<key ").count(), 1, "home only");
@@ -344,16 +350,17 @@ fn an_mjcf_arm_s_own_free_joint_on_foot_a_is_placed_on_the_start_socket() {
         dir.path(),
     ))
     .unwrap();
-    let arm = dir.path().join("arm_with_free_joint.xml");
-    let text = std::fs::read_to_string(parts("stationarm_arm.xml"))
-        .unwrap()
-        .replacen(
-            "<body name=\"foot_a\" childclass=\"arm\">",
-            "<body name=\"foot_a\" childclass=\"arm\"><freejoint name=\"float\"/>",
-            1,
-        );
-    assert!(text.contains("\"float\""));
-    std::fs::write(&arm, text).unwrap();
+    let arm = edited(
+        &parts("stationarm_arm.xml"),
+        dir.path().join("arm_with_free_joint.xml"),
+        |t| {
+            t.replacen(
+                "<body name=\"foot_a\" childclass=\"arm\">",
+                "<body name=\"foot_a\" childclass=\"arm\"><freejoint name=\"float\"/>",
+                1,
+            )
+        },
+    );
     let own = compose(&request(arm, ["foot_a", "foot_b"], dir.path())).unwrap();
     assert!(own.xml.contains("name=\"float\"") && !own.xml.contains("name=\"root\""));
     let (want, got) = (
@@ -434,17 +441,19 @@ fn a_margin_past_100_mm_is_measured_out_to_it_and_a_clearance_past_reach_says_at
 #[test]
 fn a_texture_with_a_file_per_face_is_refused_by_name() {
     let dir = tempfile::tempdir().unwrap();
-    let station = dir.path().join("station.xml");
-    let text = std::fs::read_to_string(parts("module_station.xml"))
-        .unwrap()
-        .replacen(
-            "<asset>",
-            "<asset><texture name=\"sky_faces\" type=\"skybox\" fileright=\"r.png\" \
-             fileleft=\"l.png\" fileup=\"u.png\" filedown=\"d.png\" filefront=\"f.png\" \
-             fileback=\"b.png\"/>",
-            1,
-        );
-    std::fs::write(&station, text).unwrap();
+    let station = edited(
+        &parts("module_station.xml"),
+        dir.path().join("station.xml"),
+        |t| {
+            t.replacen(
+                "<asset>",
+                "<asset><texture name=\"sky_faces\" type=\"skybox\" fileright=\"r.png\" \
+                 fileleft=\"l.png\" fileup=\"u.png\" filedown=\"d.png\" filefront=\"f.png\" \
+                 fileback=\"b.png\"/>",
+                1,
+            )
+        },
+    );
     let mut req = request(relay_arm(), ["base_plate", "tool_plate"], dir.path());
     req.station = station;
     let err = compose(&req).unwrap_err().to_string();
