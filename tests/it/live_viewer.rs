@@ -127,7 +127,7 @@ fn the_viewer_shows_the_walk_on_a_desktop_and_the_arm_moves_in_it() {
         Err(why) => return support::prerequisite_missing(&why),
     };
     let out = tmp.path().join("walk");
-    let walk = Command::new(assert_cmd::cargo::cargo_bin("walk"))
+    let mut walk = Command::new(assert_cmd::cargo::cargo_bin("walk"))
         .args([
             "--view",
             "--view-speed",
@@ -153,12 +153,12 @@ fn the_viewer_shows_the_walk_on_a_desktop_and_the_arm_moves_in_it() {
     };
     // At twice real time the 19.6 s walk is shown for at least 9.8 s: both shots fall within it.
     let (first, second) = (at(4.0), at(6.0));
-    let mut walk = walk;
     assert!(
         walk.try_wait().unwrap().is_none(),
         "the walk ended before the second shot: it was not paced to the clock"
     );
-    let run = walk.wait_with_output().unwrap();
+    // Paced to the clock, and drawn by llvmpipe: slower than a plain walk on a busy machine.
+    let (run, _) = support::children::bounded_for(walk, Duration::from_secs(300));
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(run.status.success(), "{stderr}");
     let shot = tmp.path().join("viewer.png");
@@ -185,13 +185,12 @@ fn the_viewer_shows_the_walk_on_a_desktop_and_the_arm_moves_in_it() {
     );
     // The walk is the one without a window: the same landings to the last digit.
     let plain = tmp.path().join("plain");
-    let status = Command::new(assert_cmd::cargo::cargo_bin("walk"))
-        .args(["--no-render", "--no-plots", "--no-page", "-o"])
-        .arg(&plain)
-        .stdout(Stdio::null())
-        .status()
-        .unwrap();
-    assert!(status.success());
+    let plain_dir = plain.to_str().unwrap();
+    let walked = support::children::start_walk(
+        &["--no-render", "--no-plots", "--no-page", "-o", plain_dir],
+        &[],
+    );
+    assert!(support::children::bounded(walked).0.status.success());
     let without: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(plain.join("report.json")).unwrap()).unwrap();
     let landings = |r: &serde_json::Value| -> Vec<(f64, f64)> {

@@ -67,14 +67,19 @@ pub fn start_walk(args: &[&str], env: &[(&str, &Path)]) -> Child {
 }
 
 /// Waits for `child` at most [`HUNG`]; kills it and fails the test past that.
-pub fn bounded(mut child: Child) -> (Output, Duration) {
+pub fn bounded(child: Child) -> (Output, Duration) {
+    bounded_for(child, HUNG)
+}
+
+/// [`bounded`] with a deadline of `limit` (for a walk paced to the wall clock).
+pub fn bounded_for(mut child: Child, limit: Duration) -> (Output, Duration) {
     let t = Instant::now();
     while child.try_wait().unwrap().is_none() {
-        if t.elapsed() > HUNG {
+        if t.elapsed() > limit {
             let _ = child.kill();
             let out = child.wait_with_output().unwrap();
             panic!(
-                "walk hung for {HUNG:?}: {}",
+                "walk hung for {limit:?}: {}",
                 String::from_utf8_lossy(&out.stderr)
             );
         }
