@@ -27,8 +27,10 @@ impl Sim {
     /// Copies the current state into `mirror`, then the mirror into `viewer`'s own data, to be
     /// drawn. The simulation's data is only read.
     pub fn show_in(&self, mirror: &mut LiveMirror, viewer: &mut MjViewer) {
-        // The mirror's model is a copy of this one, so the two are always compatible.
-        if self.data.copy_to(&mut mirror.data).is_ok() {
+        // What a frame needs (`mjv_copyData`: the state and the computed poses, not the mass
+        // and constraint matrices). The mirror's model is a copy of this one, so the two are
+        // always compatible.
+        if self.data.copy_visual_to(&mut mirror.data).is_ok() {
             viewer.sync_data(&mut mirror.data);
         }
     }
