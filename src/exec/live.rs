@@ -1,7 +1,8 @@
 //! The walk shown live (`walk --view`): the viewer opened on the simulated model before the
 //! first step, the state synced into it about 60 times a second of wall clock (at the chosen
-//! speed), the walk paced to the clock only while the window is open. A build without the
-//! `viewer` feature refuses `--view` before anything moves.
+//! speed; fewer where the window draws slower, so the walk keeps to the clock), the walk paced
+//! to the clock only while the window is open. A build without the `viewer` feature refuses
+//! `--view` before anything moves.
 
 use super::WalkError;
 use crate::config::WalkConfig;
@@ -65,11 +66,14 @@ impl Live {
         if t + 1e-9 < self.next || !self.view.is_open() {
             return Ok(());
         }
-        self.next = t + self.period;
         if let Some(viewer) = self.view.viewer() {
             sim.show_in(&mut self.mirror, viewer);
         }
-        Ok(self.view.show(t)?)
+        self.view.show(t)?;
+        // A window slower than SHOWN_HZ skips the frames it is late for: the walk keeps to the
+        // clock however slowly the window draws.
+        self.next = (t + self.period).max(self.view.clock());
+        Ok(())
     }
 
     /// Never called: no viewer exists in this build.

@@ -80,7 +80,11 @@ impl LiveView {
         if !self.open {
             return Ok(());
         }
-        let start = *self.sim_start.get_or_insert(t);
+        if self.sim_start.is_none() {
+            // The clock starts with the first frame, not when the window opened.
+            (self.sim_start, self.started) = (Some(t), Instant::now());
+        }
+        let start = self.sim_start.unwrap_or(t);
         let due = Duration::from_secs_f64(((t - start) / self.speed).max(0.0));
         // When the current pause began: its whole wall time, drawing included, is left out
         // of the clock when it ends.
@@ -104,6 +108,16 @@ impl LiveView {
             }
             std::thread::sleep((due - shown).min(IDLE_REDRAW));
         }
+    }
+
+    /// The simulated time the wall clock has reached at the chosen speed, pauses left out, s
+    /// (minus infinity before the first frame). A frame due before it is late: skipping it keeps
+    /// a window that draws slower than its frame rate from slowing the walk.
+    pub fn clock(&self) -> f64 {
+        let shown = self.started.elapsed().saturating_sub(self.paused_for);
+        self.sim_start.map_or(f64::NEG_INFINITY, |start| {
+            start + shown.as_secs_f64() * self.speed
+        })
     }
 
     fn draw(&mut self) -> Result<(), RenderError> {

@@ -3,9 +3,9 @@
 
 use std::process::Command;
 
-/// The example `name`, built now with the profile and workspace of this test: `cargo test
-/// --workspace` has built every example already, so this is a no-op that puts it at its plain
-/// name (and a stale binary of an older source is never run).
+/// The example `name`, built now with the profile, workspace and features of this test: `cargo
+/// test --workspace` has built every example already, so this is a no-op that puts it at its
+/// plain name (and a stale binary of an older source is never run).
 fn example(name: &str) -> std::path::PathBuf {
     let exe = std::env::current_exe().unwrap();
     let profile_dir = exe.parent().unwrap().parent().unwrap();
@@ -15,6 +15,11 @@ fn example(name: &str) -> std::path::PathBuf {
     cmd.args(["build", "--quiet", "--workspace", "--example", name])
         .args(["--profile", if release { "release" } else { "test" }])
         .current_dir(env!("CARGO_MANIFEST_DIR"));
+    // The features this test was built with, or the build would make the library anew (about a
+    // minute) and the next `cargo test` make it again.
+    if cfg!(feature = "viewer") {
+        cmd.args(["--features", "viewer"]);
+    }
     assert!(
         cmd.status().unwrap().success(),
         "cargo build --example {name}"

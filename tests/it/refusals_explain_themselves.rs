@@ -10,11 +10,8 @@ use stationarm::config::Scenario;
 use stationarm::exec::plan_walk;
 use stationarm::planner::SearchPlanner;
 
+use crate::cluttered_station::LIMIT_TRAP;
 use crate::support;
-
-/// A wall across Wentian's work cabin between w1 and w2, 20 cm tall: the arm can step over it
-/// only from some landings of the steps before.
-const WALL: &str = r#"<geom name="wall" type="box" pos="0 0.33 0.2" size="0.2 0.004 0.1"/>"#;
 
 /// A mast 29 mm from w2's axis: the foot plate (22 mm in radius) passes 3 mm from it on the
 /// approach, whatever the joints.
@@ -131,28 +128,28 @@ fn a_refused_step_names_what_blocked_each_of_its_candidates() {
 
 #[test]
 fn a_search_cut_by_its_budget_names_the_step_that_failed_and_the_cut() {
+    // Step 1's first landing leaves step 2's lift-off on a joint limit: only another landing of
+    // step 1 gets on, and a budget of one step plan is spent on step 2's other landings.
     let dir = tempfile::tempdir().unwrap();
-    let route = "[start]\nsocket = \"t6\"\n[goal]\nroute = [\"n1\", \"w1\", \"w2\"]\n";
-    let cut = css_with(
-        dir.path(),
-        WALL,
-        &format!("{route}[planning]\nmax_plans = 3\n"),
-    );
-    let err = refused(&cut, &[]);
+    let model = crate::cluttered_station::cluttered(dir.path(), LIMIT_TRAP);
+    let scenario = dir.path().join("s.toml");
+    let body = format!("model = {model:?}\n[planning]\nmax_plans = 1\n");
+    std::fs::write(&scenario, body).unwrap();
+    let err = refused(&scenario, &[]);
     assert!(
-        err.starts_with("Error: step 3 (w1 -> w2) cannot be planned: "),
+        err.starts_with("Error: step 2 (s1 -> s2) cannot be planned: "),
         "{err}"
     );
     assert!(
         err.ends_with(
             "the search for other landings of the earlier steps was then cut: planning spent \
-             its budget of 3 step plans (planning.max_plans)"
+             its budget of 1 step plans (planning.max_plans)"
         ),
         "{err}"
     );
-    // With the default budget, another landing of an earlier step gets over the wall.
-    let full = css_with(dir.path(), WALL, route);
-    let cfg = Scenario::load(&full).unwrap().walk;
+    // With the default budget, another landing of step 1 gets on.
+    let mut cfg = Scenario::load(&scenario).unwrap().walk;
+    cfg.planning_max_plans = stationarm::config::WalkConfig::new(model).planning_max_plans;
     let plan = plan_walk(&cfg, &SearchPlanner).unwrap();
-    assert_eq!(plan.route, ["t6", "n1", "w1", "w2"]);
+    assert_eq!(plan.route, ["s0", "s1", "s2"]);
 }

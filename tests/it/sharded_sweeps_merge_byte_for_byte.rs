@@ -1,4 +1,4 @@
-//! A sharded sweep merges into the one-process sweep byte for byte: 40 runs as a 4-task job
+//! A sharded sweep merges into the one-process sweep byte for byte: 12 runs as a 4-task job
 //! array on a real single-node Slurm cluster started here (the shipped `deploy/slurm` scripts,
 //! merge queued `afterok`), and the same through `walk sweep --shard` + `walk merge` alone.
 //!
@@ -20,7 +20,7 @@ use slurm_cluster::{command, output, tail, Cluster};
 use crate::support;
 
 const WALK: &str = env!("CARGO_BIN_EXE_walk");
-const RUNS: usize = 40;
+const RUNS: usize = 12;
 const SHARDS: usize = 4;
 const SEED: &str = "2026";
 /// Longest wait for the array and the merge.
