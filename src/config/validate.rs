@@ -65,6 +65,21 @@ pub fn validate(cfg: &WalkConfig) -> Result<(), ConfigError> {
     }
     num(RangeKey::PlanningMaxPlans, cfg.planning_max_plans as f64)?;
     num(RangeKey::PlanningBudgetS, cfg.planning_budget_s)?;
+    validate_step(cfg)?;
+    validate_safety(cfg)?;
+    validate_capture(cfg)?;
+    validate_perturb(cfg)?;
+    validate_servo(cfg)?;
+    if let Some(v) = cfg.magnet.force_n {
+        num(RangeKey::MagnetForceN, v)?;
+    }
+    if let Some(v) = cfg.magnet.torque_nm {
+        num(RangeKey::MagnetTorqueNm, v)?;
+    }
+    validate_output(cfg)
+}
+
+fn validate_step(cfg: &WalkConfig) -> Result<(), ConfigError> {
     let s = &cfg.step;
     num(RangeKey::StepLiftM, s.lift_m)?;
     num(RangeKey::StepApproachM, s.approach_m)?;
@@ -79,7 +94,10 @@ pub fn validate(cfg: &WalkConfig) -> Result<(), ConfigError> {
         s.blend_acceleration_rad_s2,
     )?;
     num(RangeKey::StepSettleS, s.settle_s)?;
-    num(RangeKey::StepHoldS, s.hold_s)?;
+    num(RangeKey::StepHoldS, s.hold_s)
+}
+
+fn validate_safety(cfg: &WalkConfig) -> Result<(), ConfigError> {
     let f = &cfg.safety;
     num(RangeKey::SafetyClearanceMm, f.clearance_m * 1000.0)?;
     num(RangeKey::SafetySelfClearanceMm, f.self_clearance_m * 1000.0)?;
@@ -94,23 +112,30 @@ pub fn validate(cfg: &WalkConfig) -> Result<(), ConfigError> {
     for h in &f.via_heights_m {
         num(RangeKey::SafetyViaHeightsM, *h)?;
     }
-    validate_capture(cfg)?;
-    if let Some(p) = &cfg.perturb {
-        num(RangeKey::PerturbSeed, p.seed as f64)?;
-        num(
-            RangeKey::PerturbSocketPositionMm,
-            p.socket_position * 1000.0,
-        )?;
-        num(RangeKey::PerturbSocketAngleDeg, p.socket_angle.to_degrees())?;
-        num(RangeKey::PerturbJointOffsetDeg, p.joint_offset.to_degrees())?;
-        num(RangeKey::PerturbGainError, p.gain_error)?;
-        num(
-            RangeKey::PerturbCameraPositionMm,
-            p.camera_position * 1000.0,
-        )?;
-        num(RangeKey::PerturbCameraAngleDeg, p.camera_angle.to_degrees())?;
-        num(RangeKey::PerturbPixelNoise, p.pixel_noise)?;
-    }
+    Ok(())
+}
+
+fn validate_perturb(cfg: &WalkConfig) -> Result<(), ConfigError> {
+    let Some(p) = &cfg.perturb else {
+        return Ok(());
+    };
+    num(RangeKey::PerturbSeed, p.seed as f64)?;
+    num(
+        RangeKey::PerturbSocketPositionMm,
+        p.socket_position * 1000.0,
+    )?;
+    num(RangeKey::PerturbSocketAngleDeg, p.socket_angle.to_degrees())?;
+    num(RangeKey::PerturbJointOffsetDeg, p.joint_offset.to_degrees())?;
+    num(RangeKey::PerturbGainError, p.gain_error)?;
+    num(
+        RangeKey::PerturbCameraPositionMm,
+        p.camera_position * 1000.0,
+    )?;
+    num(RangeKey::PerturbCameraAngleDeg, p.camera_angle.to_degrees())?;
+    num(RangeKey::PerturbPixelNoise, p.pixel_noise)
+}
+
+fn validate_servo(cfg: &WalkConfig) -> Result<(), ConfigError> {
     let s = &cfg.servo;
     for (key, v) in [
         (RangeKey::ServoControlHz, s.control_hz),
@@ -130,13 +155,7 @@ pub fn validate(cfg: &WalkConfig) -> Result<(), ConfigError> {
             num(key, v)?;
         }
     }
-    if let Some(v) = cfg.magnet.force_n {
-        num(RangeKey::MagnetForceN, v)?;
-    }
-    if let Some(v) = cfg.magnet.torque_nm {
-        num(RangeKey::MagnetTorqueNm, v)?;
-    }
-    validate_output(cfg)
+    Ok(())
 }
 
 fn validate_capture(cfg: &WalkConfig) -> Result<(), ConfigError> {

@@ -12,10 +12,12 @@ mod monitor;
 mod output_estimate;
 mod progress;
 mod recording;
+mod report_skeleton;
 mod route;
 mod runner;
 mod step_exec;
 mod walk;
+mod walk_context;
 
 pub use dock::{landing_error, Docking};
 pub use error::{error_chain, join_causes, WalkError, WalkFailure};

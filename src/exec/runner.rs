@@ -168,38 +168,7 @@ impl<'a> Runner<'a> {
             }
             self.status.frames = pipeline.submitted();
         }
-        if let Some((writer, every)) = &mut self.telemetry {
-            while every.due(t) {
-                let (q, c) = (self.sim.joint_positions(), self.sim.command());
-                let (qd, tau) = (self.sim.joint_velocities(), self.sim.joint_torques());
-                let base = self.watch.base.map(|(foot, _)| foot);
-                let latched = match (self.sim.latched(Foot::A), self.sim.latched(Foot::B)) {
-                    (Some(_), Some(_)) => "a+b",
-                    (Some(_), None) => "a",
-                    (None, Some(_)) => "b",
-                    (None, None) => "none",
-                };
-                writer.row(&TelemetryRow {
-                    time_s: t,
-                    step: self.status.step,
-                    phase: self.phase,
-                    q: q.as_slice(),
-                    q_cmd: c.as_slice(),
-                    qd: qd.as_slice(),
-                    tau: tau.as_slice(),
-                    latched,
-                    foot_a: self.sim.foot_pose(Foot::A).translation.vector.into(),
-                    foot_b: self.sim.foot_pose(Foot::B).translation.vector.into(),
-                    latch_loads: self.sim.latch_loads(),
-                    contacts: self.sim.unexpected_contacts(),
-                    clearance: base.map(|f| {
-                        let c = self.sim.clearance_now(f, CLEARANCE_REACH);
-                        (c.station, c.self_links)
-                    }),
-                    sighting: self.sighting,
-                })?;
-            }
-        }
+        self.write_telemetry(t)?;
         if let Some((samples, every)) = &mut self.samples {
             if every.due(t) {
                 samples.push(sample(&self.sim, cmd, self.phase));
@@ -215,6 +184,44 @@ impl<'a> Runner<'a> {
         if self.report.due(t) {
             self.status.sim_time = t;
             (self.progress)(&ProgressEvent::Walking(self.status));
+        }
+        Ok(())
+    }
+
+    /// The telemetry rows due by simulated time `t`.
+    fn write_telemetry(&mut self, t: f64) -> Result<(), WalkError> {
+        let Some((writer, every)) = &mut self.telemetry else {
+            return Ok(());
+        };
+        while every.due(t) {
+            let (q, c) = (self.sim.joint_positions(), self.sim.command());
+            let (qd, tau) = (self.sim.joint_velocities(), self.sim.joint_torques());
+            let base = self.watch.base.map(|(foot, _)| foot);
+            let latched = match (self.sim.latched(Foot::A), self.sim.latched(Foot::B)) {
+                (Some(_), Some(_)) => "a+b",
+                (Some(_), None) => "a",
+                (None, Some(_)) => "b",
+                (None, None) => "none",
+            };
+            writer.row(&TelemetryRow {
+                time_s: t,
+                step: self.status.step,
+                phase: self.phase,
+                q: q.as_slice(),
+                q_cmd: c.as_slice(),
+                qd: qd.as_slice(),
+                tau: tau.as_slice(),
+                latched,
+                foot_a: self.sim.foot_pose(Foot::A).translation.vector.into(),
+                foot_b: self.sim.foot_pose(Foot::B).translation.vector.into(),
+                latch_loads: self.sim.latch_loads(),
+                contacts: self.sim.unexpected_contacts(),
+                clearance: base.map(|f| {
+                    let c = self.sim.clearance_now(f, CLEARANCE_REACH);
+                    (c.station, c.self_links)
+                }),
+                sighting: self.sighting,
+            })?;
         }
         Ok(())
     }

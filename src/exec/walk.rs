@@ -1,29 +1,29 @@
 //! A whole walk: checks the settings, loads the model, plans every step on nominal poses
-//! before any motion, opens its recording (the output folder), runs each step (re-planned from the measured state,
-//! checked, monitored), and writes the report — also when a step fails, saying what failed, at
+//! before any motion, opens its recording (the output folder), runs each step (re-planned from
+//! the measured state, checked, monitored), and writes the report — also when a step fails, saying what failed, at
 //! which step, and which foot held the arm.
 //!
 //! Architecture invariant: a foot is released only while the other foot is latched (checked
 //! before each step, and again by `Sim::release`); an unlatched landing stops the walk with the
 //! arm still held.
 
-use std::path::Path;
 use std::time::Instant;
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::Isometry3;
 
 use super::eyes;
 use super::output_estimate::{check_estimate, estimate};
 use super::progress::{Progress, ProgressEvent};
 use super::recording::{self, Recording};
+use super::report_skeleton::skeleton;
 use super::route::plan_route;
 use super::runner::Runner;
 use super::step_exec::{execute_step, StepJob};
+use super::walk_context::WalkContext;
 use super::{error_chain, WalkError, WalkFailure};
-use crate::config::{input_files, validate, Sensing, WalkConfig};
+use crate::config::{validate, Sensing, WalkConfig};
 use crate::output::{
-    ArmReport, FailureReport, Replay3d, SocketReport, StepReport, StepSpan, WalkReport,
-    MAX_REPLAY_SAMPLES,
+    FailureReport, Replay3d, StepReport, StepSpan, WalkReport, MAX_REPLAY_SAMPLES,
 };
 use crate::planner::{PlannedRoute, SearchPlanner, Stance, StepContext, StepPlanner};
 use crate::sim::{EncoderModel, Sim};
@@ -125,19 +125,6 @@ fn conclude(
             report: Some(Box::new(report)),
         }),
     }
-}
-
-/// What running a planned walk reads and does not change: the settings, the planner and what
-/// its steps need, the start, the route planned on nominal poses and its simulated duration.
-#[derive(Clone, Copy)]
-struct WalkContext<'a> {
-    cfg: &'a WalkConfig,
-    planner: &'a dyn StepPlanner,
-    ctx: &'a StepContext<'a>,
-    start: &'a Stance,
-    route: &'a PlannedRoute,
-    /// Simulated time the planned walk takes (without capture retries), s.
-    total_time: f64,
 }
 
 /// A walk planned but not run.
@@ -270,81 +257,6 @@ fn planned_time(cfg: &WalkConfig, route: &PlannedRoute) -> f64 {
 
 /// What the estimate counts for each closing line of an approach, s.
 const CLOSING_LINE_S: f64 = 0.3;
-
-/// The report before any step ran.
-fn skeleton(walk: &WalkContext<'_>, sim: &Sim, planning_time_s: f64) -> WalkReport {
-    let WalkContext {
-        cfg,
-        planner,
-        start,
-        route,
-        ..
-    } = *walk;
-    let name = |s: usize| sim.sockets()[s].name.clone();
-    let arm = sim.arm();
-    let (files, mut notes) = match input_files(cfg.output.scenario.as_deref().map(Path::new), cfg) {
-        Ok(files) => (files, Vec::new()),
-        Err(e) => (
-            Vec::new(),
-            vec![format!("the files read could not be hashed: {e}")],
-        ),
-    };
-    if sim.station().cameras.iter().any(Option::is_none) {
-        notes.push(
-            "the model has no foot cameras (`foot_<f>_camera`): the feet sense the sockets from \
-             the simulation's truth"
-                .into(),
-        );
-    }
-    WalkReport {
-        program: format!("stationarm {}", env!("CARGO_PKG_VERSION")),
-        model: cfg.model.display().to_string(),
-        files,
-        sensing: cfg.capture.sensing.as_str().into(),
-        arm: ArmReport {
-            joints: arm.joint_names(),
-            feet: [arm.feet_names().a.clone(), arm.feet_names().b.clone()],
-            reach_m: arm.chain(crate::model::Foot::A).reach_bound(),
-            planner: planner.name().to_string(),
-            ik: crate::model::Foot::BOTH.map(|f| {
-                let task = arm.task().ik_task();
-                walk.ctx.solver.method_task(arm.chain(f), task).to_string()
-            }),
-        },
-        sockets: (0..sim.sockets().len())
-            .map(|s| {
-                let p = sim.nominal_socket_pose(s);
-                SocketReport {
-                    name: name(s),
-                    position: p.translation.vector.into(),
-                    axis: (p.rotation * Vector3::z()).into(),
-                }
-            })
-            .collect(),
-        planned_route: std::iter::once(start.base_socket)
-            .chain(route.iter().map(|s| s.target))
-            .map(name)
-            .collect(),
-        route: vec![name(start.base_socket)],
-        planning_time_s,
-        steps: Vec::new(),
-        failure: None,
-        frames: 0,
-        frames_rendered: 0,
-        frames_rendered_by: None,
-        fps: 0.0,
-        camera: None,
-        video: None,
-        animation: None,
-        plots: Vec::new(),
-        page: (cfg.output.page && cfg.output.dir.is_some())
-            .then(|| crate::output::file_names::PAGE.to_string()),
-        notes,
-        sim_time_s: 0.0,
-        wall_time_s: 0.0,
-        physics_time_s: 0.0,
-    }
-}
 
 /// A failure: the step under way, the error, and the foot and socket that held the arm.
 type Failure = (usize, WalkError, Option<(crate::model::Foot, usize)>);

@@ -5,6 +5,7 @@
 //! Owns: the decision of what the arm will do. Must not touch: the simulation's `MjData`
 //! (clearance and loads are measured on the probe through `Sim`), files.
 
+mod budget;
 mod checked;
 mod clearance_probe;
 mod error;
@@ -23,15 +24,13 @@ mod step_planner;
 mod step_query;
 mod up_front;
 
+pub use budget::{Budget, PlanningProgress};
 pub use checked::{plan_checked, CheckedStep, PlanRequest};
 pub use clearance_probe::{ClearanceProbe, CLEARANCE_REACH};
 pub use error::PlanError;
 pub use magnet::MAX_SLOWDOWN;
 pub use planned_step::{Phase, PlannedStep};
-pub use routes::{
-    plan_explicit, plan_to_goal, Budget, PlannedRoute, PlanningProgress, RouteFailure, RouteGoal,
-    StepFailure,
-};
+pub use routes::{plan_explicit, plan_to_goal, PlannedRoute, RouteFailure, RouteGoal, StepFailure};
 pub use search_planner::{GuideArcPlanner, SearchPlanner};
 pub use stance::Stance;
 pub use step_context::StepContext;

@@ -8,8 +8,8 @@
 //! and says so when it cuts planning short. Progress is reported as planning goes.
 
 use std::rc::Rc;
-use std::time::Instant;
 
+use super::budget::Budget;
 use super::checked::{plan_checked, plan_checked_alternatives, CheckedStep, PlanRequest};
 use super::route_search::{shortest_route, NoRoute};
 use super::rrt_connect::distance;
@@ -19,89 +19,6 @@ use super::step_planner::StepPlanner;
 use super::up_front;
 use super::PlanError;
 use crate::sim::Sim;
-
-/// Where planning is, for progress displays.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PlanningProgress {
-    /// Wall-clock time spent, s.
-    pub elapsed_s: f64,
-    /// Steps planned and checked so far.
-    pub evaluated: usize,
-    /// Stances the route search has settled.
-    pub settled: usize,
-}
-
-/// The work budget, the safety clock and the progress callback of one planning run.
-pub struct Budget<'a> {
-    start: Instant,
-    budget_s: f64,
-    max_plans: usize,
-    evaluated: usize,
-    /// Step plans charged to the budget.
-    charged: usize,
-    progress: &'a mut dyn FnMut(&PlanningProgress),
-}
-
-impl<'a> Budget<'a> {
-    /// A budget of `max_plans` step plans, with a safety stop `budget_s` seconds from now,
-    /// reporting to `progress` after each step.
-    pub fn new(
-        max_plans: usize,
-        budget_s: f64,
-        progress: &'a mut dyn FnMut(&PlanningProgress),
-    ) -> Self {
-        Self {
-            start: Instant::now(),
-            budget_s,
-            max_plans,
-            evaluated: 0,
-            charged: 0,
-            progress,
-        }
-    }
-
-    /// Fails once the work is spent, or the safety clock has run out.
-    fn check(&self) -> Result<(), PlanError> {
-        if self.charged >= self.max_plans {
-            return Err(PlanError::OutOfWork {
-                max_plans: self.max_plans,
-            });
-        }
-        self.check_clock()
-    }
-
-    /// Fails once the safety clock has run out.
-    fn check_clock(&self) -> Result<(), PlanError> {
-        if self.start.elapsed().as_secs_f64() > self.budget_s {
-            return Err(PlanError::OutOfTime {
-                budget_s: self.budget_s,
-                evaluated: self.evaluated,
-            });
-        }
-        Ok(())
-    }
-
-    /// One step planned and charged to the budget.
-    fn tick(&mut self, settled: usize) {
-        self.charged += 1;
-        self.free_tick(settled);
-    }
-
-    /// One step planned, not charged (an explicit route's first choices).
-    fn free_tick(&mut self, settled: usize) {
-        self.evaluated += 1;
-        (self.progress)(&PlanningProgress {
-            elapsed_s: self.start.elapsed().as_secs_f64(),
-            evaluated: self.evaluated,
-            settled,
-        });
-    }
-
-    /// Steps evaluated so far.
-    pub fn evaluated(&self) -> usize {
-        self.evaluated
-    }
-}
 
 /// A planned route: each step's target socket and its checked step.
 pub type PlannedRoute = Vec<Rc<CheckedStep>>;

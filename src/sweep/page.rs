@@ -11,10 +11,10 @@ use maud::{html, Markup};
 use super::failed_runs::failed_runs;
 use super::run_scan::{bin, bin_range, scan, Bins, Metric, Scan, METRICS};
 use super::{Judgement, Summary, SweepError};
+use crate::output::page::histogram::{histogram, Histogram};
 use crate::output::page::html::{
     column, document, facts, fixed, kpis, notes, num, plain, section, table, Cell, Column,
 };
-use crate::output::page::svg::{histogram, Histogram};
 
 /// What a sweep's page is made of.
 #[derive(Debug, Clone, Copy)]

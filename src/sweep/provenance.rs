@@ -125,8 +125,32 @@ impl Provenance {
     /// the shard (`1 ≤ count ≤` [`Shard::MAX_COUNT`], `index < count`), the seed below 2^53,
     /// the tolerances, the bounds and the clearance within their ranges ([`bounds`]).
     pub fn check_ranges(&self) -> Result<(), (String, String)> {
+        for (field, key, value) in self.numbers() {
+            bounds::check(key, value).map_err(|e| (field.to_string(), e.to_string()))?;
+        }
+        if self.seed > bounds::MAX_SEED {
+            return Err((
+                "seed".into(),
+                format!("must be below 2^53, got {}", self.seed),
+            ));
+        }
+        if !self.shard.is_valid() {
+            return Err((
+                "shard".into(),
+                format!(
+                    "must have 1 to {} shards and an index below their count, got {}",
+                    Shard::MAX_COUNT,
+                    self.shard_text()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Each bounded number with its field's name and its range.
+    fn numbers(&self) -> [(&'static str, RangeKey, f64); 11] {
         let b = &self.bounds;
-        let numbers = [
+        [
             ("runs", RangeKey::Runs, self.runs as f64),
             ("tolerance_mm", RangeKey::ToleranceMm, self.tolerance_mm),
             ("tolerance_deg", RangeKey::ToleranceDeg, self.tolerance_deg),
@@ -166,27 +190,7 @@ impl Provenance {
                 RangeKey::PerturbPixelNoise,
                 b.pixel_noise,
             ),
-        ];
-        for (field, key, value) in numbers {
-            bounds::check(key, value).map_err(|e| (field.to_string(), e.to_string()))?;
-        }
-        if self.seed > bounds::MAX_SEED {
-            return Err((
-                "seed".into(),
-                format!("must be below 2^53, got {}", self.seed),
-            ));
-        }
-        if !self.shard.is_valid() {
-            return Err((
-                "shard".into(),
-                format!(
-                    "must have 1 to {} shards and an index below their count, got {}",
-                    Shard::MAX_COUNT,
-                    self.shard_text()
-                ),
-            ));
-        }
-        Ok(())
+        ]
     }
 
     /// The shard count and index as `I/N`.

@@ -17,6 +17,7 @@ mod bring_your_own_arm;
 mod clearance_and_contacts;
 mod cluttered_station;
 mod code_map_is_true;
+mod code_stays_small;
 mod command_line;
 mod composes_a_model;
 mod container_recipe;

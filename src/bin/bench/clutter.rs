@@ -139,6 +139,20 @@ struct Tally {
     refused: BTreeMap<String, usize>,
 }
 
+impl Tally {
+    /// Counts one problem's outcome.
+    fn count(&mut self, outcome: Result<stationarm::exec::WalkPlan, WalkError>) {
+        match outcome {
+            Ok(plan) => {
+                self.planned += 1;
+                let steps = plan.step_durations_s.len().max(1) as f64;
+                self.per_step_s.push(plan.planning_time_s / steps);
+            }
+            Err(e) => *self.refused.entry(refusal(&e)).or_default() += 1,
+        }
+    }
+}
+
 /// What kind of refusal `e` is, for the tally: the planning error's kind, with the phase or
 /// waypoint it names.
 fn refusal(e: &WalkError) -> String {
@@ -240,18 +254,7 @@ pub fn report(quick: bool, export: Option<&Path>) -> Result<()> {
 /// Draws `problems` problems on `station`, plans each with both planners and prints the
 /// figures; with `export`, writes them there.
 fn run(station: &Station, problems: usize, export: Option<&Path>) -> Result<()> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    // The problems are written elsewhere: the model's textures are found where they are.
-    let models = root
-        .join(station.model)
-        .parent()
-        .map(Path::to_path_buf)
-        .unwrap_or_default();
-    let shipped = std::fs::read_to_string(root.join(station.model))?.replacen(
-        "<compiler ",
-        &format!("<compiler texturedir=\"{}/\" ", models.display()),
-        1,
-    );
+    let shipped = shipped_model(station)?;
     let dir = tempfile::tempdir()?;
     let mut rng = ChaCha8Rng::seed_from_u64(station.seed);
     let planners: [(&str, &dyn StepPlanner); 2] = [
@@ -273,11 +276,7 @@ fn run(station: &Station, problems: usize, export: Option<&Path>) -> Result<()> 
         );
         let path = dir.path().join("problem.xml");
         std::fs::write(&path, problem(&mut rng, &shipped, station))?;
-        let mut cfg = stationarm::config::WalkConfig::new(path.clone());
-        cfg.start = station.route[0].into();
-        cfg.goal = stationarm::config::Goal::Route(
-            station.route[1..].iter().map(|s| s.to_string()).collect(),
-        );
+        let cfg = walk_config(station, &path);
         let outcomes: Vec<_> = planners.iter().map(|(_, p)| plan_walk(&cfg, *p)).collect();
         // The home posture touches an obstacle (refused at load, before planning): drawn again.
         if outcomes
@@ -300,16 +299,48 @@ fn run(station: &Station, problems: usize, export: Option<&Path>) -> Result<()> 
         }
         drawn += 1;
         for (outcome, tally) in outcomes.into_iter().zip(&mut tallies) {
-            match outcome {
-                Ok(plan) => {
-                    tally.planned += 1;
-                    let steps = plan.step_durations_s.len().max(1) as f64;
-                    tally.per_step_s.push(plan.planning_time_s / steps);
-                }
-                Err(e) => *tally.refused.entry(refusal(&e)).or_default() += 1,
-            }
+            tally.count(outcome);
         }
     }
+    print_tallies(station, problems, &planners, tallies);
+    if let Some(dir) = export {
+        write_problems(dir, station, exported)?;
+    }
+    Ok(())
+}
+
+/// The walk of `station`'s route on the problem's model at `path`.
+fn walk_config(station: &Station, path: &Path) -> stationarm::config::WalkConfig {
+    let mut cfg = stationarm::config::WalkConfig::new(path.to_path_buf());
+    cfg.start = station.route[0].into();
+    cfg.goal =
+        stationarm::config::Goal::Route(station.route[1..].iter().map(|s| s.to_string()).collect());
+    cfg
+}
+
+/// The station's model with its texture folder made absolute: the problems are written
+/// elsewhere, and find the model's textures where they are.
+fn shipped_model(station: &Station) -> Result<String> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let models = root
+        .join(station.model)
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
+    Ok(std::fs::read_to_string(root.join(station.model))?.replacen(
+        "<compiler ",
+        &format!("<compiler texturedir=\"{}/\" ", models.display()),
+        1,
+    ))
+}
+
+/// Each planner's share planned, planning time per step, and refusals.
+fn print_tallies(
+    station: &Station,
+    problems: usize,
+    planners: &[(&str, &dyn StepPlanner); 2],
+    tallies: [Tally; 2],
+) {
     let [a, b, c] = station.route;
     println!(
         "   on the {} ({problems} problems, {a} -> {b} -> {c}, seed {}):",
@@ -327,15 +358,18 @@ fn run(station: &Station, problems: usize, export: Option<&Path>) -> Result<()> 
             println!("   {:<15} refused: {}", "", refusals(&t.refused));
         }
     }
-    if let Some(dir) = export {
-        let doc = serde_json::json!({
-            "generator": format!("bench --only clutter (seed {})", station.seed),
-            "problems": exported,
-        });
-        let file = dir.join("problems.json");
-        std::fs::write(&file, serde_json::to_string_pretty(&doc)? + "\n")
-            .with_context(|| format!("cannot write {}", file.display()))?;
-        println!("   exported {problems} problems to {}", dir.display());
-    }
+}
+
+/// `problems.json` and the problems' models, for the oracle.
+fn write_problems(dir: &Path, station: &Station, exported: Vec<serde_json::Value>) -> Result<()> {
+    let problems_len = exported.len();
+    let doc = serde_json::json!({
+        "generator": format!("bench --only clutter (seed {})", station.seed),
+        "problems": exported,
+    });
+    let file = dir.join("problems.json");
+    std::fs::write(&file, serde_json::to_string_pretty(&doc)? + "\n")
+        .with_context(|| format!("cannot write {}", file.display()))?;
+    println!("   exported {} problems to {}", problems_len, dir.display());
     Ok(())
 }

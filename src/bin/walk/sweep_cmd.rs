@@ -6,7 +6,7 @@ use anyhow::{bail, Result};
 use stationarm::config::bounds::{self, RangeKey};
 use stationarm::config::Scenario;
 use stationarm::sweep::{
-    merge as merge_shards, run_sweep, Bounds, MergeConfig, Shard, SweepConfig,
+    merge as merge_shards, run_sweep, Bounds, MergeConfig, Shard, SweepConfig, SweepOutcome,
 };
 
 use crate::cli::{MergeArgs, SweepArgs};
@@ -194,6 +194,17 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
+    print_outcome(&args, &outcome, (shard, threads), started)
+}
+
+/// What a sweep printed at its end: the summary as JSON (`--json`), or the shard's time, the
+/// summary table and how to replay each failed run.
+fn print_outcome(
+    args: &SweepArgs,
+    outcome: &SweepOutcome,
+    (shard, threads): (Shard, usize),
+    started: std::time::Instant,
+) -> Result<()> {
     if args.json {
         crate::console::print(&serde_json::to_string_pretty(&outcome.summary)?)?;
         return Ok(());

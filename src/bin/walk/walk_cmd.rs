@@ -198,7 +198,14 @@ fn print_report(r: &stationarm::output::WalkReport, dir: Option<&Path>) -> Resul
     if r.sensing == "camera" {
         say!("docking sensed by the feet's cameras (report.json: each look's estimate against the truth)")?;
     }
-    let Some(dir) = dir else { return Ok(()) };
+    match dir {
+        Some(dir) => print_files(r, dir),
+        None => Ok(()),
+    }
+}
+
+/// Of the files the report names, those that are in `dir`; and the report's notes.
+fn print_files(r: &stationarm::output::WalkReport, dir: &Path) -> Result<()> {
     let out = dir.display();
     let there = |rel: &str| dir.join(rel).is_file();
     if r.frames > 0 && r.camera.is_none() {

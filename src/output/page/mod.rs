@@ -10,6 +10,7 @@
 //! Owns: the pages' HTML. Must not touch: MuJoCo, planning, the output folder (callers write
 //! the page through it).
 
+pub(crate) mod histogram;
 pub(crate) mod html;
 mod outline;
 mod replay_section;
