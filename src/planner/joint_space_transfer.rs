@@ -9,6 +9,8 @@
 //! only when its approach line can be planned and clears the margins. Every segment is checked
 //! soundly (`segment_check.rs`), not sampled.
 
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use stationarm_kinematics::IkSolution;
 
 use super::clearance_probe::ClearanceProbe;
@@ -26,6 +28,10 @@ const STEP_RAD: f64 = 0.2;
 const MAX_NODES: usize = 1500;
 /// Shortcut attempts on a path found.
 const SHORTCUT_TRIES: usize = 80;
+/// Docked configurations solved from random seeds, per goal search.
+const RANDOM_DOCKED: usize = 24;
+/// Mixed into the query's seed for those, so they are not the search tree's draws.
+const RANDOM_DOCKED_SALT: u64 = 0x646f_636b_6564;
 /// How far along each branch's self-motion the extra goals lie: the seed's first or last joint
 /// turned by these, rad.
 const SELF_MOTION_OFFSETS: [f64; 8] = [-1.5, -1.0, -0.5, -0.25, 0.25, 0.5, 1.0, 1.5];
@@ -53,8 +59,34 @@ pub(super) fn goals(
             }
         }
     }
-    candidates.extend(backed_out(query, branches));
-    let mut out: Vec<Goal> = Vec::new();
+    let seeds = branches.iter().flat_map(|b| self_motion_seeds(&b.q));
+    candidates.extend(backed_out(query, seeds));
+    let mut out = Vec::new();
+    keep_clear(query, probe, candidates, &mut out);
+    out
+}
+
+/// Goals found from docked configurations solved from random seeds (the query's seed), backed
+/// out along the socket's axis: landings anywhere on the docked pose's self-motion, also on
+/// the parts of it that no branch's closest configuration lies near. Those not already in
+/// `goals` are added.
+pub(super) fn add_random_goals(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    goals: &mut Vec<Goal>,
+) {
+    let candidates = backed_out(query, random_seeds(query));
+    keep_clear(query, probe, candidates, goals);
+}
+
+/// Adds to `out` each of `candidates` (pre-approach configurations) not already there whose
+/// approach can be planned and clears.
+fn keep_clear(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    candidates: Vec<Vec<f64>>,
+    out: &mut Vec<Goal>,
+) {
     for q in candidates {
         if out.iter().any(|g| distance(&g.q, &q) < 1e-3) {
             continue;
@@ -66,21 +98,19 @@ pub(super) fn goals(
             out.push(Goal { q, approach });
         }
     }
-    out
 }
 
-/// Pre-approach configurations found from the docked end: docked configurations along each
-/// branch's self-motion (the docked pose solved from seeds with the first or last joint
-/// turned), each backed out straight along the socket's axis to the pre-approach pose. An
+/// Pre-approach configurations found from the docked end: the docked pose solved from each of
+/// `seeds` (e.g. a branch with its first or last joint turned), each backed out straight along the socket's axis to the pre-approach pose. An
 /// approach tracked down from a pre-approach configuration can slide along the self-motion
 /// onto a joint limit; one tracked again from these starts where a docked configuration's
 /// line ended, so it tends to land near that configuration rather than on the limit (the
 /// approach is tracked and checked anew, like every goal's).
-fn backed_out(query: &StepQuery<'_>, branches: &[IkSolution]) -> Vec<Vec<f64>> {
+fn backed_out(query: &StepQuery<'_>, seeds: impl Iterator<Item = Vec<f64>>) -> Vec<Vec<f64>> {
     let docked = query.base_pose.inverse() * query.target;
     let pre = pre_approach_pose(&query.base_pose, &query.target, query.step.approach_m);
     let mut out = Vec::new();
-    for seed in branches.iter().flat_map(|b| self_motion_seeds(&b.q)) {
+    for seed in seeds {
         let Ok(dock) = query.solver.solve(query.chain, &docked, &seed) else {
             continue;
         };
@@ -90,6 +120,20 @@ fn backed_out(query: &StepQuery<'_>, branches: &[IkSolution]) -> Vec<Vec<f64>> {
         }
     }
     out
+}
+
+/// Seeds drawn uniformly within the joint limits (a turn either way of the start where a
+/// joint has none), from the query's seed: docked configurations anywhere on the pose's
+/// self-motion, also on the parts of it that no branch's closest point lies near.
+fn random_seeds(query: &StepQuery<'_>) -> impl Iterator<Item = Vec<f64>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed(query, &query.q) ^ RANDOM_DOCKED_SALT);
+    let bounds: Vec<(f64, f64)> = search_bounds(query, &query.q);
+    (0..RANDOM_DOCKED).map(move |_| {
+        bounds
+            .iter()
+            .map(|&(lo, hi)| rng.gen_range(lo..=hi))
+            .collect()
+    })
 }
 
 /// Seeds further along the self-motion of the branch at `q`: `q` with its first, then its
@@ -146,6 +190,24 @@ fn seed(query: &StepQuery<'_>, start: &[f64]) -> u64 {
     h
 }
 
+/// Each joint's range for the search: its limits, or a turn either way of `start` where it has
+/// none.
+fn search_bounds(query: &StepQuery<'_>, start: &[f64]) -> Vec<(f64, f64)> {
+    let turn = std::f64::consts::PI;
+    query
+        .chain
+        .joints()
+        .iter()
+        .zip(start)
+        .map(|(j, &s)| {
+            let (lo, hi) = j.limits;
+            let lo = if lo.is_finite() { lo } else { s - turn };
+            let hi = if hi.is_finite() { hi } else { s + turn };
+            (lo, hi)
+        })
+        .collect()
+}
+
 /// A clear joint-space path from `start` (the lift-off end) to one of `goals`: straight to the
 /// first goal that a clear segment reaches, else RRT-Connect's; its goal's index with it.
 fn path(
@@ -162,26 +224,7 @@ fn path(
             return Some((vec![start.to_vec(), g.q.clone()], k));
         }
     }
-    let bounds: Vec<(f64, f64)> = query
-        .chain
-        .joints()
-        .iter()
-        .zip(start)
-        .map(|(j, &s)| {
-            let (lo, hi) = j.limits;
-            let lo = if lo.is_finite() {
-                lo
-            } else {
-                s - std::f64::consts::PI
-            };
-            let hi = if hi.is_finite() {
-                hi
-            } else {
-                s + std::f64::consts::PI
-            };
-            (lo, hi)
-        })
-        .collect();
+    let bounds = search_bounds(query, start);
     let settings = RrtSettings {
         step_rad: STEP_RAD,
         max_nodes: MAX_NODES,

@@ -11,7 +11,9 @@
 use stationarm_kinematics::IkSolution;
 
 use super::clearance_probe::ClearanceProbe;
-use super::joint_space_transfer::{goals, plan_joint_space, replan_path, straight_to_each};
+use super::joint_space_transfer::{
+    add_random_goals, goals, plan_joint_space, replan_path, straight_to_each,
+};
 use super::planned_step::PlannedStep;
 use super::rrt_connect::distance;
 use super::step_geometry::{
@@ -322,14 +324,15 @@ fn search(
         Mode::All => !unclear.is_empty(),
     };
     if mode == Mode::All {
-        // Other landings: straight in joint space to each branch and the points along its
-        // self-motion.
+        // Other landings: straight in joint space to each branch, the points along its
+        // self-motion and docked configurations solved from random seeds.
         let all: Vec<_> = branches
             .iter()
             .take(query.safety.ik_candidates)
             .cloned()
             .collect();
-        let goals = goals(query, probe, &all);
+        let mut goals = goals(query, probe, &all);
+        add_random_goals(query, probe, &mut goals);
         let mut blocker = Blocker::new("straight joint-space transfers".into());
         for step in straight_to_each(query, probe, &lift, &goals) {
             best.offer(checked(query, probe, step), &mut blocker);

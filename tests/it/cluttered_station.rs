@@ -2,9 +2,10 @@
 //! default route — cases the guide arc alone cannot clear — or obstacles that leave only
 //! landings from which the next step cannot lift off, the planner still walks the route
 //! (looking ahead to another landing, or through a transfer found in joint space, to a
-//! pre-approach configuration far along the self-motion or found from the docked end), lands
-//! within tolerance, touches nothing and keeps every margin; and the same inputs give the same
-//! plan whatever else the machine is doing.
+//! pre-approach configuration far along the self-motion or found from the docked end, also
+//! from a docked configuration solved from a random seed), lands within tolerance, touches
+//! nothing and keeps every margin; and the same inputs give the same plan whatever else the
+//! machine is doing.
 
 use stationarm::config::WalkConfig;
 use stationarm::exec::run_walk;
@@ -36,6 +37,12 @@ const DOCKED_END: &str = r#"<body name="clutter0" pos="0.12146625239317617 0.097
 /// pre-approach configuration a radian or more along the branch's self-motion has an approach
 /// that keeps the margins.
 const FAR_SELF_MOTION: &str = r#"<body name="clutter0" pos="0.2919654683881741 0.058341980791542986 0.0872995605791875" euler="-33.754663841653716 0 0"><geom name="mast0" type="cylinder" fromto="0 0 0 0 0 0.08425212144818009" size="0.004268855031447701"/></body><body name="clutter1" pos="0.1506793262305373 0.01446004908412489 0.1039995527898303" euler="-7.915630362757497 0 0"><geom name="plate1" type="box" pos="0 0 0.019751397796851165" euler="0 0 22.30581900556349" size="0.022997701055079083 0.001 0.019751397796851165"/></body><body name="clutter2" pos="-0.03812125999958617 0.0627598092093409 0.08417960767315995" euler="-36.706240358062615 0 0"><geom name="rail2" type="capsule" fromto="-0.07354899204581684 0 0.0393295318648471 0.07354899204581684 0 0.0393295318648471" size="0.003"/><geom name="post2a" type="capsule" fromto="-0.07354899204581684 0 0 -0.07354899204581684 0 0.0393295318648471" size="0.003"/><geom name="post2b" type="capsule" fromto="0.07354899204581684 0 0 0.07354899204581684 0 0.0393295318648471" size="0.003"/></body><body name="clutter3" pos="0.17464939779475025 0.0037591879040640925 0.10493268559558522" euler="-2.051729907234602 0 0"><geom name="dishmast3" type="cylinder" fromto="0 0 0 0 0 0.07342944095409881" size="0.004"/><geom name="dish3" type="cylinder" pos="0 0 0.07342944095409881" size="0.02625524264438363 0.003"/></body><body name="clutter4" pos="0.0756573975513297 0.061899413849292574 0.08481428278959863" euler="-36.12282758769536 0 0"><geom name="mast4" type="cylinder" fromto="0 0 0 0 0 0.13753007707485893" size="0.005643870642385561"/></body>"#;
+
+/// Two masts, two plates and a handrail around s1 (the clutter benchmark's problem 42): every
+/// landing of s0 -> s1 near a branch's closest configuration leaves s1 -> s2's lift-off on a
+/// joint limit or at a singular configuration; a landing found from a docked configuration
+/// solved from a random seed, far along its self-motion, lifts off.
+const RANDOM_DOCKED: &str = r#"<body name="clutter0" pos="0.24379347315986866 0.07549306634184291 0.07297805789623416" euler="-45.97046203253191 0 0"><geom name="mast0" type="cylinder" fromto="0 0 0 0 0 0.09491665104359957" size="0.00559349874854383"/></body><body name="clutter1" pos="0.10118872515401316 0.01634866813430293 0.10371943429384113" euler="-8.957489082807768 0 0"><geom name="plate1" type="box" pos="0 0 0.017366732097368002" euler="0 0 9.684944125656587" size="0.016490905032813932 0.001 0.017366732097368002"/></body><body name="clutter2" pos="0.24933589561048286 0.036118568893694504 0.09859233733445741" euler="-20.119932331806467 0 0"><geom name="rail2" type="capsule" fromto="-0.057242854339468685 0 0.03176420705201742 0.057242854339468685 0 0.03176420705201742" size="0.003"/><geom name="post2a" type="capsule" fromto="-0.057242854339468685 0 0 -0.057242854339468685 0 0.03176420705201742" size="0.003"/><geom name="post2b" type="capsule" fromto="0.057242854339468685 0 0 0.057242854339468685 0 0.03176420705201742" size="0.003"/></body><body name="clutter3" pos="0.07663622883558928 0.04067643244499939 0.09680097026139459" euler="-22.792480310423713 0 0"><geom name="plate3" type="box" pos="0 0 0.030858385652089475" euler="0 0 9.86598511020417" size="0.013538520587084714 0.001 0.030858385652089475"/></body><body name="clutter4" pos="0.20915787200911662 0.09779014075981292 0.038237264156526375" euler="-68.6438312345451 0 0"><geom name="mast4" type="cylinder" fromto="0 0 0 0 0 0.09901108081838664" size="0.0048786415826295995"/></body>"#;
 
 /// The shipped model with `obstacle` (a body in the world) added, written into `dir`.
 pub(crate) fn cluttered(dir: &std::path::Path, obstacle: &str) -> std::path::PathBuf {
@@ -96,6 +103,17 @@ fn a_landing_that_would_leave_the_next_lift_off_on_a_joint_limit_is_traded_for_a
 #[test]
 fn a_landing_found_from_the_docked_end_keeps_the_next_lift_off_off_a_joint_limit() {
     lands_cleanly(&walk_with(DOCKED_END));
+}
+
+#[test]
+fn a_landing_docked_from_a_random_seed_lifts_off_where_the_branches_landings_cannot() {
+    let report = walk_with(RANDOM_DOCKED);
+    lands_cleanly(&report);
+    assert!(
+        report.steps[0].transfer_segments > 0,
+        "{:?}",
+        report.steps[0]
+    );
 }
 
 #[test]
