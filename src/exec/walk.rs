@@ -1,7 +1,7 @@
 //! A whole walk: checks the settings, loads the model, plans every step on nominal poses
 //! before any motion, opens its recording (the output folder), runs each step (re-planned from
-//! the measured state, checked, monitored), and writes the report — also when a step fails, saying what failed, at
-//! which step, and which foot held the arm.
+//! the measured state, checked, monitored), and writes the report — also when a step fails,
+//! saying what failed, at which step, and which foot held the arm.
 //!
 //! Architecture invariant: a foot is released only while the other foot is latched (checked
 //! before each step, and again by `Sim::release`); an unlatched landing stops the walk with the

@@ -19,12 +19,19 @@ use super::RenderError;
 /// How often a paused or waiting window is redrawn, so it stays responsive.
 const IDLE_REDRAW: Duration = Duration::from_millis(20);
 
+/// How far the clock may run ahead of the walk, wall time. A window that draws slowly is late
+/// by about one drawing, and skipping the frames it is late for keeps the walk to the clock; a
+/// walk that simulates slower than the chosen speed would fall further behind at every frame,
+/// so beyond this the clock waits for it and the walk is shown at its own pace.
+const MAX_LAG: Duration = Duration::from_millis(250);
+
 /// The window and its clock.
 pub struct LiveView {
     viewer: MjViewer,
     /// Simulated seconds per wall second.
     speed: f64,
-    /// When the clock started, and the wall time spent paused since.
+    /// When the clock started (the first frame), and the wall time left out of it since: paused,
+    /// or waiting for a walk that simulates slower than the chosen speed.
     started: Instant,
     paused_for: Duration,
     /// The simulated time the clock counts from (the first frame shown).
@@ -104,6 +111,9 @@ impl LiveView {
             }
             let shown = self.started.elapsed().saturating_sub(self.paused_for);
             if shown >= due {
+                if let Some(excess) = (shown - due).checked_sub(MAX_LAG) {
+                    self.paused_for += excess;
+                }
                 return Ok(());
             }
             std::thread::sleep((due - shown).min(IDLE_REDRAW));
@@ -111,8 +121,9 @@ impl LiveView {
     }
 
     /// The simulated time the wall clock has reached at the chosen speed, pauses left out, s
-    /// (minus infinity before the first frame). A frame due before it is late: skipping it keeps
-    /// a window that draws slower than its frame rate from slowing the walk.
+    /// (minus infinity before the first frame); never more than [`MAX_LAG`] ahead of the last
+    /// frame shown. A frame due before it is late: skipping it keeps a window that draws slower
+    /// than its frame rate from slowing the walk.
     pub fn clock(&self) -> f64 {
         let shown = self.started.elapsed().saturating_sub(self.paused_for);
         self.sim_start.map_or(f64::NEG_INFINITY, |start| {

@@ -6,8 +6,10 @@
 //! The goals are the pre-approach pose's IK branches and, for each, points further along its
 //! self-motion (the solution closest to a seed with the first or last joint turned), and
 //! docked configurations along its self-motion backed out along the socket's axis, each kept
-//! only when its approach line can be planned and clears the margins. Every segment is checked
-//! soundly (`segment_check.rs`), not sampled.
+//! only when its approach line can be planned and clears the margins. For other landings, the
+//! straight transfers also aim at docked configurations solved from seeded random starts and
+//! backed out the same way ([`add_random_goals`]). Every segment is checked soundly
+//! (`segment_check.rs`), not sampled.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -203,7 +205,8 @@ fn search_bounds(query: &StepQuery<'_>, start: &[f64]) -> Vec<(f64, f64)> {
             let (lo, hi) = j.limits;
             let lo = if lo.is_finite() { lo } else { s - turn };
             let hi = if hi.is_finite() { hi } else { s + turn };
-            (lo, hi)
+            // A start beyond a one-sided limit by more than a turn still gives a range.
+            (lo.min(hi), lo.max(hi))
         })
         .collect()
 }

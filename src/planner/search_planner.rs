@@ -5,8 +5,9 @@
 //! hull yet swing the arm wide). Where the guide arc clears for no branch, a transfer is
 //! searched in joint space (`joint_space_transfer.rs`). For a route search that backtracks,
 //! [`StepPlanner::plan_alternatives`] gives every landing: each branch's best step, through the
-//! joint-space search where its guide arc is blocked. A re-plan from a measured state tries the
-//! hinted branch and transfer first.
+//! joint-space search where its guide arc is blocked, and straight joint-space transfers to the
+//! points along each branch's self-motion and to docked configurations solved from random
+//! seeds. A re-plan from a measured state tries the hinted branch and transfer first.
 
 use stationarm_kinematics::IkSolution;
 
@@ -324,25 +325,31 @@ fn search(
         Mode::All => !unclear.is_empty(),
     };
     if mode == Mode::All {
-        // Other landings: straight in joint space to each branch, the points along its
-        // self-motion and docked configurations solved from random seeds.
-        let all: Vec<_> = branches
-            .iter()
-            .take(query.safety.ik_candidates)
-            .cloned()
-            .collect();
-        let mut goals = goals(query, probe, &all);
-        add_random_goals(query, probe, &mut goals);
-        let mut blocker = Blocker::new("straight joint-space transfers".into());
-        for step in straight_to_each(query, probe, &lift, &goals) {
-            best.offer(checked(query, probe, step), &mut blocker);
-        }
-        best.note(blocker);
+        let all = &branches[..branches.len().min(query.safety.ik_candidates)];
+        straight_landings(query, probe, (&lift, all), &mut best);
     }
     if wanted {
         joint_space(query, probe, (&lift, mode), unclear, &mut best);
     }
     best.into_steps(query.safety.clearance_m)
+}
+
+/// Other landings, offered to `best`: straight in joint space from `lift`'s end to each of
+/// `branches`, the points along its self-motion and docked configurations solved from random
+/// seeds.
+fn straight_landings(
+    query: &StepQuery<'_>,
+    probe: &mut ClearanceProbe<'_>,
+    (lift, branches): (&Lift, &[IkSolution]),
+    best: &mut Best,
+) {
+    let mut goals = goals(query, probe, branches);
+    add_random_goals(query, probe, &mut goals);
+    let mut blocker = Blocker::new("straight joint-space transfers".into());
+    for step in straight_to_each(query, probe, lift, &goals) {
+        best.offer(checked(query, probe, step), &mut blocker);
+    }
+    best.note(blocker);
 }
 
 /// The joint-space transfers toward the `unclear` branches (those whose guide arc is blocked),
