@@ -2,15 +2,9 @@
 //! is its parent's composed with `body_pos` / `body_quat`, so no simulation data is needed.
 
 use mujoco_rs::prelude::*;
-use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
-/// A pose from MuJoCo's position and quaternion (w x y z).
-pub fn iso(pos: &[f64; 3], quat: &[f64; 4]) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::new(pos[0], pos[1], pos[2]),
-        UnitQuaternion::from_quaternion(Quaternion::new(quat[0], quat[1], quat[2], quat[3])),
-    )
-}
+use crate::model::body_local_pose;
 
 /// The quaternion w x y z of `rotation`.
 pub fn wxyz(rotation: &UnitQuaternion<f64>) -> [f64; 4] {
@@ -24,7 +18,7 @@ pub fn body_pose(model: &MjModel, b: usize) -> Isometry3<f64> {
     let mut pose = Isometry3::identity();
     let mut at = b;
     while at != 0 {
-        pose = iso(&model.body_pos()[at], &model.body_quat()[at]) * pose;
+        pose = body_local_pose(&model.body_pos()[at], &model.body_quat()[at]) * pose;
         at = parent[at] as usize;
     }
     pose
@@ -32,7 +26,7 @@ pub fn body_pose(model: &MjModel, b: usize) -> Isometry3<f64> {
 
 /// Site `s`'s frame in its body's.
 pub fn site_in_body(model: &MjModel, s: usize) -> Isometry3<f64> {
-    iso(&model.site_pos()[s], &model.site_quat()[s])
+    body_local_pose(&model.site_pos()[s], &model.site_quat()[s])
 }
 
 /// The bodies from `from` down to `to`, both included, when `to` is below `from`.

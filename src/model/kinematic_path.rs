@@ -11,9 +11,10 @@
 //! of the two sites (a test checks it to 1e-9 for every shipped model).
 
 use mujoco_rs::prelude::*;
-use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use stationarm_kinematics::{Chain, Joint};
 
+use super::local_pose::body_local_pose;
 use super::ModelError;
 
 /// The arm as the model's tree holds it.
@@ -31,13 +32,6 @@ pub struct KinematicPath {
     pub root_dof: usize,
     /// Whether each body belongs to the arm (the root's subtree).
     pub arm_body: Vec<bool>,
-}
-
-fn iso(pos: &[f64; 3], quat: &[f64; 4]) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::new(pos[0], pos[1], pos[2]),
-        UnitQuaternion::from_quaternion(Quaternion::new(quat[0], quat[1], quat[2], quat[3])),
-    )
 }
 
 /// Name of an element, or `<kind><id>` when it has none.
@@ -171,8 +165,8 @@ pub fn derive_path(
             b: element_name(model, MjtObjBase::mjOBJ_BODY, body_b, "body"),
         });
     }
-    let site = |s: usize| iso(&model.site_pos()[s], &model.site_quat()[s]);
-    let body = |b: usize| iso(&model.body_pos()[b], &model.body_quat()[b]);
+    let site = |s: usize| body_local_pose(&model.site_pos()[s], &model.site_quat()[s]);
+    let body = |b: usize| body_local_pose(&model.body_pos()[b], &model.body_quat()[b]);
     let mut builder = ChainBuilder {
         acc: site(site_a).inverse(),
         base: None,
