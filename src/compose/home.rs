@@ -53,12 +53,13 @@ pub fn choose(
         .unwrap_or(0);
     let root = start.latch * arm.latch_in_foot[Foot::A.index()].inverse();
     spec.add_key().with_name(HOME_KEY);
+    let layout = QposLayout::of(spec, arm)?;
     let reach = REACH.max(req.margin_m);
     let mut best = f64::NEG_INFINITY;
     let mut unmirrored = None;
     let tried = candidates.len();
     for (k, q) in candidates.into_iter().enumerate() {
-        let model = compile_with(spec, arm, &root, &q)?;
+        let model = compile_with(spec, &layout.qpos(&root, &q), &q)?;
         let clearance = match Sim::from_compiled(model, &ArmSpec::default()) {
             Ok(mut sim) => {
                 sim.reset_home(Foot::A, socket)
@@ -138,43 +139,64 @@ fn candidates(arm: &ArmInfo, given: Option<&[f64]>) -> Result<Vec<Vec<f64>>, Com
     Ok(out)
 }
 
-/// `spec` compiled with `home` at root pose `root` and hinges `q`.
-fn compile_with(
-    spec: &mut MjSpec,
-    arm: &ArmInfo,
-    root: &nalgebra::Isometry3<f64>,
-    q: &[f64],
-) -> Result<MjModel, ComposeError> {
-    let spec_error = |e: MjEditError| ComposeError::Spec {
-        what: "compile the composed model".into(),
-        message: e.to_string(),
-    };
-    let mut qpos = {
+/// Where a posture goes in the composed model's `qpos`: the same for every candidate, so it is
+/// read from one compile.
+struct QposLayout {
+    /// The reference configuration.
+    qpos0: Vec<f64>,
+    /// Foot A's free joint.
+    free: Option<usize>,
+    /// Each of the arm's hinges, in the arm's order.
+    hinges: Vec<Option<usize>>,
+}
+
+impl QposLayout {
+    /// The layout of `spec` compiled.
+    fn of(spec: &mut MjSpec, arm: &ArmInfo) -> Result<QposLayout, ComposeError> {
         let model = spec.compile().map_err(spec_error)?;
-        let mut qpos = model.qpos0().to_vec();
         let adr = |name: &str| {
             model
                 .name_to_id(MjtObjBase::mjOBJ_JOINT, name)
                 .map(|j| model.jnt_qposadr()[j] as usize)
         };
-        if let Some(a) = free_joint_of_foot_a(&model) {
+        Ok(QposLayout {
+            qpos0: model.qpos0().to_vec(),
+            free: free_joint_of_foot_a(&model),
+            hinges: arm.hinges.iter().map(|h| adr(&h.name)).collect(),
+        })
+    }
+
+    /// The full `qpos` of the arm's root at `root` and its hinges at `q`.
+    fn qpos(&self, root: &nalgebra::Isometry3<f64>, q: &[f64]) -> Vec<f64> {
+        let mut qpos = self.qpos0.clone();
+        if let Some(a) = self.free {
             qpos[a..a + 3].copy_from_slice(root.translation.vector.as_slice());
             qpos[a + 3..a + 7].copy_from_slice(&wxyz(&root.rotation));
         }
-        for (h, v) in arm.hinges.iter().zip(q) {
-            if let Some(a) = adr(&h.name) {
-                qpos[a] = *v;
+        for (adr, v) in self.hinges.iter().zip(q) {
+            if let Some(a) = adr {
+                qpos[*a] = *v;
             }
         }
         qpos
-    };
+    }
+}
+
+fn spec_error(e: MjEditError) -> ComposeError {
+    ComposeError::Spec {
+        what: "compile the composed model".into(),
+        message: e.to_string(),
+    }
+}
+
+/// `spec` compiled with `home` at `qpos` and the servos' set-points at `q`.
+fn compile_with(spec: &mut MjSpec, qpos: &[f64], q: &[f64]) -> Result<MjModel, ComposeError> {
     let key = spec.key_mut(HOME_KEY).ok_or_else(|| ComposeError::Spec {
         what: "find the home keyframe".into(),
         message: "it was not added".into(),
     })?;
-    key.set_qpos(&qpos);
+    key.set_qpos(qpos);
     key.set_ctrl(q);
-    qpos.clear();
     spec.compile().map_err(spec_error)
 }
 
