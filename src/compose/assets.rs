@@ -43,30 +43,14 @@ pub fn make_absolute(spec: &mut MjSpec, file: &Path) {
         std::path::absolute(super::folder_of(file)).unwrap_or_else(|_| super::folder_of(file));
     let meshdir = base.join(spec.compiler().meshdir());
     let texturedir = base.join(spec.compiler().texturedir());
-    let abs = |dir: &Path, name: &str| -> Option<String> {
+    rewrite_files(spec, |kind, name| {
+        let dir = match kind {
+            Kind::MeshDir => &meshdir,
+            Kind::TextureDir => &texturedir,
+        };
         (!name.is_empty() && Path::new(name).is_relative())
             .then(|| dir.join(name).display().to_string())
-    };
-    for m in spec.mesh_iter_mut() {
-        if let Some(p) = abs(&meshdir, m.file()) {
-            m.set_file(&p);
-        }
-    }
-    for h in spec.hfield_iter_mut() {
-        if let Some(p) = abs(&meshdir, h.file()) {
-            h.set_file(&p);
-        }
-    }
-    for s in spec.skin_iter_mut() {
-        if let Some(p) = abs(&meshdir, s.file()) {
-            s.set_file(&p);
-        }
-    }
-    for t in spec.texture_iter_mut() {
-        if let Some(p) = abs(&texturedir, t.file()) {
-            t.set_file(&p);
-        }
-    }
+    });
     spec.compiler_mut().set_meshdir("");
     spec.compiler_mut().set_texturedir("");
 }
@@ -74,28 +58,40 @@ pub fn make_absolute(spec: &mut MjSpec, file: &Path) {
 /// Every asset file of `spec` under `dir` made relative to it.
 pub fn make_relative(spec: &mut MjSpec, dir: &Path) {
     let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
-    let rel = |name: &str| -> Option<String> {
-        let p = PathBuf::from(name);
-        let inside = p.strip_prefix(&dir).ok()?;
+    rewrite_files(spec, |_, name| {
+        let inside = PathBuf::from(name).strip_prefix(&dir).ok()?.to_path_buf();
         Some(inside.display().to_string())
-    };
+    });
+}
+
+/// Which compiler folder an asset's file name is relative to.
+enum Kind {
+    /// `meshdir`: meshes, height fields, skins.
+    MeshDir,
+    /// `texturedir`: textures.
+    TextureDir,
+}
+
+/// Each asset file name of `spec` replaced by what `new` gives for it (kept where it gives
+/// `None`).
+fn rewrite_files(spec: &mut MjSpec, new: impl Fn(Kind, &str) -> Option<String>) {
     for m in spec.mesh_iter_mut() {
-        if let Some(p) = rel(m.file()) {
+        if let Some(p) = new(Kind::MeshDir, m.file()) {
             m.set_file(&p);
         }
     }
     for h in spec.hfield_iter_mut() {
-        if let Some(p) = rel(h.file()) {
+        if let Some(p) = new(Kind::MeshDir, h.file()) {
             h.set_file(&p);
         }
     }
     for s in spec.skin_iter_mut() {
-        if let Some(p) = rel(s.file()) {
+        if let Some(p) = new(Kind::MeshDir, s.file()) {
             s.set_file(&p);
         }
     }
     for t in spec.texture_iter_mut() {
-        if let Some(p) = rel(t.file()) {
+        if let Some(p) = new(Kind::TextureDir, t.file()) {
             t.set_file(&p);
         }
     }
