@@ -83,6 +83,15 @@ fn lands_cleanly(report: &WalkReport) {
     }
 }
 
+/// Step 1's transfer went through joint space (not the guide arc).
+fn step_1_moved_in_joint_space(report: &WalkReport) {
+    assert!(
+        report.steps[0].transfer_segments > 0,
+        "{:?}",
+        report.steps[0]
+    );
+}
+
 #[test]
 fn a_dish_beside_the_route_is_passed_without_touching_it() {
     let report = walk_with(DISH);
@@ -93,11 +102,7 @@ fn a_dish_beside_the_route_is_passed_without_touching_it() {
 fn a_landing_that_would_leave_the_next_lift_off_on_a_joint_limit_is_traded_for_another() {
     let report = walk_with(LIMIT_TRAP);
     lands_cleanly(&report);
-    assert!(
-        report.steps[0].transfer_segments > 0,
-        "{:?}",
-        report.steps[0]
-    );
+    step_1_moved_in_joint_space(&report);
 }
 
 #[test]
@@ -109,22 +114,14 @@ fn a_landing_found_from_the_docked_end_keeps_the_next_lift_off_off_a_joint_limit
 fn a_landing_docked_from_a_random_seed_lifts_off_where_the_branches_landings_cannot() {
     let report = walk_with(RANDOM_DOCKED);
     lands_cleanly(&report);
-    assert!(
-        report.steps[0].transfer_segments > 0,
-        "{:?}",
-        report.steps[0]
-    );
+    step_1_moved_in_joint_space(&report);
 }
 
 #[test]
 fn a_pre_approach_far_along_the_self_motion_clears_a_crowded_approach() {
     let report = walk_with(FAR_SELF_MOTION);
     lands_cleanly(&report);
-    assert!(
-        report.steps[0].transfer_segments > 0,
-        "{:?}",
-        report.steps[0]
-    );
+    step_1_moved_in_joint_space(&report);
 }
 
 #[test]
