@@ -14,28 +14,16 @@ use std::time::{Duration, Instant};
 use mujoco_rs::prelude::*;
 use mujoco_rs::viewer::MjViewer;
 
+use super::pace_clock::PaceClock;
 use super::RenderError;
 
 /// How often a paused or waiting window is redrawn, so it stays responsive.
 const IDLE_REDRAW: Duration = Duration::from_millis(20);
 
-/// How far the clock may run ahead of the walk, wall time. A window that draws slowly is late
-/// by about one drawing, and skipping the frames it is late for keeps the walk to the clock; a
-/// walk that simulates slower than the chosen speed would fall further behind at every frame,
-/// so beyond this the clock waits for it and the walk is shown at its own pace.
-const MAX_LAG: Duration = Duration::from_millis(250);
-
 /// The window and its clock.
 pub struct LiveView {
     viewer: MjViewer,
-    /// Simulated seconds per wall second.
-    speed: f64,
-    /// When the clock started (the first frame), and the wall time left out of it since: paused,
-    /// or waiting for a walk that simulates slower than the chosen speed.
-    started: Instant,
-    paused_for: Duration,
-    /// The simulated time the clock counts from (the first frame shown).
-    sim_start: Option<f64>,
+    clock: PaceClock,
     /// Toggled by Enter on standard input.
     paused: Arc<AtomicBool>,
     /// Whether the window is still open (a closed window ends the showing, not the walk).
@@ -62,10 +50,7 @@ impl LiveView {
         });
         Ok(LiveView {
             viewer,
-            speed,
-            started: Instant::now(),
-            paused_for: Duration::ZERO,
-            sim_start: None,
+            clock: PaceClock::new(speed),
             paused,
             open: true,
         })
@@ -87,12 +72,7 @@ impl LiveView {
         if !self.open {
             return Ok(());
         }
-        if self.sim_start.is_none() {
-            // The clock starts with the first frame, not when the window opened.
-            (self.sim_start, self.started) = (Some(t), Instant::now());
-        }
-        let start = self.sim_start.unwrap_or(t);
-        let due = Duration::from_secs_f64(((t - start) / self.speed).max(0.0));
+        let due = self.clock.due(t, Instant::now());
         // When the current pause began: its whole wall time, drawing included, is left out
         // of the clock when it ends.
         let mut paused_at: Option<Instant> = None;
@@ -107,28 +87,22 @@ impl LiveView {
                 continue;
             }
             if let Some(at) = paused_at.take() {
-                self.paused_for += at.elapsed();
+                self.clock.leave_out(at.elapsed());
             }
-            let shown = self.started.elapsed().saturating_sub(self.paused_for);
+            let now = Instant::now();
+            let shown = self.clock.shown(now);
             if shown >= due {
-                if let Some(excess) = (shown - due).checked_sub(MAX_LAG) {
-                    self.paused_for += excess;
-                }
+                self.clock.shown_late(due, now);
                 return Ok(());
             }
             std::thread::sleep((due - shown).min(IDLE_REDRAW));
         }
     }
 
-    /// The simulated time the wall clock has reached at the chosen speed, pauses left out, s
-    /// (minus infinity before the first frame); never more than [`MAX_LAG`] ahead of the last
-    /// frame shown. A frame due before it is late: skipping it keeps a window that draws slower
-    /// than its frame rate from slowing the walk.
+    /// The simulated time the clock has reached ([`PaceClock::sim_time`]): a frame due before
+    /// it is late, and skipped.
     pub fn clock(&self) -> f64 {
-        let shown = self.started.elapsed().saturating_sub(self.paused_for);
-        self.sim_start.map_or(f64::NEG_INFINITY, |start| {
-            start + shown.as_secs_f64() * self.speed
-        })
+        self.clock.sim_time(Instant::now())
     }
 
     fn draw(&mut self) -> Result<(), RenderError> {

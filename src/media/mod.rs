@@ -11,6 +11,8 @@ mod child_watch;
 mod frame_job;
 #[cfg(feature = "viewer")]
 mod live_view;
+#[cfg(feature = "viewer")]
+mod pace_clock;
 mod pipeline;
 mod png_file;
 mod quality;
